@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+file(GLOB ll_bench_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${ll_bench_src})
+  get_filename_component(n ${src} NAME_WE)
+  add_executable(${n} ${src})
+  target_link_libraries(${n} PRIVATE benchmark::benchmark ll::render_cpu ll::transfer ll::io)
+endforeach()

@@ -1,0 +1,6 @@
+file(GLOB ll_example_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${ll_example_src})
+  get_filename_component(n ${src} NAME_WE)
+  add_executable(example_${n} ${src})
+  target_link_libraries(example_${n} PRIVATE ll::io ll::transfer ll::render_cpu)
+endforeach()

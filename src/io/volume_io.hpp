@@ -1,0 +1,45 @@
+#pragma once
+// Reading and writing volumes in the formats people use. (Owned by the io module; issue 2.)
+//
+//   readVolume("x.nii.gz")            NIfTI-1/2 (sform/qform per the standard), via ITK
+//   readVolume("x.nrrd" | ".nhdr")    NRRD, attached/detached, gzip, via ITK
+//   readVolume("x.mha" | ".mhd")      MetaImage, via ITK
+//   readVolume("dicom_folder/")       DICOM series via GDCM (sorted, rescaled to HU, tilt handled)
+//   readVolume("x.raw")               RAW with a JSON sidecar "x.raw.json" (or x.json), or geometry
+//                                     given in ReadOptions::raw
+//   readVolume("x.inv3")              InVesalius 3 project (gzip tar of main.plist + matrix.dat)
+//
+// The returned Volume's worldFromVoxel is in RAS+ mm (ITK's LPS is converted at this boundary).
+// Every failure on bad input is an ll::InputError naming the file, the field and what was expected.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/volume.hpp"
+
+namespace ll::io {
+
+struct RawGeometry {
+  Dims dims{};
+  VoxelType type = VoxelType::Int16;
+  Vec3 spacing{1, 1, 1};
+  bool bigEndian = false;
+  std::uint64_t headerBytes = 0;
+  std::optional<Mat4> worldFromVoxel;  // RAS+; default diag(spacing)
+};
+
+struct ReadOptions {
+  std::optional<RawGeometry> raw;       // geometry for headerless RAW (overrides a sidecar)
+  std::string dicomSeries;              // SeriesInstanceUID (or its index) when a folder holds several
+  std::uint64_t memoryCap = kDefaultMemoryCap;
+};
+
+Volume readVolume(const std::filesystem::path& path, const ReadOptions& options = {});
+
+// Writes by extension: .nii / .nii.gz (NIfTI-1), .raw (RAW + "<name>.json" sidecar), and
+// whatever else ITK writes (.nrrd, .mha, .mhd). Atomic.
+void writeVolume(const Volume& volume, const std::filesystem::path& path);
+
+}  // namespace ll::io
