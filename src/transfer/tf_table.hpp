@@ -17,7 +17,7 @@ struct TfTableView {
   const Rgbaf* entries = nullptr;
   int size = 0;
   float lo = 0.f, hi = 1.f;
-  float opacityUnit = 1.f;  // mm
+  float opacityUnit = 1.f;  // opacity unit distance; BakedTf stores voxels, the renderer rescales
   // Per band: entries of that band alone (same layout), bandCount tables.
   const Rgbaf* bandEntries = nullptr;
   int bandCount = 0;

@@ -1,0 +1,34 @@
+#pragma once
+// A transfer function baked into lookup tables for the kernel (owns the memory).
+#include <vector>
+
+#include "transfer/tf_table.hpp"
+#include "transfer/transfer_function.hpp"
+
+namespace ll {
+
+struct BakeOptions {
+  int size = 0;                 // 0: chosen from the range (one entry per integer value up to 4096)
+  bool perBand = true;          // also bake one table per band (used by the lens)
+  bool preintegrated = false;   // also bake the 2-D pre-integrated table (Engel et al. 2001)
+  int preintSize = 256;
+};
+
+class BakedTf {
+ public:
+  BakedTf() = default;
+  // Tables cover real values [lo, hi] (usually the volume's value range).
+  BakedTf(const TransferFunction& tf, float lo, float hi, const BakeOptions& options = {});
+  TfTableView view() const;
+  const TransferFunction& source() const { return tf_; }
+  int size() const { return size_; }
+
+ private:
+  TransferFunction tf_;
+  float lo_ = 0, hi_ = 1;
+  int size_ = 0;
+  int preintSize_ = 0;
+  std::vector<Rgbaf> entries_, bandEntries_, preint_;
+};
+
+}  // namespace ll
