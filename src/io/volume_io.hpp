@@ -24,6 +24,9 @@ namespace ll::io {
 struct RawGeometry {
   Dims dims{};
   VoxelType type = VoxelType::Int16;
+  // Set for file types a Volume does not hold ("int8", "uint32", "float64", ...): the reader
+  // converts them as the other readers do (int8 -> int16, float64 -> float32, ...).
+  std::string fileType;
   Vec3 spacing{1, 1, 1};
   bool bigEndian = false;
   std::uint64_t headerBytes = 0;
@@ -37,6 +40,15 @@ struct ReadOptions {
 };
 
 Volume readVolume(const std::filesystem::path& path, const ReadOptions& options = {});
+
+// The format readVolume would use: "nifti", "nrrd", "metaimage", "dicom", "raw", "raw-slices",
+// "inv3", or "" when unknown. Decided by extension, then by the file's magic bytes.
+std::string detectFormat(const std::filesystem::path& path, const ReadOptions& options = {});
+
+// Geometry for headerless RAW from command-line text: dims "64,64,93", type "int16",
+// spacing "3.2,3.2,1.5" (default 1,1,1). Throws InputError(context, "--raw-...", ...) on bad text.
+RawGeometry parseRawGeometry(const std::string& dims, const std::string& type, const std::string& spacing,
+                             bool bigEndian, std::uint64_t headerBytes, const std::string& context = "command line");
 
 // Writes by extension: .nii / .nii.gz (NIfTI-1), .raw (RAW + "<name>.json" sidecar), and
 // whatever else ITK writes (.nrrd, .mha, .mhd). Atomic.

@@ -6,6 +6,21 @@
 // for the actual step with 1 - (1 - a)^(step / unit).
 // Optional per-band tables (bandEntries: size * bandCount, band-major) let the lens select or
 // hide single bands without re-baking.
+//
+// Pre-integrated table (Engel, Kraus, Ertl 2001), optional: preint[front * preintSize + back]
+// is the colour (NOT premultiplied: the segment's emitted colour divided by its opacity) and
+// opacity of a ray segment of length opacityUnit whose value runs linearly from the front
+// value to the back value; table axes cover [lo, hi] with preintSize samples each.
+// What the kernel does with it, per segment between two consecutive samples sf (front) and
+// sb (back) a step `step` apart (same length units as opacityUnit):
+//     Rgbaf e = table.lookupPreint(sf, sb);
+//     float a = stepOpacity(e.a, step / opacityUnit);   // 1 - (1 - a)^(step / unit)
+//     composite e.rgb with a (front to back, exactly as for the 1-D table).
+// The opacity correction is exact for pre-integrated segments: the optical depth of a segment
+// over the same value range scales linearly with its length. The colour is then approximate
+// (self-attenuation inside the segment changes with its length), which is the usual trade-off.
+// Per-band pre-integrated tables (bandPreint: bandCount * preintSize^2, band-major) serve the lens.
+#include <cmath>
 #include <cstddef>
 
 #include "core/hd.hpp"
@@ -24,6 +39,7 @@ struct TfTableView {
   // Pre-integrated 2-D table (Engel 2001): preint[front * size + back], or null.
   const Rgbaf* preint = nullptr;
   int preintSize = 0;
+  const Rgbaf* bandPreint = nullptr;  // per band, or null
 
   LL_HD_INLINE float indexOf(float v) const {
     float t = (v - lo) / (hi - lo) * float(size - 1);
@@ -43,6 +59,43 @@ struct TfTableView {
     const Rgbaf& b = e[i + 1];
     return Rgbaf{a.r + (b.r - a.r) * f, a.g + (b.g - a.g) * f, a.b + (b.b - a.b) * f, a.a + (b.a - a.a) * f};
   }
+
+  // --- pre-integrated lookups (only when preint != null) ---
+  LL_HD_INLINE bool hasPreintegrated() const { return preint != nullptr && preintSize >= 2; }
+  LL_HD_INLINE float preintIndexOf(float v) const {
+    float t = (v - lo) / (hi - lo) * float(preintSize - 1);
+    return t < 0.f ? 0.f : (t > float(preintSize - 1) ? float(preintSize - 1) : t);
+  }
+  // Segment from value `front` to value `back`, of length opacityUnit. Bilinear in the table.
+  LL_HD_INLINE Rgbaf lookupPreint(float front, float back) const { return lookupPreintIn(preint, front, back); }
+  LL_HD_INLINE Rgbaf lookupPreintBand(int band, float front, float back) const {
+    return lookupPreintIn(bandPreint + std::ptrdiff_t(band) * preintSize * preintSize, front, back);
+  }
+  LL_HD_INLINE Rgbaf lookupPreintIn(const Rgbaf* t, float front, float back) const {
+    const int n = preintSize;
+    float x = preintIndexOf(front), y = preintIndexOf(back);
+    int i = int(x), j = int(y);
+    if (i > n - 2) i = n - 2;
+    if (j > n - 2) j = n - 2;
+    float fx = x - float(i), fy = y - float(j);
+    const Rgbaf& e00 = t[std::ptrdiff_t(i) * n + j];
+    const Rgbaf& e01 = t[std::ptrdiff_t(i) * n + j + 1];
+    const Rgbaf& e10 = t[std::ptrdiff_t(i + 1) * n + j];
+    const Rgbaf& e11 = t[std::ptrdiff_t(i + 1) * n + j + 1];
+    float w00 = (1.f - fx) * (1.f - fy), w01 = (1.f - fx) * fy, w10 = fx * (1.f - fy), w11 = fx * fy;
+    return Rgbaf{w00 * e00.r + w01 * e01.r + w10 * e10.r + w11 * e11.r,
+                 w00 * e00.g + w01 * e01.g + w10 * e10.g + w11 * e11.g,
+                 w00 * e00.b + w01 * e01.b + w10 * e10.b + w11 * e11.b,
+                 w00 * e00.a + w01 * e01.a + w10 * e10.a + w11 * e11.a};
+  }
 };
+
+// Opacity of a step of `stepOverUnit` opacity units for a table opacity `a` given per unit:
+// 1 - (1 - a)^(step / unit) (DESIGN.md Eq. 3 note). Used for 1-D and pre-integrated entries alike.
+LL_HD_INLINE float stepOpacity(float a, float stepOverUnit) {
+  if (a >= 1.f) return 1.f;
+  if (a <= 0.f) return 0.f;
+  return 1.f - powf(1.f - a, stepOverUnit);
+}
 
 }  // namespace ll

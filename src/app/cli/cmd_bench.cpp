@@ -1,11 +1,112 @@
-// Placeholder for `layerlens bench`; replaced by the module that owns it.
+// `layerlens bench VOLUME [render options] [--frames N] [--warmup K] [--json]`: renders a
+// turntable after K warm-up frames and reports median / min / max ms per frame, fps, samples per
+// second and the share of samples skipped.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "app/cli/cli_render_options.hpp"
 #include "app/cli/commands.hpp"
+#include "core/error.hpp"
 
 namespace ll::cli {
 
+namespace {
+
+struct BenchArgs {
+  RenderCliOptions r;
+  int frames = 24, warmup = 1;
+  bool json = false, perFrame = false;
+};
+
+int runBench(const BenchArgs& a, const Context& ctx) {
+  if (a.frames < 1 || a.frames > 100000) throw InputError("", "--frames", "expected 1..100000 frames");
+  if (a.warmup < 0) throw InputError("", "--warmup", "expected 0 or more frames");
+  RenderSetup s = makeRenderSetup(a.r, ctx.threads);
+  Image img;
+  auto cameraFor = [&](int i) {
+    render::ViewSpec v = s.view;
+    v.azimuthDeg += 360.0 * double(i) / double(a.frames);
+    return render::makeViewCamera(v, s.renderer->geometry());
+  };
+  double warmMs = 0;
+  for (int i = 0; i < a.warmup; ++i) warmMs += s.renderer->render(cameraFor(0), s.settings, img).ms;
+  std::vector<double> ms;
+  std::uint64_t samples = 0, skipped = 0, rays = 0, shaded = 0;
+  double totalMs = 0;
+  for (int i = 0; i < a.frames; ++i) {
+    render::FrameStats st = s.renderer->render(cameraFor(i), s.settings, img);
+    ms.push_back(st.ms);
+    totalMs += st.ms;
+    samples += st.samples;
+    skipped += st.skipped;
+    rays += st.rays;
+    shaded += st.shaded;
+    if (a.perFrame && !a.json) std::printf("frame %d azimuth=%.1f ms=%.2f samples=%llu\n", i, 360.0 * i / a.frames, st.ms, (unsigned long long)st.samples);
+  }
+  std::vector<double> sorted = ms;
+  std::sort(sorted.begin(), sorted.end());
+  const std::size_t n = sorted.size();
+  const double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+  const double fps = median > 0 ? 1000.0 / median : 0.0;
+  const double samplesPerS = totalMs > 0 ? double(samples) / (totalMs * 1e-3) : 0.0;
+  const double skipShare = (samples + skipped) ? double(skipped) / double(samples + skipped) : 0.0;
+  const auto& st = s.settings;
+  const int rw = (s.view.width + st.downsample - 1) / st.downsample, rh = (s.view.height + st.downsample - 1) / st.downsample;
+  if (a.json) {
+    nlohmann::json j;
+    j["volume"] = a.r.volume;
+    j["tf"] = a.r.tf.empty() ? std::string("auto") : a.r.tf;
+    j["size"] = {s.view.width, s.view.height};
+    j["render_size"] = {rw, rh};
+    j["frames"] = a.frames;
+    j["warmup"] = a.warmup;
+    j["median_ms"] = median;
+    j["min_ms"] = sorted.front();
+    j["max_ms"] = sorted.back();
+    j["mean_ms"] = totalMs / double(n);
+    j["fps"] = fps;
+    j["samples_per_s"] = samplesPerS;
+    j["samples_per_frame"] = double(samples) / double(n);
+    j["shaded_per_frame"] = double(shaded) / double(n);
+    j["skipped_share"] = skipShare;
+    j["warmup_ms"] = warmMs;
+    j["load_ms"] = s.loadMs;
+    j["setup_ms"] = s.setupMs;
+    j["gradient_build_ms"] = s.renderer->gradientBuildMs();
+    j["threads"] = s.renderer->threads();
+    j["simd"] = render::simdLevelName(s.renderer->simdLevel());
+    j["shading"] = st.shading;
+    j["step_vox"] = st.stepVoxels * st.stepScale;
+    j["skipping"] = st.emptySpaceSkipping;
+    j["gradients"] = a.r.gradients;
+    j["visible_brick_share"] = s.renderer->visibleBrickShare();
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("size=%dx%d render=%dx%d frames=%d median_ms=%.2f min_ms=%.2f max_ms=%.2f fps=%.2f "
+                "samples_per_s=%.3g skipped=%.1f%% threads=%d simd=%s shading=%s step=%.2g warmup_ms=%.1f "
+                "gradient_build_ms=%.1f\n",
+                s.view.width, s.view.height, rw, rh, a.frames, median, sorted.front(), sorted.back(), fps, samplesPerS,
+                100.0 * skipShare, s.renderer->threads(), render::simdLevelName(s.renderer->simdLevel()),
+                st.shading ? "on" : "off", double(st.stepVoxels * st.stepScale), warmMs, s.renderer->gradientBuildMs());
+  }
+  return 0;
+}
+
+}  // namespace
+
 void addBenchCommand(CLI::App& app, Context& ctx) {
-  auto* sub = app.add_subcommand("bench", "(not implemented yet)");
-  sub->callback([&ctx] { ctx.run = [] { std::fprintf(stderr, "layerlens: bench is not implemented yet\n"); return 1; }; });
+  auto args = std::make_shared<BenchArgs>();
+  auto* sub = app.add_subcommand("bench", "Time the renderer on a turntable (median/min/max ms, fps, samples/s)");
+  addRenderOptions(*sub, args->r);
+  sub->add_option("--frames", args->frames, "Timed frames (a full turn, 360/N degrees apart)")->capture_default_str();
+  sub->add_option("--warmup", args->warmup, "Untimed frames before timing")->capture_default_str();
+  sub->add_flag("--json", args->json, "Print one JSON object");
+  sub->add_flag("--per-frame", args->perFrame, "Print every frame's time");
+  sub->callback([args, &ctx] { ctx.run = [args, &ctx] { return runBench(*args, ctx); }; });
 }
 
 }  // namespace ll::cli

@@ -1,11 +1,124 @@
-// Placeholder for `layerlens info`; replaced by the module that owns it.
+// `layerlens info FILE|DIR ... [--json]`: what a volume is and where it lies.
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
 #include "app/cli/commands.hpp"
+#include "core/error.hpp"
+#include "io/volume_io.hpp"
 
 namespace ll::cli {
 
+namespace {
+
+struct InfoArgs {
+  std::vector<std::string> inputs;
+  bool json = false;
+  std::string rawDims, rawType = "int16", rawSpacing = "1,1,1";
+  bool bigEndian = false;
+  std::uint64_t headerBytes = 0;
+  std::string dicomSeries;
+  double memCapGiB = 0;
+};
+
+nlohmann::json vec(const Vec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
+
+// Round to 6 significant decimals in JSON so float32 header noise does not show as 0.95703119999.
+double tidy(double v) {
+  if (!std::isfinite(v) || v == 0) return v;
+  const double s = std::pow(10.0, 6 - std::ceil(std::log10(std::fabs(v))));
+  return std::round(v * s) / s;
+}
+
+nlohmann::json describe(const Volume& v) {
+  nlohmann::json j;
+  auto meta = [&](const char* k) -> std::string {
+    auto it = v.meta().find(k);
+    return it == v.meta().end() ? std::string() : it->second;
+  };
+  j["path"] = meta("path");
+  j["format"] = meta("format");
+  j["dims"] = {v.dims().x, v.dims().y, v.dims().z};
+  j["type"] = std::string(voxelTypeName(v.type()));
+  j["stored_as"] = meta("stored_as").empty() ? std::string(voxelTypeName(v.type())) : meta("stored_as");
+  const Vec3 sp = v.spacing();
+  j["spacing"] = {tidy(sp.x), tidy(sp.y), tidy(sp.z)};
+  j["orientation"] = v.orientationCode();
+  nlohmann::json m = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int c = 0; c < 4; ++c) row.push_back(tidy(v.worldFromVoxel().m[r][c]));
+    m.push_back(row);
+  }
+  j["world_from_voxel"] = m;
+  const Box b = v.worldBounds();
+  j["world_bounds"] = {{"min", {tidy(b.lo.x), tidy(b.lo.y), tidy(b.lo.z)}}, {"max", {tidy(b.hi.x), tidy(b.hi.y), tidy(b.hi.z)}}};
+  const ValueRange r = v.valueRange();
+  j["value_range"] = {r.min, r.max};
+  j["rescale"] = {{"slope", v.slope()}, {"intercept", v.intercept()}};
+  nlohmann::json extra = nlohmann::json::object();
+  for (const auto& [k, val] : v.meta())
+    if (k != "path" && k != "format" && k != "stored_as") extra[k] = val;
+  j["meta"] = extra;
+  return j;
+}
+
+void printText(const Volume& v, const nlohmann::json& j) {
+  const Vec3 sp = v.spacing();
+  const Box b = v.worldBounds();
+  const ValueRange r = v.valueRange();
+  std::printf("%s\n", j["path"].get<std::string>().c_str());
+  std::printf("  format       %s\n", j["format"].get<std::string>().c_str());
+  std::printf("  dims         %lld x %lld x %lld\n", (long long)v.dims().x, (long long)v.dims().y, (long long)v.dims().z);
+  std::printf("  voxel type   %s (stored as %s)\n", std::string(voxelTypeName(v.type())).c_str(),
+              j["stored_as"].get<std::string>().c_str());
+  std::printf("  spacing      %.6g x %.6g x %.6g mm\n", sp.x, sp.y, sp.z);
+  std::printf("  orientation  %s\n", v.orientationCode().c_str());
+  std::printf("  world box    [%.2f, %.2f] x [%.2f, %.2f] x [%.2f, %.2f] mm (RAS)\n", b.lo.x, b.hi.x, b.lo.y, b.hi.y,
+              b.lo.z, b.hi.z);
+  std::printf("  value range  %.6g .. %.6g", r.min, r.max);
+  if (v.slope() != 1.0 || v.intercept() != 0.0) std::printf(" (stored * %.6g + %.6g)", v.slope(), v.intercept());
+  std::printf("\n");
+  for (const char* k : {"geometry_source", "geometry_note", "dicom_tilt", "dicom_series", "rescale_baked", "modality"}) {
+    auto it = v.meta().find(k);
+    if (it != v.meta().end()) std::printf("  %-12s %s\n", k, it->second.c_str());
+  }
+}
+
+}  // namespace
+
 void addInfoCommand(CLI::App& app, Context& ctx) {
-  auto* sub = app.add_subcommand("info", "(not implemented yet)");
-  sub->callback([&ctx] { ctx.run = [] { std::fprintf(stderr, "layerlens: info is not implemented yet\n"); return 1; }; });
+  auto args = std::make_shared<InfoArgs>();
+  auto* sub = app.add_subcommand("info", "Print format, dims, voxel type, spacing, orientation, world box and value range");
+  sub->add_option("inputs", args->inputs, "Volume files or DICOM folders")->required();
+  sub->add_flag("--json", args->json, "One JSON object per input, one per line");
+  sub->add_option("--raw-dims", args->rawDims, "Headerless RAW: dimensions, e.g. 64,64,93");
+  sub->add_option("--raw-type", args->rawType, "Headerless RAW: voxel type (uint8, int16, uint16, int32, float32, int8, uint32, float64)");
+  sub->add_option("--raw-spacing", args->rawSpacing, "Headerless RAW: spacing in mm, e.g. 3.2,3.2,1.5");
+  sub->add_flag("--big-endian", args->bigEndian, "Headerless RAW: big-endian voxels");
+  sub->add_option("--header-bytes", args->headerBytes, "Headerless RAW: bytes to skip before the voxels");
+  sub->add_option("--dicom-series", args->dicomSeries, "DICOM folder with several series: SeriesInstanceUID or index");
+  sub->add_option("--mem-cap-gib", args->memCapGiB, "Refuse volumes larger than this (GiB; default 8)");
+  sub->callback([&ctx, args] {
+    ctx.run = [args]() -> int {
+      io::ReadOptions opt;
+      if (!args->rawDims.empty())
+        opt.raw = io::parseRawGeometry(args->rawDims, args->rawType, args->rawSpacing, args->bigEndian, args->headerBytes);
+      opt.dicomSeries = args->dicomSeries;
+      if (args->memCapGiB > 0) opt.memoryCap = std::uint64_t(args->memCapGiB * double(1ull << 30));
+      for (const auto& in : args->inputs) {
+        Volume v = io::readVolume(in, opt);
+        nlohmann::json j = describe(v);
+        if (args->json) std::printf("%s\n", j.dump().c_str());
+        else printText(v, j);
+        std::fflush(stdout);
+      }
+      return 0;
+    };
+  });
 }
 
 }  // namespace ll::cli

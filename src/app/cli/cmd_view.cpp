@@ -1,11 +1,81 @@
-// Placeholder for `layerlens view`; replaced by the module that owns it.
+// `layerlens view PATH [viewer options]`: runs the desktop viewer. The CLI never links GLFW or
+// ImGui; the viewer is its own executable, layerlens-viewer, looked up next to this binary,
+// then in the install bin folder. Every argument after `view` is passed through unchanged
+// (`layerlens view --help` prints the viewer's own help).
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
 #include "app/cli/commands.hpp"
 
 namespace ll::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kViewerName = "layerlens-viewer";
+
+// Where this executable lives: /proc/self/exe (immune to a relative argv[0] or PATH lookup).
+fs::path selfDir(const std::string& argv0) {
+  std::error_code ec;
+  fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec || self.empty()) self = fs::absolute(argv0, ec);
+  return self.parent_path();
+}
+
+bool isExecutable(const fs::path& p) { return !p.empty() && ::access(p.c_str(), X_OK) == 0 && fs::is_regular_file(p); }
+
+// The viewer executable, or empty. LAYERLENS_VIEWER_EXE overrides the search (tests, packagers).
+fs::path findViewer(const std::string& argv0) {
+  if (const char* e = std::getenv("LAYERLENS_VIEWER_EXE"); e && *e) return isExecutable(e) ? fs::path(e) : fs::path();
+  std::vector<fs::path> candidates = {selfDir(argv0) / kViewerName};
+  // The install prefix is where the presets are installed: PREFIX/share/layerlens/presets.
+  candidates.push_back(fs::path(LAYERLENS_INSTALL_PRESETS).parent_path().parent_path().parent_path() / "bin" /
+                       kViewerName);
+  for (const auto& c : candidates)
+    if (isExecutable(c)) return c;
+  return {};
+}
+
+}  // namespace
 
 void addViewCommand(CLI::App& app, Context& ctx) {
-  auto* sub = app.add_subcommand("view", "(not implemented yet)");
-  sub->callback([&ctx] { ctx.run = [] { std::fprintf(stderr, "layerlens: view is not implemented yet\n"); return 1; }; });
+  auto* sub = app.add_subcommand("view", "Open the desktop viewer (layerlens view --help lists its options)");
+  // Everything after `view` belongs to the viewer, --help included.
+  sub->prefix_command();
+  sub->set_help_flag();
+  sub->callback([sub, &ctx] {
+    std::vector<std::string> args = sub->remaining();
+    ctx.run = [args, &ctx]() -> int {
+      fs::path viewer = findViewer(ctx.argv0);
+      if (viewer.empty()) {
+        std::fprintf(stderr,
+                     "layerlens: view: the viewer (%s) was not built: it needs GLFW 3, Dear ImGui and libepoxy "
+                     "(libglfw3-dev libimgui-dev libepoxy-dev); install them and rebuild with -DLAYERLENS_VIEWER=ON\n",
+                     kViewerName);
+        return 2;
+      }
+      std::vector<std::string> all = {viewer.string()};
+      if (ctx.threads > 0) {
+        all.push_back("--threads");
+        all.push_back(std::to_string(ctx.threads));
+      }
+      all.insert(all.end(), args.begin(), args.end());
+      std::vector<char*> argv;
+      for (auto& a : all) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      std::fflush(nullptr);
+      ::execv(viewer.c_str(), argv.data());
+      std::fprintf(stderr, "layerlens: view: cannot run %s: %s\n", viewer.c_str(), std::strerror(errno));
+      return 2;
+    };
+  });
 }
 
 }  // namespace ll::cli

@@ -1,0 +1,51 @@
+#pragma once
+// Options shared by `layerlens render` and `layerlens bench` (owned by the renderer module).
+#include <CLI/CLI.hpp>
+
+#include <memory>
+#include <string>
+
+#include "core/volume.hpp"
+#include "render/cpu/cpu_renderer.hpp"
+#include "render/kernel/camera_setup.hpp"
+#include "render/kernel/render_params.hpp"
+#include "transfer/transfer_function.hpp"
+
+namespace ll::cli {
+
+struct RenderCliOptions {
+  std::string volume;
+  std::string tf;  // preset name or file; empty: automatic TF from the histogram
+  std::string size = "512x512";
+  std::string view = "anterior";
+  double azimuth = 0, elevation = 0, zoom = 1;
+  std::string shading = "on";
+  float step = 0.5f;
+  float opacityUnit = 0.f;
+  bool ortho = false;
+  std::string background = "black";
+  std::string gradients = "precomputed";
+  std::string simd = "auto";
+  bool noSkip = false, noJitter = false;
+  float ert = 0.99f;
+  std::string phong;  // "ka,kd,ks,power"
+  int downsample = 1;
+  float stepScale = 1.f;
+  bool coarse = false;
+};
+
+void addRenderOptions(CLI::App& sub, RenderCliOptions& o);
+
+// Everything a command needs to draw frames, built from the options (throws ll::InputError).
+struct RenderSetup {
+  std::shared_ptr<const Volume> volume;
+  TransferFunction tf;
+  std::unique_ptr<render::CpuRenderer> renderer;
+  render::ViewSpec view;
+  render::RenderSettings settings;
+  double loadMs = 0, setupMs = 0;
+};
+
+RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads);
+
+}  // namespace ll::cli

@@ -1,0 +1,49 @@
+#pragma once
+// Everything the render thread needs for one frame, copied by value at a frame boundary: the
+// GUI thread edits its own copy and submits a snapshot; the render thread never reads GUI state.
+#include <cstdint>
+#include <vector>
+
+#include "core/image.hpp"
+#include "core/math.hpp"
+#include "render/kernel/render_params.hpp"
+#include "transfer/transfer_function.hpp"
+
+namespace ll::app {
+
+// How the viewer drives the renderer's progressive mode (render::RenderSettings::downsample and
+// stepScale): the first pass of a new snapshot at 1/coarseFactor resolution and coarseStepScale
+// times the step, then passes at half the divisor (step scale 1) down to the sharpest one.
+struct ProgressiveOptions {
+  bool enabled = true;
+  int coarseFactor = 4;
+  float coarseStepScale = 2.f;
+  float quality = 1.f;  // resolution scale of the sharpest pass (1, 0.5, 0.25)
+};
+
+enum class LensMode : int { Select = 0, Cutaway = 1, Xray = 2 };
+
+// A lens in the view's normalized screen coordinates: x, y in [0, 1] from the top-left of the
+// render view; radius and soft border as fractions of the view's height.
+struct LensSpec {
+  bool enabled = true;
+  float cx = 0.5f, cy = 0.5f;
+  float radius = 0.18f;
+  float soft = 0.01f;
+  LensMode mode = LensMode::Select;
+};
+
+struct RenderSnapshot {
+  std::uint64_t generation = 0;   // increases with every change
+  render::Camera camera;          // world frame; width/height: the render view at full quality
+  Mat4 worldFromModel = Mat4::identity();  // model pose (rotation about the volume centre, shift)
+  TransferFunction tf;
+  std::uint64_t tfGeneration = 0;  // increases when tf changes (the renderer re-bakes only then)
+  std::vector<std::uint8_t> bandVisible;  // per band; 0 hides the band everywhere
+  std::vector<LensSpec> lenses;
+  int selectedBand = 0;           // the band shown inside the lenses
+  render::RenderSettings settings;
+  ProgressiveOptions progressive;
+};
+
+}  // namespace ll::app

@@ -1,0 +1,55 @@
+#pragma once
+// The GUI thread's state: its working copy of the render snapshot plus what only the GUI needs.
+// Panels edit it and call touch(); the main loop submits a copy to the render thread once per
+// frame when something changed.
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "app/viewer/core/render_snapshot.hpp"
+#include "app/viewer/core/render_worker.hpp"
+#include "app/viewer/core/scene.hpp"
+#include "gesture/hand_frame.hpp"
+
+namespace ll::app {
+
+struct HandStatus {
+  std::string source = "none";  // "replay FILE", "live URL", "none"
+  bool connected = false;
+  int handsSeen = 0;
+  std::string leftPose = "-", rightPose = "-";
+  gesture::HandFrame last;       // newest frame (for the skeleton overlay)
+  bool haveFrame = false;
+  std::uint64_t framesIn = 0;
+  double replayProgress = 0;     // 0..1 of the recording
+};
+
+struct GuiStats {
+  double guiFps = 0, guiFrameMs = 0;
+  WorkerStats worker;
+  std::string renderer;
+};
+
+struct GuiState {
+  RenderSnapshot edit;           // working copy (the next snapshot)
+  std::vector<std::uint8_t> bandVisible;  // per band
+  bool dirty = true;             // something changed since the last submit
+  void touch() { dirty = true; }
+  void touchTf() { dirty = true; ++edit.tfGeneration; }
+
+  const Scene* scene = nullptr;
+  int editBand = 0;              // band selected in the TF editor
+  int activeLens = 0;            // lens the mouse moves/resizes
+  bool lensFollow = false;       // toggled with F: the active lens follows the cursor
+  bool showUi = true;
+  bool showSkeleton = true;
+  std::string tfPath = "transfer_function.json";
+  std::string presetName;
+  std::string message;           // one status line (saved files, errors)
+  bool screenshotRequested = false;
+  bool resetViewRequested = false;
+  HandStatus hands;
+  GuiStats stats;
+};
+
+}  // namespace ll::app

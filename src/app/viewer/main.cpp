@@ -1,0 +1,23 @@
+// layerlens-viewer: the desktop viewer (`layerlens view PATH` execs this program).
+#include <cstdio>
+#include <exception>
+
+#include "app/viewer/core/scene.hpp"
+#include "app/viewer/core/viewer_options.hpp"
+#include "app/viewer/viewer_app.hpp"
+#include "core/error.hpp"
+
+int main(int argc, char** argv) {
+  try {
+    auto options = ll::app::parseViewerOptions(argc, argv);
+    if (!options) return 0;
+    ll::app::Scene scene = ll::app::loadScene(options->input, options->tf);
+    return ll::app::runViewer(*options, std::move(scene));
+  } catch (const ll::Error& e) {
+    std::fprintf(stderr, "layerlens view: error: %s\n", e.what());
+    return e.kind() == ll::ErrorKind::Internal ? 1 : 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "layerlens view: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,178 @@
+// Layers, lenses, rendering, statistics and hand-tracking panels, and the view overlay.
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "app/viewer/panels.hpp"
+
+namespace ll::app {
+
+void drawLayersPanel(GuiState& s) {
+  auto& bands = s.edit.tf.bands;
+  if (bands.empty()) {
+    ImGui::TextDisabled("no bands");
+    return;
+  }
+  s.bandVisible.resize(bands.size(), 1);
+  ImGui::TextDisabled("lens shows the selected layer; [ and ] step");
+  for (int j = 0; j < int(bands.size()); ++j) {
+    ImGui::PushID(j);
+    bool vis = s.bandVisible[j] != 0;
+    if (ImGui::Checkbox("##vis", &vis)) {
+      s.bandVisible[j] = vis ? 1 : 0;
+      s.touch();
+    }
+    ImGui::SameLine();
+    const Trapezoid& t = bands[j].shape;
+    ImGui::ColorButton("##c", ImVec4(t.r, t.g, t.b, 1.f), ImGuiColorEditFlags_NoTooltip, ImVec2(14, 14));
+    ImGui::SameLine();
+    if (ImGui::Selectable(bands[j].name.c_str(), s.edit.selectedBand == j)) {
+      s.edit.selectedBand = j;
+      s.editBand = j;
+      s.touch();
+    }
+    ImGui::PopID();
+  }
+}
+
+void drawLensesPanel(GuiState& s) {
+  auto& lenses = s.edit.lenses;
+  if (ImGui::Button("add lens")) {
+    LensSpec l;
+    l.cx = 0.3f + 0.1f * float(lenses.size() % 5);
+    lenses.push_back(l);
+    s.activeLens = int(lenses.size()) - 1;
+    s.touch();
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("remove lens") && !lenses.empty()) {
+    lenses.erase(lenses.begin() + std::clamp(s.activeLens, 0, int(lenses.size()) - 1));
+    s.activeLens = std::max(0, s.activeLens - 1);
+    s.touch();
+  }
+  ImGui::Checkbox("follow cursor (F; or hold L)", &s.lensFollow);
+  for (int i = 0; i < int(lenses.size()); ++i) {
+    LensSpec& l = lenses[i];
+    ImGui::PushID(i);
+    char title[32];
+    std::snprintf(title, sizeof title, "lens %d%s", i + 1, i == s.activeLens ? " (mouse)" : "");
+    if (ImGui::RadioButton(title, s.activeLens == i)) s.activeLens = i;
+    ImGui::SameLine();
+    if (ImGui::Checkbox("on", &l.enabled)) s.touch();
+    int mode = int(l.mode);
+    ImGui::SetNextItemWidth(110);
+    if (ImGui::Combo("mode", &mode, "select\0cutaway\0xray\0")) {
+      l.mode = LensMode(mode);
+      s.touch();
+    }
+    if (ImGui::SliderFloat("radius", &l.radius, 0.02f, 0.6f)) s.touch();
+    if (ImGui::SliderFloat("soft border", &l.soft, 0.f, 0.1f)) s.touch();
+    float c[2] = {l.cx, l.cy};
+    if (ImGui::SliderFloat2("centre", c, 0.f, 1.f)) {
+      l.cx = c[0];
+      l.cy = c[1];
+      s.touch();
+    }
+    ImGui::PopID();
+  }
+}
+
+void drawRenderingPanel(GuiState& s) {
+  auto& r = s.edit.settings;
+  if (ImGui::SliderFloat("step (voxels)", &r.stepVoxels, 0.1f, 2.f, "%.2f")) s.touch();
+  if (ImGui::Checkbox("shading", &r.shading)) s.touch();
+  ImGui::SameLine();
+  if (ImGui::Checkbox("skipping", &r.emptySpaceSkipping)) s.touch();
+  ImGui::SameLine();
+  if (ImGui::Checkbox("jitter", &r.jitter)) s.touch();
+  auto& p = s.edit.progressive;
+  int q = p.quality >= 1.f ? 0 : (p.quality >= 0.5f ? 1 : 2);
+  if (ImGui::Combo("quality", &q, "full\0half\0quarter\0")) {
+    p.quality = q == 0 ? 1.f : (q == 1 ? 0.5f : 0.25f);
+    s.touch();
+  }
+  if (ImGui::Checkbox("progressive", &p.enabled)) s.touch();
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(80);
+  if (ImGui::SliderInt("coarse 1/n", &p.coarseFactor, 1, 8)) s.touch();
+  int proj = int(s.edit.camera.projection);
+  if (ImGui::Combo("projection", &proj, "perspective\0orthographic\0")) {
+    s.edit.camera.projection = render::Projection(proj);
+    s.touch();
+  }
+  float bg[3] = {r.background.r, r.background.g, r.background.b};
+  if (ImGui::ColorEdit3("background", bg)) {
+    r.background = Rgbaf{bg[0], bg[1], bg[2], 1.f};
+    s.touch();
+  }
+}
+
+void drawStatisticsPanel(GuiState& s) {
+  const auto& w = s.stats.worker;
+  ImGui::Text("renderer: %s", s.stats.renderer.c_str());
+  ImGui::Text("window: %.0f fps (%.1f ms)", s.stats.guiFps, s.stats.guiFrameMs);
+  ImGui::Text("last pass: %.1f ms at 1/%d", w.lastMs, w.lastDivisor);
+  ImGui::Text("sharp frame: %.1f ms (%.1f fps)", w.lastSharpMs, w.lastSharpMs > 0 ? 1000.0 / w.lastSharpMs : 0.0);
+  ImGui::Text("samples/s: %.3g", w.samplesPerSecond);
+  ImGui::Text("passes: %llu done, %llu cancelled", (unsigned long long)w.framesDone,
+              (unsigned long long)w.passesCancelled);
+  if (s.scene && s.scene->volume) {
+    const auto& d = s.scene->volume->dims();
+    Vec3 sp = s.scene->volume->spacing();
+    ImGui::Text("volume: %lld x %lld x %lld, %.2f x %.2f x %.2f mm", (long long)d.x, (long long)d.y, (long long)d.z,
+                sp.x, sp.y, sp.z);
+  }
+}
+
+void drawHandsPanel(GuiState& s) {
+  const auto& h = s.hands;
+  ImGui::Text("source: %s", h.source.c_str());
+  ImGui::Text("connected: %s", h.connected ? "yes" : "no");
+  ImGui::Text("hands seen: %d   frames: %llu", h.handsSeen, (unsigned long long)h.framesIn);
+  ImGui::Text("left: %s   right: %s", h.leftPose.c_str(), h.rightPose.c_str());
+  if (h.replayProgress > 0) ImGui::ProgressBar(float(h.replayProgress), ImVec2(-1, 0), "replay");
+  ImGui::Checkbox("skeleton overlay", &s.showSkeleton);
+}
+
+namespace {
+
+// Leap frame (mm, +y up) -> a small inset in the bottom-right corner of the view.
+void drawSkeleton(const gesture::HandFrame& f, ImDrawList* dl, ImVec2 o, float size) {
+  dl->AddRectFilled(o, ImVec2(o.x + size, o.y + size), IM_COL32(0, 0, 0, 120), 4.f);
+  auto map = [&](const Vec3& p) {
+    float x = float((p.x + 200.0) / 400.0), y = float((p.y - 50.0) / 350.0);
+    return ImVec2(o.x + std::clamp(x, 0.f, 1.f) * size, o.y + size - std::clamp(y, 0.f, 1.f) * size);
+  };
+  for (const auto& hand : f.hands) {
+    ImU32 col = hand.side == gesture::Side::Left ? IM_COL32(90, 170, 255, 255) : IM_COL32(255, 170, 60, 255);
+    ImVec2 palm = map(hand.palmPosition);
+    dl->AddCircleFilled(palm, 5.f, col);
+    for (const auto& fi : hand.fingers) {
+      ImVec2 tip = map(fi.tipPosition);
+      dl->AddLine(palm, tip, col, fi.extended ? 2.f : 1.f);
+      dl->AddCircleFilled(tip, fi.type == gesture::FingerType::Index ? 3.5f : 2.5f, col);
+    }
+  }
+}
+
+}  // namespace
+
+void drawOverlay(GuiState& s, float x0, float y0, float w, float h) {
+  ImDrawList* dl = ImGui::GetForegroundDrawList();
+  for (int i = 0; i < int(s.edit.lenses.size()); ++i) {
+    const LensSpec& l = s.edit.lenses[i];
+    if (!l.enabled) continue;
+    ImVec2 c(x0 + l.cx * w, y0 + l.cy * h);
+    float r = l.radius * h;
+    ImU32 col = i == s.activeLens ? IM_COL32(255, 230, 80, 220) : IM_COL32(200, 200, 200, 160);
+    dl->AddCircle(c, r, col, 96, 1.5f);
+  }
+  if (s.showSkeleton && s.hands.haveFrame && !s.hands.last.hands.empty()) {
+    float size = std::min(180.f, 0.3f * std::min(w, h));
+    drawSkeleton(s.hands.last, dl, ImVec2(x0 + w - size - 10, y0 + h - size - 10), size);
+  }
+}
+
+}  // namespace ll::app

@@ -1,0 +1,18 @@
+#pragma once
+// The ImGui panels. Each draws into the current ImGui window and edits GuiState (calling touch()
+// or touchTf() when it changes what the renderer sees).
+#include "app/viewer/gui_state.hpp"
+
+namespace ll::app {
+
+void drawTransferFunctionPanel(GuiState& s);
+void drawLayersPanel(GuiState& s);
+void drawLensesPanel(GuiState& s);
+void drawRenderingPanel(GuiState& s);
+void drawStatisticsPanel(GuiState& s);
+void drawHandsPanel(GuiState& s);
+
+// Lens outlines and the hand skeleton over the render view (x0, y0, w, h in ImGui coordinates).
+void drawOverlay(GuiState& s, float x0, float y0, float w, float h);
+
+}  // namespace ll::app

@@ -1,0 +1,161 @@
+#include "gesture/evaluation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace ll::gesture {
+
+std::vector<GestureEvent> replayEvents(const Recording& rec, const RecognizerParams& p) {
+  Recognizer r(p);
+  std::vector<GestureEvent> out;
+  for (const auto& f : rec.frames) r.update(f, out);
+  return out;
+}
+
+std::vector<CircleLabel> referenceCircles(const Recording& rec, const CircleMatchParams& m, bool counted) {
+  std::map<int, CircleLabel> byId;
+  if (rec.frames.empty()) return {};
+  std::int64_t t0 = rec.frames.front().timestampUs;
+  for (const auto& f : rec.frames) {
+    double t = double(f.timestampUs - t0) * 1e-6;
+    for (const auto& g : f.gestures) {
+      if (g.type != "circle" || g.pointableIds.empty()) continue;
+      auto [it, fresh] = byId.try_emplace(g.id);
+      CircleLabel& c = it->second;
+      if (fresh) {
+        c.t0 = t;
+        c.fingerId = g.pointableIds.front();
+        c.handId = g.handIds.empty() ? c.fingerId / 10 : g.handIds.front();
+      }
+      c.t1 = t;
+      c.progress = std::max(c.progress, g.progress);
+      c.radius = std::max(c.radius, g.radius);
+    }
+  }
+  std::vector<CircleLabel> out;
+  for (auto& [id, c] : byId) {
+    bool ok = c.progress >= m.minProgress && c.radius >= m.minRadius;
+    if (ok == counted) out.push_back(c);
+  }
+  return out;
+}
+
+namespace {
+
+bool overlaps(const CircleLabel& a, const CircleLabel& b, double slack) {
+  return a.fingerId == b.fingerId && a.handId == b.handId && a.t0 <= b.t1 + slack && b.t0 <= a.t1 + slack;
+}
+
+double jitter(const std::vector<std::pair<double, Vec3>>& s) {
+  // Residual from the centred moving average over +-50 ms: tremor and tracking noise, not the
+  // intended motion of the finger.
+  if (s.size() < 3) return 0;
+  double sum = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    Vec3 avg{};
+    int k = 0;
+    for (std::size_t j = 0; j < s.size(); ++j)
+      if (std::fabs(s[j].first - s[i].first) <= 0.05) { avg = avg + s[j].second; ++k; }
+    avg = avg / double(k);
+    Vec3 d = s[i].second - avg;
+    sum += d.x * d.x + d.y * d.y;
+    ++n;
+  }
+  return std::sqrt(sum / n);
+}
+
+}  // namespace
+
+RecordingEval evaluateRecording(const Recording& rec, const RecognizerParams& p, const CircleMatchParams& m) {
+  RecordingEval ev;
+  ev.name = rec.source;
+  ev.frames = int(rec.frames.size());
+  ev.malformed = rec.malformed;
+  if (rec.frames.empty()) return ev;
+  std::int64_t t0 = rec.frames.front().timestampUs;
+  ev.seconds = double(rec.frames.back().timestampUs - t0) * 1e-6;
+  Recognizer r(p);
+  std::map<int, CircleDetector> detectors;  // one per pointable id (hand and finger)
+  std::set<int> hands;
+  std::vector<std::pair<double, Vec3>> lensSeries, rawSeries;
+  std::vector<GestureEvent> events;
+  double lx = 0.5, ly = 0.5;  // lens state: events are only sent on change, so hold the last
+  const ScreenMapping& screen = p.screen;
+  for (const auto& f : rec.frames) {
+    double t = double(f.timestampUs - t0) * 1e-6;
+    if (f.hands.size() >= 2) ++ev.twoHandFrames;
+    for (const auto& h : f.hands) {
+      hands.insert(h.id);
+      for (const auto& g : h.fingers) {
+        auto [it, fresh] = detectors.try_emplace(g.id, p.circle);
+        if (auto c = it->second.update(t, g.tipPosition)) {
+          CircleLabel d;
+          d.handId = h.id;
+          d.fingerId = g.id;
+          d.t0 = c->t0;
+          d.t1 = c->t1;
+          d.progress = c->turns;
+          d.radius = c->radius;
+          ev.detections.push_back(d);
+        }
+      }
+    }
+    std::size_t before = events.size();
+    r.update(f, events);
+    bool model = false, lens = false;
+    for (std::size_t i = before; i < events.size(); ++i) {
+      const auto& e = events[i];
+      model |= e.type == EventType::Model;
+      lens |= e.type == EventType::Lens;
+    }
+    if (model && lens) ++ev.modelAndLensFrames;
+    const Hand* lh = f.hand(r.lensSide());
+    const Hand* mh = f.hand(r.modelSide());
+    for (std::size_t i = before; i < events.size(); ++i)
+      if (events[i].type == EventType::Lens) { lx = events[i].lensX; ly = events[i].lensY; }
+    bool pointing = false, engaged = false;
+    // The recognizer's view of the hands is private; rebuild it from the events so far.
+    if (lh) {
+      for (auto it = events.rbegin(); it != events.rend(); ++it)
+        if (it->type == EventType::Pose && it->side == r.lensSide()) { pointing = it->pose == Pose::Point; break; }
+    }
+    for (auto it = events.rbegin(); it != events.rend(); ++it)
+      if (it->type == EventType::Clutch && it->side == r.modelSide()) { engaged = it->engaged; break; }
+    if (pointing && lh) {
+      if (const Finger* idx = lh->finger(FingerType::Index)) {
+        auto raw = screen.map(idx->tipPosition, &f);
+        rawSeries.push_back({t, Vec3{raw.x * 512, raw.y * 512, 0}});
+        lensSeries.push_back({t, Vec3{lx * 512, ly * 512, 0}});
+      }
+    }
+    if (pointing && engaged && mh) ++ev.bothHandsFrames;
+  }
+  ev.handIds.assign(hands.begin(), hands.end());
+  for (const auto& e : events) {
+    ev.eventsByType[eventTypeName(e.type)]++;
+    if (e.type == EventType::Pose && e.pose != Pose::None) ev.posesFound[poseName(e.pose)]++;
+    if (e.type == EventType::Layer) ++ev.layerEvents;
+  }
+  ev.lensFrames = int(lensSeries.size());
+  ev.lensJitterPx = jitter(lensSeries);
+  ev.rawJitterPx = jitter(rawSeries);
+  ev.references = referenceCircles(rec, m, true);
+  auto dontCare = referenceCircles(rec, m, false);
+  std::vector<bool> refHit(ev.references.size(), false);
+  for (const auto& d : ev.detections) {
+    bool tp = false;
+    for (std::size_t i = 0; i < ev.references.size(); ++i)
+      if (overlaps(d, ev.references[i], m.slackSeconds)) { tp = true; refHit[i] = true; }
+    if (tp) { ++ev.truePositives; continue; }
+    bool ignored = false;
+    for (const auto& c : dontCare) ignored |= overlaps(d, c, m.slackSeconds);
+    if (ignored) ++ev.ignoredDetections;
+    else ++ev.falsePositives;
+  }
+  ev.matchedReferences = int(std::count(refHit.begin(), refHit.end(), true));
+  return ev;
+}
+
+}  // namespace ll::gesture

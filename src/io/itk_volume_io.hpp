@@ -1,0 +1,26 @@
+#pragma once
+// Reading NIfTI, NRRD and MetaImage through ITK's ImageIO classes (internal to ll::io).
+// ITK's physical space is LPS; the Volume returned is RAS+ (first two rows negated).
+#include <filesystem>
+#include <string>
+
+#include "core/volume.hpp"
+
+namespace ll::io::detail {
+
+enum class ItkFormat { Nifti, Nrrd, Meta, Dicom };
+
+struct ItkRead {
+  Volume volume;          // stored type (converted where needed), geometry in RAS+
+  std::string fileType;   // the type the file stores ("int16", "float64", ...)
+};
+
+// Reads one image file. Translates itk::ExceptionObject into ll::InputError naming the file;
+// refuses (before allocating) images over memoryCap, with more than one component, or 4-D.
+ItkRead readWithItk(const std::filesystem::path& path, ItkFormat format, std::uint64_t memoryCap);
+
+// Writes NRRD / MetaImage through ITK (world converted back to LPS; the direction must be
+// orthonormal up to scale). Not atomic by itself.
+void writeWithItk(const Volume& v, const std::filesystem::path& path, ItkFormat format);
+
+}  // namespace ll::io::detail

@@ -1,0 +1,432 @@
+#include "io/nifti_header.hpp"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace ll::io::detail {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct GzCloser {
+  void operator()(gzFile f) const { if (f) gzclose(f); }
+};
+using GzPtr = std::unique_ptr<gzFile_s, GzCloser>;
+
+template <class T>
+T rd(const unsigned char* b, std::size_t off, bool swap) {
+  unsigned char t[sizeof(T)];
+  std::memcpy(t, b + off, sizeof(T));
+  if (swap) std::reverse(t, t + sizeof(T));
+  T v;
+  std::memcpy(&v, t, sizeof(T));
+  return v;
+}
+
+bool datatypeToFileType(int dt, FileType& out) {
+  switch (dt) {
+    case 2: out = FileType::UInt8; return true;
+    case 4: out = FileType::Int16; return true;
+    case 8: out = FileType::Int32; return true;
+    case 16: out = FileType::Float32; return true;
+    case 64: out = FileType::Float64; return true;
+    case 256: out = FileType::Int8; return true;
+    case 512: out = FileType::UInt16; return true;
+    case 768: out = FileType::UInt32; return true;
+    case 1024: out = FileType::Int64; return true;
+    case 1280: out = FileType::UInt64; return true;
+    default: return false;
+  }
+}
+
+int fileTypeToDatatype(VoxelType t) {
+  switch (t) {
+    case VoxelType::UInt8: return 2;
+    case VoxelType::Int16: return 4;
+    case VoxelType::UInt16: return 512;
+    case VoxelType::Int32: return 8;
+    case VoxelType::Float32: return 16;
+  }
+  return 0;
+}
+
+std::string str(const unsigned char* b, std::size_t n) {
+  std::string s(reinterpret_cast<const char*>(b), n);
+  s.resize(std::strlen(s.c_str()));
+  return s;
+}
+
+}  // namespace
+
+NiftiHeader parseNiftiHeader(const unsigned char* b, std::size_t size, const std::string& file) {
+  if (size < 348)
+    throw InputError(file, "header", "expected at least 348 bytes of NIfTI header, got " + std::to_string(size));
+  NiftiHeader h;
+  const std::int32_t szLE = rd<std::int32_t>(b, 0, false);
+  const std::int32_t szBE = rd<std::int32_t>(b, 0, true);
+  if (szLE == 348 || szBE == 348) {
+    h.version = 1;
+    h.swapped = szLE != 348;
+  } else if (szLE == 540 || szBE == 540) {
+    h.version = 2;
+    h.swapped = szLE != 540;
+    if (size < 540)
+      throw InputError(file, "header", "expected 540 bytes of NIfTI-2 header, got " + std::to_string(size));
+  } else {
+    throw InputError(file, "sizeof_hdr", "expected 348 (NIfTI-1) or 540 (NIfTI-2), got " + std::to_string(szLE));
+  }
+  const bool s = h.swapped;
+  if (h.version == 1) {
+    const std::string magic = str(b + 344, 4);
+    if (magic != "n+1" && magic != "ni1")
+      throw InputError(file, "magic", "expected \"n+1\" or \"ni1\", got \"" + magic + "\"");
+    for (int i = 0; i < 8; ++i) h.dim[i] = rd<std::int16_t>(b, 40 + 2 * i, s);
+    h.datatype = rd<std::int16_t>(b, 70, s);
+    for (int i = 0; i < 8; ++i) h.pixdim[i] = rd<float>(b, 76 + 4 * i, s);
+    const float vo = rd<float>(b, 108, s);
+    if (!std::isfinite(vo) || vo < 0 || vo > 1e9)
+      throw InputError(file, "vox_offset", "expected a finite offset >= 0, got " + std::to_string(vo));
+    h.voxOffset = std::int64_t(vo);
+    h.sclSlope = rd<float>(b, 112, s);
+    h.sclInter = rd<float>(b, 116, s);
+    h.descrip = str(b + 148, 80);
+    h.qformCode = rd<std::int16_t>(b, 252, s);
+    h.sformCode = rd<std::int16_t>(b, 254, s);
+    for (int i = 0; i < 3; ++i) h.quatern[i] = rd<float>(b, 256 + 4 * i, s);
+    for (int i = 0; i < 3; ++i) h.qoffset[i] = rd<float>(b, 268 + 4 * i, s);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) h.srow[r][c] = rd<float>(b, 280 + 16 * r + 4 * c, s);
+    if (magic == "n+1" && h.voxOffset < 348)
+      throw InputError(file, "vox_offset", "expected >= 348 for a single-file NIfTI-1, got " + std::to_string(h.voxOffset));
+  } else {
+    const std::string magic = str(b + 4, 3);
+    if (magic != "n+2" && magic != "ni2")
+      throw InputError(file, "magic", "expected \"n+2\" or \"ni2\", got \"" + magic + "\"");
+    h.datatype = rd<std::int16_t>(b, 12, s);
+    for (int i = 0; i < 8; ++i) h.dim[i] = rd<std::int64_t>(b, 16 + 8 * i, s);
+    for (int i = 0; i < 8; ++i) h.pixdim[i] = rd<double>(b, 104 + 8 * i, s);
+    h.voxOffset = rd<std::int64_t>(b, 168, s);
+    if (h.voxOffset < 0 || (magic == "n+2" && h.voxOffset < 540))
+      throw InputError(file, "vox_offset", "expected >= 540 for a single-file NIfTI-2, got " + std::to_string(h.voxOffset));
+    h.sclSlope = rd<double>(b, 176, s);
+    h.sclInter = rd<double>(b, 184, s);
+    h.descrip = str(b + 240, 80);
+    h.qformCode = rd<std::int32_t>(b, 344, s);
+    h.sformCode = rd<std::int32_t>(b, 348, s);
+    for (int i = 0; i < 3; ++i) h.quatern[i] = rd<double>(b, 352 + 8 * i, s);
+    for (int i = 0; i < 3; ++i) h.qoffset[i] = rd<double>(b, 376 + 8 * i, s);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) h.srow[r][c] = rd<double>(b, 400 + 32 * r + 8 * c, s);
+  }
+  if (h.dim[0] < 1 || h.dim[0] > 7)
+    throw InputError(file, "dim[0]", "expected a rank of 1..7, got " + std::to_string(h.dim[0]));
+  for (int i = h.dim[0] + 1; i < 8; ++i) h.dim[i] = 1;  // unused dims are 1 by the standard
+  for (int i = 1; i <= h.dim[0]; ++i)
+    if (h.dim[i] < 1)
+      throw InputError(file, "dim[" + std::to_string(i) + "]", "expected >= 1, got " + std::to_string(h.dim[i]));
+  std::int64_t extra = 1;
+  for (int i = 4; i <= 7; ++i) {
+    if (h.dim[i] > 1 && extra > (std::int64_t(1) << 40) / h.dim[i]) extra = std::int64_t(1) << 40;
+    else extra *= h.dim[i];
+  }
+  if (extra != 1)
+    throw InputError(file, "dim[4..7]", "expected a single 3-D volume, got " + std::to_string(extra) + " volumes");
+  if (!datatypeToFileType(h.datatype, h.fileType))
+    throw InputError(file, "datatype",
+                     "expected a scalar type (uint8, int8, int16, uint16, int32, uint32, int64, uint64, float32, "
+                     "float64), got code " + std::to_string(h.datatype));
+  return h;
+}
+
+NiftiHeader readNiftiHeader(const fs::path& path) {
+  const std::string file = path.string();
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(file, "path", "expected a readable file, it does not exist or is not a file");
+  GzPtr gz(gzopen(file.c_str(), "rb"));
+  if (!gz) throw InputError(file, "path", "expected a readable file, cannot open it");
+  unsigned char buf[540] = {};
+  const int got = gzread(gz.get(), buf, sizeof(buf));
+  if (got < 0) throw InputError(file, "gzip", "expected a valid gzip stream, got a read error");
+  return parseNiftiHeader(buf, std::size_t(got), file);
+}
+
+static Mat4 quaternToMat(double b, double c, double d, double qx, double qy, double qz, double dx, double dy,
+                         double dz, double qfac) {
+  // nifti1_io.c nifti_quatern_to_mat44, in double precision.
+  Mat4 R = Mat4::identity();
+  double a = 1.0 - (b * b + c * c + d * d);
+  if (a < 1e-7) {
+    a = 1.0 / std::sqrt(b * b + c * c + d * d);
+    b *= a; c *= a; d *= a;
+    a = 0.0;
+  } else {
+    a = std::sqrt(a);
+  }
+  const double xd = dx > 0 ? dx : 1.0, yd = dy > 0 ? dy : 1.0;
+  double zd = dz > 0 ? dz : 1.0;
+  if (qfac < 0) zd = -zd;
+  R.m[0][0] = (a * a + b * b - c * c - d * d) * xd;
+  R.m[0][1] = 2.0 * (b * c - a * d) * yd;
+  R.m[0][2] = 2.0 * (b * d + a * c) * zd;
+  R.m[1][0] = 2.0 * (b * c + a * d) * xd;
+  R.m[1][1] = (a * a + c * c - b * b - d * d) * yd;
+  R.m[1][2] = 2.0 * (c * d - a * b) * zd;
+  R.m[2][0] = 2.0 * (b * d - a * c) * xd;
+  R.m[2][1] = 2.0 * (c * d + a * b) * yd;
+  R.m[2][2] = (a * a + d * d - c * c - b * b) * zd;
+  R.m[0][3] = qx; R.m[1][3] = qy; R.m[2][3] = qz;
+  return R;
+}
+
+Mat4 niftiQform(const NiftiHeader& h) {
+  return quaternToMat(h.quatern[0], h.quatern[1], h.quatern[2], h.qoffset[0], h.qoffset[1], h.qoffset[2],
+                      h.pixdim[1], h.pixdim[2], h.pixdim[3], h.pixdim[0] < 0 ? -1.0 : 1.0);
+}
+
+Mat4 niftiSform(const NiftiHeader& h) {
+  Mat4 m = Mat4::identity();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) m.m[r][c] = h.srow[r][c];
+  return m;
+}
+
+Mat4 niftiWorldFromVoxel(const NiftiHeader& h, const std::string& file, std::string* source) {
+  auto checkPixdim = [&](const char* why) {
+    for (int i = 1; i <= 3; ++i)
+      if (!std::isfinite(h.pixdim[i]) || !(h.pixdim[i] > 0))
+        throw InputError(file, "pixdim[" + std::to_string(i) + "]",
+                         std::string("expected a finite spacing > 0 mm (") + why + "), got " + std::to_string(h.pixdim[i]));
+  };
+  if (h.sformCode > 0) {
+    if (source) *source = "sform";
+    return niftiSform(h);
+  }
+  if (h.qformCode > 0) {
+    checkPixdim("used by the qform");
+    if (source) *source = "qform";
+    return niftiQform(h);
+  }
+  checkPixdim("no qform or sform, so the grid is pixdim-scaled");
+  if (source) *source = "pixdim";
+  return Mat4::scale({h.pixdim[1], h.pixdim[2], h.pixdim[3]});
+}
+
+std::uint64_t niftiDataBytes(const NiftiHeader& h) {
+  std::uint64_t n = fileTypeSize(h.fileType);
+  for (int i = 1; i <= 3; ++i) {
+    const auto d = std::uint64_t(h.dim[i]);
+    if (d != 0 && n > std::uint64_t(-1) / d) return std::uint64_t(-1);
+    n *= d;
+  }
+  return n;
+}
+
+void checkNiftiDataSize(const NiftiHeader& h, const fs::path& path) {
+  const std::string file = path.string();
+  fs::path dataPath = path;
+  std::uint64_t offset = std::uint64_t(h.voxOffset);
+  const std::string ext = path.extension().string();
+  if (ext == ".hdr") {  // a .hdr/.img pair keeps the voxels in the .img from byte vox_offset
+    dataPath.replace_extension(".img");
+  }
+  const std::uint64_t need = niftiDataBytes(h);
+  if (need == std::uint64_t(-1) || offset > std::uint64_t(-1) - need)
+    throw InputError(file, "dim", "expected dims x type to fit in 64 bits");
+  const std::uint64_t total = offset + need;
+  auto fail = [&](std::uint64_t have) {
+    std::ostringstream os;
+    os << "expected " << total << " bytes (vox_offset " << offset << " + " << h.dim[1] << "x" << h.dim[2] << "x"
+       << h.dim[3] << " " << fileTypeName(h.fileType) << "), the file holds " << have << " (truncated?)";
+    throw InputError(dataPath.string(), "data size", os.str());
+  };
+  std::error_code ec;
+  const auto onDisk = fs::file_size(dataPath, ec);
+  if (ec) throw InputError(dataPath.string(), "path", "expected a readable file: " + ec.message());
+  // Uncompressed: the size on disk tells. gzip: the trailer's ISIZE (length mod 2^32) tells in one
+  // seek when it matches; otherwise (truncated, multi-member or > 4 GiB) we count by inflating.
+  unsigned char magic[2] = {0, 0};
+  {
+    std::ifstream f(dataPath, std::ios::binary);
+    f.read(reinterpret_cast<char*>(magic), 2);
+  }
+  const bool gz = magic[0] == 0x1f && magic[1] == 0x8b;
+  if (!gz) {
+    if (onDisk < total) fail(onDisk);
+    return;
+  }
+  if (onDisk >= 18) {
+    std::ifstream f(dataPath, std::ios::binary);
+    f.seekg(std::streamoff(onDisk - 4));
+    unsigned char t[4];
+    if (f.read(reinterpret_cast<char*>(t), 4)) {
+      const std::uint32_t isize = std::uint32_t(t[0]) | std::uint32_t(t[1]) << 8 | std::uint32_t(t[2]) << 16 |
+                                  std::uint32_t(t[3]) << 24;
+      if (isize == std::uint32_t(total & 0xffffffffu)) return;
+    }
+  }
+  GzPtr g(gzopen(dataPath.string().c_str(), "rb"));
+  if (!g) throw InputError(dataPath.string(), "path", "expected a readable file, cannot open it");
+  std::vector<unsigned char> buf(1 << 20);
+  std::uint64_t have = 0;
+  for (;;) {
+    const int n = gzread(g.get(), buf.data(), unsigned(buf.size()));
+    if (n < 0) {
+      int err = 0;
+      const char* msg = gzerror(g.get(), &err);
+      throw InputError(dataPath.string(), "gzip", std::string("expected a valid gzip stream, got: ") + (msg ? msg : "error"));
+    }
+    if (n == 0) break;
+    have += std::uint64_t(n);
+    if (have >= total) return;
+  }
+  fail(have);
+}
+
+// ---- writer ----
+
+namespace {
+
+void put16(unsigned char* b, std::size_t off, std::int16_t v) { std::memcpy(b + off, &v, 2); }
+void put32(unsigned char* b, std::size_t off, std::int32_t v) { std::memcpy(b + off, &v, 4); }
+void putf(unsigned char* b, std::size_t off, float v) { std::memcpy(b + off, &v, 4); }
+
+// nifti_mat44_to_quatern: the rotation part of an affine (after removing column scales and
+// forcing it orthogonal by polar iteration) as a quaternion, plus qfac.
+void matToQuatern(const Mat4& m, double q[3], double pix[4]) {
+  double R[3][3];
+  double len[3];
+  for (int c = 0; c < 3; ++c) {
+    len[c] = std::sqrt(m.m[0][c] * m.m[0][c] + m.m[1][c] * m.m[1][c] + m.m[2][c] * m.m[2][c]);
+    if (len[c] == 0) len[c] = 1;
+    for (int r = 0; r < 3; ++r) R[r][c] = m.m[r][c] / len[c];
+  }
+  auto det3 = [](double A[3][3]) {
+    return A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+           A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+  };
+  double qfac = 1;
+  if (det3(R) < 0) {
+    qfac = -1;
+    for (int r = 0; r < 3; ++r) R[r][2] = -R[r][2];
+  }
+  // Polar decomposition by Newton iteration: Q <- (Q + Q^-T) / 2 converges to the nearest rotation.
+  for (int it = 0; it < 30; ++it) {
+    const double d = det3(R);
+    if (!(std::fabs(d) > 1e-12)) break;
+    double inv[3][3];
+    inv[0][0] = (R[1][1] * R[2][2] - R[1][2] * R[2][1]) / d;
+    inv[0][1] = (R[0][2] * R[2][1] - R[0][1] * R[2][2]) / d;
+    inv[0][2] = (R[0][1] * R[1][2] - R[0][2] * R[1][1]) / d;
+    inv[1][0] = (R[1][2] * R[2][0] - R[1][0] * R[2][2]) / d;
+    inv[1][1] = (R[0][0] * R[2][2] - R[0][2] * R[2][0]) / d;
+    inv[1][2] = (R[0][2] * R[1][0] - R[0][0] * R[1][2]) / d;
+    inv[2][0] = (R[1][0] * R[2][1] - R[1][1] * R[2][0]) / d;
+    inv[2][1] = (R[0][1] * R[2][0] - R[0][0] * R[2][1]) / d;
+    inv[2][2] = (R[0][0] * R[1][1] - R[0][1] * R[1][0]) / d;
+    double diff = 0;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        const double nv = 0.5 * (R[r][c] + inv[c][r]);
+        diff = std::max(diff, std::fabs(nv - R[r][c]));
+        R[r][c] = nv;
+      }
+    if (diff < 1e-15) break;
+  }
+  const double r11 = R[0][0], r12 = R[0][1], r13 = R[0][2], r21 = R[1][0], r22 = R[1][1], r23 = R[1][2],
+               r31 = R[2][0], r32 = R[2][1], r33 = R[2][2];
+  double a = r11 + r22 + r33 + 1.0, b, c, d;
+  if (a > 0.5) {
+    a = 0.5 * std::sqrt(a);
+    b = 0.25 * (r32 - r23) / a;
+    c = 0.25 * (r13 - r31) / a;
+    d = 0.25 * (r21 - r12) / a;
+  } else {
+    const double xd = 1.0 + r11 - (r22 + r33), yd = 1.0 + r22 - (r11 + r33);
+    if (xd > 1.0) {
+      b = 0.5 * std::sqrt(xd); c = 0.25 * (r12 + r21) / b; d = 0.25 * (r13 + r31) / b; a = 0.25 * (r32 - r23) / b;
+    } else if (yd > 1.0) {
+      c = 0.5 * std::sqrt(yd); b = 0.25 * (r12 + r21) / c; d = 0.25 * (r23 + r32) / c; a = 0.25 * (r13 - r31) / c;
+    } else {
+      const double zd = 1.0 + r33 - (r11 + r22);
+      d = 0.5 * std::sqrt(zd); b = 0.25 * (r13 + r31) / d; c = 0.25 * (r23 + r32) / d; a = 0.25 * (r21 - r12) / d;
+    }
+    if (a < 0.0) { b = -b; c = -c; d = -d; }
+  }
+  q[0] = b; q[1] = c; q[2] = d;
+  pix[0] = qfac; pix[1] = len[0]; pix[2] = len[1]; pix[3] = len[2];
+}
+
+}  // namespace
+
+void writeNifti1(const Volume& v, const fs::path& path, bool gzip, int xformCode) {
+  LL_CHECK(!v.empty());
+  const Dims& d = v.dims();
+  if (d.x > 32767 || d.y > 32767 || d.z > 32767)
+    throw InputError(path.string(), "dims", "expected each dimension <= 32767 for NIfTI-1");
+  unsigned char h[352] = {};
+  put32(h, 0, 348);
+  h[39] = 0;  // dim_info
+  put16(h, 40, 3);
+  put16(h, 42, std::int16_t(d.x));
+  put16(h, 44, std::int16_t(d.y));
+  put16(h, 46, std::int16_t(d.z));
+  for (int i = 4; i < 8; ++i) put16(h, 40 + 2 * i, 1);
+  put16(h, 70, std::int16_t(fileTypeToDatatype(v.type())));
+  put16(h, 72, std::int16_t(voxelSize(v.type()) * 8));
+  const Mat4& m = v.worldFromVoxel();
+  double q[3], pix[4];
+  matToQuatern(m, q, pix);
+  putf(h, 76, float(pix[0]));
+  for (int i = 1; i <= 3; ++i) putf(h, 76 + 4 * i, float(pix[i]));
+  putf(h, 108, 352.0f);
+  putf(h, 112, float(v.slope()));
+  putf(h, 116, float(v.intercept()));
+  h[123] = 2;  // xyzt_units: NIFTI_UNITS_MM
+  const ValueRange r = v.valueRange();
+  putf(h, 124, float(r.max));
+  putf(h, 128, float(r.min));
+  std::string desc = "layerlens";
+  if (auto it = v.meta().find("description"); it != v.meta().end() && !it->second.empty()) desc = it->second;
+  std::memcpy(h + 148, desc.data(), std::min<std::size_t>(desc.size(), 79));
+  put16(h, 252, std::int16_t(xformCode));
+  put16(h, 254, std::int16_t(xformCode));
+  for (int i = 0; i < 3; ++i) putf(h, 256 + 4 * i, float(q[i]));
+  for (int i = 0; i < 3; ++i) putf(h, 268 + 4 * i, float(m.m[i][3]));
+  for (int rr = 0; rr < 3; ++rr)
+    for (int c = 0; c < 4; ++c) putf(h, 280 + 16 * rr + 4 * c, float(m.m[rr][c]));
+  std::memcpy(h + 344, "n+1\0", 4);
+  const std::string file = path.string();
+  if (gzip) {
+    GzPtr g(gzopen(file.c_str(), "wb6"));
+    if (!g) throw Error(ErrorKind::Io, file + ": cannot open for writing");
+    bool ok = gzwrite(g.get(), h, sizeof(h)) == int(sizeof(h));
+    const auto* p = static_cast<const unsigned char*>(v.data());
+    std::size_t left = v.byteSize();
+    while (ok && left > 0) {
+      const unsigned n = unsigned(std::min<std::size_t>(left, std::size_t(1) << 30));
+      ok = gzwrite(g.get(), p, n) == int(n);
+      p += n;
+      left -= n;
+    }
+    if (gzclose(g.release()) != Z_OK) ok = false;
+    if (!ok) throw Error(ErrorKind::Io, file + ": write failed");
+  } else {
+    std::ofstream f(path, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(h), sizeof(h));
+    f.write(static_cast<const char*>(v.data()), std::streamsize(v.byteSize()));
+    if (!f) throw Error(ErrorKind::Io, file + ": write failed");
+  }
+}
+
+}  // namespace ll::io::detail

@@ -1,0 +1,65 @@
+// NIfTI-1/2 through ITK, with the geometry chosen by the standard from our own header read.
+#include <cmath>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "io/file_type.hpp"
+#include "io/formats.hpp"
+#include "io/itk_volume_io.hpp"
+#include "io/nifti_header.hpp"
+
+namespace ll::io::detail {
+
+namespace fs = std::filesystem;
+
+static double maxAbsDiff(const Mat4& a, const Mat4& b) {
+  double d = 0;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) d = std::max(d, std::fabs(a.m[r][c] - b.m[r][c]));
+  return d;
+}
+
+Volume readNifti(const fs::path& path, const ReadOptions& opt) {
+  const std::string file = path.string();
+  const NiftiHeader h = readNiftiHeader(path);
+  std::string source;
+  const Mat4 standard = niftiWorldFromVoxel(h, file, &source);
+  checkAffine(standard, file, source == "sform" ? "srow_x/y/z" : (source == "qform" ? "quatern/pixdim" : "pixdim"));
+  const Dims dims{h.dim[1], h.dim[2], h.dim[3]};
+  VoxelType native;
+  Volume::checkedByteSize(dims, isNative(h.fileType, &native) ? native : VoxelType::Float32, opt.memoryCap, file);
+  checkNiftiDataSize(h, path);
+
+  ItkRead r = readWithItk(path, ItkFormat::Nifti, opt.memoryCap);
+  Volume& v = r.volume;
+  if (!(v.dims() == dims))
+    throw InputError(file, "dim", "ITK and the header disagree on the dimensions");
+  // ITK 5.2 applies scl_slope/scl_inter itself and then hands out float voxels; we want the
+  // stored values plus the rescale, so an integer file read back as float is un-scaled here.
+  double slope = h.sclSlope, inter = h.sclInter;
+  const bool scaled = std::isfinite(slope) && slope != 0.0 && std::isfinite(inter) && !(slope == 1.0 && inter == 0.0);
+  if (!scaled) { slope = 1.0; inter = 0.0; }
+  v.setRescale(slope, inter);
+
+  // Geometry: the NIfTI standard (sform if sform_code > 0, else qform, else pixdim); ITK's
+  // reading is kept when it agrees and replaced (and noted) when it does not.
+  const double tol = 1e-3 * std::max(1.0, std::max(std::fabs(standard.m[0][3]), std::fabs(standard.m[1][3])));
+  const double diff = maxAbsDiff(v.worldFromVoxel(), standard);
+  if (diff > tol) {
+    std::ostringstream os;
+    os << "ITK's geometry differed from the " << source << " by up to " << diff << " mm; the " << source << " is used";
+    v.meta()["geometry_note"] = os.str();
+  }
+  v.setWorldFromVoxel(standard);
+  v.meta()["format"] = h.version == 2 ? "nifti2" : "nifti1";
+  v.meta()["stored_as"] = fileTypeName(h.fileType);
+  v.meta()["geometry_source"] = source;
+  v.meta()["nifti_qform_code"] = std::to_string(h.qformCode);
+  v.meta()["nifti_sform_code"] = std::to_string(h.sformCode);
+  v.meta()["xform_code"] = std::to_string(source == "sform" ? h.sformCode : (source == "qform" ? h.qformCode : 0));
+  if (!h.descrip.empty()) v.meta()["description"] = h.descrip;
+  bakeIntegerRescale(v);
+  return std::move(v);
+}
+
+}  // namespace ll::io::detail

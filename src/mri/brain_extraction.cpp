@@ -1,0 +1,263 @@
+#include "mri/brain_extraction.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <unordered_map>
+
+#include "core/error.hpp"
+#include "mri/parallel.hpp"
+#include "mri/stats.hpp"
+
+namespace ll::mri {
+namespace {
+
+// Head statistics (Smith 2002, Sect. 2.1): robust range, background threshold, centre of
+// gravity, equivalent radius and the median brain-ish intensity.
+struct HeadStats {
+  double t2 = 0, t98 = 0, t = 0, tm = 0, radius = 0;
+  Vec3 cog{};
+};
+
+// Top-of-head guard for long necks: only voxels within this distance below the top of the
+// head count for the centre and radius (a brain spans ~120 mm; chin to vertex ~230 mm).
+constexpr double kHeadWindowMm = 180.0;
+
+HeadStats headStats(const FloatGrid& img, Vec3 sup, std::optional<Vec3> centreMm) {
+  HeadStats h;
+  std::vector<float> vals;
+  vals.reserve(std::size_t(img.size()));
+  for (float x : img.v)
+    if (std::isfinite(x)) vals.push_back(x);
+  auto p = percentiles(vals, {2.0, 98.0});
+  h.t2 = p[0];
+  h.t98 = p[1];
+  h.t = h.t2 + 0.1 * (h.t98 - h.t2);
+  const Vec3 sp = img.spacing;
+  // Height of each head voxel along "superior"; the top is a high percentile (noise-proof).
+  std::vector<float> heights;
+  for (std::int64_t k = 0; k < img.nz(); ++k)
+    for (std::int64_t j = 0; j < img.ny(); ++j)
+      for (std::int64_t i = 0; i < img.nx(); ++i)
+        if (img(i, j, k) > h.t)
+          heights.push_back(float(dot(Vec3(double(i) * sp.x, double(j) * sp.y, double(k) * sp.z), sup)));
+  const double top = heights.empty() ? 0.0 : percentile(heights, 99.9);
+  double wsum = 0, count = 0;
+  Vec3 acc{};
+  for (std::int64_t k = 0; k < img.nz(); ++k)
+    for (std::int64_t j = 0; j < img.ny(); ++j)
+      for (std::int64_t i = 0; i < img.nx(); ++i) {
+        double x = img(i, j, k);
+        if (!(x > h.t)) continue;
+        Vec3 pm(double(i) * sp.x, double(j) * sp.y, double(k) * sp.z);
+        if (dot(pm, sup) < top - kHeadWindowMm) continue;
+        double w = std::min(x, h.t98) - h.t2;
+        acc = acc + pm * w;
+        wsum += w;
+        count += 1;
+      }
+  if (wsum <= 0) throw InputError("", "intensities", "no head voxels above the background threshold");
+  h.cog = centreMm ? *centreMm : acc / wsum;
+  h.radius = std::cbrt(3.0 * count * img.voxelVolumeMm3() / (4.0 * std::numbers::pi));
+  std::vector<float> inner;
+  const double r2 = h.radius * h.radius;
+  for (std::int64_t k = 0; k < img.nz(); ++k)
+    for (std::int64_t j = 0; j < img.ny(); ++j)
+      for (std::int64_t i = 0; i < img.nx(); ++i) {
+        double x = img(i, j, k);
+        Vec3 d = Vec3(double(i) * sp.x, double(j) * sp.y, double(k) * sp.z) - h.cog;
+        if (x > h.t2 && x < h.t98 && dot(d, d) < r2) inner.push_back(float(x));
+      }
+  h.tm = inner.empty() ? 0.5 * (h.t + h.t98) : percentile(inner, 50.0);
+  return h;
+}
+
+struct SurfaceParams {
+  double bt = 0.5, gradient = 0.0;
+  double rmin = 3.33, rmax = 10.0;  // mm, Smith 2002
+  int iterations = 1000;
+};
+
+double meanEdgeLength(const SurfaceMesh& m) {
+  double s = 0;
+  std::size_t n = 0;
+  for (std::size_t v = 0; v < m.vertices.size(); ++v)
+    for (int o : m.neighbours[v])
+      if (std::size_t(o) > v) { s += length(m.vertices[v] - m.vertices[std::size_t(o)]); ++n; }
+  return n ? s / double(n) : 0.0;
+}
+
+void computeNormals(const SurfaceMesh& m, std::vector<Vec3>& normals) {
+  normals.assign(m.vertices.size(), Vec3{});
+  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+    Vec3 n{};
+    for (int t : m.vertexTriangles[v]) {
+      const auto& tri = m.triangles[std::size_t(t)];
+      const Vec3 a = m.vertices[std::size_t(tri[0])], b = m.vertices[std::size_t(tri[1])],
+                 c = m.vertices[std::size_t(tri[2])];
+      n = n + cross(b - a, c - a);
+    }
+    normals[v] = normalize(n);
+  }
+}
+
+void deform(const FloatGrid& img, const HeadStats& h, Vec3 sup, const SurfaceParams& sp, SurfaceMesh& mesh,
+            int threads, const Sinks& sinks, const std::string& stage) {
+  const double E = 6.0 / (1.0 / sp.rmin - 1.0 / sp.rmax);
+  const double F = 0.5 * (1.0 / sp.rmin + 1.0 / sp.rmax);
+  const double d1 = 20.0, d2 = d1 / 2.0, step = std::min(1.0, std::min({img.spacing.x, img.spacing.y, img.spacing.z}));
+  const int n1 = int(d1 / step), n2 = int(d2 / step);
+  std::vector<Vec3> normals, next(mesh.vertices.size());
+  const auto nv = std::int64_t(mesh.vertices.size());
+  for (int it = 0; it < sp.iterations; ++it) {
+    computeNormals(mesh, normals);
+    const double l = meanEdgeLength(mesh);
+    parallelFor(nv, threads, [&](std::int64_t b, std::int64_t e) {
+      for (std::int64_t v = b; v < e; ++v) {
+        const Vec3 p = mesh.vertices[std::size_t(v)], n = normals[std::size_t(v)];
+        Vec3 mean{};
+        const auto& nb = mesh.neighbours[std::size_t(v)];
+        for (int o : nb) mean = mean + mesh.vertices[std::size_t(o)];
+        mean = mean / double(nb.size());
+        const Vec3 s = mean - p;
+        const double sn = dot(s, n);
+        const Vec3 snv = n * sn, st = s - snv;
+        const double rinv = 2.0 * std::fabs(sn) / (l * l);
+        const double f2 = 0.5 * (1.0 + std::tanh(E * (rinv - F)));
+        // Intensity term: profile inward along the normal.
+        double imin = h.tm, imax = h.t;
+        for (int q = 0; q <= n1; ++q) {
+          double x = sampleMm(img, p - n * (double(q) * step));
+          imin = std::min(imin, x);
+          if (q <= n2) imax = std::max(imax, x);
+        }
+        imin = std::max(h.t2, imin);
+        imax = std::min(h.tm, imax);
+        double bt = sp.bt;
+        if (sp.gradient != 0.0) bt = std::clamp(bt + sp.gradient * dot(p - h.cog, sup) / h.radius, 0.0, 1.0);
+        const double tl = (imax - h.t2) * bt + h.t2;
+        const double denom = imax - h.t2;
+        const double f3 = denom > 0 ? 2.0 * (imin - tl) / denom : 0.0;
+        next[std::size_t(v)] = p + st * 0.5 + snv * f2 + n * (0.05 * f3 * l);
+      }
+    });
+    mesh.vertices.swap(next);
+    if (it % 50 == 0) sinks.report(stage, double(it) / double(sp.iterations));
+  }
+}
+
+// Self-intersection test: two vertices that were far apart on the sphere but now lie closer
+// than half an edge mean the surface folded through itself.
+bool selfIntersects(const SurfaceMesh& mesh, const std::vector<Vec3>& unitSphere) {
+  const double l = meanEdgeLength(mesh);
+  if (!(l > 0)) return true;
+  double l0 = 0;
+  std::size_t cnt = 0;
+  for (std::size_t v = 0; v < unitSphere.size(); ++v)
+    for (int o : mesh.neighbours[v]) { l0 += length(unitSphere[v] - unitSphere[std::size_t(o)]); ++cnt; }
+  l0 /= double(cnt);
+  const double cell = l;
+  auto key = [&](Vec3 p) {
+    auto c = [&](double x) { return std::int64_t(std::floor(x / cell)) & 0x1fffff; };
+    return (c(p.x) << 42) | (c(p.y) << 21) | c(p.z);
+  };
+  std::unordered_map<std::int64_t, std::vector<int>> hash;
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) hash[key(mesh.vertices[v])].push_back(int(v));
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Vec3 p = mesh.vertices[v];
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          auto it = hash.find(key(p + Vec3(dx * cell, dy * cell, dz * cell)));
+          if (it == hash.end()) continue;
+          for (int o : it->second) {
+            if (std::size_t(o) <= v) continue;
+            if (length(mesh.vertices[std::size_t(o)] - p) < 0.5 * l &&
+                length(unitSphere[std::size_t(o)] - unitSphere[v]) > 4.0 * l0)
+              return true;
+          }
+        }
+  }
+  return false;
+}
+
+}  // namespace
+
+Vec3 superiorInGridMm(const Mat4& w) {
+  Vec3 s{};
+  for (int c = 0; c < 3; ++c) {
+    double len = length(w.column(c));
+    s[c] = len > 0 ? w.m[2][c] / len : 0.0;
+  }
+  return normalize(s);
+}
+
+BrainExtractionResult extractBrain(const FloatGrid& img, Vec3 sup, const BrainExtractionOptions& o,
+                                   const Sinks& sinks) {
+  if (!(o.fractionalThreshold > 0 && o.fractionalThreshold < 1))
+    throw InputError("", "-f", "fractional intensity threshold must be in (0, 1), got " +
+                                   std::to_string(o.fractionalThreshold));
+  std::optional<Vec3> centreMm;
+  if (o.centreVoxel) {
+    const Vec3 c = *o.centreVoxel;
+    if (!img.inside(std::int64_t(std::lround(c.x)), std::int64_t(std::lround(c.y)), std::int64_t(std::lround(c.z))))
+      throw InputError("", "-c", "centre lies outside the image grid");
+    centreMm = mul(c, img.spacing);
+  }
+  HeadStats h = headStats(img, sup, centreMm);
+  BrainExtractionResult r;
+  r.t2 = h.t2;
+  r.t98 = h.t98;
+  r.t = h.t;
+  r.tm = h.tm;
+  r.radiusMm = h.radius;
+  const SurfaceMesh sphere = icosphere(o.subdivisions);
+  SurfaceParams sp;
+  sp.bt = o.fractionalThreshold;
+  sp.gradient = o.verticalGradient;
+  sp.iterations = o.iterations;
+  const int recentre = o.centreVoxel ? 0 : o.recentrePasses;
+  for (int pass = 0; pass <= recentre; ++pass) {
+    SurfaceMesh mesh;
+    bool crossed = true;
+    for (int stiff = 0; stiff < 4 && crossed; ++stiff) {
+      mesh = sphere;
+      for (auto& v : mesh.vertices) v = h.cog + v * (0.5 * h.radius);
+      SurfaceParams p = sp;
+      // Retry with a stiffer surface: larger radii of curvature count as "too curved".
+      p.rmin = sp.rmin * (1.0 + 0.5 * stiff);
+      p.rmax = sp.rmax * (1.0 + 0.5 * stiff);
+      deform(img, h, sup, p, mesh, o.threads, sinks, "brain extraction");
+      ++r.passes;
+      crossed = selfIntersects(mesh, sphere.vertices);
+    }
+    r.selfIntersecting = crossed;
+    r.surface = std::move(mesh);
+    r.centreMm = h.cog;
+    r.mask = voxelise(r.surface, img.dims, img.spacing);
+    if (pass == recentre) break;
+    // Re-centre on the brain found (BET -R): a head COG pulled down by a neck or shifted by
+    // a large face lands the sphere off-centre; the brain's own centre does not move.
+    Vec3 acc{};
+    double cnt = 0;
+    for (std::int64_t k = 0; k < img.nz(); ++k)
+      for (std::int64_t j = 0; j < img.ny(); ++j)
+        for (std::int64_t i = 0; i < img.nx(); ++i)
+          if (r.mask(i, j, k)) {
+            acc = acc + Vec3(double(i) * img.spacing.x, double(j) * img.spacing.y, double(k) * img.spacing.z);
+            cnt += 1;
+          }
+    if (cnt == 0) break;
+    Vec3 c = acc / cnt;
+    double moved = length(c - h.cog);
+    h.cog = c;
+    h.radius = std::cbrt(3.0 * cnt * img.voxelVolumeMm3() / (4.0 * std::numbers::pi)) * 1.0;
+    if (moved < 1.0) break;
+  }
+  sinks.report("brain extraction", 1.0);
+  return r;
+}
+
+}  // namespace ll::mri

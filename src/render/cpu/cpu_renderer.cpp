@@ -1,0 +1,303 @@
+#include "render/cpu/cpu_renderer.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include "core/error.hpp"
+#include "render/cpu/tile_job.hpp"
+
+namespace ll::render {
+
+struct CpuRenderer::Arena {
+  explicit Arena(int n) : arena(n) {}
+  tbb::task_arena arena;
+};
+
+const char* simdLevelName(SimdLevel s) {
+  switch (s) {
+    case SimdLevel::Auto: return "auto";
+    case SimdLevel::Scalar: return "scalar";
+    case SimdLevel::Avx2: return "avx2";
+    case SimdLevel::Avx512: return "avx512";
+  }
+  return "?";
+}
+
+SimdLevel detectSimdLevel() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_cpu_init();
+#if defined(LAYERLENS_HAVE_AVX512_TILES)
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
+      __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+    return SimdLevel::Avx512;
+#endif
+#if defined(LAYERLENS_HAVE_AVX2_TILES)
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return SimdLevel::Avx2;
+#endif
+#endif
+  return SimdLevel::Scalar;
+}
+
+namespace {
+
+detail::TileFn tileFunction(SimdLevel s) {
+  switch (s) {
+#if defined(LAYERLENS_HAVE_AVX512_TILES)
+    case SimdLevel::Avx512: return &detail::renderTilesAvx512;
+#endif
+#if defined(LAYERLENS_HAVE_AVX2_TILES)
+    case SimdLevel::Avx2: return &detail::renderTilesAvx2;
+#endif
+    default: return &detail::renderTilesScalar;
+  }
+}
+
+template <class F>
+void forRange(tbb::task_arena& arena, int n, F&& f) {
+  arena.execute([&] { tbb::parallel_for(tbb::blocked_range<int>(0, n), [&](const tbb::blocked_range<int>& r) { for (int i = r.begin(); i < r.end(); ++i) f(i); }); });
+}
+
+}  // namespace
+
+CpuRenderer::CpuRenderer(std::shared_ptr<const Volume> volume, const CpuRendererOptions& options)
+    : volume_(std::move(volume)), options_(options) {
+  LL_CHECK(volume_ != nullptr);
+  LL_CHECK(!volume_->empty());
+  const Dims& d = volume_->dims();
+  geometry_.worldFromVoxel = volume_->worldFromVoxel();
+  geometry_.nx = int(d.x);
+  geometry_.ny = int(d.y);
+  geometry_.nz = int(d.z);
+  range_ = volume_->valueRange();
+  threads_ = options_.threads > 0 ? options_.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  arena_ = std::make_unique<Arena>(threads_);
+  if (options_.brickSize < 2) options_.brickSize = 2;
+  if (options_.tileSize < 4) options_.tileSize = 4;
+  setSimdLevel(options_.simd);
+  buildBricks();
+}
+
+CpuRenderer::~CpuRenderer() = default;
+
+void CpuRenderer::setSimdLevel(SimdLevel s) {
+  SimdLevel best = detectSimdLevel();
+  simd_ = (s == SimdLevel::Auto || int(s) > int(best)) ? best : s;
+}
+
+void CpuRenderer::buildBricks() {
+  const int B = options_.brickSize;
+  const int nx = geometry_.nx, ny = geometry_.ny, nz = geometry_.nz;
+  bx_ = (std::max(nx - 1, 1) + B - 1) / B;
+  by_ = (std::max(ny - 1, 1) + B - 1) / B;
+  bz_ = (std::max(nz - 1, 1) + B - 1) / B;
+  brickRanges_.assign(std::size_t(bx_) * by_ * bz_, BrickRange{0.f, 0.f});
+  const double slope = volume_->slope(), icpt = volume_->intercept();
+  dispatchVoxelType(volume_->type(), [&](auto tag) {
+    using T = decltype(tag);
+    const T* data = static_cast<const T*>(volume_->data());
+    forRange(arena_->arena, bz_, [&](int kz) {
+      int z0 = std::max(kz * B - 1, 0), z1 = std::min((kz + 1) * B + 1, nz - 1);
+      for (int ky = 0; ky < by_; ++ky) {
+        int y0 = std::max(ky * B - 1, 0), y1 = std::min((ky + 1) * B + 1, ny - 1);
+        for (int kx = 0; kx < bx_; ++kx) {
+          int x0 = std::max(kx * B - 1, 0), x1 = std::min((kx + 1) * B + 1, nx - 1);
+          double lo = std::numeric_limits<double>::max(), hi = std::numeric_limits<double>::lowest();
+          for (int z = z0; z <= z1; ++z)
+            for (int y = y0; y <= y1; ++y) {
+              const T* row = data + (std::int64_t(z) * ny + y) * std::int64_t(nx);
+              T mn = row[x0], mx = row[x0];
+              for (int x = x0 + 1; x <= x1; ++x) {
+                mn = row[x] < mn ? row[x] : mn;
+                mx = row[x] > mx ? row[x] : mx;
+              }
+              lo = std::min(lo, double(mn));
+              hi = std::max(hi, double(mx));
+            }
+          double a = slope * lo + icpt, b = slope * hi + icpt;
+          if (a > b) std::swap(a, b);
+          brickRanges_[(std::size_t(kz) * by_ + ky) * bx_ + kx] = BrickRange{float(a), float(b)};
+        }
+      }
+    });
+  });
+}
+
+void CpuRenderer::setTransferFunction(const TransferFunction& tf) {
+  baked_ = BakedTf(resolveUnits(tf, *volume_), float(range_.min), float(range_.max));
+  haveTf_ = true;
+  stepCache_.clear();
+  classifyBricks();
+}
+
+void CpuRenderer::classifyBricks() {
+  TfTableView v = baked_.view();
+  std::vector<std::int32_t> prefix = opacityPrefix(v.entries, v.size);
+  OpacityRangeView range{prefix.data(), v.size, v.lo, v.hi};
+  brickVisible_.resize(brickRanges_.size());
+  for (std::size_t i = 0; i < brickRanges_.size(); ++i)
+    brickVisible_[i] = range.any(brickRanges_[i].lo, brickRanges_[i].hi) ? 1 : 0;
+}
+
+double CpuRenderer::visibleBrickShare() const {
+  if (brickVisible_.empty()) return 0.0;
+  std::size_t n = 0;
+  for (auto v : brickVisible_) n += v;
+  return double(n) / double(brickVisible_.size());
+}
+
+const StepTables& CpuRenderer::stepTables(float exponent) {
+  for (const auto& s : stepCache_)
+    if (s.exponent() == exponent) return s;
+  if (stepCache_.size() >= 4) stepCache_.erase(stepCache_.begin());
+  stepCache_.emplace_back(baked_.view(), exponent);
+  return stepCache_.back();
+}
+
+void CpuRenderer::buildGradients() {
+  auto t0 = std::chrono::steady_clock::now();
+  const int nx = geometry_.nx, ny = geometry_.ny, nz = geometry_.nz;
+  Mat4 inv;
+  if (!invert(geometry_.worldFromVoxel, inv)) inv = Mat4::identity();
+  double G[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) G[i][j] = inv.m[j][i];
+  const double slope = volume_->slope();
+  std::vector<double> maxPerSlice(std::size_t(nz), 0.0);
+  gradients_.assign(std::size_t(volume_->voxelCount()) * 4, 0);
+  dispatchVoxelType(volume_->type(), [&](auto tag) {
+    using T = decltype(tag);
+    const T* data = static_cast<const T*>(volume_->data());
+    auto grad = [&](int x, int y, int z, double out[3]) {
+      int xa = std::max(x - 1, 0), xb = std::min(x + 1, nx - 1);
+      int ya = std::max(y - 1, 0), yb = std::min(y + 1, ny - 1);
+      int za = std::max(z - 1, 0), zb = std::min(z + 1, nz - 1);
+      auto at = [&](int i, int j, int k) { return double(data[(std::int64_t(k) * ny + j) * std::int64_t(nx) + i]); };
+      double g[3] = {xb > xa ? (at(xb, y, z) - at(xa, y, z)) / double(xb - xa) : 0.0,
+                     yb > ya ? (at(x, yb, z) - at(x, ya, z)) / double(yb - ya) : 0.0,
+                     zb > za ? (at(x, y, zb) - at(x, y, za)) / double(zb - za) : 0.0};
+      for (int i = 0; i < 3; ++i) out[i] = slope * (G[i][0] * g[0] + G[i][1] * g[1] + G[i][2] * g[2]);
+    };
+    // Pass 1: the largest component, for the int16 scale. Pass 2: quantize.
+    forRange(arena_->arena, nz, [&](int z) {
+      double m = 0.0, g[3];
+      for (int y = 0; y < ny; ++y)
+        for (int x = 0; x < nx; ++x) {
+          grad(x, y, z, g);
+          m = std::max({m, std::fabs(g[0]), std::fabs(g[1]), std::fabs(g[2])});
+        }
+      maxPerSlice[std::size_t(z)] = m;
+    });
+    double m = *std::max_element(maxPerSlice.begin(), maxPerSlice.end());
+    if (!(m > 0.0)) m = 1.0;
+    gradientScale_ = float(m / 32767.0);
+    const double q = 32767.0 / m;
+    forRange(arena_->arena, nz, [&](int z) {
+      double g[3];
+      for (int y = 0; y < ny; ++y)
+        for (int x = 0; x < nx; ++x) {
+          grad(x, y, z, g);
+          std::int16_t* o = gradients_.data() + ((std::int64_t(z) * ny + y) * std::int64_t(nx) + x) * 4;
+          for (int i = 0; i < 3; ++i) o[i] = std::int16_t(std::lround(g[i] * q));
+        }
+    });
+  });
+  gradientMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel, const RenderSettings& settings,
+                               Image& out, const RenderControl& control) {
+  auto t0 = std::chrono::steady_clock::now();
+  LL_CHECK(haveTf_);
+  LL_CHECK(camera.width > 0 && camera.height > 0);
+  detail::TileJob job;
+  job.frame = makeFrameParams(camera, worldFromModel, geometry_, settings, float(range_.max - range_.min),
+                              baked_.source().opacityUnitVoxels);
+  const StepTables& st = stepTables(job.frame.opacityExponent);
+  if (job.frame.shading && options_.gradients == GradientMode::Precomputed && gradients_.empty()) buildGradients();
+  job.volume = volume_->view();
+  {
+    Mat4 inv;
+    if (!invert(geometry_.worldFromVoxel, inv)) inv = Mat4::identity();
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) job.modelGradFromVoxelGrad.m[i][j] = float(inv.m[j][i]);
+  }
+  job.gradientMode = options_.gradients;
+  job.gradients = GradientGridView{gradients_.empty() ? nullptr : gradients_.data(), gradientScale_};
+  job.grid = SkipGridView{brickRanges_.data(), brickVisible_.data(), bx_, by_, bz_, options_.brickSize,
+                          1.f / float(options_.brickSize)};
+  job.classifier = TfClassifier{st.view(), st.range(), brickVisible_.data()};
+  const int rw = job.frame.renderWidth, rh = job.frame.renderHeight;
+  const bool direct = rw == camera.width && rh == camera.height;
+  if (out.width() != camera.width || out.height() != camera.height) out = Image(camera.width, camera.height);
+  if (direct) {
+    job.out = out.data();
+  } else {
+    lowRes_.resize(std::size_t(rw) * std::size_t(rh));
+    job.out = lowRes_.data();
+  }
+  job.tileW = job.tileH = options_.tileSize;
+  job.tilesX = (rw + job.tileW - 1) / job.tileW;
+  job.tilesY = (rh + job.tileH - 1) / job.tileH;
+  const int nTiles = job.tilesX * job.tilesY;
+  detail::TileFn fn = tileFunction(simd_);
+  std::atomic<std::uint64_t> rays{0}, samples{0}, skipped{0}, shaded{0};
+  std::atomic<bool> cancelled{false};
+  arena_->arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, nTiles, 1), [&](const tbb::blocked_range<int>& r) {
+      if (control.cancel && control.cancel->load(std::memory_order_relaxed)) {
+        cancelled.store(true, std::memory_order_relaxed);
+        return;
+      }
+      detail::TileStats ts;
+      fn(job, r.begin(), r.end(), ts);
+      rays += ts.rays;
+      samples += ts.samples;
+      skipped += ts.skipped;
+      shaded += ts.shaded;
+    });
+  });
+  if (!direct) upscaleBilinear(lowRes_.data(), rw, rh, out);
+  FrameStats s;
+  s.rays = rays.load();
+  s.samples = samples.load();
+  s.skipped = skipped.load();
+  s.shaded = shaded.load();
+  s.width = rw;
+  s.height = rh;
+  s.cancelled = cancelled.load();
+  s.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+void upscaleBilinear(const Rgba8* src, int w, int h, Image& out) {
+  const int W = out.width(), H = out.height();
+  const float sx = float(w) / float(W), sy = float(h) / float(H);
+  for (int y = 0; y < H; ++y) {
+    float fy = std::clamp((float(y) + 0.5f) * sy - 0.5f, 0.f, float(h - 1));
+    int y0 = int(fy), y1 = std::min(y0 + 1, h - 1);
+    float ty = fy - float(y0);
+    for (int x = 0; x < W; ++x) {
+      float fx = std::clamp((float(x) + 0.5f) * sx - 0.5f, 0.f, float(w - 1));
+      int x0 = int(fx), x1 = std::min(x0 + 1, w - 1);
+      float tx = fx - float(x0);
+      const Rgba8& a = src[std::size_t(y0) * w + x0];
+      const Rgba8& b = src[std::size_t(y0) * w + x1];
+      const Rgba8& c = src[std::size_t(y1) * w + x0];
+      const Rgba8& d = src[std::size_t(y1) * w + x1];
+      auto mix = [&](std::uint8_t p, std::uint8_t q, std::uint8_t r, std::uint8_t s) {
+        float top = float(p) + (float(q) - float(p)) * tx, bot = float(r) + (float(s) - float(r)) * tx;
+        return std::uint8_t(top + (bot - top) * ty + 0.5f);
+      };
+      out.at(x, y) = Rgba8{mix(a.r, b.r, c.r, d.r), mix(a.g, b.g, c.g, d.g), mix(a.b, b.b, c.b, d.b), mix(a.a, b.a, c.a, d.a)};
+    }
+  }
+}
+
+}  // namespace ll::render

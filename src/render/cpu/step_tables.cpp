@@ -1,0 +1,56 @@
+#include "render/cpu/step_tables.hpp"
+
+#include <algorithm>
+
+#include "render/kernel/shading.hpp"
+
+namespace ll::render {
+
+std::vector<std::int32_t> opacityPrefix(const Rgbaf* e, int size) {
+  std::vector<std::int32_t> p(std::size_t(size) + 1, 0);
+  for (int i = 0; i < size; ++i) p[std::size_t(i) + 1] = p[std::size_t(i)] + (e[i].a > 0.f ? 1 : 0);
+  return p;
+}
+
+StepTables::StepTables(const TfTableView& baked, float exponent) : src_(baked), exponent_(exponent) {
+  const int n = baked.size;
+  entries_.resize(std::size_t(n));
+  for (int i = 0; i < n; ++i) {
+    Rgbaf e = baked.entries[i];
+    e.a = correctOpacity(e.a, exponent);
+    entries_[std::size_t(i)] = e;
+  }
+  prefix_ = opacityPrefix(entries_.data(), n);
+  bandCount_ = baked.bandEntries ? baked.bandCount : 0;
+  if (bandCount_ > 0) {
+    bands_.resize(std::size_t(n) * std::size_t(bandCount_));
+    bandPrefix_.resize((std::size_t(n) + 1) * std::size_t(bandCount_));
+    for (int b = 0; b < bandCount_; ++b) {
+      for (int i = 0; i < n; ++i) {
+        Rgbaf e = baked.bandEntries[std::size_t(b) * std::size_t(n) + std::size_t(i)];
+        e.a = correctOpacity(e.a, exponent);
+        bands_[std::size_t(b) * std::size_t(n) + std::size_t(i)] = e;
+      }
+      auto p = opacityPrefix(bands_.data() + std::size_t(b) * std::size_t(n), n);
+      std::copy(p.begin(), p.end(), bandPrefix_.begin() + std::ptrdiff_t(b) * (n + 1));
+    }
+  }
+}
+
+TfTableView StepTables::view() const {
+  TfTableView v = src_;
+  v.entries = entries_.data();
+  v.bandEntries = bands_.empty() ? nullptr : bands_.data();
+  v.bandCount = bandCount_;
+  v.preint = nullptr;  // a pre-integrated table is not step-corrected here
+  v.preintSize = 0;
+  return v;
+}
+
+OpacityRangeView StepTables::range() const { return OpacityRangeView{prefix_.data(), src_.size, src_.lo, src_.hi}; }
+
+OpacityRangeView StepTables::bandRange(int band) const {
+  return OpacityRangeView{bandPrefix_.data() + std::ptrdiff_t(band) * (src_.size + 1), src_.size, src_.lo, src_.hi};
+}
+
+}  // namespace ll::render

@@ -1,0 +1,36 @@
+#pragma once
+// Step-corrected TF tables: the baked table with every opacity corrected once for the frame's
+// step (a' = 1 - (1 - a)^(step / unit)), so the march does no powf per sample. Also the
+// per-band tables (corrected the same way, for the lens) and the O(1) "any opacity in [lo, hi]"
+// prefix counts. Cheap (a few thousand entries); rebuilt when the TF or the step changes.
+#include <cstdint>
+#include <vector>
+
+#include "render/kernel/classifier.hpp"
+#include "transfer/tf_table.hpp"
+
+namespace ll::render {
+
+class StepTables {
+ public:
+  StepTables() = default;
+  StepTables(const TfTableView& baked, float opacityExponent);
+  float exponent() const { return exponent_; }
+  // Same layout as the baked view, alphas corrected for one step.
+  TfTableView view() const;
+  OpacityRangeView range() const;                // over the combined table
+  OpacityRangeView bandRange(int band) const;    // over band `band` alone
+  int bandCount() const { return bandCount_; }
+
+ private:
+  TfTableView src_;
+  float exponent_ = 0.f;
+  int bandCount_ = 0;
+  std::vector<Rgbaf> entries_, bands_;
+  std::vector<std::int32_t> prefix_, bandPrefix_;
+};
+
+// prefix[i] = number of entries < i with alpha > 0 (size + 1 values).
+std::vector<std::int32_t> opacityPrefix(const Rgbaf* entries, int size);
+
+}  // namespace ll::render

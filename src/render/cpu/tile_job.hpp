@@ -1,0 +1,48 @@
+#pragma once
+// What one frame's tiles need: plain views into the renderer's state (no ownership).
+// The per-ISA tile functions (tiles_scalar.cpp, tiles_avx2.cpp, tiles_avx512.cpp) all compile
+// the same body (tiles_impl.hpp) around the one kernel (render/kernel/march.hpp).
+#include <cstdint>
+
+#include "core/image.hpp"
+#include "core/volume_view.hpp"
+#include "render/kernel/classifier.hpp"
+#include "render/kernel/frame.hpp"
+#include "render/kernel/sampler.hpp"
+#include "render/kernel/skip_grid.hpp"
+
+namespace ll::render::detail {
+
+struct TileJob {
+  FrameParams frame;
+  VolumeView volume;
+  Mat3f modelGradFromVoxelGrad;
+  GradientMode gradientMode = GradientMode::Precomputed;
+  GradientGridView gradients;  // used when gradientMode == Precomputed and shading is on
+  SkipGridView grid;
+  TfClassifier classifier;
+  // A classifier added later (the lens) goes here next to `classifier` and is chosen in
+  // tiles_impl.hpp's dispatch: the march and the compositing stay the one copy in the kernel.
+  Rgba8* out = nullptr;  // renderWidth x renderHeight, row-major
+  int tileW = 16, tileH = 16;
+  int tilesX = 0, tilesY = 0;
+};
+
+struct TileStats {
+  std::uint64_t rays = 0, samples = 0, skipped = 0, shaded = 0;
+};
+
+// Renders tiles [tile0, tile1) (row-major tile order) into job.out.
+using TileFn = void (*)(const TileJob& job, int tile0, int tile1, TileStats& stats);
+
+enum class Isa : int { Scalar = 0, Avx2 = 1, Avx512 = 2 };
+
+void renderTilesScalar(const TileJob&, int, int, TileStats&);
+#if defined(LAYERLENS_HAVE_AVX2_TILES)
+void renderTilesAvx2(const TileJob&, int, int, TileStats&);
+#endif
+#if defined(LAYERLENS_HAVE_AVX512_TILES)
+void renderTilesAvx512(const TileJob&, int, int, TileStats&);
+#endif
+
+}  // namespace ll::render::detail

@@ -1,0 +1,67 @@
+#pragma once
+// The tile body, compiled once per instruction set (included by tiles_<isa>.cpp only, each
+// with its own -m flags). Everything below the entry point is inlined into it (flatten), so no
+// out-of-line copy of a kernel function built for AVX-512 can be picked by the linker for code
+// that runs on a machine without it.
+#include "render/cpu/tile_job.hpp"
+#include "render/kernel/march.hpp"
+
+namespace ll::render::detail {
+namespace {
+
+inline std::uint8_t toByte(float v) {
+  v = v * 255.f + 0.5f;
+  return std::uint8_t(v <= 0.f ? 0.f : (v >= 255.f ? 255.f : v));
+}
+
+template <class Sampler, class Classifier>
+inline void tilesBody(const TileJob& job, const Sampler& sampler, const Classifier& classifier, int tile0,
+                      int tile1, TileStats& st) {
+  const FrameParams& f = job.frame;
+  for (int tile = tile0; tile < tile1; ++tile) {
+    int tx = tile % job.tilesX, ty = tile / job.tilesX;
+    int x0 = tx * job.tileW, y0 = ty * job.tileH;
+    int x1 = x0 + job.tileW < f.renderWidth ? x0 + job.tileW : f.renderWidth;
+    int y1 = y0 + job.tileH < f.renderHeight ? y0 + job.tileH : f.renderHeight;
+    for (int y = y0; y < y1; ++y) {
+      Rgba8* row = job.out + std::size_t(y) * std::size_t(f.renderWidth);
+      for (int x = x0; x < x1; ++x) {
+        RayResult r;
+        Rgbaf c = renderPixel(f, sampler, classifier, job.grid, x, y, &r);
+        row[x] = Rgba8{toByte(c.r), toByte(c.g), toByte(c.b), toByte(c.a)};
+        st.samples += r.samples;
+        st.skipped += r.skipped;
+        st.shaded += r.shaded;
+      }
+    }
+    st.rays += std::uint64_t(x1 - x0) * std::uint64_t(y1 - y0);
+  }
+}
+
+template <class T>
+inline void tilesTyped(const TileJob& job, int tile0, int tile1, TileStats& st) {
+  GridShape shape{job.volume.nx, job.volume.ny, job.volume.nz};
+  const T* data = static_cast<const T*>(job.volume.data);
+  if (job.gradientMode == GradientMode::Precomputed && job.gradients.data) {
+    PrecomputedGradientSampler<T> s{data, shape, job.volume.slope, job.volume.intercept, job.gradients};
+    tilesBody(job, s, job.classifier, tile0, tile1, st);
+  } else {
+    TrilinearSampler<T> s{data, shape, job.volume.slope, job.volume.intercept, job.modelGradFromVoxelGrad};
+    tilesBody(job, s, job.classifier, tile0, tile1, st);
+  }
+}
+
+}  // namespace
+
+#define LL_DEFINE_TILE_FN(NAME)                                                         \
+  __attribute__((flatten)) void NAME(const TileJob& job, int tile0, int tile1, TileStats& st) { \
+    switch (job.volume.type) {                                                          \
+      case VoxelType::UInt8: tilesTyped<std::uint8_t>(job, tile0, tile1, st); break;    \
+      case VoxelType::Int16: tilesTyped<std::int16_t>(job, tile0, tile1, st); break;    \
+      case VoxelType::UInt16: tilesTyped<std::uint16_t>(job, tile0, tile1, st); break;  \
+      case VoxelType::Int32: tilesTyped<std::int32_t>(job, tile0, tile1, st); break;    \
+      case VoxelType::Float32: tilesTyped<float>(job, tile0, tile1, st); break;         \
+    }                                                                                   \
+  }
+
+}  // namespace ll::render::detail

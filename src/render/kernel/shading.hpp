@@ -1,0 +1,53 @@
+#pragma once
+// Phong shading with a headlight, weighted by the gradient magnitude, and Eq. 3 compositing.
+#include "core/hd.hpp"
+#include "render/kernel/frame.hpp"
+#include "render/kernel/kmath.hpp"
+#include "transfer/trapezoid.hpp"
+
+namespace ll::render {
+
+// Shades the TF colour c (non-premultiplied) with the model-frame gradient g.
+// Headlight: light and viewer share the direction, so the half vector is the light vector and
+// n.h = n.l. Two-sided (|n.l|), as VTK's default two-sided lighting: a CT surface is lit
+// whichever way its gradient points.
+// Weighting: w = min(1, |g| / gRef) blends between unlit (ambient + diffuse, no specular: how the
+// TF colour looks under a light facing it) and fully lit, so flat noisy regions, whose normals
+// are random, do not sparkle.
+LL_HD_INLINE Rgbaf shadePhong(const FrameParams& f, Rgbaf c, Vec3f g) {
+  float len = klength(g);
+  if (!(len > 0.f)) {
+    float k = f.phong.ambient + f.phong.diffuse;
+    return Rgbaf{kmin(c.r * k, 1.f), kmin(c.g * k, 1.f), kmin(c.b * k, 1.f), c.a};
+  }
+  float w = f.gradientRefInv > 0.f ? kmin(len * f.gradientRefInv, 1.f) : 1.f;
+  float nl = fabsf(dot(g, f.lightModel)) / len;
+  float diffuse = f.phong.ambient + f.phong.diffuse * (w * nl + (1.f - w));
+  float spec = w * f.phong.specular * kpow(nl, f.phong.power);
+  return Rgbaf{kmin(c.r * diffuse + spec, 1.f), kmin(c.g * diffuse + spec, 1.f), kmin(c.b * diffuse + spec, 1.f), c.a};
+}
+
+// Front-to-back compositing, Eq. 3: c* += (1 - a*) a c ; a* += (1 - a*) a.
+// `s.a` is the opacity of ONE step (already corrected for the step length).
+LL_HD_INLINE void compositeFrontToBack(Rgbaf& acc, const Rgbaf& s) {
+  float w = (1.f - acc.a) * s.a;
+  acc.r += w * s.r;
+  acc.g += w * s.g;
+  acc.b += w * s.b;
+  acc.a += w;
+}
+
+// The ray's colour over the background (premultiplied accumulation over a straight background).
+LL_HD_INLINE Rgbaf overBackground(const Rgbaf& acc, const Rgbaf& bg) {
+  float t = 1.f - acc.a;
+  return Rgbaf{acc.r + t * bg.r * bg.a, acc.g + t * bg.g * bg.a, acc.b + t * bg.b * bg.a, acc.a + t * bg.a};
+}
+
+// Opacity correction for a step of `exponent` opacity units: a' = 1 - (1 - a)^exponent.
+LL_HD_INLINE float correctOpacity(float a, float exponent) {
+  if (a <= 0.f) return 0.f;
+  if (a >= 1.f) return 1.f;
+  return 1.f - powf(1.f - a, exponent);
+}
+
+}  // namespace ll::render
