@@ -1,11 +1,169 @@
-// Placeholder for `layerlens mri`; replaced by the module that owns it.
+// `layerlens mri T1 -o OUTDIR`: T1 head MRI -> brain mask, tissues, partial volumes, bias-
+// corrected image, layered 12-bit volume + layers.json and a QC picture (docs/mri.md).
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+
 #include "app/cli/commands.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "io/png.hpp"
+#include "io/volume_io.hpp"
+#include "mri/input_check.hpp"
+#include "mri/outputs.hpp"
+#include "mri/pipeline.hpp"
+#include "mri/qc_image.hpp"
 
 namespace ll::cli {
+namespace {
+
+struct MriArgs {
+  std::string input, outDir, centre, mask, bias = "inloop", csf = "1,1892", gm = "1900,3013", wm = "3020,4095";
+  std::string percentiles = "0.5,99.5";
+  double f = 0.5, g = 0.0, beta = 0.1, biasFwhm = 20.0;
+  bool skipExtraction = false, noQc = false;
+  int classes = 3, threads = -1, iterations = 15;
+};
+
+// Stage progress on stderr: one line when a stage starts and at every quarter.
+Sinks stderrSinks(bool quiet, const char* prefix) {
+  Sinks s;
+  struct State { std::mutex m; std::map<std::string, int> last; };
+  auto st = std::make_shared<State>();
+  std::string pre = prefix;
+  if (!quiet)
+    s.progress = [st, pre](std::string_view stage, double f) {
+      std::lock_guard<std::mutex> lock(st->m);
+      int q = int(f * 4.0 + 1e-9);
+      auto [it, fresh] = st->last.try_emplace(std::string(stage), -1);
+      if (!fresh && q <= it->second) return;
+      it->second = q;
+      std::fprintf(stderr, "%s: %.*s %3d%%\n", pre.c_str(), int(stage.size()), stage.data(), q * 25);
+    };
+  s.log = [quiet, pre](LogLevel l, std::string_view m) {
+    if (quiet && l < LogLevel::Warn) return;
+    std::fprintf(stderr, "%s: %s%.*s\n", pre.c_str(), l >= LogLevel::Warn ? "warning: " : "", int(m.size()), m.data());
+  };
+  return s;
+}
+
+Vec3 parseCentre(const std::string& text) {
+  double x = 0, y = 0, z = 0;
+  char c1 = 0, c2 = 0, tail = 0;
+  if (std::sscanf(text.c_str(), "%lf%c%lf%c%lf%c", &x, &c1, &y, &c2, &z, &tail) != 5 || c1 != ',' || c2 != ',')
+    throw InputError("", "-c", "expected the centre as X,Y,Z voxel indices, got '" + text + "'");
+  return {x, y, z};
+}
+
+std::pair<double, double> parsePercentiles(const std::string& text) {
+  double a = -1, b = -1;
+  char c = 0, tail = 0;
+  if (std::sscanf(text.c_str(), "%lf%c%lf%c", &a, &c, &b, &tail) != 3 || c != ',' || !(a >= 0 && a < b && b <= 100))
+    throw InputError("", "--robust-range", "expected LOW,HIGH percentiles with 0 <= LOW < HIGH <= 100, got '" + text + "'");
+  return {a, b};
+}
+
+int runMri(const MriArgs& a, const Context& ctx) {
+  const Sinks sinks = stderrSinks(ctx.quiet, "layerlens mri");
+  mri::PipelineOptions o;
+  o.threads = a.threads >= 0 ? a.threads : ctx.threads;
+  o.extraction.fractionalThreshold = a.f;
+  o.extraction.verticalGradient = a.g;
+  if (!(a.f > 0 && a.f < 1)) throw InputError("", "-f", "expected a fractional threshold in (0, 1)");
+  if (!(a.g >= -1 && a.g <= 1)) throw InputError("", "-g", "expected a vertical gradient in [-1, 1]");
+  if (!a.centre.empty()) o.extraction.centreVoxel = parseCentre(a.centre);
+  o.skipExtraction = a.skipExtraction;
+  auto bias = mri::parseBiasMethod(a.bias);
+  if (!bias) throw InputError("", "--bias", "expected one of inloop, n4, both, none; got '" + a.bias + "'");
+  o.bias = *bias;
+  o.segmentation.classes = a.classes;
+  o.segmentation.beta = a.beta;
+  o.segmentation.iterations = a.iterations;
+  o.segmentation.biasFwhmMm = a.biasFwhm;
+  o.bands.bands[0] = {"csf", 1, mri::parseBandLimits(a.csf, "--csf").first, mri::parseBandLimits(a.csf, "--csf").second};
+  o.bands.bands[1] = {"gm", 2, mri::parseBandLimits(a.gm, "--gm").first, mri::parseBandLimits(a.gm, "--gm").second};
+  o.bands.bands[2] = {"wm", 3, mri::parseBandLimits(a.wm, "--wm").first, mri::parseBandLimits(a.wm, "--wm").second};
+  std::tie(o.bands.lowPercentile, o.bands.highPercentile) = parsePercentiles(a.percentiles);
+  o.bands.validate();
+
+  sinks.report("read", 0.0);
+  Volume input = io::readVolume(a.input);
+  mri::checkMriInput(input, a.input, sinks);
+  sinks.info(a.input + ": " + std::to_string(input.dims().x) + "x" + std::to_string(input.dims().y) + "x" +
+             std::to_string(input.dims().z) + " " + std::string(voxelTypeName(input.type())) + ", " +
+             input.orientationCode());
+  if (!a.mask.empty()) {
+    Volume m = io::readVolume(a.mask);
+    if (!(m.dims() == input.dims()))
+      throw InputError(a.mask, "dims", "expected the mask on the input's grid");
+    mri::FloatGrid mg = mri::toFloatGrid(m);
+    mri::MaskGrid mk = mri::MaskGrid::like(mg);
+    for (std::int64_t n = 0; n < mg.size(); ++n) mk[n] = mg[n] > 0.5f ? 1 : 0;
+    o.mask = std::move(mk);
+  }
+  mri::FloatGrid image = mri::toFloatGrid(input);
+  mri::PipelineResult r = mri::runPipeline(image, input.worldFromVoxel(), o, sinks);
+
+  const std::filesystem::path out = a.outDir;
+  std::filesystem::create_directories(out);
+  sinks.report("write", 0.0);
+  auto vols = mri::pipelineVolumes(r, input, o.segmentation.classes);
+  for (std::size_t i = 0; i < vols.size(); ++i) {
+    io::writeVolume(vols[i].volume, out / vols[i].file);
+    sinks.report("write", double(i + 1) / double(vols.size() + 2));
+  }
+  const std::string json = mri::layersJson(r, o, a.input);
+  writeAtomically(out / "layers.json", [&](const std::filesystem::path& tmp) {
+    std::ofstream f(tmp);
+    f << json;
+    if (!f) throw Error(ErrorKind::Io, "cannot write " + tmp.string());
+  });
+  if (!a.noQc) {
+    Image qc = mri::makeQcImage(r.biasCorrected, r.mask, r.segmentation.labels, input.worldFromVoxel());
+    io::writePng(qc, out / "qc.png");
+  }
+  sinks.report("write", 1.0);
+  double total = 0;
+  std::ostringstream times;
+  for (const auto& s : r.times) {
+    total += s.seconds;
+    times << " " << s.stage << " " << std::fixed;
+    times.precision(2);
+    times << s.seconds << " s;";
+  }
+  sinks.info("done in " + std::to_string(total).substr(0, 5) + " s:" + times.str() + " outputs in " + out.string());
+  return 0;
+}
+
+}  // namespace
 
 void addMriCommand(CLI::App& app, Context& ctx) {
-  auto* sub = app.add_subcommand("mri", "(not implemented yet)");
-  sub->callback([&ctx] { ctx.run = [] { std::fprintf(stderr, "layerlens: mri is not implemented yet\n"); return 1; }; });
+  auto a = std::make_shared<MriArgs>();
+  auto* sub = app.add_subcommand("mri", "T1 head MRI -> brain mask, CSF/GM/WM, partial volumes, layered volume, QC");
+  sub->add_option("T1", a->input, "T1-weighted head MRI (NIfTI, NRRD, MetaImage, DICOM folder, ...)")->required();
+  sub->add_option("-o,--out", a->outDir, "Output folder")->required();
+  sub->add_option("-f", a->f, "Fractional intensity threshold (0..1); smaller gives a larger brain")->capture_default_str();
+  sub->add_option("-g", a->g, "Vertical gradient in f (-1..1); positive: larger brain at the bottom")->capture_default_str();
+  sub->add_option("-c,--centre", a->centre, "Initial brain centre X,Y,Z in voxels");
+  sub->add_flag("--skip-extraction", a->skipExtraction, "Input is already a brain: mask = voxels > 0");
+  sub->add_option("-m,--mask", a->mask, "Use this brain mask (on the input's grid) instead of extraction");
+  sub->add_option("-n,--classes", a->classes, "Number of tissue classes (2..8; bands need 3)")->capture_default_str();
+  sub->add_option("--bias", a->bias, "Bias field: inloop (FAST-style, default), n4, both, none")->capture_default_str();
+  sub->add_option("--bias-fwhm", a->biasFwhm, "In-loop bias field smoothing FWHM in mm (FAST -l)")->capture_default_str();
+  sub->add_option("-H,--beta", a->beta, "MRF smoothness (per neighbour weight)")->capture_default_str();
+  sub->add_option("--iterations", a->iterations, "EM / MRF iterations")->capture_default_str();
+  sub->add_option("--csf", a->csf, "CSF band LO,HI")->capture_default_str();
+  sub->add_option("--gm", a->gm, "GM band LO,HI")->capture_default_str();
+  sub->add_option("--wm", a->wm, "WM band LO,HI")->capture_default_str();
+  sub->add_option("--robust-range", a->percentiles, "Per-tissue input percentiles LOW,HIGH mapped onto each band")
+      ->capture_default_str();
+  sub->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  sub->add_flag("--no-qc", a->noQc, "Do not write qc.png");
+  sub->callback([a, &ctx] { ctx.run = [a, &ctx] { return runMri(*a, ctx); }; });
 }
 
 }  // namespace ll::cli

@@ -133,6 +133,7 @@ void CpuRenderer::setTransferFunction(const TransferFunction& tf) {
   baked_ = BakedTf(resolveUnits(tf, *volume_), float(range_.min), float(range_.max));
   haveTf_ = true;
   stepCache_.clear();
+  lensTables_.invalidate();
   classifyBricks();
 }
 
@@ -233,6 +234,13 @@ FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel,
   job.grid = SkipGridView{brickRanges_.data(), brickVisible_.data(), bx_, by_, bz_, options_.brickSize,
                           1.f / float(options_.brickSize)};
   job.classifier = TfClassifier{st.view(), st.range(), brickVisible_.data()};
+  if (!lensSet_.empty()) {
+    lensTables_.prepare(lensSet_, baked_, job.frame.opacityExponent, st, brickVisible_, brickRanges_);
+    job.lens = lensTables_.classifier(lensSet_, st, brickVisible_, camera);
+    job.useLens = true;
+  }
+  job.labels = labels_;
+  job.labelAware = labels_.count > 0;
   const int rw = job.frame.renderWidth, rh = job.frame.renderHeight;
   const bool direct = rw == camera.width && rh == camera.height;
   if (out.width() != camera.width || out.height() != camera.height) out = Image(camera.width, camera.height);

@@ -24,7 +24,10 @@
 #include "core/image.hpp"
 #include "core/math.hpp"
 #include "core/volume.hpp"
+#include "lens/lens.hpp"
+#include "render/cpu/lens_tables.hpp"
 #include "render/cpu/step_tables.hpp"
+#include "render/kernel/labeled_sampler.hpp"
 #include "render/kernel/camera_setup.hpp"
 #include "render/kernel/frame.hpp"
 #include "render/kernel/render_params.hpp"
@@ -87,6 +90,14 @@ class CpuRenderer {
   // The step-corrected tables of the last frame (the lens builds its classifier from these).
   const StepTables& stepTables(float opacityExponent);
 
+  // Lenses (issue 5, docs/lens.md): an empty set renders the plain path. Cheap to change per
+  // frame (the per-lens tables are rebuilt only when a lens's band, mode or factors change).
+  void setLenses(const LensSet& lenses) { lensSet_ = lenses; }
+  const LensSet& lenses() const { return lensSet_; }
+  // Label-aware sampling of layered volumes (labeled_sampler.hpp); count == 0 turns it off.
+  void setLabelBands(const LabelBandsView& labels) { labels_ = labels; }
+  const LabelBandsView& labelBands() const { return labels_; }
+
  private:
   void buildBricks();
   void classifyBricks();
@@ -108,6 +119,9 @@ class CpuRenderer {
   float gradientScale_ = 1.f;
   double gradientMs_ = 0.0;
   std::vector<Rgba8> lowRes_;
+  LensSet lensSet_;
+  LensTables lensTables_;
+  LabelBandsView labels_;
   struct Arena;
   std::unique_ptr<Arena> arena_;
 };

@@ -7,6 +7,8 @@
 #include "core/image.hpp"
 #include "core/volume_view.hpp"
 #include "render/kernel/classifier.hpp"
+#include "render/kernel/labeled_sampler.hpp"
+#include "render/kernel/lens_classifier.hpp"
 #include "render/kernel/frame.hpp"
 #include "render/kernel/sampler.hpp"
 #include "render/kernel/skip_grid.hpp"
@@ -21,6 +23,11 @@ struct TileJob {
   GradientGridView gradients;  // used when gradientMode == Precomputed and shading is on
   SkipGridView grid;
   TfClassifier classifier;
+  // Lens (issue 5): used instead of `classifier` when useLens; label-aware sampling when labelAware.
+  LensClassifier lens;
+  bool useLens = false;
+  LabelBandsView labels;
+  bool labelAware = false;
   // A classifier added later (the lens) goes here next to `classifier` and is chosen in
   // tiles_impl.hpp's dispatch: the march and the compositing stay the one copy in the kernel.
   Rgba8* out = nullptr;  // renderWidth x renderHeight, row-major

@@ -38,16 +38,30 @@ inline void tilesBody(const TileJob& job, const Sampler& sampler, const Classifi
   }
 }
 
+// Lens and label-aware variants (issue 5); the plain path below stays TfClassifier + base sampler.
+template <class T, class Base>
+inline void tilesSampled(const TileJob& job, const Base& base, int tile0, int tile1, TileStats& st) {
+  if (job.labelAware) {
+    LabeledSampler<T, Base> s{base, job.labels};
+    if (job.useLens) tilesBody(job, s, job.lens, tile0, tile1, st);
+    else tilesBody(job, s, job.classifier, tile0, tile1, st);
+  } else if (job.useLens) {
+    tilesBody(job, base, job.lens, tile0, tile1, st);
+  } else {
+    tilesBody(job, base, job.classifier, tile0, tile1, st);
+  }
+}
+
 template <class T>
 inline void tilesTyped(const TileJob& job, int tile0, int tile1, TileStats& st) {
   GridShape shape{job.volume.nx, job.volume.ny, job.volume.nz};
   const T* data = static_cast<const T*>(job.volume.data);
   if (job.gradientMode == GradientMode::Precomputed && job.gradients.data) {
     PrecomputedGradientSampler<T> s{data, shape, job.volume.slope, job.volume.intercept, job.gradients};
-    tilesBody(job, s, job.classifier, tile0, tile1, st);
+    tilesSampled<T>(job, s, tile0, tile1, st);
   } else {
     TrilinearSampler<T> s{data, shape, job.volume.slope, job.volume.intercept, job.modelGradFromVoxelGrad};
-    tilesBody(job, s, job.classifier, tile0, tile1, st);
+    tilesSampled<T>(job, s, tile0, tile1, st);
   }
 }
 

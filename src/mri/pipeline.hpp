@@ -1,0 +1,62 @@
+#pragma once
+// The whole T1 -> layered brain chain as one call (what `layerlens mri` runs):
+//   brain extraction -> bias field -> tissue segmentation -> band remap.
+// Everything stays on the input's grid; the caller turns the grids back into Volumes with
+// the input's geometry (mri/grid.hpp toVolume).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/progress.hpp"
+#include "mri/bands.hpp"
+#include "mri/brain_extraction.hpp"
+#include "mri/n4_bias.hpp"
+#include "mri/tissue_segmentation.hpp"
+
+namespace ll::mri {
+
+enum class BiasMethod {
+  None,    // segment the raw intensities
+  N4,      // ITK N4 on the brain, then segmentation without in-loop correction
+  InLoop,  // FAST-style field estimated inside the segmentation EM loop
+  Both,    // N4 first, then the in-loop correction on top
+};
+const char* biasMethodName(BiasMethod m);
+std::optional<BiasMethod> parseBiasMethod(const std::string& name);
+
+struct PipelineOptions {
+  BrainExtractionOptions extraction;
+  bool skipExtraction = false;       // input is already a brain: mask = input > 0 (holes filled)
+  std::optional<MaskGrid> mask;      // an explicit brain mask (implies skipping extraction)
+  BiasMethod bias = BiasMethod::InLoop;  // chosen by measurement, see docs/mri.md
+  N4Options n4;
+  SegmentationOptions segmentation;
+  BandSet bands;
+  int threads = 0;
+};
+
+struct StageTime {
+  std::string stage;
+  double seconds = 0;
+};
+
+struct PipelineResult {
+  MaskGrid mask;                 // brain mask
+  FloatGrid brain;               // input * mask
+  FloatGrid biasCorrected;       // input / bias field, whole grid
+  SegmentationResult segmentation;
+  LayeredVolume layered;
+  std::optional<BrainExtractionResult> extraction;
+  std::vector<StageTime> times;
+};
+
+// image: real intensities on the input grid; worldFromVoxel: the input's RAS+ geometry (used
+// for "superior"). Negative intensities are treated as background.
+PipelineResult runPipeline(const FloatGrid& image, const Mat4& worldFromVoxel, const PipelineOptions& options,
+                           const Sinks& sinks = {});
+
+// Maps an n-class label map onto the three T1 tissues for the band remap: class 1 -> CSF,
+// class n -> WM, the classes in between -> GM. Identity for n = 3.
+MaskGrid tissueLabels(const MaskGrid& labels, int classes);
+
+}  // namespace ll::mri

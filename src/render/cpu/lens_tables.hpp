@@ -1,0 +1,49 @@
+#pragma once
+// LensTables: the CPU renderer's host-side state for the lens (issue 5). Per lens, the lens TF
+// (lensTransferFunction: the context TF with the other bands' opacities scaled) is baked like the
+// context TF (BakedTf over the same range and size), corrected for the frame's step (StepTables)
+// and classified per brick for empty-space skipping. Rebuilt only when a lens's band, mode,
+// boost or x-ray factor, the TF or the step changes; moving or resizing a lens costs nothing.
+#include <cstdint>
+#include <vector>
+
+#include "lens/lens.hpp"
+#include "render/cpu/step_tables.hpp"
+#include "render/kernel/lens_classifier.hpp"
+#include "render/kernel/skip_grid.hpp"
+#include "transfer/baked_tf.hpp"
+#include "transfer/transfer_function.hpp"
+
+namespace ll::render {
+
+class LensTables {
+ public:
+  // Forget every table (the TF changed).
+  void invalidate();
+  // Builds what `set` needs for a frame with this step exponent. context: the renderer's
+  // step-corrected context tables and brick flags (used as they are when contextFade == 1).
+  void prepare(const LensSet& set, const BakedTf& baked, float exponent, const StepTables& context,
+               const std::vector<std::uint8_t>& contextBricks, const std::vector<BrickRange>& ranges);
+  // The classifier for the prepared set (valid until the next prepare/invalidate).
+  LensClassifier classifier(const LensSet& set, const StepTables& context, const std::vector<std::uint8_t>& contextBricks,
+                            const Camera& camera) const;
+
+ private:
+  struct Entry {
+    int band = -1;
+    LensMode mode = LensMode::Select;
+    float boost = 0.f, xray = 0.f, exponent = -1.f;
+    BakedTf baked;
+    StepTables steps;
+    std::vector<std::uint8_t> bricks;
+  };
+  void build(Entry& e, const TransferFunction& tf, const BakedTf& baked, float exponent,
+             const std::vector<BrickRange>& ranges);
+  static void classify(const StepTables& s, const std::vector<BrickRange>& ranges, std::vector<std::uint8_t>& out);
+
+  Entry lens_[kMaxLenses];
+  Entry context_;  // faded context (contextFade != 1)
+  float contextFade_ = 1.f;
+};
+
+}  // namespace ll::render

@@ -1,0 +1,471 @@
+// CudaRenderer: upload, tables, and the launch of the one kernel (see cuda_kernels.cuh).
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <type_traits>
+#include <vector>
+
+#include "core/error.hpp"
+#include "lens/lens_tf.hpp"
+#include "render/cuda/cuda_kernels.cuh"
+#include "render/cuda/cuda_renderer_impl.cuh"
+
+namespace ll::render {
+
+using cuda::check;
+
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+int blocksFor(std::int64_t n, int threads) { return int((n + threads - 1) / threads); }
+
+template <class T>
+constexpr bool kLabelTypes = std::is_same_v<T, std::uint8_t> || std::is_same_v<T, std::int16_t> ||
+                             std::is_same_v<T, std::uint16_t>;
+
+// Normalized-float texture reads return stored / max(T) (signed: / 32767).
+template <class T>
+constexpr float textureToStored() {
+  if constexpr (std::is_same_v<T, std::uint8_t>) return 255.f;
+  else if constexpr (std::is_same_v<T, std::int16_t>) return 32767.f;
+  else if constexpr (std::is_same_v<T, std::uint16_t>) return 65535.f;
+  else return 1.f;
+}
+
+}  // namespace
+
+void cuda::DeviceTable::upload(const StepTables& st, cudaStream_t s) {
+  TfTableView v = st.view();
+  OpacityRangeView r = st.range();
+  entries.upload(v.entries, std::size_t(v.size), s);
+  prefix.upload(r.prefix, std::size_t(v.size) + 1, s);
+  view = v;
+  view.entries = entries.get();
+  view.bandEntries = nullptr;  // the lens bakes its own tables; nothing on the device reads these
+  view.bandCount = 0;
+  view.preint = nullptr;
+  view.preintSize = 0;
+  view.bandPreint = nullptr;
+  range = r;
+  range.prefix = prefix.get();
+}
+
+// ---------------------------------------------------------------------------------------------
+CudaRenderer::Impl::Impl(std::shared_ptr<const Volume> v, const CudaRendererOptions& o)
+    : volume(std::move(v)), options(o) {
+  LL_CHECK(volume != nullptr);
+  LL_CHECK(!volume->empty());
+  std::string why;
+  if (!cudaAvailable(&why)) throw CudaError(why);
+  if (!cudaDeviceInfo(options.device, device, &why)) throw CudaError(why);
+  check(cudaSetDevice(options.device), "cudaSetDevice");
+  const int threads = options.blockW * options.blockH;
+  if (options.blockW < 1 || options.blockH < 1 || threads % 32 != 0 || threads > 256) {
+    options.blockW = 16;  // the warp reduction needs whole warps; 256 is the launch bound
+    options.blockH = 8;
+  }
+  if (options.brickSize < 2) options.brickSize = 2;
+  check(cudaStreamCreateWithFlags(&stream, cudaStreamNonBlocking), "cudaStreamCreate");
+  check(cudaEventCreate(&evStart), "cudaEventCreate");
+  check(cudaEventCreate(&evStop), "cudaEventCreate");
+  const Dims& d = volume->dims();
+  geometry.worldFromVoxel = volume->worldFromVoxel();
+  geometry.nx = int(d.x);
+  geometry.ny = int(d.y);
+  geometry.nz = int(d.z);
+  range = volume->valueRange();
+  Mat4 inv;
+  if (!invert(geometry.worldFromVoxel, inv)) inv = Mat4::identity();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) modelGradFromVoxelGrad.m[i][j] = float(inv.m[j][i]);
+  auto t0 = std::chrono::steady_clock::now();
+  uploadVolume();
+  buildBricks();
+  counters.resize(1);
+  check(cudaStreamSynchronize(stream), "upload");
+  uploadMs = msSince(t0);
+}
+
+CudaRenderer::Impl::~Impl() {
+  // Destructors must not throw: errors here are ignored (the context may already be gone).
+  if (glResource) cudaGraphicsUnregisterResource(glResource);
+  if (volumeTex) cudaDestroyTextureObject(volumeTex);
+  if (volumeArray) cudaFreeArray(volumeArray);
+  if (gradientTex) cudaDestroyTextureObject(gradientTex);
+  if (gradientArray) cudaFreeArray(gradientArray);
+  if (evStart) cudaEventDestroy(evStart);
+  if (evStop) cudaEventDestroy(evStop);
+  if (stream) cudaStreamDestroy(stream);
+}
+
+namespace {
+
+// A 3D texture over a device or host array of T (channel: T itself, or float for int32).
+cudaTextureObject_t makeTexture(cudaArray_t& array, const cudaChannelFormatDesc& desc, const void* src,
+                                std::size_t rowBytes, int nx, int ny, int nz, cudaMemcpyKind kind,
+                                cudaTextureReadMode readMode) {
+  cudaExtent ext = make_cudaExtent(std::size_t(nx), std::size_t(ny), std::size_t(nz));
+  check(cudaMalloc3DArray(&array, &desc, ext), "cudaMalloc3DArray");
+  cudaMemcpy3DParms p{};
+  p.srcPtr = make_cudaPitchedPtr(const_cast<void*>(src), rowBytes, std::size_t(nx), std::size_t(ny));
+  p.dstArray = array;
+  p.extent = ext;
+  p.kind = kind;
+  check(cudaMemcpy3D(&p), "cudaMemcpy3D");
+  cudaResourceDesc rd{};
+  rd.resType = cudaResourceTypeArray;
+  rd.res.array.array = array;
+  cudaTextureDesc td{};
+  td.addressMode[0] = td.addressMode[1] = td.addressMode[2] = cudaAddressModeClamp;
+  td.filterMode = cudaFilterModeLinear;
+  td.readMode = readMode;
+  td.normalizedCoords = 0;
+  cudaTextureObject_t tex = 0;
+  check(cudaCreateTextureObject(&tex, &rd, &td, nullptr), "cudaCreateTextureObject");
+  return tex;
+}
+
+}  // namespace
+
+void CudaRenderer::Impl::uploadVolume() {
+  voxels.upload(static_cast<const unsigned char*>(volume->data()), volume->byteSize(), stream);
+  if (options.storage != CudaVolumeStorage::Texture) return;
+  const int nx = geometry.nx, ny = geometry.ny, nz = geometry.nz;
+  dispatchVoxelType(volume->type(), [&](auto tag) {
+    using T = decltype(tag);
+    if constexpr (std::is_same_v<T, std::int32_t>) {
+      // 32-bit integers cannot be filtered by the hardware: a float copy is.
+      std::vector<float> f(std::size_t(volume->voxelCount()));
+      const auto* src = static_cast<const std::int32_t*>(volume->data());
+      for (std::size_t i = 0; i < f.size(); ++i) f[i] = float(src[i]);
+      volumeTex = makeTexture(volumeArray, cudaCreateChannelDesc<float>(), f.data(), std::size_t(nx) * sizeof(float),
+                              nx, ny, nz, cudaMemcpyHostToDevice, cudaReadModeElementType);
+      texToStored = 1.f;
+    } else {
+      const cudaTextureReadMode mode =
+          std::is_same_v<T, float> ? cudaReadModeElementType : cudaReadModeNormalizedFloat;
+      volumeTex = makeTexture(volumeArray, cudaCreateChannelDesc<T>(), volume->data(), std::size_t(nx) * sizeof(T), nx,
+                              ny, nz, cudaMemcpyHostToDevice, mode);
+      texToStored = textureToStored<T>();
+    }
+  });
+}
+
+void CudaRenderer::Impl::buildBricks() {
+  const int B = options.brickSize;
+  const int nx = geometry.nx, ny = geometry.ny, nz = geometry.nz;
+  bx = (std::max(nx - 1, 1) + B - 1) / B;
+  by = (std::max(ny - 1, 1) + B - 1) / B;
+  bz = (std::max(nz - 1, 1) + B - 1) / B;
+  const int n = bx * by * bz;
+  brickRanges.resize(std::size_t(n));
+  brickVisible.resize(std::size_t(n));
+  dispatchVoxelType(volume->type(), [&](auto tag) {
+    using T = decltype(tag);
+    cuda::brickRangeKernel<T><<<blocksFor(n, 128), 128, 0, stream>>>(
+        reinterpret_cast<const T*>(voxels.get()), nx, ny, nz, B, bx, by, bz, volume->slope(), volume->intercept(),
+        brickRanges.get());
+  });
+  check(cudaGetLastError(), "brickRangeKernel");
+}
+
+void CudaRenderer::Impl::classifyBricks() {
+  TfTableView v = baked.view();
+  std::vector<std::int32_t> prefix = opacityPrefix(v.entries, v.size);
+  bakedPrefix.upload(prefix.data(), prefix.size(), stream);
+  OpacityRangeView r{bakedPrefix.get(), v.size, v.lo, v.hi};
+  const int n = int(brickRanges.size());
+  cuda::classifyBricksKernel<<<blocksFor(n, 128), 128, 0, stream>>>(brickRanges.get(), n, r, brickVisible.get());
+  check(cudaGetLastError(), "classifyBricksKernel");
+  brickVisibleHost.resize(std::size_t(n));
+  check(cudaMemcpyAsync(brickVisibleHost.data(), brickVisible.get(), std::size_t(n), cudaMemcpyDeviceToHost, stream),
+        "cudaMemcpy (brick flags)");
+  check(cudaStreamSynchronize(stream), "classifyBricks");
+}
+
+void CudaRenderer::Impl::buildGradients() {
+  auto t0 = std::chrono::steady_clock::now();
+  const int nx = geometry.nx, ny = geometry.ny, nz = geometry.nz;
+  Mat4 inv;
+  if (!invert(geometry.worldFromVoxel, inv)) inv = Mat4::identity();
+  cuda::Mat3d G;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) G.m[i][j] = inv.m[j][i];
+  const double slope = volume->slope();
+  gradients.resize(std::size_t(volume->voxelCount()) * 4);
+  cuda::DeviceArray<unsigned long long> maxBits(1);
+  check(cudaMemsetAsync(maxBits.get(), 0, sizeof(unsigned long long), stream), "cudaMemset");
+  const int grid = std::min(blocksFor(volume->voxelCount(), 256), 4 * 1024);
+  dispatchVoxelType(volume->type(), [&](auto tag) {
+    using T = decltype(tag);
+    const T* d = reinterpret_cast<const T*>(voxels.get());
+    cuda::gradientMaxKernel<T><<<grid, 256, 0, stream>>>(d, nx, ny, nz, G, slope, maxBits.get());
+    check(cudaGetLastError(), "gradientMaxKernel");
+    unsigned long long bits = 0;
+    check(cudaMemcpyAsync(&bits, maxBits.get(), sizeof bits, cudaMemcpyDeviceToHost, stream), "cudaMemcpy");
+    check(cudaStreamSynchronize(stream), "gradientMaxKernel");
+    double m;
+    std::memcpy(&m, &bits, sizeof m);
+    if (!(m > 0.0)) m = 1.0;
+    gradientScale = float(m / 32767.0);
+    cuda::gradientQuantizeKernel<T><<<grid, 256, 0, stream>>>(d, nx, ny, nz, G, slope, 32767.0 / m, gradients.get());
+    check(cudaGetLastError(), "gradientQuantizeKernel");
+  });
+  if (options.storage == CudaVolumeStorage::Texture) {
+    check(cudaStreamSynchronize(stream), "gradients");
+    gradientTex = makeTexture(gradientArray, cudaCreateChannelDesc<short4>(), gradients.get(),
+                              std::size_t(nx) * 4 * sizeof(std::int16_t), nx, ny, nz, cudaMemcpyDeviceToDevice,
+                              cudaReadModeNormalizedFloat);
+  }
+  check(cudaStreamSynchronize(stream), "gradients");
+  gradientMs = msSince(t0);
+}
+
+void CudaRenderer::Impl::rebakeLenses() {
+  tableCache.clear();
+  lensBaked.clear();
+  fadedBaked = BakedTf();
+  if (!haveTf || lenses.empty()) return;
+  const TransferFunction& tf = baked.source();
+  const float lo = float(range.min), hi = float(range.max);
+  for (int l = 0; l < lenses.count && l < kMaxLenses; ++l)
+    lensBaked.emplace_back(lensTransferFunction(tf, lenses.lenses[l]), lo, hi);
+  if (lenses.contextFade != 1.f) fadedBaked = BakedTf(fadedTransferFunction(tf, lenses.contextFade), lo, hi);
+}
+
+const cuda::TableSet& CudaRenderer::Impl::tablesFor(float exponent) {
+  for (const auto& t : tableCache)
+    if (t->exponent == exponent) return *t;
+  if (tableCache.size() >= 4) tableCache.erase(tableCache.begin());
+  auto t = std::make_unique<cuda::TableSet>();
+  t->exponent = exponent;
+  t->context.upload(StepTables(baked.view(), exponent), stream);
+  t->lensCount = int(lensBaked.size());
+  for (int l = 0; l < t->lensCount; ++l) t->inside[l].upload(StepTables(lensBaked[std::size_t(l)].view(), exponent), stream);
+  t->hasFaded = !lensBaked.empty() && lenses.contextFade != 1.f;
+  if (t->hasFaded) t->faded.upload(StepTables(fadedBaked.view(), exponent), stream);
+  check(cudaStreamSynchronize(stream), "table upload");
+  tableCache.push_back(std::move(t));
+  return *tableCache.back();
+}
+
+// ---------------------------------------------------------------------------------------------
+namespace {
+
+struct LaunchCtx {
+  CudaRenderer::Impl& im;
+  const FrameParams& f;
+  SkipGridView grid;
+  uchar4* target;
+  cuda::Counters* counters;
+};
+
+template <class Sampler, class Classifier>
+void launchKernel(const LaunchCtx& c, const Sampler& s, const Classifier& k) {
+  const auto& o = c.im.options;
+  dim3 block(unsigned(o.blockW), unsigned(o.blockH));
+  dim3 grid(unsigned((c.f.renderWidth + o.blockW - 1) / o.blockW), unsigned((c.f.renderHeight + o.blockH - 1) / o.blockH));
+  check(cudaEventRecord(c.im.evStart, c.im.stream), "cudaEventRecord");
+  cuda::rayCastKernel<Sampler, Classifier><<<grid, block, 0, c.im.stream>>>(c.f, s, k, c.grid, c.target, c.counters);
+  check(cudaGetLastError(), "rayCastKernel launch");
+  check(cudaEventRecord(c.im.evStop, c.im.stream), "cudaEventRecord");
+}
+
+// Classifier choice: the plain TF, or the lens classifier built from the same kind of tables.
+template <class Sampler>
+void launchWithClassifier(const LaunchCtx& c, const cuda::TableSet& ts, const Sampler& s) {
+  if (ts.lensCount == 0) {
+    TfClassifier k{ts.context.view, ts.context.range, c.im.brickVisible.get()};
+    launchKernel(c, s, k);
+    return;
+  }
+  LensClassifier k;
+  const cuda::DeviceTable& ctx = ts.hasFaded ? ts.faded : ts.context;
+  // Brick flags exist for the unfaded context; fading keeps zero opacities zero, so they stay
+  // valid for the faded table too.
+  k.context = ClassTable{ctx.view, ctx.range, c.im.brickVisible.get()};
+  for (int l = 0; l < ts.lensCount; ++l) k.inside[l] = ClassTable{ts.inside[l].view, ts.inside[l].range, nullptr};
+  k.lenses = c.im.lenses;
+  k.lenses.count = ts.lensCount;
+  k.viewForward = c.f.camera.forward;
+  launchKernel(c, s, k);
+}
+
+template <class T>
+void launchTyped(const LaunchCtx& c, const cuda::TableSet& ts, bool precomputed) {
+  auto& im = c.im;
+  const VolumeView vv = im.volume->view();
+  GridShape shape{im.geometry.nx, im.geometry.ny, im.geometry.nz};
+  const T* data = reinterpret_cast<const T*>(im.voxels.get());
+  if (im.options.storage == CudaVolumeStorage::Texture && im.volumeTex) {
+    if (precomputed && im.gradientTex) {
+      cuda::TextureSampler<true> s{im.volumeTex, im.texToStored, vv.slope, vv.intercept, im.modelGradFromVoxelGrad,
+                                   im.gradientTex, 32767.f * im.gradientScale};
+      launchWithClassifier(c, ts, s);
+    } else {
+      cuda::TextureSampler<false> s{im.volumeTex, im.texToStored, vv.slope, vv.intercept, im.modelGradFromVoxelGrad, 0,
+                                    1.f};
+      launchWithClassifier(c, ts, s);
+    }
+    return;
+  }
+  if constexpr (kLabelTypes<T>) {
+    if (im.labelBands.count > 0) {
+      if (precomputed) {
+        LabeledSampler<T, PrecomputedGradientSampler<T>> s{
+            {data, shape, vv.slope, vv.intercept, GradientGridView{im.gradients.get(), im.gradientScale}}, im.labelBands};
+        launchWithClassifier(c, ts, s);
+      } else {
+        LabeledSampler<T, TrilinearSampler<T>> s{{data, shape, vv.slope, vv.intercept, im.modelGradFromVoxelGrad},
+                                                 im.labelBands};
+        launchWithClassifier(c, ts, s);
+      }
+      return;
+    }
+  }
+  if (precomputed) {
+    PrecomputedGradientSampler<T> s{data, shape, vv.slope, vv.intercept,
+                                    GradientGridView{im.gradients.get(), im.gradientScale}};
+    launchWithClassifier(c, ts, s);
+  } else {
+    TrilinearSampler<T> s{data, shape, vv.slope, vv.intercept, im.modelGradFromVoxelGrad};
+    launchWithClassifier(c, ts, s);
+  }
+}
+
+}  // namespace
+
+FrameStats CudaRenderer::Impl::launch(const FrameParams& frame, uchar4* target) {
+  auto t0 = std::chrono::steady_clock::now();
+  const cuda::TableSet& ts = tablesFor(frame.opacityExponent);
+  timing.tablesMs = msSince(t0);
+  const bool precomputed = options.gradients == GradientMode::Precomputed && frame.shading;
+  if (precomputed && gradients.empty()) buildGradients();
+  cuda::Counters* ctr = options.countSamples ? counters.get() : nullptr;
+  if (ctr) check(cudaMemsetAsync(ctr, 0, sizeof(cuda::Counters), stream), "cudaMemset (counters)");
+  LaunchCtx c{*this, frame,
+              SkipGridView{brickRanges.get(), brickVisible.get(), bx, by, bz, options.brickSize,
+                           1.f / float(options.brickSize)},
+              target, ctr};
+  dispatchVoxelType(volume->type(), [&](auto tag) { launchTyped<decltype(tag)>(c, ts, precomputed); });
+  check(cudaEventSynchronize(evStop), "rayCastKernel");
+  float ms = 0.f;
+  check(cudaEventElapsedTime(&ms, evStart, evStop), "cudaEventElapsedTime");
+  timing.kernelMs = double(ms);
+  FrameStats st;
+  st.rays = std::uint64_t(frame.renderWidth) * std::uint64_t(frame.renderHeight);
+  if (ctr) {
+    cuda::Counters h{};
+    check(cudaMemcpyAsync(&h, ctr, sizeof h, cudaMemcpyDeviceToHost, stream), "cudaMemcpy (counters)");
+    check(cudaStreamSynchronize(stream), "counters");
+    st.samples = h.samples;
+    st.skipped = h.skipped;
+    st.shaded = h.shaded;
+  }
+  st.ms = timing.kernelMs;
+  st.width = frame.renderWidth;
+  st.height = frame.renderHeight;
+  return st;
+}
+
+void CudaRenderer::Impl::upscale(const uchar4* src, int w, int h, uchar4* dst, int W, int H) {
+  dim3 block(16, 16), grid(unsigned((W + 15) / 16), unsigned((H + 15) / 16));
+  cuda::upscaleKernel<<<grid, block, 0, stream>>>(src, w, h, dst, W, H);
+  check(cudaGetLastError(), "upscaleKernel");
+}
+
+// ---------------------------------------------------------------------------------------------
+CudaRenderer::CudaRenderer(std::shared_ptr<const Volume> volume, const CudaRendererOptions& options)
+    : impl_(std::make_unique<Impl>(std::move(volume), options)) {}
+
+CudaRenderer::~CudaRenderer() = default;
+
+void CudaRenderer::setTransferFunction(const TransferFunction& tf) {
+  Impl& im = *impl_;
+  im.baked = BakedTf(resolveUnits(tf, *im.volume), float(im.range.min), float(im.range.max));
+  im.haveTf = true;
+  im.tableCache.clear();
+  im.classifyBricks();
+  im.rebakeLenses();
+}
+
+const TransferFunction& CudaRenderer::transferFunction() const { return impl_->baked.source(); }
+const BakedTf& CudaRenderer::bakedTf() const { return impl_->baked; }
+
+void CudaRenderer::setLenses(const LensSet& lenses) {
+  impl_->lenses = lenses;
+  if (impl_->lenses.count > kMaxLenses) impl_->lenses.count = kMaxLenses;
+  impl_->rebakeLenses();
+}
+const LensSet& CudaRenderer::lenses() const { return impl_->lenses; }
+void CudaRenderer::setLabelBands(const LabelBandsView& bands) { impl_->labelBands = bands; }
+
+FrameStats CudaRenderer::render(const Camera& camera, const Mat4& worldFromModel, const RenderSettings& settings,
+                                Image& out, const RenderControl& control) {
+  auto t0 = std::chrono::steady_clock::now();
+  Impl& im = *impl_;
+  LL_CHECK(im.haveTf);
+  LL_CHECK(camera.width > 0 && camera.height > 0);
+  if (out.width() != camera.width || out.height() != camera.height) out = Image(camera.width, camera.height);
+  FrameParams f = makeFrameParams(camera, worldFromModel, im.geometry, settings, float(im.range.max - im.range.min),
+                                  im.baked.source().opacityUnitVoxels);
+  if (control.cancel && control.cancel->load(std::memory_order_relaxed)) {
+    FrameStats s;
+    s.cancelled = true;
+    return s;
+  }
+  const int rw = f.renderWidth, rh = f.renderHeight;
+  im.image.resize(std::size_t(rw) * std::size_t(rh));
+  FrameStats st = im.launch(f, im.image.get());
+  auto t1 = std::chrono::steady_clock::now();
+  const std::size_t bytes = std::size_t(rw) * std::size_t(rh) * sizeof(uchar4);
+  static_assert(sizeof(Rgba8) == sizeof(uchar4), "Rgba8 must match uchar4");
+  if (rw == camera.width && rh == camera.height) {
+    check(cudaMemcpyAsync(out.data(), im.image.get(), bytes, cudaMemcpyDeviceToHost, im.stream), "cudaMemcpy (image)");
+    check(cudaStreamSynchronize(im.stream), "image download");
+  } else {
+    im.lowRes.resize(std::size_t(rw) * std::size_t(rh));
+    check(cudaMemcpyAsync(im.lowRes.data(), im.image.get(), bytes, cudaMemcpyDeviceToHost, im.stream),
+          "cudaMemcpy (image)");
+    check(cudaStreamSynchronize(im.stream), "image download");
+    upscaleBilinear(im.lowRes.data(), rw, rh, out);
+  }
+  im.timing.downloadMs = msSince(t1);
+  im.timing.totalMs = msSince(t0);
+  return st;
+}
+
+const Volume& CudaRenderer::volume() const { return *impl_->volume; }
+const VolumeGeometry& CudaRenderer::geometry() const { return impl_->geometry; }
+ValueRange CudaRenderer::valueRange() const { return impl_->range; }
+const CudaRendererOptions& CudaRenderer::options() const { return impl_->options; }
+const CudaDeviceInfo& CudaRenderer::deviceInfo() const { return impl_->device; }
+const CudaFrameTiming& CudaRenderer::lastTiming() const { return impl_->timing; }
+double CudaRenderer::uploadMs() const { return impl_->uploadMs; }
+double CudaRenderer::gradientBuildMs() const { return impl_->gradientMs; }
+
+double CudaRenderer::visibleBrickShare() const {
+  const auto& v = impl_->brickVisibleHost;
+  if (v.empty()) return 0.0;
+  std::size_t n = 0;
+  for (auto b : v) n += b;
+  return double(n) / double(v.size());
+}
+
+std::size_t CudaRenderer::deviceBytes() const {
+  const Impl& im = *impl_;
+  std::size_t b = im.voxels.bytes() + im.gradients.bytes() + im.brickRanges.bytes() + im.brickVisible.bytes() +
+                  im.image.bytes() + im.bakedPrefix.bytes();
+  if (im.volumeArray) b += im.volume->byteSize();
+  if (im.gradientArray) b += im.gradients.bytes();
+  for (const auto& t : im.tableCache) {
+    b += t->context.entries.bytes() + t->context.prefix.bytes() + t->faded.entries.bytes() + t->faded.prefix.bytes();
+    for (const auto& d : t->inside) b += d.entries.bytes() + d.prefix.bytes();
+  }
+  return b;
+}
+
+}  // namespace ll::render

@@ -1,0 +1,147 @@
+#pragma once
+// CudaRenderer: the ray caster on an NVIDIA GPU. Same API shape as CpuRenderer and the same
+// kernel (render/kernel/march.hpp: sampling, classification, Phong, compositing exist once); this
+// backend only uploads the data and launches one thread per pixel around it.
+//
+//   std::string why;
+//   if (!ll::render::cudaAvailable(&why)) { /* fall back to CpuRenderer; print why */ }
+//   ll::render::CudaRenderer r(vol);                 // uploads the volume, builds bricks on the GPU
+//   r.setTransferFunction(tf);                       // bakes on the host, uploads the tables
+//   ll::render::FrameStats st = r.render(cam, settings, img);   // st.ms: kernel time (CUDA events)
+//
+// This header is host-only C++ (no CUDA types): it compiles with g++ in builds without CUDA, where
+// cudaAvailable() returns false ("built without CUDA") and the constructor throws CudaError.
+//
+// Device data (owned by the renderer, uploaded once per volume / per TF):
+//   volume     linear memory, typed as stored (software trilinear: the same code as the CPU, so
+//              images agree with the CPU's), or a 3D texture with hardware trilinear filtering
+//              (CudaVolumeStorage::Texture: faster fetches, 9-bit filter weights, so not for parity)
+//   gradients  none (on the fly: 6 more trilinear fetches per shaded sample, default) or the
+//              precomputed int16 x 4 grid (GradientMode::Precomputed, as the CPU's)
+//   bricks     min-max ranges per brick (built on the GPU) + per-TF visibility flags
+//   tables     the step-corrected TF tables (and per-band tables for the lens), per exponent
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "core/image.hpp"
+#include "core/math.hpp"
+#include "core/volume.hpp"
+#include "lens/lens.hpp"
+#include "render/cpu/cpu_renderer.hpp"
+#include "render/kernel/frame.hpp"
+#include "render/kernel/labeled_sampler.hpp"
+#include "render/kernel/render_params.hpp"
+#include "transfer/baked_tf.hpp"
+#include "transfer/transfer_function.hpp"
+
+namespace ll::render {
+
+// A CUDA runtime failure (no device, out of memory, launch error). Not an InputError: the CLI
+// reports it and falls back to the CPU where it can.
+class CudaError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// True when this build has the CUDA backend and at least one device answers. Otherwise false
+// and *why (if given) says which: "built without CUDA (LAYERLENS_CUDA=OFF)", "no CUDA device:
+// CUDA driver version is insufficient for CUDA runtime version", "no CUDA device: 0 devices".
+bool cudaAvailable(std::string* why = nullptr);
+
+struct CudaDeviceInfo {
+  int device = 0;
+  std::string name;
+  int computeMajor = 0, computeMinor = 0;
+  int multiprocessors = 0;
+  std::size_t globalMemoryBytes = 0;
+  int l2CacheBytes = 0;
+  double memoryBandwidthGBs = 0.0;  // 2 * bus width * memory clock (theoretical peak)
+};
+// Fills `info` for `device`; false (and *why) when it cannot be queried.
+bool cudaDeviceInfo(int device, CudaDeviceInfo& info, std::string* why = nullptr);
+
+enum class CudaVolumeStorage : int { Linear = 0, Texture = 1 };
+const char* cudaVolumeStorageName(CudaVolumeStorage s);
+
+struct CudaRendererOptions {
+  int device = 0;
+  // On the fly by default on the GPU: the CT (14 MB int16) then stays in L2 with nothing else,
+  // while the precomputed grid (8 bytes per voxel, 4x the volume) would not fit; see docs/cuda.md.
+  GradientMode gradients = GradientMode::OnTheFly;
+  CudaVolumeStorage storage = CudaVolumeStorage::Linear;
+  int brickSize = 8;             // voxels per skipping brick edge (as the CPU's)
+  int blockW = 16, blockH = 8;   // threads per block: one per pixel (128: 4 warps, 2 rows of 8x8)
+  bool countSamples = true;      // per-warp sums of samples/skipped/shaded into FrameStats
+};
+
+// Where the time of the last frame went (ms). FrameStats::ms is kernelMs.
+struct CudaFrameTiming {
+  double kernelMs = 0.0;    // the ray-casting kernel alone, CUDA events around the launch
+  double tablesMs = 0.0;    // TF table upload, when the step or the TF changed (host clock)
+  double downloadMs = 0.0;  // image device -> host (and upscale when coarse), host clock
+  double totalMs = 0.0;     // the whole render() call, host clock
+};
+
+class CudaRenderer {
+ public:
+  // Picks options.device, uploads the volume and builds the brick ranges. Throws CudaError when
+  // there is no device (check cudaAvailable() first) or memory runs out.
+  explicit CudaRenderer(std::shared_ptr<const Volume> volume, const CudaRendererOptions& options = {});
+  ~CudaRenderer();
+  CudaRenderer(const CudaRenderer&) = delete;
+  CudaRenderer& operator=(const CudaRenderer&) = delete;
+
+  // Bakes the TF over the volume's value range (as CpuRenderer) and re-classifies the bricks on
+  // the device.
+  void setTransferFunction(const TransferFunction& tf);
+  const TransferFunction& transferFunction() const;
+  const BakedTf& bakedTf() const;
+
+  // Lenses (render/kernel/lens_classifier.hpp): each lens's TF is baked once here (and again
+  // when the TF changes); frames then use the LensClassifier. An empty set: the plain TF path.
+  void setLenses(const LensSet& lenses);
+  const LensSet& lenses() const;
+  // Label-aware sampling for layered volumes (render/kernel/labeled_sampler.hpp); count 0 turns
+  // it off. Integer volumes only (uint8, int16, uint16); other types ignore it.
+  void setLabelBands(const LabelBandsView& bands);
+
+  // Renders into `out` (resized to camera.width x camera.height), as CpuRenderer::render.
+  FrameStats render(const Camera& camera, const Mat4& worldFromModel, const RenderSettings& settings, Image& out,
+                    const RenderControl& control = {});
+  FrameStats render(const Camera& camera, const RenderSettings& settings, Image& out, const RenderControl& control = {}) {
+    return render(camera, Mat4::identity(), settings, out, control);
+  }
+
+  // --- viewer hook: frames straight into an OpenGL pixel buffer, no round trip to the host ---
+  // Registers the GL pixel-unpack buffer `glBuffer` (GLuint; at least width * height * 4 bytes,
+  // RGBA8, row 0 at the top as Image) with cudaGraphicsGLRegisterBuffer. Needs the GL context
+  // current on the calling thread and a CUDA device that drives that context. False + *why when
+  // the build has no GL headers or the registration fails.
+  bool attachGlPixelBuffer(unsigned int glBuffer, int width, int height, std::string* why = nullptr);
+  void detachGlPixelBuffer();
+  bool hasGlPixelBuffer() const;
+  // Renders into the attached buffer (camera.width x camera.height must match it; coarse frames
+  // are upscaled on the device). The viewer then uploads it to its texture with
+  // glTexSubImage2D from the bound PBO (a GPU-side copy).
+  FrameStats renderToGlPixelBuffer(const Camera& camera, const Mat4& worldFromModel, const RenderSettings& settings);
+
+  const Volume& volume() const;
+  const VolumeGeometry& geometry() const;
+  ValueRange valueRange() const;
+  const CudaRendererOptions& options() const;
+  const CudaDeviceInfo& deviceInfo() const;
+  const CudaFrameTiming& lastTiming() const;
+  double uploadMs() const;          // volume upload + brick build (constructor), host clock
+  double gradientBuildMs() const;   // precomputed gradients on the device (0 until needed)
+  double visibleBrickShare() const;
+  std::size_t deviceBytes() const;  // device memory this renderer holds
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ll::render

@@ -1,0 +1,5 @@
+ll_add_test(test_render SOURCES test_render_kernel.cpp test_render_cpu.cpp test_render_golden.cpp
+            LIBS ll::render_cpu ll::transfer ll::io)
+target_compile_definitions(test_render PRIVATE
+  LAYERLENS_RENDER_GOLDEN="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+  LAYERLENS_VTK_TF="${PROJECT_SOURCE_DIR}/../shared/baselines/vtk/tf")
