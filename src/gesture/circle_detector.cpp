@@ -5,134 +5,107 @@
 namespace ll::gesture {
 namespace {
 
-// Smallest-eigenvalue eigenvector of a symmetric 3x3 matrix (Jacobi rotations): the normal of
-// the best-fit plane through points with that covariance.
-Vec3 smallestEigenvector(double a[3][3]) {
-  double v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  for (int sweep = 0; sweep < 20; ++sweep) {
-    double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
-    if (off < 1e-18) break;
-    for (int pi = 0; pi < 2; ++pi)
-      for (int q = pi + 1; q < 3; ++q) {
-        if (std::fabs(a[pi][q]) < 1e-30) continue;
-        double theta = (a[q][q] - a[pi][pi]) / (2 * a[pi][q]);
-        double t = (theta >= 0 ? 1.0 : -1.0) / (std::fabs(theta) + std::sqrt(theta * theta + 1));
-        double c = 1 / std::sqrt(t * t + 1), s = t * c;
-        for (int k = 0; k < 3; ++k) {
-          double akp = a[k][pi], akq = a[k][q];
-          a[k][pi] = c * akp - s * akq;
-          a[k][q] = s * akp + c * akq;
-        }
-        for (int k = 0; k < 3; ++k) {
-          double apk = a[pi][k], aqk = a[q][k];
-          a[pi][k] = c * apk - s * aqk;
-          a[q][k] = s * apk + c * aqk;
-        }
-        for (int k = 0; k < 3; ++k) {
-          double vkp = v[k][pi], vkq = v[k][q];
-          v[k][pi] = c * vkp - s * vkq;
-          v[k][q] = s * vkp + c * vkq;
-        }
-      }
+// Solves the 3x3 system a x = b (Gaussian elimination, partial pivoting). False if singular.
+bool solve3(double a[3][3], double b[3], double x[3]) {
+  double m[3][4];
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) m[r][c] = a[r][c];
+    m[r][3] = b[r];
   }
-  int m = 0;
-  for (int i = 1; i < 3; ++i)
-    if (a[i][i] < a[m][m]) m = i;
-  return normalize(Vec3{v[0][m], v[1][m], v[2][m]});
+  for (int c = 0; c < 3; ++c) {
+    int piv = c;
+    for (int r = c + 1; r < 3; ++r)
+      if (std::fabs(m[r][c]) > std::fabs(m[piv][c])) piv = r;
+    if (std::fabs(m[piv][c]) < 1e-12) return false;
+    if (piv != c)
+      for (int k = 0; k < 4; ++k) std::swap(m[c][k], m[piv][k]);
+    for (int r = 0; r < 3; ++r) {
+      if (r == c) continue;
+      double f = m[r][c] / m[c][c];
+      for (int k = c; k < 4; ++k) m[r][k] -= f * m[c][k];
+    }
+  }
+  for (int r = 0; r < 3; ++r) x[r] = m[r][3] / m[r][r];
+  return true;
 }
 
 }  // namespace
 
 std::optional<Circle> CircleDetector::update(double t, Vec3 tip) {
   while (!path_.empty() && t - path_.front().t > p_.maxSeconds) path_.pop_front();
-  Sample s{t, tip, {}, {}, false};
-  if (!path_.empty()) {
-    const Sample& prev = path_.back();
-    double dt = t - prev.t;
-    Vec3 d = tip - prev.p;
-    double len = length(d);
-    if (dt > 0 && len / dt >= p_.minSpeed) {
-      s.vel = d / len;
-      s.valid = true;
-      // The turn is measured against the last valid direction, so slow steps are skipped.
-      const Sample* last = nullptr;
-      for (auto it = path_.rbegin(); it != path_.rend(); ++it)
-        if (it->valid) { last = &*it; break; }
-      if (last) {
-        Vec3 c = cross(last->vel, s.vel);
-        double ang = std::atan2(length(c), dot(last->vel, s.vel));
-        if (ang > p_.maxStepTurn) {
-          // A reversal: nothing before it belongs to the same loop.
-          path_.clear();
-        } else if (length(c) > 1e-12) {
-          s.turn = normalize(c) * ang;
-        }
-      }
-    } else if (!path_.empty()) {
-      s.vel = path_.back().vel;
-      s.valid = false;
-    }
-  }
-  path_.push_back(s);
-  // Walk back from the newest sample until the suffix has turned a full circle.
-  Vec3 sum{};
-  const double need = p_.minTurns * 2 * M_PI;
-  for (std::size_t i = path_.size(); i-- > 1;) {
-    sum = sum + path_[i].turn;
-    if (length(sum) >= need) {
-      // The turn at sample i is between i-1 and i, so the loop starts at i-1.
-      auto c = check(i - 1);
-      if (c) path_.erase(path_.begin(), path_.end() - 1);
+  if (!path_.empty() && !(t > path_.back().t)) return std::nullopt;  // repeated or out-of-order frame
+  path_.push_back({t, tip});
+  if (int(path_.size()) < p_.minSamples) return std::nullopt;
+  // Shortest stretch first: the circle is reported as soon as it is complete.
+  for (std::size_t first = path_.size() - std::size_t(p_.minSamples) + 1; first-- > 0;) {
+    if (t - path_[first].t < p_.minSeconds) continue;
+    if (auto c = fit(first)) {
+      path_.erase(path_.begin(), path_.end() - 1);
       return c;
     }
   }
   return std::nullopt;
 }
 
-std::optional<Circle> CircleDetector::check(std::size_t first) const {
-  const Sample& a = path_[first];
-  const Sample& b = path_.back();
-  double dur = b.t - a.t;
-  if (dur < p_.minSeconds || dur > p_.maxSeconds) return std::nullopt;
+std::optional<Circle> CircleDetector::fit(std::size_t first) const {
   std::size_t n = path_.size() - first;
   Vec3 c{};
-  Vec3 turn{};
   for (std::size_t i = first; i < path_.size(); ++i) c = c + path_[i].p;
-  for (std::size_t i = first + 1; i < path_.size(); ++i) turn = turn + path_[i].turn;
   c = c / double(n);
-  double cov[3][3] = {};
+  // Newell: twice the area vector of the (closed) polygon; normal to the best plane, and the
+  // path turns counter-clockwise about it.
+  Vec3 area{};
+  for (std::size_t i = first; i + 1 < path_.size(); ++i) area = area + cross(path_[i].p - c, path_[i + 1].p - c);
+  double al = length(area);
+  if (!(al > 1e-9)) return std::nullopt;
+  Vec3 normal = area / al;
+  Vec3 u = normalize(std::fabs(normal.x) < 0.9 ? cross(normal, Vec3{1, 0, 0}) : cross(normal, Vec3{0, 1, 0}));
+  Vec3 v = cross(normal, u);
+  // Kasa fit: x^2 + y^2 + D x + E y + F = 0 in the plane, least squares.
+  double a[3][3] = {}, b[3] = {}, sumZ2 = 0;
   for (std::size_t i = first; i < path_.size(); ++i) {
     Vec3 d = path_[i].p - c;
-    for (int r = 0; r < 3; ++r)
-      for (int k = 0; k < 3; ++k) cov[r][k] += d[r] * d[k];
+    double x = dot(d, u), y = dot(d, v), z = dot(d, normal);
+    sumZ2 += z * z;
+    double row[3] = {x, y, 1}, rhs = -(x * x + y * y);
+    for (int r = 0; r < 3; ++r) {
+      b[r] += row[r] * rhs;
+      for (int k = 0; k < 3; ++k) a[r][k] += row[r] * row[k];
+    }
   }
-  Vec3 normal = smallestEigenvector(cov);
-  if (dot(normal, turn) < 0) normal = -normal;  // the finger turns counter-clockwise about normal
-  double sumR = 0, sumR2 = 0, sumZ2 = 0;
+  double s[3];
+  if (!solve3(a, b, s)) return std::nullopt;
+  double cx = -s[0] / 2, cy = -s[1] / 2, r2 = cx * cx + cy * cy - s[2];
+  if (!(r2 > 0)) return std::nullopt;
+  double sumR = 0, sumR2 = 0, sweep = 0, prevAng = 0;
   for (std::size_t i = first; i < path_.size(); ++i) {
     Vec3 d = path_[i].p - c;
-    double z = dot(d, normal);
-    Vec3 inPlane = d - normal * z;
-    double r = length(inPlane);
+    double x = dot(d, u) - cx, y = dot(d, v) - cy;
+    double r = std::hypot(x, y), ang = std::atan2(y, x);
     sumR += r;
     sumR2 += r * r;
-    sumZ2 += z * z;
+    if (i > first) {
+      double da = ang - prevAng;
+      while (da > M_PI) da -= 2 * M_PI;
+      while (da < -M_PI) da += 2 * M_PI;
+      sweep += da;
+    }
+    prevAng = ang;
   }
   double meanR = sumR / double(n);
-  double varR = sumR2 / double(n) - meanR * meanR;
-  double spread = meanR > 0 ? std::sqrt(std::max(0.0, varR)) / meanR : 1e9;
-  double outOfPlane = meanR > 0 ? std::sqrt(sumZ2 / double(n)) / meanR : 1e9;
-  double gap = meanR > 0 ? length(b.p - a.p) / meanR : 1e9;
-  if (meanR < p_.minRadius || meanR > p_.maxRadius || spread > p_.maxRadiusSpread || outOfPlane > p_.maxOutOfPlane ||
-      gap > p_.maxGap)
-    return std::nullopt;
+  if (meanR < p_.minRadius || meanR > p_.maxRadius) return std::nullopt;
+  double spread = std::sqrt(std::max(0.0, sumR2 / double(n) - meanR * meanR)) / meanR;
+  if (spread > p_.maxRadiusSpread) return std::nullopt;
+  if (std::sqrt(sumZ2 / double(n)) > p_.maxOutOfPlane * meanR) return std::nullopt;
+  if (std::fabs(sweep) < p_.minTurns * 2 * M_PI) return std::nullopt;
+  if (sweep < 0) normal = -normal;  // keep "counter-clockwise about normal"
   Circle out;
-  out.t0 = a.t;
-  out.t1 = b.t;
-  out.center = c;
+  out.t0 = path_[first].t;
+  out.t1 = path_.back().t;
+  out.center = c + u * cx + v * cy;
   out.normal = normal;
   out.radius = meanR;
-  out.turns = length(turn) / (2 * M_PI);
+  out.turns = std::fabs(sweep) / (2 * M_PI);
   // The user looks at the screen along -z: a loop counter-clockwise about +z looks
   // counter-clockwise to them. For a horizontal loop (normal near +-y) they look down along -y.
   Vec3 towardsViewer = std::fabs(normal.z) >= 0.35 ? Vec3{0, 0, 1} : Vec3{0, 1, 0};

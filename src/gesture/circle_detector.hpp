@@ -2,14 +2,13 @@
 // Circle detection on one fingertip's path (the 2.x service's circle gesture is gone from
 // current trackers, so we detect circles ourselves).
 //
-// Method: the tangent of a closed loop turns by 360 degrees, wherever its centre is. For every
-// step we store the turning angle between consecutive velocity vectors times the unit turning
-// axis (their cross product); the net turning of a path suffix is the length of the sum of
-// these vectors. This is exact for planar curves, and it cancels for wobble (back-and-forth
-// turning alternates sign) and stays near zero for straight swipes. When the newest suffix has
-// turned >= minTurns * 360 degrees within [minSeconds, maxSeconds], the candidate must also look
-// like a circle: fitted radius within [minRadius, maxRadius] mm, radius spread (std/mean) below
-// maxRadiusSpread, little depth out of the fitted plane, and it must close (end near its start).
+// Method: for the newest sample and every older start within maxSeconds (shortest first), fit a
+// circle to that stretch of the path: the plane from Newell's area vector (its direction also
+// gives the sense of turning), the centre and radius by the algebraic (Kasa) least-squares fit
+// in that plane. The stretch is a circle when the tip swept >= minTurns * 360 degrees about the
+// fitted centre (angles unwrapped step by step, so back-and-forth wobble cancels and a straight
+// swipe sweeps almost nothing), the radius is within [minRadius, maxRadius] mm, the distances to
+// the centre vary little (std/mean <= maxRadiusSpread) and the path stays near the plane.
 #include <deque>
 #include <optional>
 
@@ -19,13 +18,11 @@ namespace ll::gesture {
 
 struct CircleParams {
   double minTurns = 1.0;
-  double minSeconds = 0.12, maxSeconds = 1.5;
+  double minSeconds = 0.15, maxSeconds = 1.0;
   double minRadius = 8, maxRadius = 120;  // mm
-  double maxRadiusSpread = 0.45;          // std/mean of the distances to the fitted centre
+  double maxRadiusSpread = 0.3;           // std/mean of the distances to the fitted centre
   double maxOutOfPlane = 0.5;             // rms distance from the fitted plane / radius
-  double maxGap = 1.2;                    // |end - start| / radius
-  double minSpeed = 40;                   // mm/s: slower steps carry no direction (jitter)
-  double maxStepTurn = 2.1;               // rad: a sharper turn is a reversal, the path restarts
+  int minSamples = 8;
 };
 
 struct Circle {
@@ -51,11 +48,8 @@ class CircleDetector {
   struct Sample {
     double t;
     Vec3 p;
-    Vec3 turn;   // turning angle * unit axis, from the previous step to this one
-    Vec3 vel;    // last valid velocity direction (unit) at this sample
-    bool valid;  // vel is defined
   };
-  std::optional<Circle> check(std::size_t first) const;
+  std::optional<Circle> fit(std::size_t first) const;
   CircleParams p_;
   std::deque<Sample> path_;
 };

@@ -35,7 +35,7 @@ std::vector<CircleLabel> referenceCircles(const Recording& rec, const CircleMatc
   }
   std::vector<CircleLabel> out;
   for (auto& [id, c] : byId) {
-    bool ok = c.progress >= m.minProgress && c.radius >= m.minRadius;
+    bool ok = c.progress >= m.minProgress && c.radius >= m.minRadius && c.t0 >= m.minFirstReportSeconds;
     if (ok == counted) out.push_back(c);
   }
   return out;
@@ -47,28 +47,45 @@ bool overlaps(const CircleLabel& a, const CircleLabel& b, double slack) {
   return a.fingerId == b.fingerId && a.handId == b.handId && a.t0 <= b.t1 + slack && b.t0 <= a.t1 + slack;
 }
 
-double jitter(const std::vector<std::pair<double, Vec3>>& s) {
+struct LensSample {
+  double t;
+  Vec3 lens, raw, tip;
+};
+
+// Raw tip speed (mm/s) at each sample, central difference over +-2 samples.
+std::vector<bool> holding(const std::vector<LensSample>& s, double holdSpeed) {
+  std::vector<bool> out(s.size(), false);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    std::size_t a = i >= 2 ? i - 2 : 0, b = std::min(s.size() - 1, i + 2);
+    double dt = s[b].t - s[a].t;
+    out[i] = dt > 0 && length(s[b].tip - s[a].tip) / dt < holdSpeed;
+  }
+  return out;
+}
+
+double jitter(const std::vector<LensSample>& s, const std::vector<bool>& use, bool raw) {
   // Residual from the centred moving average over +-50 ms: tremor and tracking noise, not the
   // intended motion of the finger.
-  if (s.size() < 3) return 0;
   double sum = 0;
   int n = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
+    if (!use[i]) continue;
     Vec3 avg{};
     int k = 0;
     for (std::size_t j = 0; j < s.size(); ++j)
-      if (std::fabs(s[j].first - s[i].first) <= 0.05) { avg = avg + s[j].second; ++k; }
+      if (std::fabs(s[j].t - s[i].t) <= 0.05) { avg = avg + (raw ? s[j].raw : s[j].lens); ++k; }
     avg = avg / double(k);
-    Vec3 d = s[i].second - avg;
+    Vec3 d = (raw ? s[i].raw : s[i].lens) - avg;
     sum += d.x * d.x + d.y * d.y;
     ++n;
   }
-  return std::sqrt(sum / n);
+  return n > 0 ? std::sqrt(sum / n) : 0.0;
 }
 
 }  // namespace
 
-RecordingEval evaluateRecording(const Recording& rec, const RecognizerParams& p, const CircleMatchParams& m) {
+RecordingEval evaluateRecording(const Recording& rec, const RecognizerParams& p, const CircleMatchParams& m,
+                                double holdSpeed) {
   RecordingEval ev;
   ev.name = rec.source;
   ev.frames = int(rec.frames.size());
@@ -79,7 +96,7 @@ RecordingEval evaluateRecording(const Recording& rec, const RecognizerParams& p,
   Recognizer r(p);
   std::map<int, CircleDetector> detectors;  // one per pointable id (hand and finger)
   std::set<int> hands;
-  std::vector<std::pair<double, Vec3>> lensSeries, rawSeries;
+  std::vector<LensSample> lensSeries;
   std::vector<GestureEvent> events;
   double lx = 0.5, ly = 0.5;  // lens state: events are only sent on change, so hold the last
   const ScreenMapping& screen = p.screen;
@@ -126,8 +143,7 @@ RecordingEval evaluateRecording(const Recording& rec, const RecognizerParams& p,
     if (pointing && lh) {
       if (const Finger* idx = lh->finger(FingerType::Index)) {
         auto raw = screen.map(idx->tipPosition, &f);
-        rawSeries.push_back({t, Vec3{raw.x * 512, raw.y * 512, 0}});
-        lensSeries.push_back({t, Vec3{lx * 512, ly * 512, 0}});
+        lensSeries.push_back({t, Vec3{lx * 512, ly * 512, 0}, Vec3{raw.x * 512, raw.y * 512, 0}, idx->tipPosition});
       }
     }
     if (pointing && engaged && mh) ++ev.bothHandsFrames;
@@ -139,10 +155,12 @@ RecordingEval evaluateRecording(const Recording& rec, const RecognizerParams& p,
     if (e.type == EventType::Layer) ++ev.layerEvents;
   }
   ev.lensFrames = int(lensSeries.size());
-  ev.lensJitterPx = jitter(lensSeries);
-  ev.rawJitterPx = jitter(rawSeries);
+  auto hold = holding(lensSeries, holdSpeed);
+  ev.holdFrames = int(std::count(hold.begin(), hold.end(), true));
+  ev.lensJitterPx = jitter(lensSeries, hold, false);
+  ev.rawJitterPx = jitter(lensSeries, hold, true);
   ev.references = referenceCircles(rec, m, true);
-  auto dontCare = referenceCircles(rec, m, false);
+  auto dontCare = referenceCircles(rec, m, false);  // below the thresholds, or begun before the file
   std::vector<bool> refHit(ev.references.size(), false);
   for (const auto& d : ev.detections) {
     bool tp = false;

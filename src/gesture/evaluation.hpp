@@ -18,6 +18,10 @@ struct CircleMatchParams {
   double minProgress = 1.0;  // reference circles: the service's progress (turns) ...
   double minRadius = 10;     // ... and radius (mm) to count
   double slackSeconds = 0.1; // intervals overlap when they come within this of each other
+  // The service reports a circle first when ~0.75 turn is already drawn (its minimum arc), so a
+  // circle first reported this early began before the recording did: its path is not in the
+  // file, and it is not counted (neither found nor missed; detections on it are ignored).
+  double minFirstReportSeconds = 0.35;
 };
 
 struct CircleLabel {
@@ -40,15 +44,17 @@ struct RecordingEval {
   int truePositives = 0, falsePositives = 0, matchedReferences = 0;
   int layerEvents = 0;
   // Lens steadiness at 512x512: RMS distance (px) of the lens centre from its own 0.1 s moving
-  // average, over the frames where the lens hand points; raw = the same mapping without filter.
-  int lensFrames = 0;
+  // average, over the frames where the lens hand points and holds (raw tip slower than
+  // holdSpeed mm/s); raw = the same mapping without the filter.
+  int lensFrames = 0, holdFrames = 0;
   double lensJitterPx = 0, rawJitterPx = 0;
   // Frames where the model hand was engaged and the lens hand pointed at the same time.
   int bothHandsFrames = 0;
   int modelAndLensFrames = 0;  // ... and in which both a Model and a Lens event were emitted
 };
 
-RecordingEval evaluateRecording(const Recording& rec, const RecognizerParams& p, const CircleMatchParams& m = {});
+RecordingEval evaluateRecording(const Recording& rec, const RecognizerParams& p, const CircleMatchParams& m = {},
+                                double holdSpeed = 100);
 
 // Reference circles of a recording (all of them; `counted` selects those passing `m`).
 std::vector<CircleLabel> referenceCircles(const Recording& rec, const CircleMatchParams& m, bool counted);

@@ -1,6 +1,8 @@
 #pragma once
 // Small synthetic volumes and helpers for the renderer tests.
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <memory>
 #include <random>

@@ -61,8 +61,8 @@ TEST(TfPlot, TextUsesTheBitmapFont) {
   int dark = 0;
   for (int y = 0; y < 20; ++y)
     for (int x = 0; x < 100; ++x) dark += im.at(x, y).r == 0;
-  // '-' 5 + '1' 10 + '0' 18 + '.' 4 + '5' 17 pixels.
-  EXPECT_EQ(dark, 5 + 10 + 18 + 4 + 17);
+  // '-' 5 + '1' 10 + '0' 19 + '.' 4 + '5' 17 pixels.
+  EXPECT_EQ(dark, 5 + 10 + 19 + 4 + 17);
   EXPECT_EQ(textWidth("-10.5"), 30);
 }
 

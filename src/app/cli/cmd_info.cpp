@@ -24,7 +24,6 @@ struct InfoArgs {
   double memCapGiB = 0;
 };
 
-nlohmann::json vec(const Vec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
 
 // Round to 6 significant decimals in JSON so float32 header noise does not show as 0.95703119999.
 double tidy(double v) {

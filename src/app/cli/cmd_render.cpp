@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <string>
 
+#include "app/cli/cli_lens_options.hpp"
 #include "app/cli/cli_render_options.hpp"
 #include "app/cli/commands.hpp"
 #include "core/error.hpp"
@@ -15,6 +16,7 @@ namespace {
 
 struct RenderArgs {
   RenderCliOptions r;
+  LensCliOptions lens;  // issue 5
   std::string output;
   int frames = 1;
   bool stats = false;
@@ -35,6 +37,7 @@ int runRender(const RenderArgs& a, const Context& ctx) {
   if (out.extension() != ".png" && out.extension() != ".PNG")
     throw InputError(a.output, "-o", "expected a .png output file");
   RenderSetup s = makeRenderSetup(a.r, ctx.threads);
+  applyLensOptions(a.lens, s);
   Image img;
   for (int i = 0; i < a.frames; ++i) {
     render::ViewSpec v = s.view;
@@ -57,6 +60,7 @@ void addRenderCommand(CLI::App& app, Context& ctx) {
   auto args = std::make_shared<RenderArgs>();
   auto* sub = app.add_subcommand("render", "Direct volume rendering of a CT or MRI volume to PNG");
   addRenderOptions(*sub, args->r);
+  addLensOptions(*sub, args->lens);
   sub->add_option("-o,--output", args->output, "Output PNG (a turntable writes OUT_0000.png, ...)")->required();
   sub->add_option("--frames", args->frames, "Turntable frames (360/N degrees apart)")->capture_default_str();
   sub->add_flag("--stats", args->stats, "Print frame statistics even with --quiet");

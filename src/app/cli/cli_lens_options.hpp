@@ -1,0 +1,46 @@
+#pragma once
+// Lens options of `layerlens render` (and `layerlens figures`): issue 5, docs/lens.md.
+//   --lens X,Y,R[,SOFT]   a circular lens centred at pixel (X, Y), radius R px, soft border px
+//                         (repeatable, up to 4; --layer alone puts one lens in the centre)
+//   --layer NAME|INDEX    the band each lens shows (repeatable: i-th for the i-th lens, the last
+//                         one for the rest)
+//   --lens-mode MODE      select|cutaway|xray (repeatable like --layer)
+//   --lens-shape SHAPE    circle|rect (a rounded square of half width R)
+//   --lens-depth A,B      ROI depth range, mm from the volume centre along the view (- = nearer)
+//   --lens-boost F, --lens-xray F, --context-fade F
+//   --sampling auto|trilinear|labels   label-aware sampling of layered volumes (auto: on for a
+//                         disjoint TF such as mri-layers)
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "app/cli/cli_render_options.hpp"
+#include "lens/lens.hpp"
+#include "render/kernel/labeled_sampler.hpp"
+#include "render/kernel/render_params.hpp"
+#include "transfer/transfer_function.hpp"
+
+namespace ll::cli {
+
+struct LensCliOptions {
+  std::vector<std::string> lenses, layers, modes;
+  std::string shape = "circle";
+  std::string depth;
+  float boost = 1.f, xray = 0.15f, fade = 1.f;
+  std::string sampling = "auto";
+};
+
+void addLensOptions(CLI::App& sub, LensCliOptions& o);
+
+// The lens set for a camera (throws ll::InputError naming the option). focalDepth: view depth
+// of the volume centre (--lens-depth is relative to it).
+LensSet makeLensSet(const LensCliOptions& o, const TransferFunction& tf, int width, int height, double focalDepth);
+
+// Label intervals for --sampling (count 0: plain trilinear).
+render::LabelBandsView labelBandsFor(const std::string& sampling, const TransferFunction& tf);
+
+// Parses everything and sets lenses and sampling on s.renderer.
+void applyLensOptions(const LensCliOptions& o, RenderSetup& s);
+
+}  // namespace ll::cli

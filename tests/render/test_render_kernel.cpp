@@ -1,0 +1,163 @@
+// The kernel on analytic cases: compositing, cameras, skipping queries.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "phantoms.hpp"
+#include "render/cpu/step_tables.hpp"
+#include "render/kernel/camera_setup.hpp"
+#include "render/kernel/classifier.hpp"
+#include "render/kernel/march.hpp"
+#include "render/kernel/sampler.hpp"
+#include "transfer/baked_tf.hpp"
+
+namespace ll::render {
+namespace {
+
+// An orthographic camera looking down -z at the box [0,n-1]^2, image covering it exactly.
+Camera topOrtho(int n, int px) {
+  Camera c;
+  c.projection = Projection::Orthographic;
+  c.position = Vec3f{0.5f * float(n - 1), 0.5f * float(n - 1), float(n) + 10.f};
+  c.forward = {0, 0, -1};
+  c.up = {0, 1, 0};
+  c.right = {1, 0, 0};
+  c.orthoHalfHeight = 0.5f * float(n - 1);
+  c.width = c.height = px;
+  return c;
+}
+
+TEST(RenderKernel, ConstantVolumeCompositesAnalytically) {
+  // Constant value and TF: n samples of opacity a' = 1 - (1 - A)^(step/unit) composite to
+  // 1 - (1 - a')^n, and the colour to (1 - (1 - a')^n) * C.
+  const int n = 16;
+  auto vol = test::constantVolume(n, 100);
+  TransferFunction tf = test::oneBand(0, 0, 255, 255, 1.f, 0.5f, 0.25f, 0.1f);
+  BakedTf baked(tf, 0.f, 255.f);
+  RenderSettings s;
+  s.shading = false;
+  s.jitter = false;
+  s.stepVoxels = 0.4f;  // 15 / 0.4 = 37.5: 38 samples, no sample on the exit face
+  s.earlyTermination = 1.f;
+  s.background = Rgbaf{0, 0, 0, 0};
+  VolumeGeometry g{Mat4::identity(), n, n, n};
+  FrameParams f = makeFrameParams(topOrtho(n, 8), Mat4::identity(), g, s, 255.f, 1.f);
+  EXPECT_FLOAT_EQ(f.opacityExponent, 0.4f);
+  StepTables st(baked.view(), f.opacityExponent);
+  TfClassifier cls{st.view(), st.range(), nullptr};
+  TrilinearSampler<std::uint8_t> sampler{vol->dataAs<std::uint8_t>(), GridShape{n, n, n}, 1.f, 0.f, {}};
+  SkipGridView noGrid;
+  RayResult r;
+  Rgbaf c = renderPixel(f, sampler, cls, noGrid, 3, 4, &r);
+  ASSERT_EQ(r.samples, 38u);
+  const double a1 = 1.0 - std::pow(1.0 - 0.1, 0.4);
+  const double expect = 1.0 - std::pow(1.0 - a1, 38.0);
+  EXPECT_NEAR(c.a, expect, 1e-5);
+  EXPECT_NEAR(c.r, expect * 1.0, 1e-5);
+  EXPECT_NEAR(c.g, expect * 0.5, 1e-5);
+  EXPECT_NEAR(c.b, expect * 0.25, 1e-5);
+  // Opacity unit of 2 voxels: half the exponent.
+  s.opacityUnitVoxels = 2.f;
+  EXPECT_FLOAT_EQ(makeFrameParams(topOrtho(n, 8), Mat4::identity(), g, s, 255.f, 1.f).opacityExponent, 0.2f);
+}
+
+TEST(RenderKernel, EarlyTerminationStopsAtThreshold) {
+  const int n = 16;
+  auto vol = test::constantVolume(n, 100);
+  BakedTf baked(test::oneBand(0, 0, 255, 255, 1, 1, 1, 0.5f), 0.f, 255.f);
+  RenderSettings s;
+  s.shading = false;
+  s.jitter = false;
+  s.stepVoxels = 0.4f;
+  VolumeGeometry g{Mat4::identity(), n, n, n};
+  FrameParams f = makeFrameParams(topOrtho(n, 8), Mat4::identity(), g, s, 255.f, 1.f);
+  StepTables st(baked.view(), f.opacityExponent);
+  TfClassifier cls{st.view(), st.range(), nullptr};
+  TrilinearSampler<std::uint8_t> sampler{vol->dataAs<std::uint8_t>(), GridShape{n, n, n}, 1.f, 0.f, {}};
+  RayResult r;
+  renderPixel(f, sampler, cls, SkipGridView{}, 1, 1, &r);
+  // a' = 1 - 0.5^0.4 = 0.2421; 1 - 0.7579^k >= 0.99 first at k = 17.
+  EXPECT_EQ(r.samples, 17u);
+  EXPECT_GE(r.color.a, 0.99f);
+}
+
+TEST(RenderKernel, OpacityRangeQueryIsConservative) {
+  BakedTf baked(test::oneBand(100, 110, 120, 130, 1, 1, 1, 1), 0.f, 255.f, BakeOptions{256});
+  auto prefix = opacityPrefix(baked.view().entries, 256);
+  OpacityRangeView q{prefix.data(), 256, 0.f, 255.f};
+  EXPECT_FALSE(q.any(0.f, 99.f));
+  EXPECT_FALSE(q.any(131.f, 255.f));
+  EXPECT_TRUE(q.any(0.f, 100.5f));  // table interpolation between 100 and 101 is non-zero
+  EXPECT_TRUE(q.any(115.f, 115.f));
+  EXPECT_TRUE(q.any(129.5f, 200.f));
+  EXPECT_TRUE(q.any(-50.f, 400.f));
+}
+
+TEST(RenderKernel, NamedViewConventions) {
+  VolumeGeometry g{Mat4::scale({1, 1, 2}), 11, 21, 11};  // centre (5, 10, 10) mm
+  ViewSpec v;
+  v.view = NamedView::Anterior;
+  Camera c = makeViewCamera(v, g);
+  // In front of the face (+y, anterior), looking posteriorly, up superior, image right = patient left.
+  EXPECT_GT(c.position.y, 10.f);
+  EXPECT_NEAR(c.position.x, 5.f, 1e-4);
+  EXPECT_NEAR(c.forward.y, -1.f, 1e-6);
+  EXPECT_NEAR(c.up.z, 1.f, 1e-6);
+  EXPECT_NEAR(c.right.x, -1.f, 1e-6);
+  // The framing is VTK's ResetCamera: d = r / sin(15 deg), r = half the box diagonal.
+  double r = 0.5 * std::sqrt(10.0 * 10 + 20 * 20 + 20 * 20);
+  EXPECT_NEAR(c.position.y - 10.0, r / std::sin(15.0 * 3.14159265358979 / 180.0), 1e-3);
+  v.view = NamedView::Left;
+  c = makeViewCamera(v, g);
+  EXPECT_LT(c.position.x, 5.f);
+  EXPECT_NEAR(c.forward.x, 1.f, 1e-6);
+  v.view = NamedView::Superior;
+  c = makeViewCamera(v, g);
+  EXPECT_GT(c.position.z, 10.f);
+  EXPECT_NEAR(c.up.y, 1.f, 1e-6);
+  // Azimuth +90 from anterior: right-hand rule about superior takes the camera to the left (-x).
+  v.view = NamedView::Anterior;
+  v.azimuthDeg = 90;
+  c = makeViewCamera(v, g);
+  EXPECT_NEAR(c.forward.x, 1.f, 1e-6);
+  // Elevation +30: the camera moves up and looks down.
+  v.azimuthDeg = 0;
+  v.elevationDeg = 30;
+  c = makeViewCamera(v, g);
+  EXPECT_NEAR(c.forward.z, -0.5f, 1e-5);
+  EXPECT_GT(c.up.y, 0.f);
+}
+
+TEST(RenderKernel, JitterIsDeterministicAndUniform) {
+  double sum = 0;
+  for (std::uint32_t y = 0; y < 64; ++y)
+    for (std::uint32_t x = 0; x < 64; ++x) {
+      float j = pixelJitter(x, y);
+      ASSERT_GE(j, 0.f);
+      ASSERT_LT(j, 1.f);
+      ASSERT_EQ(j, pixelJitter(x, y));
+      sum += j;
+    }
+  EXPECT_NEAR(sum / 4096.0, 0.5, 0.02);
+}
+
+TEST(RenderKernel, TrilinearIsExactOnLinearData) {
+  Volume v(Dims{4, 5, 6}, VoxelType::Int16);
+  auto* d = v.dataAs<std::int16_t>();
+  for (int k = 0; k < 6; ++k)
+    for (int j = 0; j < 5; ++j)
+      for (int i = 0; i < 4; ++i) d[v.index(i, j, k)] = std::int16_t(3 * i - 2 * j + 5 * k);
+  TrilinearSampler<std::int16_t> s{d, GridShape{4, 5, 6}, 2.f, -7.f, {}};
+  s.modelGradFromVoxelGrad.m[0][0] = s.modelGradFromVoxelGrad.m[1][1] = s.modelGradFromVoxelGrad.m[2][2] = 1.f;
+  Vec3f p{1.25f, 2.5f, 3.75f};
+  EXPECT_NEAR(s.sample(p), 2.f * (3 * 1.25f - 2 * 2.5f + 5 * 3.75f) - 7.f, 1e-4);
+  Vec3f g = s.gradient(p);
+  EXPECT_NEAR(g.x, 6.f, 1e-4);
+  EXPECT_NEAR(g.y, -4.f, 1e-4);
+  EXPECT_NEAR(g.z, 10.f, 1e-4);
+  // Out-of-box positions clamp to the border instead of reading outside.
+  EXPECT_NEAR(s.sample(Vec3f{-3.f, 0.f, 0.f}), -7.f, 1e-4);
+}
+
+}  // namespace
+}  // namespace ll::render
