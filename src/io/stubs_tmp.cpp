@@ -2,5 +2,4 @@
 #include "io/formats.hpp"
 namespace ll::io::detail {
 Volume readDicom(const std::filesystem::path& p, const ReadOptions&) { throw UnsupportedError(p.string(), "format", "DICOM not yet"); }
-Volume readInv3(const std::filesystem::path& p, const ReadOptions&) { throw UnsupportedError(p.string(), "format", "inv3 not yet"); }
 }

@@ -11,10 +11,25 @@ int BakedTf::autoSize(float lo, float hi) {
   return int(std::clamp(std::ceil(double(hi) - double(lo)) + 1.0, 256.0, 4096.0));
 }
 
+int BakedTf::autoSize(const TransferFunction& tf, float lo, float hi) {
+  int n = autoSize(lo, hi);
+  // Linear interpolation of smoothstep over a ramp of width w with entry spacing h errs by at
+  // most max|g''| h^2 / 8 = 6 h^2 / (8 w^2), times the band's opacity; keep it under 5e-4.
+  double h = (double(hi) - double(lo)) / double(n - 1);
+  for (const auto& b : tf.bands) {
+    const Trapezoid& t = b.shape;
+    if (t.opacity <= 0.f || t.ramp != RampShape::Smooth) continue;
+    for (double w : {double(t.b1) - double(t.b0), double(t.b3) - double(t.b2)})
+      if (w > 0) h = std::min(h, w * std::sqrt(8.0 * 5e-4 / (6.0 * double(t.opacity))));
+  }
+  double want = std::ceil((double(hi) - double(lo)) / h) + 1.0;
+  return int(std::clamp(want, double(n), 16384.0));
+}
+
 BakedTf::BakedTf(const TransferFunction& tf, float lo, float hi, const BakeOptions& o) : tf_(tf), lo_(lo), hi_(hi) {
   LL_CHECK(tf.units == TfUnits::Data);
   if (!(hi_ > lo_)) hi_ = lo_ + 1.f;
-  size_ = o.size > 0 ? o.size : autoSize(lo_, hi_);
+  size_ = o.size > 0 ? o.size : autoSize(tf, lo_, hi_);
   LL_CHECK_LE(2, size_);
   std::vector<Trapezoid> shapes = tf.shapes();
   const int k = int(shapes.size());

@@ -73,7 +73,9 @@ Rgba8 to8(float r, float g, float b) {
 
 std::string fmtTick(double v, double step) {
   char buf[32];
-  int decimals = step >= 1 ? 0 : int(std::ceil(-std::log10(step) - 1e-9));
+  int decimals = 0;  // as many as the step needs to be exact (0.25 -> 2)
+  while (decimals < 6 && std::fabs(std::round(step * std::pow(10.0, decimals)) - step * std::pow(10.0, decimals)) > 1e-6)
+    ++decimals;
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   std::string s = buf;
   if (s == "-0") s = "0";
@@ -192,7 +194,7 @@ Image plotTransferFunction(const TransferFunction& tf, const Histogram* hist, co
     std::string s = fmtTick(k / 4.0, 0.25);
     drawText(im, x1 + 7, int(std::lround(y)) - 3, s, ink);
   }
-  drawText(im, x1 - textWidth("OPACITY") + 40, y0 - 10, "OPACITY", ink);
+  drawText(im, o.width - textWidth("OPACITY") - 2, y0 - 20, "OPACITY", ink);
   drawText(im, 4, y0 + 2, "LOG", Rgba8{120, 120, 120, 255});
   drawText(im, 4, y0 + 12, "COUNT", Rgba8{120, 120, 120, 255});
   std::string units = tf.units == TfUnits::Data ? "VALUE" : (tf.units == TfUnits::Fraction ? "FRACTION" : "PERCENTILE");

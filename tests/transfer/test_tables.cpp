@@ -34,7 +34,9 @@ TEST(BakedTf, SizeChosenFromTheRange) {
   EXPECT_EQ(BakedTf(tf, 0, 255).size(), 256);      // uint8: one entry per value
   EXPECT_EQ(BakedTf(tf, 0, 10).size(), 256);       // at least 256
   EXPECT_EQ(BakedTf(tf, -1024, 3071).size(), 4096);
-  EXPECT_EQ(BakedTf(tf, -32768, 32767).size(), 4096);  // at most 4096
+  EXPECT_EQ(BakedTf::autoSize(-32768, 32767), 4096);  // at most 4096 from the range alone
+  // ... but grown for the 40 HU muscle ramp: 1e-3 accuracy needs about 2.7 HU spacing.
+  EXPECT_EQ(BakedTf(tf, -32768, 32767).size(), 16384);
   BakeOptions o;
   o.size = 1000;
   EXPECT_EQ(BakedTf(tf, 0, 1, o).size(), 1000);

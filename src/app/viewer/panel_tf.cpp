@@ -53,7 +53,6 @@ void drawTransferFunctionPanel(GuiState& s) {
     }
   }
   // Dragging state survives frames: which band and corner the mouse holds.
-  static_assert(sizeof(int) == 4);
   ImGuiStorage* st = ImGui::GetStateStorage();
   const ImGuiID dragBandId = ImGui::GetID("drag_band"), dragCornerId = ImGui::GetID("drag_corner");
   int dragBand = st->GetInt(dragBandId, -1), dragCorner = st->GetInt(dragCornerId, -1);
@@ -167,13 +166,13 @@ void drawTransferFunctionPanel(GuiState& s) {
   }
 
   // --- presets, save, load
-  const auto presets = listTfPresets();
   ImGui::SetNextItemWidth(160);
   if (ImGui::BeginCombo("preset", s.presetName.empty() ? "(choose)" : s.presetName.c_str())) {
+    const auto presets = listTfPresets();  // only while the list is open: it reads folders
     for (const auto& p : presets) {
       if (ImGui::Selectable(p.c_str(), p == s.presetName)) {
         std::string err;
-        if (loadTfInto(p, s.edit.tf, err)) {
+        if (loadTfInto(p, *s.scene->volume, s.edit.tf, err)) {
           s.presetName = p;
           s.bandVisible.assign(s.edit.tf.bands.size(), 1);
           s.editBand = 0;
@@ -197,7 +196,7 @@ void drawTransferFunctionPanel(GuiState& s) {
   ImGui::SameLine();
   if (ImGui::Button("load JSON")) {
     std::string err;
-    if (loadTfInto(s.tfPath, s.edit.tf, err)) {
+    if (loadTfInto(s.tfPath, *s.scene->volume, s.edit.tf, err)) {
       s.bandVisible.assign(s.edit.tf.bands.size(), 1);
       s.editBand = 0;
       s.touchTf();

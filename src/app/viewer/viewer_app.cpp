@@ -16,7 +16,7 @@
 #include <thread>
 
 #include "app/viewer/core/hand_source.hpp"
-#include "app/viewer/core/placeholder_renderer.hpp"
+#include "app/viewer/core/cpu_frame_renderer.hpp"
 #include "app/viewer/core/render_worker.hpp"
 #include "app/viewer/core/view_pose.hpp"
 #include "app/viewer/gl_image_quad.hpp"
@@ -24,6 +24,7 @@
 #include "app/viewer/panels.hpp"
 #include "app/viewer/screenshot.hpp"
 #include "core/error.hpp"
+#include "lens/lens_tf.hpp"
 
 namespace ll::app {
 namespace {
@@ -97,7 +98,8 @@ class Viewer {
     }
     gui_.edit.selectedBand = initialLayer(o.layer);
     gui_.showUi = !o.hideUi;
-    worker_ = std::make_unique<RenderWorker>(std::make_unique<PlaceholderRenderer>(scene_.volume));
+    worker_ = std::make_unique<RenderWorker>(
+        std::make_unique<CpuFrameRenderer>(scene_.volume, o.threads, scene_.labelSampling));
     gui_.stats.renderer = worker_->rendererName();
     if (!o.replay.empty()) {
       replay_.emplace(o.replay, o.replaySpeed, o.replayLoop);
@@ -188,12 +190,9 @@ class Viewer {
   };
 
   int initialLayer(const std::string& spec) const {
-    if (spec.empty()) return 0;
-    int j = scene_.tf.bandIndex(spec);
+    if (spec.empty()) return scene_.initialLayer;
+    int j = findBand(scene_.tf, spec);
     if (j >= 0) return j;
-    char* end = nullptr;
-    long k = std::strtol(spec.c_str(), &end, 10);
-    if (end && *end == 0 && k >= 0 && k < long(scene_.tf.bands.size())) return int(k);
     throw InputError("command line", "--layer", "expected a band name or index of the transfer function, got '" +
                                                     spec + "'");
   }
@@ -203,10 +202,7 @@ class Viewer {
     snap.generation = ++generation_;
     snap.camera = anteriorCamera(centre_, radius_, renderW_, renderH_, pose_.zoom, gui_.edit.camera.projection);
     snap.worldFromModel = worldFromModel(pose_, centre_);
-    // Hidden bands: zero opacity in the snapshot's copy (the renderer needs no notion of it).
     snap.bandVisible = gui_.bandVisible;
-    for (std::size_t j = 0; j < snap.tf.bands.size() && j < gui_.bandVisible.size(); ++j)
-      if (!gui_.bandVisible[j]) snap.tf.bands[j].shape.opacity = 0.f;
     snap.selectedBand = std::clamp(gui_.edit.selectedBand, 0, std::max(0, int(snap.tf.bands.size()) - 1));
     gui_.edit.camera = snap.camera;
     worker_->submit(std::move(snap));

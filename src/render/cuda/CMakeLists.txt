@@ -40,10 +40,11 @@ if(NOT _ll_cuda_mode MATCHES "^(OFF|FALSE|NO|0)$")
 endif()
 
 if(_ll_cuda_on)
-  # sm_80 (A100) as SASS only, sm_90 (H100) as SASS + PTX (the PTX JITs on newer GPUs). Two
-  # architectures keep the CI compile short; override with -DCMAKE_CUDA_ARCHITECTURES=...
+  # sm_90 (H100) as SASS + PTX (the PTX JITs on newer GPUs: Blackwell). One architecture keeps
+  # the CI compile short (the kernel is instantiated per voxel type x sampler x classifier);
+  # for an A100 add 80-real: -DCMAKE_CUDA_ARCHITECTURES="80-real;90".
   if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
-    set(CMAKE_CUDA_ARCHITECTURES "80-real;90" CACHE STRING "CUDA architectures for the CUDA backend")
+    set(CMAKE_CUDA_ARCHITECTURES "90" CACHE STRING "CUDA architectures for the CUDA backend")
   endif()
   enable_language(CUDA)
   # CMake 3.25 knows nvcc's -std flags only up to C++17; nvcc >= 12 takes -std=c++20.

@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "lens/lens_tf.hpp"
 #include "render/cuda/cuda_kernels.cuh"
 #include "render/cuda/cuda_renderer_impl.cuh"
 
@@ -35,11 +34,23 @@ constexpr float textureToStored() {
   else return 1.f;
 }
 
+// dispatchVoxelType over the types the device holds (int32 volumes are uploaded as float32: exact
+// up to 2^24, and one kernel family fewer to compile).
+template <class F>
+void dispatchDeviceType(VoxelType t, F&& f) {
+  switch (t) {
+    case VoxelType::UInt8: f(std::uint8_t{}); return;
+    case VoxelType::Int16: f(std::int16_t{}); return;
+    case VoxelType::UInt16: f(std::uint16_t{}); return;
+    case VoxelType::Int32:
+    case VoxelType::Float32: break;
+  }
+  f(float{});
+}
+
 }  // namespace
 
-void cuda::DeviceTable::upload(const StepTables& st, cudaStream_t s) {
-  TfTableView v = st.view();
-  OpacityRangeView r = st.range();
+void cuda::DeviceTable::upload(const TfTableView& v, const OpacityRangeView& r, cudaStream_t s) {
   entries.upload(v.entries, std::size_t(v.size), s);
   prefix.upload(r.prefix, std::size_t(v.size) + 1, s);
   view = v;
@@ -51,6 +62,15 @@ void cuda::DeviceTable::upload(const StepTables& st, cudaStream_t s) {
   view.bandPreint = nullptr;
   range = r;
   range.prefix = prefix.get();
+}
+
+void cuda::DeviceLensTable::upload(const ClassTable& host, std::size_t brickCount, cudaStream_t s) {
+  table.upload(host.table, host.range, s);
+  view = ClassTable{table.view, table.range, nullptr};
+  if (host.bricks) {
+    bricks.upload(host.bricks, brickCount, s);
+    view.bricks = bricks.get();
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -131,26 +151,28 @@ cudaTextureObject_t makeTexture(cudaArray_t& array, const cudaChannelFormatDesc&
 }  // namespace
 
 void CudaRenderer::Impl::uploadVolume() {
-  voxels.upload(static_cast<const unsigned char*>(volume->data()), volume->byteSize(), stream);
-  if (options.storage != CudaVolumeStorage::Texture) return;
   const int nx = geometry.nx, ny = geometry.ny, nz = geometry.nz;
-  dispatchVoxelType(volume->type(), [&](auto tag) {
+  std::vector<float> asFloat;
+  const void* src = volume->data();
+  deviceType = volume->type();
+  if (deviceType == VoxelType::Int32) {
+    asFloat.resize(std::size_t(volume->voxelCount()));
+    const auto* v = static_cast<const std::int32_t*>(volume->data());
+    for (std::size_t i = 0; i < asFloat.size(); ++i) asFloat[i] = float(v[i]);
+    src = asFloat.data();
+    deviceType = VoxelType::Float32;
+  }
+  const std::size_t bytes = std::size_t(volume->voxelCount()) * voxelSize(deviceType);
+  voxels.upload(static_cast<const unsigned char*>(src), bytes, stream);
+  check(cudaStreamSynchronize(stream), "volume upload");  // asFloat dies at the end of this scope
+  if (options.storage != CudaVolumeStorage::Texture) return;
+  dispatchDeviceType(deviceType, [&](auto tag) {
     using T = decltype(tag);
-    if constexpr (std::is_same_v<T, std::int32_t>) {
-      // 32-bit integers cannot be filtered by the hardware: a float copy is.
-      std::vector<float> f(std::size_t(volume->voxelCount()));
-      const auto* src = static_cast<const std::int32_t*>(volume->data());
-      for (std::size_t i = 0; i < f.size(); ++i) f[i] = float(src[i]);
-      volumeTex = makeTexture(volumeArray, cudaCreateChannelDesc<float>(), f.data(), std::size_t(nx) * sizeof(float),
-                              nx, ny, nz, cudaMemcpyHostToDevice, cudaReadModeElementType);
-      texToStored = 1.f;
-    } else {
-      const cudaTextureReadMode mode =
-          std::is_same_v<T, float> ? cudaReadModeElementType : cudaReadModeNormalizedFloat;
-      volumeTex = makeTexture(volumeArray, cudaCreateChannelDesc<T>(), volume->data(), std::size_t(nx) * sizeof(T), nx,
-                              ny, nz, cudaMemcpyHostToDevice, mode);
-      texToStored = textureToStored<T>();
-    }
+    // Hardware filtering of 8/16-bit integers returns normalized floats; floats as they are.
+    const cudaTextureReadMode mode = std::is_same_v<T, float> ? cudaReadModeElementType : cudaReadModeNormalizedFloat;
+    volumeTex = makeTexture(volumeArray, cudaCreateChannelDesc<T>(), voxels.get(), std::size_t(nx) * sizeof(T), nx, ny,
+                            nz, cudaMemcpyDeviceToDevice, mode);
+    texToStored = textureToStored<T>();
   });
 }
 
@@ -163,13 +185,18 @@ void CudaRenderer::Impl::buildBricks() {
   const int n = bx * by * bz;
   brickRanges.resize(std::size_t(n));
   brickVisible.resize(std::size_t(n));
-  dispatchVoxelType(volume->type(), [&](auto tag) {
+  dispatchDeviceType(deviceType, [&](auto tag) {
     using T = decltype(tag);
     cuda::brickRangeKernel<T><<<blocksFor(n, 128), 128, 0, stream>>>(
         reinterpret_cast<const T*>(voxels.get()), nx, ny, nz, B, bx, by, bz, volume->slope(), volume->intercept(),
         brickRanges.get());
   });
   check(cudaGetLastError(), "brickRangeKernel");
+  // The host copy feeds LensTables (per-lens brick flags are classified on the host, as the CPU's).
+  brickRangesHost.resize(std::size_t(n));
+  check(cudaMemcpyAsync(brickRangesHost.data(), brickRanges.get(), std::size_t(n) * sizeof(BrickRange),
+                        cudaMemcpyDeviceToHost, stream),
+        "cudaMemcpy (brick ranges)");
 }
 
 void CudaRenderer::Impl::classifyBricks() {
@@ -199,7 +226,7 @@ void CudaRenderer::Impl::buildGradients() {
   cuda::DeviceArray<unsigned long long> maxBits(1);
   check(cudaMemsetAsync(maxBits.get(), 0, sizeof(unsigned long long), stream), "cudaMemset");
   const int grid = std::min(blocksFor(volume->voxelCount(), 256), 4 * 1024);
-  dispatchVoxelType(volume->type(), [&](auto tag) {
+  dispatchDeviceType(deviceType, [&](auto tag) {
     using T = decltype(tag);
     const T* d = reinterpret_cast<const T*>(voxels.get());
     cuda::gradientMaxKernel<T><<<grid, 256, 0, stream>>>(d, nx, ny, nz, G, slope, maxBits.get());
@@ -224,16 +251,10 @@ void CudaRenderer::Impl::buildGradients() {
   gradientMs = msSince(t0);
 }
 
-void CudaRenderer::Impl::rebakeLenses() {
-  tableCache.clear();
-  lensBaked.clear();
-  fadedBaked = BakedTf();
-  if (!haveTf || lenses.empty()) return;
-  const TransferFunction& tf = baked.source();
-  const float lo = float(range.min), hi = float(range.max);
-  for (int l = 0; l < lenses.count && l < kMaxLenses; ++l)
-    lensBaked.emplace_back(lensTransferFunction(tf, lenses.lenses[l]), lo, hi);
-  if (lenses.contextFade != 1.f) fadedBaked = BakedTf(fadedTransferFunction(tf, lenses.contextFade), lo, hi);
+void CudaRenderer::Impl::invalidateLenses() {
+  lensTables.invalidate();
+  for (auto& d : lensDevice) d.exponent = -1.f;
+  fadedDevice.exponent = -1.f;
 }
 
 const cuda::TableSet& CudaRenderer::Impl::tablesFor(float exponent) {
@@ -242,14 +263,45 @@ const cuda::TableSet& CudaRenderer::Impl::tablesFor(float exponent) {
   if (tableCache.size() >= 4) tableCache.erase(tableCache.begin());
   auto t = std::make_unique<cuda::TableSet>();
   t->exponent = exponent;
-  t->context.upload(StepTables(baked.view(), exponent), stream);
-  t->lensCount = int(lensBaked.size());
-  for (int l = 0; l < t->lensCount; ++l) t->inside[l].upload(StepTables(lensBaked[std::size_t(l)].view(), exponent), stream);
-  t->hasFaded = !lensBaked.empty() && lenses.contextFade != 1.f;
-  if (t->hasFaded) t->faded.upload(StepTables(fadedBaked.view(), exponent), stream);
+  t->host = StepTables(baked.view(), exponent);
+  t->device.upload(t->host, stream);
   check(cudaStreamSynchronize(stream), "table upload");
   tableCache.push_back(std::move(t));
   return *tableCache.back();
+}
+
+LensClassifier CudaRenderer::Impl::lensClassifier(const cuda::TableSet& ts, const Camera& camera) {
+  const float e = ts.exponent;
+  lensTables.prepare(lenses, baked, e, ts.host, brickVisibleHost, brickRangesHost);
+  const LensClassifier h = lensTables.classifier(lenses, ts.host, brickVisibleHost, camera);
+  LensClassifier d = h;
+  const std::size_t nb = brickRangesHost.size();
+  if (lenses.contextFade != 1.f) {
+    cuda::DeviceLensTable& f = fadedDevice;
+    if (f.exponent != e || f.fade != lenses.contextFade) {
+      f.upload(h.context, nb, stream);
+      f.exponent = e;
+      f.fade = lenses.contextFade;
+    }
+    d.context = f.view;
+  } else {
+    d.context = ClassTable{ts.device.view, ts.device.range, brickVisible.get()};
+  }
+  for (int l = 0; l < h.lenses.count; ++l) {
+    const Lens& L = h.lenses.lenses[l];
+    cuda::DeviceLensTable& t = lensDevice[l];
+    if (t.exponent != e || t.band != L.band || t.mode != L.mode || t.boost != L.boost || t.xray != L.xray) {
+      t.upload(h.inside[l], nb, stream);
+      t.exponent = e;
+      t.band = L.band;
+      t.mode = L.mode;
+      t.boost = L.boost;
+      t.xray = L.xray;
+    }
+    d.inside[l] = t.view;
+  }
+  check(cudaStreamSynchronize(stream), "lens table upload");
+  return d;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -261,6 +313,7 @@ struct LaunchCtx {
   SkipGridView grid;
   uchar4* target;
   cuda::Counters* counters;
+  const LensClassifier* lens;  // null: the plain TF classifier
 };
 
 template <class Sampler, class Classifier>
@@ -274,24 +327,15 @@ void launchKernel(const LaunchCtx& c, const Sampler& s, const Classifier& k) {
   check(cudaEventRecord(c.im.evStop, c.im.stream), "cudaEventRecord");
 }
 
-// Classifier choice: the plain TF, or the lens classifier built from the same kind of tables.
+// Classifier choice: the plain TF, or the lens classifier (built by lensClassifier()).
 template <class Sampler>
 void launchWithClassifier(const LaunchCtx& c, const cuda::TableSet& ts, const Sampler& s) {
-  if (ts.lensCount == 0) {
-    TfClassifier k{ts.context.view, ts.context.range, c.im.brickVisible.get()};
+  if (c.lens == nullptr) {
+    TfClassifier k{ts.device.view, ts.device.range, c.im.brickVisible.get()};
     launchKernel(c, s, k);
-    return;
+  } else {
+    launchKernel(c, s, *c.lens);
   }
-  LensClassifier k;
-  const cuda::DeviceTable& ctx = ts.hasFaded ? ts.faded : ts.context;
-  // Brick flags exist for the unfaded context; fading keeps zero opacities zero, so they stay
-  // valid for the faded table too.
-  k.context = ClassTable{ctx.view, ctx.range, c.im.brickVisible.get()};
-  for (int l = 0; l < ts.lensCount; ++l) k.inside[l] = ClassTable{ts.inside[l].view, ts.inside[l].range, nullptr};
-  k.lenses = c.im.lenses;
-  k.lenses.count = ts.lensCount;
-  k.viewForward = c.f.camera.forward;
-  launchKernel(c, s, k);
 }
 
 template <class T>
@@ -341,6 +385,9 @@ void launchTyped(const LaunchCtx& c, const cuda::TableSet& ts, bool precomputed)
 FrameStats CudaRenderer::Impl::launch(const FrameParams& frame, uchar4* target) {
   auto t0 = std::chrono::steady_clock::now();
   const cuda::TableSet& ts = tablesFor(frame.opacityExponent);
+  LensClassifier lens;
+  const bool useLens = !lenses.empty();
+  if (useLens) lens = lensClassifier(ts, frame.camera);
   timing.tablesMs = msSince(t0);
   const bool precomputed = options.gradients == GradientMode::Precomputed && frame.shading;
   if (precomputed && gradients.empty()) buildGradients();
@@ -349,8 +396,8 @@ FrameStats CudaRenderer::Impl::launch(const FrameParams& frame, uchar4* target) 
   LaunchCtx c{*this, frame,
               SkipGridView{brickRanges.get(), brickVisible.get(), bx, by, bz, options.brickSize,
                            1.f / float(options.brickSize)},
-              target, ctr};
-  dispatchVoxelType(volume->type(), [&](auto tag) { launchTyped<decltype(tag)>(c, ts, precomputed); });
+              target, ctr, useLens ? &lens : nullptr};
+  dispatchDeviceType(deviceType, [&](auto tag) { launchTyped<decltype(tag)>(c, ts, precomputed); });
   check(cudaEventSynchronize(evStop), "rayCastKernel");
   float ms = 0.f;
   check(cudaEventElapsedTime(&ms, evStart, evStop), "cudaEventElapsedTime");
@@ -389,7 +436,7 @@ void CudaRenderer::setTransferFunction(const TransferFunction& tf) {
   im.haveTf = true;
   im.tableCache.clear();
   im.classifyBricks();
-  im.rebakeLenses();
+  im.invalidateLenses();
 }
 
 const TransferFunction& CudaRenderer::transferFunction() const { return impl_->baked.source(); }
@@ -398,7 +445,6 @@ const BakedTf& CudaRenderer::bakedTf() const { return impl_->baked; }
 void CudaRenderer::setLenses(const LensSet& lenses) {
   impl_->lenses = lenses;
   if (impl_->lenses.count > kMaxLenses) impl_->lenses.count = kMaxLenses;
-  impl_->rebakeLenses();
 }
 const LensSet& CudaRenderer::lenses() const { return impl_->lenses; }
 void CudaRenderer::setLabelBands(const LabelBandsView& bands) { impl_->labelBands = bands; }
@@ -459,12 +505,10 @@ std::size_t CudaRenderer::deviceBytes() const {
   const Impl& im = *impl_;
   std::size_t b = im.voxels.bytes() + im.gradients.bytes() + im.brickRanges.bytes() + im.brickVisible.bytes() +
                   im.image.bytes() + im.bakedPrefix.bytes();
-  if (im.volumeArray) b += im.volume->byteSize();
+  if (im.volumeArray) b += im.voxels.bytes();
   if (im.gradientArray) b += im.gradients.bytes();
-  for (const auto& t : im.tableCache) {
-    b += t->context.entries.bytes() + t->context.prefix.bytes() + t->faded.entries.bytes() + t->faded.prefix.bytes();
-    for (const auto& d : t->inside) b += d.entries.bytes() + d.prefix.bytes();
-  }
+  for (const auto& t : im.tableCache) b += t->device.entries.bytes() + t->device.prefix.bytes();
+  for (const auto& d : im.lensDevice) b += d.table.entries.bytes() + d.table.prefix.bytes() + d.bricks.bytes();
   return b;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "lens/lens.hpp"
+#include "render/cpu/lens_tables.hpp"
 #include "render/cpu/step_tables.hpp"
 #include "render/cuda/cuda_renderer.hpp"
 #include "render/cuda/cuda_support.cuh"
@@ -28,17 +29,27 @@ struct DeviceTable {
   DeviceArray<std::int32_t> prefix;
   TfTableView view;        // device pointers; no per-band or pre-integrated tables
   OpacityRangeView range;  // device pointers
-  void upload(const StepTables& st, cudaStream_t s);
+  void upload(const StepTables& st, cudaStream_t s) { upload(st.view(), st.range(), s); }
+  void upload(const TfTableView& v, const OpacityRangeView& r, cudaStream_t s);
 };
 
-// The tables of one opacity exponent: the context table and, with lenses, one per lens.
+// The context tables of one opacity exponent (host copy for the lens tables, device copy).
 struct TableSet {
   float exponent = -1.f;
-  DeviceTable context;        // the plain TF (no lens, or outside every lens with fade 1)
-  DeviceTable faded;          // the faded context (lenses with contextFade != 1)
-  DeviceTable inside[kMaxLenses];
-  bool hasFaded = false;
-  int lensCount = 0;
+  StepTables host;
+  DeviceTable device;
+};
+
+// One lens's tables on the device, uploaded from the host LensTables (the CPU's own lens code)
+// when its key (band, mode, factors, step) changes; moving or resizing a lens uploads nothing.
+struct DeviceLensTable {
+  int band = -1;
+  LensMode mode = LensMode::Select;
+  float boost = 0.f, xray = 0.f, fade = 1.f, exponent = -1.f;
+  DeviceTable table;
+  DeviceArray<std::uint8_t> bricks;
+  ClassTable view;  // device pointers
+  void upload(const ClassTable& host, std::size_t brickCount, cudaStream_t s);
 };
 
 struct Counters {
@@ -58,6 +69,7 @@ struct CudaRenderer::Impl {
 
   // Volume: linear (always; the brick and gradient builds read it) and optionally a texture.
   cuda::DeviceArray<unsigned char> voxels;
+  VoxelType deviceType = VoxelType::UInt8;  // as stored, except int32 -> float32 (fewer kernels)
   cudaArray_t volumeArray = nullptr;
   cudaTextureObject_t volumeTex = 0;
   float texToStored = 1.f;  // normalized-float texture reads back stored / max(T)
@@ -81,9 +93,11 @@ struct CudaRenderer::Impl {
   BakedTf baked;
   bool haveTf = false;
   LensSet lenses;
-  std::vector<BakedTf> lensBaked;  // per lens: lensTransferFunction(tf, lens)
-  BakedTf fadedBaked;              // fadedTransferFunction(tf, contextFade) when fade != 1
-  LabelBandsView labelBands;       // count 0: plain trilinear
+  LensTables lensTables;                 // host side, shared with the CPU backend
+  std::vector<BrickRange> brickRangesHost;
+  cuda::DeviceLensTable lensDevice[kMaxLenses];
+  cuda::DeviceLensTable fadedDevice;     // the faded context (contextFade != 1)
+  LabelBandsView labelBands;             // count 0: plain trilinear
   std::vector<std::unique_ptr<cuda::TableSet>> tableCache;  // a few exponents (coarse/fine alternate)
 
   // Frame buffers.
@@ -104,7 +118,9 @@ struct CudaRenderer::Impl {
   void buildBricks();
   void classifyBricks();
   void buildGradients();
-  void rebakeLenses();
+  void invalidateLenses();
+  // The lens classifier with device pointers for this frame (uploads changed lens tables).
+  LensClassifier lensClassifier(const cuda::TableSet& ts, const Camera& camera);
   const cuda::TableSet& tablesFor(float exponent);
   // Renders one frame into `target` (device, renderWidth x renderHeight RGBA8). Times the kernel
   // with CUDA events; fills stats (not ms/width/height).

@@ -6,6 +6,7 @@
 
 #include "core/image.hpp"
 #include "core/math.hpp"
+#include "lens/lens.hpp"
 #include "render/kernel/render_params.hpp"
 #include "transfer/transfer_function.hpp"
 
@@ -21,7 +22,7 @@ struct ProgressiveOptions {
   float quality = 1.f;  // resolution scale of the sharpest pass (1, 0.5, 0.25)
 };
 
-enum class LensMode : int { Select = 0, Cutaway = 1, Xray = 2 };
+using LensMode = ll::LensMode;  // select | cutaway | xray (lens/lens.hpp)
 
 // A lens in the view's normalized screen coordinates: x, y in [0, 1] from the top-left of the
 // render view; radius and soft border as fractions of the view's height.

@@ -1,7 +1,12 @@
 #include "app/viewer/core/scene.hpp"
 
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 #include "core/error.hpp"
 #include "io/volume_io.hpp"
+#include "transfer/auto_tf.hpp"
+#include "transfer/tf_io.hpp"
 
 namespace ll::app {
 
@@ -11,15 +16,27 @@ bool isLayeredFolder(const std::filesystem::path& dir) {
 
 namespace {
 
-// Until the transfer module's automatic TF exists: one soft band over the upper part of the range.
-TransferFunction fallbackTf(const Volume& v) {
+// The TF preset a `layerlens mri` folder asks for (layers.json "tf_preset"), "mri-layers" if none.
+std::string layeredPreset(const std::filesystem::path& dir) {
+  const auto j = dir / "layers.json";
+  if (!std::filesystem::exists(j)) return "mri-layers";
+  std::ifstream in(j);
+  nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
+  if (doc.is_discarded() || !doc.is_object())
+    throw InputError(j.string(), "", "expected a JSON object (the layers sidecar of `layerlens mri`)");
+  if (doc.contains("tf_preset")) {
+    if (!doc["tf_preset"].is_string()) throw InputError(j.string(), "tf_preset", "expected a string");
+    return doc["tf_preset"].get<std::string>();
+  }
+  return "mri-layers";
+}
+
+// Hounsfield units: air near -1000 and bone well above 1000.
+bool looksLikeCt(const Volume& v) {
+  auto it = v.meta().find("modality");
+  if (it != v.meta().end() && it->second == "CT") return true;
   ValueRange r = v.valueRange();
-  float lo = float(r.min), span = float(r.max - r.min);
-  TransferFunction tf;
-  tf.name = "fallback";
-  tf.bands.push_back({"tissue", Trapezoid{lo + 0.3f * span, lo + 0.4f * span, lo + span, lo + span, 0.9f, 0.8f, 0.7f,
-                                          0.5f}});
-  return tf;
+  return r.min <= -900 && r.min >= -3100 && r.max >= 1000;
 }
 
 }  // namespace
@@ -35,10 +52,25 @@ Scene loadScene(const std::filesystem::path& path, const std::string& tfSpec) {
   }
   auto vol = std::make_shared<Volume>(io::readVolume(volumePath));
   s.histogram = vol->histogram(256);
+  if (!tfSpec.empty()) {
+    s.tf = loadTransferFunction(tfSpec);
+    s.tfOrigin = tfSpec;
+  } else if (s.layered) {
+    std::string preset = layeredPreset(path);
+    s.tf = loadTransferFunction(preset);
+    s.tfOrigin = "preset " + preset + " (layers.json)";
+  } else if (looksLikeCt(*vol)) {
+    s.tf = loadTransferFunction("ct-head");
+    s.tfOrigin = "preset ct-head (CT in HU)";
+  } else {
+    s.tf = autoTransferFunction(*vol);
+    s.tfOrigin = "automatic (histogram)";
+  }
+  s.tf = resolveUnits(s.tf, *vol);
+  validateTransferFunction(s.tf, s.tfOrigin);
+  s.labelSampling = s.layered || s.tf.mode == TfMode::Disjoint;
+  s.initialLayer = s.tf.bands.empty() ? 0 : int(s.tf.bands.size()) - 1;
   s.volume = vol;
-  (void)tfSpec;
-  s.tf = fallbackTf(*vol);
-  s.tfOrigin = "fallback";
   return s;
 }
 

@@ -17,10 +17,13 @@ struct Scene {
   Histogram histogram;        // over the volume's value range, for the TF editor
   std::filesystem::path source;
   bool layered = false;       // a `layerlens mri` folder
+  bool labelSampling = false; // label-aware sampling (layered volumes: disjoint bands)
+  int initialLayer = 0;       // band shown in the lens at start (the innermost)
   std::string tfOrigin;       // where tf came from ("preset ct-head", "layers.json", "automatic")
 };
 
-// tfSpec: a preset name or a JSON path; empty: the folder's layers.json, else automatic.
+// tfSpec: a preset name or a JSON path. Empty: a layered folder's layers.json names its preset
+// (mri-layers); a CT in Hounsfield units gets ct-head; anything else autoTransferFunction().
 // Throws ll::InputError on unreadable input.
 Scene loadScene(const std::filesystem::path& path, const std::string& tfSpec);
 

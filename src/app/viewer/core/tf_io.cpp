@@ -2,20 +2,39 @@
 
 #include <exception>
 
+#include "transfer/tf_io.hpp"
+
 namespace ll::app {
 
-std::vector<std::string> listTfPresets() { return {}; }
+std::vector<std::string> listTfPresets() {
+  std::vector<std::string> names;
+  try {
+    for (const auto& p : listPresets()) names.push_back(p.name);
+  } catch (const std::exception&) {
+    // No preset folder readable: the editor simply offers none.
+  }
+  return names;
+}
 
-bool loadTfInto(const std::string& spec, TransferFunction& tf, std::string& error) {
-  (void)tf;
-  error = "cannot load '" + spec + "': transfer-function JSON not available yet";
-  return false;
+bool loadTfInto(const std::string& spec, const Volume& volume, TransferFunction& tf, std::string& error) {
+  try {
+    tf = resolveUnits(loadTransferFunction(spec), volume);
+    return true;
+  } catch (const std::exception& e) {
+    error = e.what();
+    return false;
+  }
 }
 
 bool saveTf(const TransferFunction& tf, const std::string& path, std::string& error) {
-  (void)tf;
-  error = "cannot save '" + path + "': transfer-function JSON not available yet";
-  return false;
+  try {
+    validateTransferFunction(tf, path);
+    saveTransferFunction(tf, path);
+    return true;
+  } catch (const std::exception& e) {
+    error = e.what();
+    return false;
+  }
 }
 
 }  // namespace ll::app

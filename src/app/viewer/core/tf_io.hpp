@@ -4,13 +4,14 @@
 #include <string>
 #include <vector>
 
+#include "core/volume.hpp"
 #include "transfer/transfer_function.hpp"
 
 namespace ll::app {
 
 std::vector<std::string> listTfPresets();
-// spec: preset name or JSON path.
-bool loadTfInto(const std::string& spec, TransferFunction& tf, std::string& error);
+// spec: preset name or JSON path; the result is in the volume's data units.
+bool loadTfInto(const std::string& spec, const Volume& volume, TransferFunction& tf, std::string& error);
 bool saveTf(const TransferFunction& tf, const std::string& path, std::string& error);
 
 }  // namespace ll::app

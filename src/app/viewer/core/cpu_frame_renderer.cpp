@@ -1,0 +1,74 @@
+#include "app/viewer/core/cpu_frame_renderer.hpp"
+
+#include <algorithm>
+
+#include "lens/lens_tf.hpp"
+
+namespace ll::app {
+
+CpuFrameRenderer::CpuFrameRenderer(std::shared_ptr<const Volume> volume, int threads, bool labelSampling)
+    : volume_(std::move(volume)), threads_(threads), labelSampling_(labelSampling) {}
+
+std::string CpuFrameRenderer::name() const {
+  return renderer_ ? std::string("CPU ray caster (") + render::simdLevelName(renderer_->simdLevel()) + ", " +
+                         std::to_string(renderer_->threads()) + " threads)"
+                   : std::string("CPU ray caster");
+}
+
+LensSet CpuFrameRenderer::lensSetFor(const RenderSnapshot& snap) {
+  LensSet set;
+  const float w = float(snap.camera.width), h = float(snap.camera.height);
+  const int nb = int(snap.tf.bands.size());
+  for (const LensSpec& l : snap.lenses) {
+    if (!l.enabled || nb == 0) continue;
+    Lens L;
+    L.cx = l.cx * w;
+    L.cy = l.cy * h;
+    L.radius = l.radius * h;
+    L.soft = std::min(l.soft * h, L.radius);
+    L.band = std::clamp(snap.selectedBand, 0, nb - 1);
+    L.mode = l.mode;
+    set.add(L);
+  }
+  return set;
+}
+
+bool CpuFrameRenderer::render(const RenderSnapshot& snap, int divisor, float stepScale,
+                              const std::atomic<bool>& cancel, Image& out, FrameStats& stats) {
+  if (!renderer_) {
+    render::CpuRendererOptions o;
+    o.threads = threads_;
+    renderer_ = std::make_unique<render::CpuRenderer>(volume_, o);
+  }
+  if (snap.tfGeneration != tfGeneration_ || snap.bandVisible != bandVisible_) {
+    // Hidden layers: zero opacity in the renderer's copy; the labels still know every band.
+    TransferFunction tf = snap.tf;
+    for (std::size_t j = 0; j < tf.bands.size() && j < snap.bandVisible.size(); ++j)
+      if (!snap.bandVisible[j]) tf.bands[j].shape.opacity = 0.f;
+    renderer_->setTransferFunction(tf);
+    bandVisible_ = snap.bandVisible;
+    if (labelSampling_) {
+      render::LabelBandsView v;
+      LabelIntervals li = labelIntervalsFrom(snap.tf);
+      for (int j = 0; j < li.count && j < render::LabelBandsView::kMax; ++j) {
+        v.lo[j] = li.lo[j];
+        v.hi[j] = li.hi[j];
+        v.count = j + 1;
+      }
+      renderer_->setLabelBands(v);
+    }
+    tfGeneration_ = snap.tfGeneration;
+  }
+  renderer_->setLenses(lensSetFor(snap));
+  render::RenderSettings s = snap.settings;
+  s.downsample = std::max(1, divisor);
+  s.stepScale = stepScale;
+  render::RenderControl control;
+  control.cancel = &cancel;
+  render::FrameStats st = renderer_->render(snap.camera, snap.worldFromModel, s, out, control);
+  stats.ms = st.ms;
+  stats.samples = st.samples;
+  return !st.cancelled && !cancel.load();
+}
+
+}  // namespace ll::app

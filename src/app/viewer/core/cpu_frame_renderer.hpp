@@ -1,0 +1,32 @@
+#pragma once
+// The render thread's adapter to render::CpuRenderer: re-bakes the TF only when the snapshot's
+// tfGeneration changes, turns the snapshot's normalized lenses into pixel lenses, and maps the
+// pass ladder onto the renderer's progressive settings (downsample, stepScale) and cancellation.
+#include <memory>
+
+#include "app/viewer/core/frame_renderer.hpp"
+#include "render/cpu/cpu_renderer.hpp"
+
+namespace ll::app {
+
+class CpuFrameRenderer : public FrameRenderer {
+ public:
+  // labelSampling: label-aware sampling of a layered volume (by the TF's disjoint bands).
+  CpuFrameRenderer(std::shared_ptr<const Volume> volume, int threads, bool labelSampling);
+  bool render(const RenderSnapshot& snap, int divisor, float stepScale, const std::atomic<bool>& cancel, Image& out,
+              FrameStats& stats) override;
+  std::string name() const override;
+
+  // The lens set the renderer gets for a snapshot (exposed for tests).
+  static LensSet lensSetFor(const RenderSnapshot& snap);
+
+ private:
+  std::shared_ptr<const Volume> volume_;
+  int threads_;
+  bool labelSampling_;
+  std::unique_ptr<render::CpuRenderer> renderer_;  // created on the render thread
+  std::uint64_t tfGeneration_ = ~std::uint64_t(0);
+  std::vector<std::uint8_t> bandVisible_;
+};
+
+}  // namespace ll::app
