@@ -21,7 +21,7 @@ struct CircleParams {
   double minSeconds = 0.15, maxSeconds = 1.0;
   double minRadius = 8, maxRadius = 120;  // mm
   double maxRadiusSpread = 0.3;           // std/mean of the distances to the fitted centre
-  double maxOutOfPlane = 0.5;             // rms distance from the fitted plane / radius
+  double maxOutOfPlane = 0.2;             // rms distance from the fitted plane / radius
   int minSamples = 8;
 };
 

@@ -47,6 +47,28 @@ bool overlaps(const CircleLabel& a, const CircleLabel& b, double slack) {
   return a.fingerId == b.fingerId && a.handId == b.handId && a.t0 <= b.t1 + slack && b.t0 <= a.t1 + slack;
 }
 
+struct MatchCount {
+  int tp = 0, fp = 0, ignored = 0, hit = 0;
+};
+
+MatchCount match(const std::vector<CircleLabel>& dets, const std::vector<CircleLabel>& refs,
+                 const std::vector<CircleLabel>& dontCare, double slack) {
+  MatchCount m;
+  std::vector<bool> refHit(refs.size(), false);
+  for (const auto& d : dets) {
+    bool tp = false;
+    for (std::size_t i = 0; i < refs.size(); ++i)
+      if (overlaps(d, refs[i], slack)) { tp = true; refHit[i] = true; }
+    if (tp) { ++m.tp; continue; }
+    bool ignored = false;
+    for (const auto& c : dontCare) ignored |= overlaps(d, c, slack);
+    if (ignored) ++m.ignored;
+    else ++m.fp;
+  }
+  m.hit = int(std::count(refHit.begin(), refHit.end(), true));
+  return m;
+}
+
 struct LensSample {
   double t;
   Vec3 lens, raw, tip;
@@ -59,6 +81,24 @@ std::vector<bool> holding(const std::vector<LensSample>& s, double holdSpeed) {
     std::size_t a = i >= 2 ? i - 2 : 0, b = std::min(s.size() - 1, i + 2);
     double dt = s[b].t - s[a].t;
     out[i] = dt > 0 && length(s[b].tip - s[a].tip) / dt < holdSpeed;
+  }
+  return out;
+}
+
+// Merges labels of one hand that overlap in time (within slack) into one interval per group.
+std::vector<CircleLabel> groupByHand(std::vector<CircleLabel> v, double slack) {
+  std::sort(v.begin(), v.end(), [](const CircleLabel& a, const CircleLabel& b) {
+    return a.handId != b.handId ? a.handId < b.handId : a.t0 < b.t0;
+  });
+  std::vector<CircleLabel> out;
+  for (const auto& c : v) {
+    if (!out.empty() && out.back().handId == c.handId && c.t0 <= out.back().t1 + slack) {
+      out.back().t1 = std::max(out.back().t1, c.t1);
+      continue;
+    }
+    CircleLabel g = c;
+    g.fingerId = -1;
+    out.push_back(g);
   }
   return out;
 }
@@ -136,7 +176,7 @@ RecordingEval evaluateRecording(const Recording& rec, const RecognizerParams& p,
     // The recognizer's view of the hands is private; rebuild it from the events so far.
     if (lh) {
       for (auto it = events.rbegin(); it != events.rend(); ++it)
-        if (it->type == EventType::Pose && it->side == r.lensSide()) { pointing = it->pose == Pose::Point; break; }
+        if (it->type == EventType::Pose && it->side == r.lensSide()) { pointing = r.steersLens(it->pose); break; }
     }
     for (auto it = events.rbegin(); it != events.rend(); ++it)
       if (it->type == EventType::Clutch && it->side == r.modelSide()) { engaged = it->engaged; break; }
@@ -161,18 +201,21 @@ RecordingEval evaluateRecording(const Recording& rec, const RecognizerParams& p,
   ev.rawJitterPx = jitter(lensSeries, hold, true);
   ev.references = referenceCircles(rec, m, true);
   auto dontCare = referenceCircles(rec, m, false);  // below the thresholds, or begun before the file
-  std::vector<bool> refHit(ev.references.size(), false);
-  for (const auto& d : ev.detections) {
-    bool tp = false;
-    for (std::size_t i = 0; i < ev.references.size(); ++i)
-      if (overlaps(d, ev.references[i], m.slackSeconds)) { tp = true; refHit[i] = true; }
-    if (tp) { ++ev.truePositives; continue; }
-    bool ignored = false;
-    for (const auto& c : dontCare) ignored |= overlaps(d, c, m.slackSeconds);
-    if (ignored) ++ev.ignoredDetections;
-    else ++ev.falsePositives;
-  }
-  ev.matchedReferences = int(std::count(refHit.begin(), refHit.end(), true));
+  MatchCount fm = match(ev.detections, ev.references, dontCare, m.slackSeconds);
+  ev.truePositives = fm.tp;
+  ev.falsePositives = fm.fp;
+  ev.ignoredDetections = fm.ignored;
+  ev.matchedReferences = fm.hit;
+  auto hd = groupByHand(ev.detections, m.slackSeconds), hr = groupByHand(ev.references, m.slackSeconds),
+       hdc = groupByHand(dontCare, m.slackSeconds);
+  MatchCount hm = match(hd, hr, hdc, m.slackSeconds);
+  ev.handDetections = int(hd.size());
+  ev.handReferences = int(hr.size());
+  ev.handTruePositives = hm.tp;
+  ev.handFalsePositives = hm.fp;
+  ev.handIgnored = hm.ignored;
+  ev.handMatchedReferences = hm.hit;
+  for (const auto& f : rec.frames) ev.labelled |= !f.gestures.empty();
   return ev;
 }
 

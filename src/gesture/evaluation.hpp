@@ -42,13 +42,18 @@ struct RecordingEval {
   std::vector<CircleLabel> detections;
   int ignoredDetections = 0;  // matched only a reference below the thresholds (neither TP nor FP)
   int truePositives = 0, falsePositives = 0, matchedReferences = 0;
+  bool labelled = false;  // the service reported gestures at all (gesture recognition was on)
+  // The same at hand level: detections (and references) of one hand that overlap in time are one
+  // hand circle (a hand circling moves all its fingertips in loops at once).
+  int handReferences = 0, handDetections = 0, handTruePositives = 0, handFalsePositives = 0,
+      handMatchedReferences = 0, handIgnored = 0;
   int layerEvents = 0;
   // Lens steadiness at 512x512: RMS distance (px) of the lens centre from its own 0.1 s moving
-  // average, over the frames where the lens hand points and holds (raw tip slower than
+  // average, over the frames where the lens hand steers the lens and holds (raw tip slower than
   // holdSpeed mm/s); raw = the same mapping without the filter.
   int lensFrames = 0, holdFrames = 0;
   double lensJitterPx = 0, rawJitterPx = 0;
-  // Frames where the model hand was engaged and the lens hand pointed at the same time.
+  // Frames where the model hand was engaged and the lens hand steered the lens at the same time.
   int bothHandsFrames = 0;
   int modelAndLensFrames = 0;  // ... and in which both a Model and a Lens event were emitted
 };

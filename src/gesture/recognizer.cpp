@@ -141,8 +141,8 @@ void Recognizer::lensHand(const HandFrame& f, const Hand& h, HandState& st, doub
     e.circle = *c;
     out.push_back(e);
   }
-  Vec3 tip = st.tip.filter(index->tipPosition, t);  // filtered even when not pointing: no lag on entry
-  if (!pointing) {
+  Vec3 tip = st.tip.filter(index->tipPosition, t);  // filtered even when not steering: no lag on entry
+  if (!steersLens(st.pose.pose())) {
     st.lensSent = false;
     return;
   }

@@ -5,8 +5,9 @@
 //    filtered palm position a translation; a dead zone swallows tremor (rubber band: the anchor
 //    trails the hand by the dead-zone size, so motion past it is passed on smoothly); the clutch
 //    opens when the hand closes (fist/other pose) or leaves, and re-engages without a jump;
-//  - the lens hand (right; left when leftHanded) in the point pose moves the lens with its
-//    filtered index tip (see ScreenMapping), and a circle of its index tip steps the layer.
+//  - the lens hand (right; left when leftHanded) in the point pose (or open, see
+//    lensFollowsOpenHand) moves the lens with its filtered index tip (see ScreenMapping), and a
+//    circle of its index tip in the point pose steps the layer.
 // Either hand may be absent; every rule works with one hand.
 #include <map>
 #include <vector>
@@ -31,6 +32,9 @@ struct RecognizerParams {
   ScreenMapping screen;
   CircleParams circle;
   bool layerNeedsPoint = true;  // circles step the layer only while the lens hand points
+  // The lens follows the index tip in the point pose (the paper) and, with this, also while the
+  // lens hand is open (index extended), so both hands can work at once in natural postures.
+  bool lensFollowsOpenHand = true;
 };
 
 class Recognizer {
@@ -42,6 +46,8 @@ class Recognizer {
   const RecognizerParams& params() const { return p_; }
   Side modelSide() const { return p_.leftHanded ? Side::Right : Side::Left; }
   Side lensSide() const { return p_.leftHanded ? Side::Left : Side::Right; }
+  // Whether a lens hand in this stable pose steers the lens.
+  bool steersLens(Pose pose) const { return pose == Pose::Point || (p_.lensFollowsOpenHand && pose == Pose::Open); }
 
  private:
   struct HandState {

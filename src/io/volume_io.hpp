@@ -36,6 +36,9 @@ struct RawGeometry {
 struct ReadOptions {
   std::optional<RawGeometry> raw;       // geometry for headerless RAW (overrides a sidecar)
   std::string dicomSeries;              // SeriesInstanceUID (or its index) when a folder holds several
+  // A gantry-tilted or unevenly spaced DICOM series is resampled onto an orthogonal grid
+  // (meta "dicom_tilt" says so); set this to refuse it with an InputError instead.
+  bool dicomRefuseResample = false;
   std::uint64_t memoryCap = kDefaultMemoryCap;
 };
 

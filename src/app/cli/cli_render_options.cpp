@@ -33,6 +33,10 @@ void addRenderOptions(CLI::App& sub, RenderCliOptions& o) {
   sub.add_option("--phong", o.phong, "Phong coefficients ka,kd,ks,power (default 0.2,0.7,0.3,10)");
   sub.add_option("--downsample", o.downsample, "Render at 1/N resolution and upscale")->check(CLI::PositiveNumber);
   sub.add_flag("--coarse", o.coarse, "Progressive mode's interactive quality (half resolution, double step)");
+  sub.add_option("--backend", o.backend, "cpu|cuda|auto (cuda and auto fall back to the CPU, with a message, without a GPU)")
+      ->capture_default_str();
+  sub.add_option("--cuda-volume", o.cudaVolume, "CUDA volume storage: linear (software trilinear, as the CPU) | texture (hardware filtering)")
+      ->capture_default_str();
 }
 
 namespace {
@@ -126,6 +130,13 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads) {
   else if (o.simd == "avx2") ro.simd = render::SimdLevel::Avx2;
   else if (o.simd == "avx512") ro.simd = render::SimdLevel::Avx512;
   else throw InputError("", "--simd", "expected auto|scalar|avx2|avx512, got '" + o.simd + "'");
+  if (o.backend != "cpu" && o.backend != "cuda" && o.backend != "auto")
+    throw InputError("", "--backend", "expected cpu|cuda|auto, got '" + o.backend + "'");
+  render::CudaRendererOptions co;
+  co.gradients = ro.gradients;
+  if (o.cudaVolume == "linear") co.storage = render::CudaVolumeStorage::Linear;
+  else if (o.cudaVolume == "texture") co.storage = render::CudaVolumeStorage::Texture;
+  else throw InputError("", "--cuda-volume", "expected linear|texture, got '" + o.cudaVolume + "'");
 
   auto t0 = std::chrono::steady_clock::now();
   TransferFunction tf;
@@ -136,10 +147,38 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads) {
   r.tf = o.tf.empty() ? autoTransferFunction(*r.volume) : resolveUnits(tf, *r.volume);
   r.renderer = std::make_unique<render::CpuRenderer>(r.volume, ro);
   r.renderer->setTransferFunction(r.tf);
+  if (o.backend != "cpu") {
+    // No GPU is not an error: say so and render on the CPU.
+    std::string why;
+    if (render::cudaAvailable(&why)) {
+      try {
+        r.cuda = std::make_unique<render::CudaRenderer>(r.volume, co);
+        r.cuda->setTransferFunction(r.tf);
+      } catch (const render::CudaError& e) {
+        r.cuda.reset();
+        why = e.what();
+      }
+    }
+    if (!r.cuda) std::fprintf(stderr, "layerlens: --backend %s: %s; using the CPU backend\n", o.backend.c_str(), why.c_str());
+  }
   auto t2 = std::chrono::steady_clock::now();
   r.loadMs = std::chrono::duration<double, std::milli>(t1 - t0).count();
   r.setupMs = std::chrono::duration<double, std::milli>(t2 - t1).count();
   return r;
+}
+
+render::FrameStats renderFrame(RenderSetup& s, const render::Camera& camera, Image& out) {
+  if (!s.cuda) return s.renderer->render(camera, s.settings, out);
+  // The CPU renderer holds the lens and label state (commands set it there); copying it is
+  // cheap: the CUDA renderer re-uploads a lens table only when its band, mode or step changes.
+  s.cuda->setLenses(s.renderer->lenses());
+  s.cuda->setLabelBands(s.renderer->labelBands());
+  return s.cuda->render(camera, s.settings, out);
+}
+
+std::string backendLabel(const RenderSetup& s) {
+  if (s.cuda) return "cuda " + s.cuda->deviceInfo().name;
+  return std::string("cpu ") + render::simdLevelName(s.renderer->simdLevel());
 }
 
 }  // namespace ll::cli

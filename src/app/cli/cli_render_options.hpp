@@ -7,6 +7,7 @@
 
 #include "core/volume.hpp"
 #include "render/cpu/cpu_renderer.hpp"
+#include "render/cuda/cuda_renderer.hpp"
 #include "render/kernel/camera_setup.hpp"
 #include "render/kernel/render_params.hpp"
 #include "transfer/transfer_function.hpp"
@@ -32,6 +33,8 @@ struct RenderCliOptions {
   int downsample = 1;
   float stepScale = 1.f;
   bool coarse = false;
+  std::string backend = "cpu";         // cpu|cuda|auto (issue 9): cuda/auto fall back to the CPU without a GPU
+  std::string cudaVolume = "linear";   // linear (software trilinear, = CPU) | texture (hardware filtering)
 };
 
 void addRenderOptions(CLI::App& sub, RenderCliOptions& o);
@@ -41,11 +44,20 @@ struct RenderSetup {
   std::shared_ptr<const Volume> volume;
   TransferFunction tf;
   std::unique_ptr<render::CpuRenderer> renderer;
+  // The CUDA renderer when --backend cuda|auto found a GPU (null: frames come from `renderer`).
+  // `renderer` stays the owner of the lens and label state; renderFrame() passes it on.
+  std::unique_ptr<render::CudaRenderer> cuda;
   render::ViewSpec view;
   render::RenderSettings settings;
   double loadMs = 0, setupMs = 0;
 };
 
 RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads);
+
+// One frame on the chosen backend (CUDA when s.cuda, else the CPU). FrameStats::ms is the
+// kernel time (CUDA events) on the GPU, the wall time of the frame on the CPU.
+render::FrameStats renderFrame(RenderSetup& s, const render::Camera& camera, Image& out);
+// "cuda" or "cpu" and the SIMD level, for logs.
+std::string backendLabel(const RenderSetup& s);
 
 }  // namespace ll::cli

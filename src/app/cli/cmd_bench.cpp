@@ -33,13 +33,14 @@ int runBench(const BenchArgs& a, const Context& ctx) {
     return render::makeViewCamera(v, s.renderer->geometry());
   };
   double warmMs = 0;
-  for (int i = 0; i < a.warmup; ++i) warmMs += s.renderer->render(cameraFor(0), s.settings, img).ms;
-  std::vector<double> ms;
+  for (int i = 0; i < a.warmup; ++i) warmMs += renderFrame(s, cameraFor(0), img).ms;
+  std::vector<double> ms, frameTotalMs;
   std::uint64_t samples = 0, skipped = 0, rays = 0, shaded = 0;
   double totalMs = 0;
   for (int i = 0; i < a.frames; ++i) {
-    render::FrameStats st = s.renderer->render(cameraFor(i), s.settings, img);
+    render::FrameStats st = renderFrame(s, cameraFor(i), img);
     ms.push_back(st.ms);
+    if (s.cuda) frameTotalMs.push_back(s.cuda->lastTiming().totalMs);  // kernel + tables + download
     totalMs += st.ms;
     samples += st.samples;
     skipped += st.skipped;
@@ -76,7 +77,7 @@ int runBench(const BenchArgs& a, const Context& ctx) {
     j["warmup_ms"] = warmMs;
     j["load_ms"] = s.loadMs;
     j["setup_ms"] = s.setupMs;
-    j["gradient_build_ms"] = s.renderer->gradientBuildMs();
+    j["gradient_build_ms"] = s.cuda ? s.cuda->gradientBuildMs() : s.renderer->gradientBuildMs();
     j["threads"] = s.renderer->threads();
     j["simd"] = render::simdLevelName(s.renderer->simdLevel());
     j["shading"] = st.shading;
@@ -84,14 +85,23 @@ int runBench(const BenchArgs& a, const Context& ctx) {
     j["skipping"] = st.emptySpaceSkipping;
     j["gradients"] = a.r.gradients;
     j["visible_brick_share"] = s.renderer->visibleBrickShare();
+    j["backend"] = s.cuda ? "cuda" : "cpu";
+    if (s.cuda) {  // ms above: CUDA events around the kernel; upload and download excluded
+      std::sort(frameTotalMs.begin(), frameTotalMs.end());
+      j["device"] = s.cuda->deviceInfo().name;
+      j["cuda_volume"] = a.r.cudaVolume;
+      j["upload_ms"] = s.cuda->uploadMs();
+      j["frame_total_median_ms"] = frameTotalMs[frameTotalMs.size() / 2];
+    }
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("size=%dx%d render=%dx%d frames=%d median_ms=%.2f min_ms=%.2f max_ms=%.2f fps=%.2f "
                 "samples_per_s=%.3g skipped=%.1f%% threads=%d simd=%s shading=%s step=%.2g warmup_ms=%.1f "
-                "gradient_build_ms=%.1f\n",
+                "gradient_build_ms=%.1f backend=%s\n",
                 s.view.width, s.view.height, rw, rh, a.frames, median, sorted.front(), sorted.back(), fps, samplesPerS,
                 100.0 * skipShare, s.renderer->threads(), render::simdLevelName(s.renderer->simdLevel()),
-                st.shading ? "on" : "off", double(st.stepVoxels * st.stepScale), warmMs, s.renderer->gradientBuildMs());
+                st.shading ? "on" : "off", double(st.stepVoxels * st.stepScale), warmMs,
+                s.cuda ? s.cuda->gradientBuildMs() : s.renderer->gradientBuildMs(), backendLabel(s).c_str());
   }
   return 0;
 }

@@ -21,6 +21,7 @@ struct InfoArgs {
   bool bigEndian = false;
   std::uint64_t headerBytes = 0;
   std::string dicomSeries;
+  bool dicomNoResample = false;
   double memCapGiB = 0;
 };
 
@@ -100,6 +101,7 @@ void addInfoCommand(CLI::App& app, Context& ctx) {
   sub->add_flag("--big-endian", args->bigEndian, "Headerless RAW: big-endian voxels");
   sub->add_option("--header-bytes", args->headerBytes, "Headerless RAW: bytes to skip before the voxels");
   sub->add_option("--dicom-series", args->dicomSeries, "DICOM folder with several series: SeriesInstanceUID or index");
+  sub->add_flag("--dicom-no-resample", args->dicomNoResample, "Refuse gantry-tilted/unevenly spaced series instead of resampling");
   sub->add_option("--mem-cap-gib", args->memCapGiB, "Refuse volumes larger than this (GiB; default 8)");
   sub->callback([&ctx, args] {
     ctx.run = [args]() -> int {
@@ -107,6 +109,7 @@ void addInfoCommand(CLI::App& app, Context& ctx) {
       if (!args->rawDims.empty())
         opt.raw = io::parseRawGeometry(args->rawDims, args->rawType, args->rawSpacing, args->bigEndian, args->headerBytes);
       opt.dicomSeries = args->dicomSeries;
+      opt.dicomRefuseResample = args->dicomNoResample;
       if (args->memCapGiB > 0) opt.memoryCap = std::uint64_t(args->memCapGiB * double(1ull << 30));
       for (const auto& in : args->inputs) {
         Volume v = io::readVolume(in, opt);

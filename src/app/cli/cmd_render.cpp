@@ -43,13 +43,13 @@ int runRender(const RenderArgs& a, const Context& ctx) {
     render::ViewSpec v = s.view;
     v.azimuthDeg += 360.0 * double(i) / double(a.frames);
     render::Camera cam = render::makeViewCamera(v, s.renderer->geometry());
-    render::FrameStats st = s.renderer->render(cam, s.settings, img);
+    render::FrameStats st = renderFrame(s, cam, img);
     std::filesystem::path p = a.frames == 1 ? out : framePath(out, i);
     io::writePng(img, p);
     if (!ctx.quiet || a.stats)
       std::fprintf(stderr, "%s: %dx%d %.1f ms, %.2f M samples, %.1f%% skipped (%s)\n", p.string().c_str(),
                    img.width(), img.height(), st.ms, double(st.samples) * 1e-6, 100.0 * st.skippedShare(),
-                   render::simdLevelName(s.renderer->simdLevel()));
+                   backendLabel(s).c_str());
   }
   return 0;
 }

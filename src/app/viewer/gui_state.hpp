@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/controller/controller.hpp"
 #include "app/viewer/core/render_snapshot.hpp"
 #include "app/viewer/core/render_worker.hpp"
 #include "app/viewer/core/scene.hpp"
@@ -31,7 +32,10 @@ struct GuiStats {
 };
 
 struct GuiState {
-  RenderSnapshot edit;           // working copy (the next snapshot)
+  // The view (model pose, camera, lenses, layer) lives in the controller, shared with the CLI's
+  // replay; the rest of the next snapshot (TF, settings) is edited here.
+  Controller controller;
+  RenderSnapshot edit;           // working copy: tf, settings, progressive options
   std::vector<std::uint8_t> bandVisible;  // per band
   bool dirty = true;             // something changed since the last submit
   void touch() { dirty = true; }
@@ -39,8 +43,7 @@ struct GuiState {
 
   const Scene* scene = nullptr;
   int editBand = 0;              // band selected in the TF editor
-  int activeLens = 0;            // lens the mouse moves/resizes
-  bool lensFollow = false;       // toggled with F: the active lens follows the cursor
+  render::Projection projection = render::Projection::Perspective;
   bool showUi = true;
   bool showSkeleton = true;
   std::string tfPath = "transfer_function.json";

@@ -15,8 +15,9 @@ void drawLayersPanel(GuiState& s) {
     ImGui::TextDisabled("no bands");
     return;
   }
+  ViewState& v = s.controller.state();
   s.bandVisible.resize(bands.size(), 1);
-  ImGui::TextDisabled("lens shows the selected layer; [ and ] step");
+  ImGui::TextDisabled("the active lens shows the selected layer; [ and ] step");
   for (int j = 0; j < int(bands.size()); ++j) {
     ImGui::PushID(j);
     bool vis = s.bandVisible[j] != 0;
@@ -28,8 +29,8 @@ void drawLayersPanel(GuiState& s) {
     const Trapezoid& t = bands[j].shape;
     ImGui::ColorButton("##c", ImVec4(t.r, t.g, t.b, 1.f), ImGuiColorEditFlags_NoTooltip, ImVec2(14, 14));
     ImGui::SameLine();
-    if (ImGui::Selectable(bands[j].name.c_str(), s.edit.selectedBand == j)) {
-      s.edit.selectedBand = j;
+    if (ImGui::Selectable(bands[j].name.c_str(), v.layer == j)) {
+      s.controller.stepLayer(j - v.layer);
       s.editBand = j;
       s.touch();
     }
@@ -38,41 +39,60 @@ void drawLayersPanel(GuiState& s) {
 }
 
 void drawLensesPanel(GuiState& s) {
-  auto& lenses = s.edit.lenses;
-  if (ImGui::Button("add lens")) {
-    LensSpec l;
-    l.cx = 0.3f + 0.1f * float(lenses.size() % 5);
-    lenses.push_back(l);
-    s.activeLens = int(lenses.size()) - 1;
+  ViewState& v = s.controller.state();
+  auto& lenses = v.lenses;
+  if (ImGui::Button("add lens (n)") && int(lenses.size()) < kMaxLenses) {
+    s.controller.keyDown('n');
     s.touch();
   }
   ImGui::SameLine();
-  if (ImGui::Button("remove lens") && !lenses.empty()) {
-    lenses.erase(lenses.begin() + std::clamp(s.activeLens, 0, int(lenses.size()) - 1));
-    s.activeLens = std::max(0, s.activeLens - 1);
+  if (ImGui::Button("remove lens (x)") && !lenses.empty()) {
+    s.controller.keyDown('x');
     s.touch();
   }
-  ImGui::Checkbox("follow cursor (F; or hold L)", &s.lensFollow);
+  ImGui::Checkbox("follow cursor (L; or hold l)", &v.lensFollowsCursor);
   for (int i = 0; i < int(lenses.size()); ++i) {
-    LensSpec& l = lenses[i];
+    LensState& l = lenses[i];
     ImGui::PushID(i);
     char title[32];
-    std::snprintf(title, sizeof title, "lens %d%s", i + 1, i == s.activeLens ? " (mouse)" : "");
-    if (ImGui::RadioButton(title, s.activeLens == i)) s.activeLens = i;
+    std::snprintf(title, sizeof title, "lens %d%s", i + 1, i == v.activeLens ? " (active)" : "");
+    if (ImGui::RadioButton(title, v.activeLens == i)) {
+      v.activeLens = i;
+      v.layer = l.layer;
+    }
     ImGui::SameLine();
     if (ImGui::Checkbox("on", &l.enabled)) s.touch();
     int mode = int(l.mode);
-    ImGui::SetNextItemWidth(110);
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(100);
     if (ImGui::Combo("mode", &mode, "select\0cutaway\0xray\0")) {
       l.mode = LensMode(mode);
       s.touch();
     }
-    if (ImGui::SliderFloat("radius", &l.radius, 0.02f, 0.6f)) s.touch();
-    if (ImGui::SliderFloat("soft border", &l.soft, 0.f, 0.1f)) s.touch();
-    float c[2] = {l.cx, l.cy};
+    const auto& bands = s.edit.tf.bands;
+    ImGui::SetNextItemWidth(140);
+    if (!bands.empty() && ImGui::BeginCombo("layer", bands[std::clamp(l.layer, 0, int(bands.size()) - 1)].name.c_str())) {
+      for (int j = 0; j < int(bands.size()); ++j)
+        if (ImGui::Selectable(bands[j].name.c_str(), l.layer == j)) {
+          l.layer = j;
+          if (i == v.activeLens) v.layer = j;
+          s.touch();
+        }
+      ImGui::EndCombo();
+    }
+    float r = float(l.radius), soft = float(l.softBorder);
+    if (ImGui::SliderFloat("radius", &r, 0.02f, 0.5f)) {
+      l.radius = r;
+      s.touch();
+    }
+    if (ImGui::SliderFloat("soft border", &soft, 0.f, 0.5f)) {
+      l.softBorder = soft;
+      s.touch();
+    }
+    float c[2] = {float(l.x), float(l.y)};
     if (ImGui::SliderFloat2("centre", c, 0.f, 1.f)) {
-      l.cx = c[0];
-      l.cy = c[1];
+      l.x = c[0];
+      l.y = c[1];
       s.touch();
     }
     ImGui::PopID();
@@ -97,9 +117,9 @@ void drawRenderingPanel(GuiState& s) {
   ImGui::SameLine();
   ImGui::SetNextItemWidth(80);
   if (ImGui::SliderInt("coarse 1/n", &p.coarseFactor, 1, 8)) s.touch();
-  int proj = int(s.edit.camera.projection);
+  int proj = int(s.projection);
   if (ImGui::Combo("projection", &proj, "perspective\0orthographic\0")) {
-    s.edit.camera.projection = render::Projection(proj);
+    s.projection = render::Projection(proj);
     s.touch();
   }
   float bg[3] = {r.background.r, r.background.g, r.background.b};
@@ -161,13 +181,18 @@ void drawSkeleton(const gesture::HandFrame& f, ImDrawList* dl, ImVec2 o, float s
 
 void drawOverlay(GuiState& s, float x0, float y0, float w, float h) {
   ImDrawList* dl = ImGui::GetForegroundDrawList();
-  for (int i = 0; i < int(s.edit.lenses.size()); ++i) {
-    const LensSpec& l = s.edit.lenses[i];
+  const ViewState& v = s.controller.state();
+  const float shorter = std::min(w, h);
+  for (int i = 0; i < int(v.lenses.size()); ++i) {
+    const LensState& l = v.lenses[i];
     if (!l.enabled) continue;
-    ImVec2 c(x0 + l.cx * w, y0 + l.cy * h);
-    float r = l.radius * h;
-    ImU32 col = i == s.activeLens ? IM_COL32(255, 230, 80, 220) : IM_COL32(200, 200, 200, 160);
-    dl->AddCircle(c, r, col, 96, 1.5f);
+    ImVec2 c(x0 + float(l.x) * w, y0 + float(l.y) * h);
+    float r = float(l.radius) * shorter;
+    ImU32 col = i == v.activeLens ? IM_COL32(255, 230, 80, 220) : IM_COL32(200, 200, 200, 160);
+    if (l.shape == LensShape::Circle)
+      dl->AddCircle(c, r, col, 96, 1.5f);
+    else
+      dl->AddRect(ImVec2(c.x - r, c.y - r), ImVec2(c.x + r, c.y + r), col, 16.f, 0, 1.5f);
   }
   if (s.showSkeleton && s.hands.haveFrame && !s.hands.last.hands.empty()) {
     float size = std::min(180.f, 0.3f * std::min(w, h));

@@ -12,10 +12,13 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <mutex>
 #include <optional>
 #include <thread>
 
 #include "app/viewer/core/hand_source.hpp"
+#include "gesture/leap_client.hpp"
+#include "gesture/recognizer.hpp"
 #include "app/viewer/core/cpu_frame_renderer.hpp"
 #include "app/viewer/core/render_worker.hpp"
 #include "app/viewer/core/view_pose.hpp"
@@ -105,6 +108,15 @@ class Viewer {
       replay_.emplace(o.replay, o.replaySpeed, o.replayLoop);
       gui_.hands.source = "replay " + o.replay.filename().string();
       gui_.hands.connected = true;
+    } else if (o.leapUrl != "off" && !o.leapUrl.empty()) {
+      gesture::LeapClientOptions lo;
+      lo.url = o.leapUrl;
+      live_ = std::make_unique<gesture::LeapClient>(lo, [this](const gesture::HandFrame& f) {
+        std::lock_guard lk(liveMu_);
+        if (liveFrames_.size() < 1000) liveFrames_.push_back(f);  // the GUI drains it every frame
+      });
+      live_->start();
+      gui_.hands.source = "live " + o.leapUrl;
     }
   }
 
@@ -279,27 +291,72 @@ class Viewer {
       glfwSetWindowShouldClose(win_, GLFW_TRUE);
   }
 
+  // Frames from the replay (its own clock) or the live client (its thread queues them).
+  std::vector<gesture::HandFrame> pendingHandFrames(double now) {
+    std::vector<gesture::HandFrame> frames;
+    if (replay_) {
+      frames = replay_->poll(now);
+      gui_.hands.replayProgress = replay_->progress();
+      gui_.hands.connected = !replay_->finished();
+    } else if (live_) {
+      std::lock_guard lk(liveMu_);
+      frames.swap(liveFrames_);
+      gui_.hands.connected = live_->connected();
+    }
+    return frames;
+  }
+
   void handleHands(double now) {
-    if (!replay_) return;
-    auto frames = replay_->poll(now);
-    gui_.hands.replayProgress = replay_->progress();
-    for (auto& f : frames) {
+    std::vector<gesture::GestureEvent> events;
+    for (auto& f : pendingHandFrames(now)) {
       ++gui_.hands.framesIn;
       gui_.hands.handsSeen = int(f.hands.size());
-      // Interim mapping until app/controller lands: the right index tip steers the lens.
-      if (const auto* h = f.hand(gesture::Side::Right)) {
-        if (const auto* tip = h->finger(gesture::FingerType::Index); tip && !gui_.edit.lenses.empty()) {
-          const auto& box = f.interactionBox;
-          LensSpec& l = gui_.edit.lenses[0];
-          l.cx = float(std::clamp(0.5 + (tip->tipPosition.x - box.center.x) / box.size.x, 0.0, 1.0));
-          l.cy = float(std::clamp(0.5 - (tip->tipPosition.y - box.center.y) / box.size.y, 0.0, 1.0));
-          gui_.touch();
-        }
-      }
+      recognizer_.update(f, events);
       gui_.hands.last = std::move(f);
       gui_.hands.haveFrame = true;
     }
-    gui_.hands.connected = !replay_->finished();
+    for (const auto& e : events) applyGesture(e);
+  }
+
+  // Gesture events -> view state. The leap frame's axes are the view frame's (x right, y up,
+  // z towards the viewer); the model pose lives in world, so rotations are conjugated by the
+  // camera basis C = [right, up, -forward].
+  void applyGesture(const gesture::GestureEvent& e) {
+    using gesture::EventType;
+    const render::Camera& cam = gui_.edit.camera;
+    switch (e.type) {
+      case EventType::Pose:
+        (e.side == gesture::Side::Left ? gui_.hands.leftPose : gui_.hands.rightPose) = gesture::poseName(e.pose);
+        break;
+      case EventType::Clutch:
+        break;
+      case EventType::Model: {
+        Mat4 C = Mat4::identity(), Ct = Mat4::identity();
+        const Vec3 ax[3] = {Vec3(cam.right), Vec3(cam.up), -Vec3(cam.forward)};
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) {
+            C.m[r][c] = ax[c][r];
+            Ct.m[c][r] = ax[c][r];
+          }
+        pose_.rotation = C * e.rotation.toMat4() * Ct * pose_.rotation;
+        pose_.shift = pose_.shift + C.transformVector(e.translation);
+        gui_.touch();
+        break;
+      }
+      case EventType::Lens:
+        if (!gui_.edit.lenses.empty()) {
+          LensSpec& l = gui_.edit.lenses[0];
+          l.cx = float(e.lensX);
+          l.cy = float(e.lensY);
+          // The recognizer's radius is a fraction of the shorter side; ours of the height.
+          l.radius = float(e.lensRadius * std::min(view_.w, view_.h) / view_.h);
+          gui_.touch();
+        }
+        break;
+      case EventType::Layer:
+        stepLayer(e.layerStep);
+        break;
+    }
   }
 
   void drawPanels(float width, float height) {
@@ -337,6 +394,10 @@ class Viewer {
   int renderW_ = 0, renderH_ = 0;
   std::uint64_t generation_ = 0;
   std::optional<ReplaySource> replay_;
+  gesture::Recognizer recognizer_;
+  std::mutex liveMu_;
+  std::vector<gesture::HandFrame> liveFrames_;
+  std::unique_ptr<gesture::LeapClient> live_;  // after its queue: stops (joins) before it goes
   std::unique_ptr<RenderWorker> worker_;  // last: stops before the rest goes away
 };
 

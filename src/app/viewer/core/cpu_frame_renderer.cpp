@@ -15,24 +15,6 @@ std::string CpuFrameRenderer::name() const {
                    : std::string("CPU ray caster");
 }
 
-LensSet CpuFrameRenderer::lensSetFor(const RenderSnapshot& snap) {
-  LensSet set;
-  const float w = float(snap.camera.width), h = float(snap.camera.height);
-  const int nb = int(snap.tf.bands.size());
-  for (const LensSpec& l : snap.lenses) {
-    if (!l.enabled || nb == 0) continue;
-    Lens L;
-    L.cx = l.cx * w;
-    L.cy = l.cy * h;
-    L.radius = l.radius * h;
-    L.soft = std::min(l.soft * h, L.radius);
-    L.band = std::clamp(snap.selectedBand, 0, nb - 1);
-    L.mode = l.mode;
-    set.add(L);
-  }
-  return set;
-}
-
 bool CpuFrameRenderer::render(const RenderSnapshot& snap, int divisor, float stepScale,
                               const std::atomic<bool>& cancel, Image& out, FrameStats& stats) {
   if (!renderer_) {
@@ -59,7 +41,7 @@ bool CpuFrameRenderer::render(const RenderSnapshot& snap, int divisor, float ste
     }
     tfGeneration_ = snap.tfGeneration;
   }
-  renderer_->setLenses(lensSetFor(snap));
+  renderer_->setLenses(snap.lenses);
   render::RenderSettings s = snap.settings;
   s.downsample = std::max(1, divisor);
   s.stepScale = stepScale;

@@ -17,9 +17,6 @@ class CpuFrameRenderer : public FrameRenderer {
               FrameStats& stats) override;
   std::string name() const override;
 
-  // The lens set the renderer gets for a snapshot (exposed for tests).
-  static LensSet lensSetFor(const RenderSnapshot& snap);
-
  private:
   std::shared_ptr<const Volume> volume_;
   int threads_;

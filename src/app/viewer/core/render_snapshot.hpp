@@ -22,18 +22,6 @@ struct ProgressiveOptions {
   float quality = 1.f;  // resolution scale of the sharpest pass (1, 0.5, 0.25)
 };
 
-using LensMode = ll::LensMode;  // select | cutaway | xray (lens/lens.hpp)
-
-// A lens in the view's normalized screen coordinates: x, y in [0, 1] from the top-left of the
-// render view; radius and soft border as fractions of the view's height.
-struct LensSpec {
-  bool enabled = true;
-  float cx = 0.5f, cy = 0.5f;
-  float radius = 0.18f;
-  float soft = 0.01f;
-  LensMode mode = LensMode::Select;
-};
-
 struct RenderSnapshot {
   std::uint64_t generation = 0;   // increases with every change
   render::Camera camera;          // world frame; width/height: the render view at full quality
@@ -41,8 +29,7 @@ struct RenderSnapshot {
   TransferFunction tf;
   std::uint64_t tfGeneration = 0;  // increases when tf changes (the renderer re-bakes only then)
   std::vector<std::uint8_t> bandVisible;  // per band; 0 hides the band everywhere
-  std::vector<LensSpec> lenses;
-  int selectedBand = 0;           // the band shown inside the lenses
+  LensSet lenses;                 // in full-resolution pixels of `camera`, each with its band
   render::RenderSettings settings;
   ProgressiveOptions progressive;
 };
