@@ -131,7 +131,12 @@ void Recognizer::lensHand(const HandFrame& f, const Hand& h, HandState& st, doub
   const Finger* index = h.finger(FingerType::Index);
   if (!index) return;
   bool pointing = st.pose.pose() == Pose::Point;
-  if (auto c = st.circles.update(t, index->tipPosition); c && (pointing || !p_.layerNeedsPoint)) {
+  if (!pointing) st.pointSince = -1;
+  else if (st.pointSince < 0) st.pointSince = t;
+  // The whole circle must be drawn while pointing (a circle that began as an open-hand wave is no
+  // command); the pose needs holdSeconds to settle, hence the slack.
+  auto c = st.circles.update(t, index->tipPosition);
+  if (c && (!p_.layerNeedsPoint || (pointing && st.pointSince <= c->t0 + p_.pose.holdSeconds))) {
     GestureEvent e;
     e.type = EventType::Layer;
     e.t = t;

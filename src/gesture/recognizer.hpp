@@ -31,7 +31,7 @@ struct RecognizerParams {
   double lensEpsilon = 1e-4;                  // normalized: smaller lens moves are not reported
   ScreenMapping screen;
   CircleParams circle;
-  bool layerNeedsPoint = true;  // circles step the layer only while the lens hand points
+  bool layerNeedsPoint = true;  // circles step the layer only if the lens hand pointed all along
   // The lens follows the index tip in the point pose (the paper) and, with this, also while the
   // lens hand is open (index extended), so both hands can work at once in natural postures.
   bool lensFollowsOpenHand = true;
@@ -60,6 +60,7 @@ class Recognizer {
     Quat anchorRot;
     CircleDetector circles;
     bool lensSent = false;
+    double pointSince = -1;  // when the stable pose last became Point (-1: not pointing)
     double lastX = -1, lastY = -1, lastR = -1;
   };
   HandState& state(Side s) { return s == Side::Left ? left_ : right_; }

@@ -22,7 +22,7 @@
 namespace ll::cli {
 namespace {
 
-using nlohmann::json;
+using json = nlohmann::ordered_json;
 using namespace ll::gesture;
 
 double round6(double v) { return std::round(v * 1e6) / 1e6; }

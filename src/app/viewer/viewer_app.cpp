@@ -1,5 +1,11 @@
 #include "app/viewer/viewer_app.hpp"
 
+// GCC 12 reports a false -Wmaybe-uninitialized inside std::vector's copy of the initializer list
+// of ViewState::lenses (a default member initializer) when it inlines ViewState's constructor.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
 #include <epoxy/gl.h>
 // GLFW after epoxy: epoxy provides the GL declarations.
 #include <GLFW/glfw3.h>
@@ -21,7 +27,7 @@
 #include "gesture/recognizer.hpp"
 #include "app/viewer/core/cpu_frame_renderer.hpp"
 #include "app/viewer/core/render_worker.hpp"
-#include "app/viewer/core/view_pose.hpp"
+#include "app/viewer/core/view_mapping.hpp"
 #include "app/viewer/gl_image_quad.hpp"
 #include "app/viewer/gui_state.hpp"
 #include "app/viewer/panels.hpp"
@@ -87,19 +93,20 @@ class Viewer {
  public:
   Viewer(const ViewerOptions& o, Scene scene, GLFWwindow* win)
       : opt_(o), scene_(std::move(scene)), win_(win), quad_() {
-    const Box b = scene_.volume->worldBounds();
-    centre_ = b.center();
-    radius_ = 0.5 * length(b.size());
+    bounds_ = scene_.volume->worldBounds();
     gui_.scene = &scene_;
     gui_.edit.tf = scene_.tf;
     gui_.bandVisible.assign(scene_.tf.bands.size(), 1);
-    gui_.edit.lenses.push_back(LensSpec{});
+    ViewState initial;
+    initial.layerCount = std::max(1, int(scene_.tf.bands.size()));
+    initial.layer = initialLayer(o.layer);
+    for (auto& l : initial.lenses) l.layer = initial.layer;
     if (o.lens.size() == 3) {
-      gui_.edit.lenses[0].cx = float(o.lens[0]);
-      gui_.edit.lenses[0].cy = float(o.lens[1]);
-      gui_.edit.lenses[0].radius = float(o.lens[2]);
+      initial.lenses[0].x = o.lens[0];
+      initial.lenses[0].y = o.lens[1];
+      initial.lenses[0].radius = o.lens[2];
     }
-    gui_.edit.selectedBand = initialLayer(o.layer);
+    gui_.controller = Controller(ControllerParams{}, initial);
     gui_.showUi = !o.hideUi;
     worker_ = std::make_unique<RenderWorker>(
         std::make_unique<CpuFrameRenderer>(scene_.volume, o.threads, scene_.labelSampling));
@@ -155,7 +162,7 @@ class Viewer {
         renderH_ = rh;
         gui_.touch();
       }
-      if (gui_.dirty) submit();
+      if (gui_.dirty || viewChanged()) submit();
       if (finishing) worker_->waitIdle(300.0);  // the screenshot shows the sharp frame
       if (auto f = worker_->takeFrame()) quad_.upload(f->image);
 
@@ -212,79 +219,93 @@ class Viewer {
   void submit() {
     RenderSnapshot snap = gui_.edit;
     snap.generation = ++generation_;
-    snap.camera = anteriorCamera(centre_, radius_, renderW_, renderH_, pose_.zoom, gui_.edit.camera.projection);
-    snap.worldFromModel = worldFromModel(pose_, centre_);
+    RenderView rv = renderViewFor(gui_.controller.state(), bounds_, renderW_, renderH_, gui_.projection,
+                                  int(snap.tf.bands.size()));
+    snap.camera = rv.camera;
+    snap.worldFromModel = rv.worldFromModel;
+    snap.lenses = rv.lenses;
     snap.bandVisible = gui_.bandVisible;
-    snap.selectedBand = std::clamp(gui_.edit.selectedBand, 0, std::max(0, int(snap.tf.bands.size()) - 1));
     gui_.edit.camera = snap.camera;
+    lastView_ = gui_.controller.state();
     worker_->submit(std::move(snap));
     gui_.dirty = false;
+  }
+
+  // Something in the view state changed since the last submit (the controller has no change
+  // flag; comparing the numbers catches every input path at once).
+  bool viewChanged() const {
+    const ViewState& a = gui_.controller.state();
+    const ViewState& b = lastView_;
+    auto same3 = [](const Vec3& p, const Vec3& q) { return p.x == q.x && p.y == q.y && p.z == q.z; };
+    if (!same3(a.model.translation, b.model.translation) || a.model.rotation.w != b.model.rotation.w ||
+        a.model.rotation.x != b.model.rotation.x || a.model.rotation.y != b.model.rotation.y ||
+        a.model.rotation.z != b.model.rotation.z)
+      return true;
+    const CameraState &c = a.camera, &d = b.camera;
+    if (c.azimuthDeg != d.azimuthDeg || c.elevationDeg != d.elevationDeg || c.zoom != d.zoom || c.panX != d.panX ||
+        c.panY != d.panY || c.fovYDeg != d.fovYDeg)
+      return true;
+    if (a.lenses.size() != b.lenses.size() || a.layer != b.layer) return true;
+    for (std::size_t i = 0; i < a.lenses.size(); ++i) {
+      const LensState &l = a.lenses[i], &m = b.lenses[i];
+      if (l.x != m.x || l.y != m.y || l.radius != m.radius || l.shape != m.shape || l.mode != m.mode ||
+          l.softBorder != m.softBorder || l.layer != m.layer || l.enabled != m.enabled)
+        return true;
+    }
+    return false;
   }
 
   bool inView(ImVec2 p) const {
     return p.x >= view_.x && p.y >= view_.y && p.x < view_.x + view_.w && p.y < view_.y + view_.h;
   }
 
-  void moveLensTo(ImVec2 p) {
-    if (gui_.edit.lenses.empty()) return;
-    LensSpec& l = gui_.edit.lenses[std::clamp(gui_.activeLens, 0, int(gui_.edit.lenses.size()) - 1)];
-    float cx = std::clamp((p.x - view_.x) / view_.w, 0.f, 1.f), cy = std::clamp((p.y - view_.y) / view_.h, 0.f, 1.f);
-    if (cx != l.cx || cy != l.cy) {
-      l.cx = cx;
-      l.cy = cy;
-      gui_.touch();
-    }
-  }
-
+  // Mouse in the render view -> controller (normalized view coordinates, y down).
   void handleMouse() {
     ImGuiIO& io = ImGui::GetIO();
-    if (io.WantCaptureMouse) return;
     const ImVec2 m = io.MousePos;
-    if (!inView(m)) return;
-    const render::Camera& cam = gui_.edit.camera;
-    const bool shift = io.KeyShift, ctrl = io.KeyCtrl || io.KeySuper, alt = io.KeyAlt;
-    if (ImGui::IsMouseDragging(0) && !shift) {
-      // Trackball: rotate the model about its centre in the camera frame.
-      pose_.rotation = trackballRotation(cam, io.MouseDelta.x, io.MouseDelta.y, view_.h) * pose_.rotation;
-      gui_.touch();
-    } else if (ImGui::IsMouseDragging(1) || ImGui::IsMouseDragging(2) || (ImGui::IsMouseDragging(0) && shift)) {
-      // Pan: the model follows the cursor in the plane through its centre.
-      double mmPerPoint = 2.0 * radius_ / std::max(1e-3, pose_.zoom) / view_.h;
-      pose_.shift = pose_.shift + Vec3(cam.right) * (io.MouseDelta.x * mmPerPoint) -
-                    Vec3(cam.up) * (io.MouseDelta.y * mmPerPoint);
-      gui_.touch();
-    }
-    if (io.MouseWheel != 0) {
-      if ((ctrl || alt) && !gui_.edit.lenses.empty()) {
-        LensSpec& l = gui_.edit.lenses[std::clamp(gui_.activeLens, 0, int(gui_.edit.lenses.size()) - 1)];
-        l.radius = std::clamp(l.radius * std::pow(1.1f, io.MouseWheel), 0.02f, 0.8f);
-      } else {
-        pose_.zoom = std::clamp(pose_.zoom * std::pow(1.1, double(io.MouseWheel)), 0.1, 20.0);
-      }
-      gui_.touch();
-    }
-    if (gui_.lensFollow || ImGui::IsKeyDown(GLFW_KEY_L)) moveLensTo(m);
+    const double x = (m.x - view_.x) / view_.w, y = (m.y - view_.y) / view_.h;
+    Modifiers mods{io.KeyShift, io.KeyCtrl || io.KeySuper, io.KeyAlt};
+    Controller& c = gui_.controller;
+    c.setViewport(renderW_, renderH_);
+    const MouseButton buttons[3] = {MouseButton::Left, MouseButton::Right, MouseButton::Middle};
+    // Releases always reach the controller (a drag may end over a panel).
+    for (int b = 0; b < 3; ++b)
+      if (ImGui::IsMouseReleased(b)) c.mouseUp(buttons[b]);
+    if (io.WantCaptureMouse || !inView(m)) return;
+    for (int b = 0; b < 3; ++b)
+      if (ImGui::IsMouseClicked(b)) c.mouseDown(buttons[b], x, y, mods);
+    if (io.MouseDelta.x != 0 || io.MouseDelta.y != 0) c.mouseMove(x, y, mods);
+    // Ctrl (or Alt) + wheel resizes the active lens.
+    if (io.MouseWheel != 0) c.wheel(io.MouseWheel, Modifiers{mods.shift, mods.ctrl || mods.alt, mods.alt});
   }
 
-  void stepLayer(int d) {
-    int n = int(gui_.edit.tf.bands.size());
-    if (n == 0) return;
-    gui_.edit.selectedBand = ((gui_.edit.selectedBand + d) % n + n) % n;
-    gui_.touch();
-  }
-
+  // Keys -> controller ([ ] layer, r reset, l held / L toggle: lens follows the cursor, m lens
+  // mode, s shape, n add lens, x remove, Tab next lens, + - radius); the viewer's own: h hides
+  // the panels, p or F12 screenshot, Esc or q quits.
   void handleKeys() {
     ImGuiIO& io = ImGui::GetIO();
     if (io.WantCaptureKeyboard) return;
-    if (ImGui::IsKeyPressed(GLFW_KEY_LEFT_BRACKET)) stepLayer(-1);
-    if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT_BRACKET)) stepLayer(+1);
-    if (ImGui::IsKeyPressed(GLFW_KEY_F, false)) gui_.lensFollow = !gui_.lensFollow;
-    if (ImGui::IsKeyPressed(GLFW_KEY_R, false) || gui_.resetViewRequested) {
-      pose_ = ViewPose{};
+    Controller& c = gui_.controller;
+    struct Map {
+      int glfw;
+      char key;
+    };
+    const Map keys[] = {{GLFW_KEY_LEFT_BRACKET, '['}, {GLFW_KEY_RIGHT_BRACKET, ']'}, {GLFW_KEY_R, 'r'},
+                        {GLFW_KEY_M, 'm'},           {GLFW_KEY_S, 's'},             {GLFW_KEY_N, 'n'},
+                        {GLFW_KEY_X, 'x'},           {GLFW_KEY_TAB, '\t'},          {GLFW_KEY_EQUAL, '+'},
+                        {GLFW_KEY_KP_ADD, '+'},      {GLFW_KEY_MINUS, '-'},         {GLFW_KEY_KP_SUBTRACT, '-'}};
+    for (const Map& k : keys)
+      if (ImGui::IsKeyPressed(k.glfw, k.key == '[' || k.key == ']' || k.key == '+' || k.key == '-')) {
+        if (k.key == 'n' && int(c.state().lenses.size()) >= kMaxLenses) continue;
+        c.keyDown(k.key);
+      }
+    if (ImGui::IsKeyPressed(GLFW_KEY_L, false)) c.keyDown(io.KeyShift ? 'L' : 'l');
+    if (ImGui::IsKeyReleased(GLFW_KEY_L)) c.keyUp('l');
+    if (ImGui::IsKeyPressed(GLFW_KEY_H, false)) gui_.showUi = !gui_.showUi;
+    if (gui_.resetViewRequested) {
+      c.keyDown('r');
       gui_.resetViewRequested = false;
-      gui_.touch();
     }
-    if (ImGui::IsKeyPressed(GLFW_KEY_TAB, false)) gui_.showUi = !gui_.showUi;
     if (ImGui::IsKeyPressed(GLFW_KEY_P, false) || ImGui::IsKeyPressed(GLFW_KEY_F12, false))
       gui_.screenshotRequested = true;
     if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false) || ImGui::IsKeyPressed(GLFW_KEY_Q, false))
@@ -318,45 +339,12 @@ class Viewer {
     for (const auto& e : events) applyGesture(e);
   }
 
-  // Gesture events -> view state. The leap frame's axes are the view frame's (x right, y up,
-  // z towards the viewer); the model pose lives in world, so rotations are conjugated by the
-  // camera basis C = [right, up, -forward].
+  // Gesture events -> the controller (the same mapping `layerlens render --replay` uses); the
+  // panel shows the poses.
   void applyGesture(const gesture::GestureEvent& e) {
-    using gesture::EventType;
-    const render::Camera& cam = gui_.edit.camera;
-    switch (e.type) {
-      case EventType::Pose:
-        (e.side == gesture::Side::Left ? gui_.hands.leftPose : gui_.hands.rightPose) = gesture::poseName(e.pose);
-        break;
-      case EventType::Clutch:
-        break;
-      case EventType::Model: {
-        Mat4 C = Mat4::identity(), Ct = Mat4::identity();
-        const Vec3 ax[3] = {Vec3(cam.right), Vec3(cam.up), -Vec3(cam.forward)};
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) {
-            C.m[r][c] = ax[c][r];
-            Ct.m[c][r] = ax[c][r];
-          }
-        pose_.rotation = C * e.rotation.toMat4() * Ct * pose_.rotation;
-        pose_.shift = pose_.shift + C.transformVector(e.translation);
-        gui_.touch();
-        break;
-      }
-      case EventType::Lens:
-        if (!gui_.edit.lenses.empty()) {
-          LensSpec& l = gui_.edit.lenses[0];
-          l.cx = float(e.lensX);
-          l.cy = float(e.lensY);
-          // The recognizer's radius is a fraction of the shorter side; ours of the height.
-          l.radius = float(e.lensRadius * std::min(view_.w, view_.h) / view_.h);
-          gui_.touch();
-        }
-        break;
-      case EventType::Layer:
-        stepLayer(e.layerStep);
-        break;
-    }
+    if (e.type == gesture::EventType::Pose)
+      (e.side == gesture::Side::Left ? gui_.hands.leftPose : gui_.hands.rightPose) = gesture::poseName(e.pose);
+    gui_.controller.apply(e);
   }
 
   void drawPanels(float width, float height) {
@@ -372,7 +360,7 @@ class Viewer {
     if (ImGui::CollapsingHeader("Lenses", ImGuiTreeNodeFlags_DefaultOpen)) drawLensesPanel(gui_);
     if (ImGui::CollapsingHeader("Rendering")) {
       drawRenderingPanel(gui_);
-      if (ImGui::Button("reset view (R)")) gui_.resetViewRequested = true;
+      if (ImGui::Button("reset view (r)")) gui_.resetViewRequested = true;
       ImGui::SameLine();
       if (ImGui::Button("screenshot (P)")) gui_.screenshotRequested = true;
     }
@@ -387,9 +375,8 @@ class Viewer {
   GLFWwindow* win_;
   GlImageQuad quad_;
   GuiState gui_;
-  ViewPose pose_;
-  Vec3 centre_;
-  double radius_ = 1;
+  Box bounds_;
+  ViewState lastView_;
   Rect view_;
   int renderW_ = 0, renderH_ = 0;
   std::uint64_t generation_ = 0;
