@@ -34,11 +34,15 @@ bool solve3(double a[3][3], double b[3], double x[3]) {
 std::optional<Circle> CircleDetector::update(double t, Vec3 tip) {
   while (!path_.empty() && t - path_.front().t > p_.maxSeconds) path_.pop_front();
   if (!path_.empty() && !(t > path_.back().t)) return std::nullopt;  // repeated or out-of-order frame
-  path_.push_back({t, tip});
+  double arc = path_.empty() ? 0.0 : path_.back().arc + length(tip - path_.back().p);
+  path_.push_back({t, tip, arc});
   if (int(path_.size()) < p_.minSamples) return std::nullopt;
+  // A full turn of radius >= minRadius is at least this long; noise only lengthens a path, so
+  // shorter stretches are skipped without fitting (most of the time the finger is not circling).
+  const double minArc = 0.8 * 2 * M_PI * p_.minRadius * p_.minTurns;
   // Shortest stretch first: the circle is reported as soon as it is complete.
   for (std::size_t first = path_.size() - std::size_t(p_.minSamples) + 1; first-- > 0;) {
-    if (t - path_[first].t < p_.minSeconds) continue;
+    if (t - path_[first].t < p_.minSeconds || arc - path_[first].arc < minArc) continue;
     if (auto c = fit(first)) {
       path_.erase(path_.begin(), path_.end() - 1);
       return c;

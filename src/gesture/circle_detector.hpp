@@ -48,6 +48,7 @@ class CircleDetector {
   struct Sample {
     double t;
     Vec3 p;
+    double arc;  // path length from an arbitrary origin to here (differences matter)
   };
   std::optional<Circle> fit(std::size_t first) const;
   CircleParams p_;

@@ -39,7 +39,32 @@ Volume readNifti(const fs::path& path, const ReadOptions& opt) {
   double slope = h.sclSlope, inter = h.sclInter;
   const bool scaled = std::isfinite(slope) && slope != 0.0 && std::isfinite(inter) && !(slope == 1.0 && inter == 0.0);
   if (!scaled) { slope = 1.0; inter = 0.0; }
-  v.setRescale(slope, inter);
+  const bool small = h.fileType == FileType::UInt8 || h.fileType == FileType::Int8 || h.fileType == FileType::Int16 ||
+                     h.fileType == FileType::UInt16;
+  if (scaled && r.fileType != fileTypeName(h.fileType) && v.type() == VoxelType::Float32) {
+    // ITK applied the rescale and handed out float32 real values. For 8/16-bit files the stored
+    // integers come back exactly as round((real - inter) / slope) (float32 holds them with room
+    // to spare), so we restore them and keep the rescale on the Volume instead.
+    if (small) {
+      VoxelType t = h.fileType == FileType::UInt8 ? VoxelType::UInt8
+                    : h.fileType == FileType::UInt16 ? VoxelType::UInt16 : VoxelType::Int16;
+      Volume back(v.dims(), t, v.worldFromVoxel(), opt.memoryCap);
+      const float* src = v.dataAs<float>();
+      dispatchVoxelType(t, [&](auto tag) {
+        using T = decltype(tag);
+        T* d = static_cast<T*>(back.data());
+        for (std::int64_t i = 0; i < v.voxelCount(); ++i) d[i] = T(std::lround((double(src[i]) - inter) / slope));
+      });
+      back.meta() = v.meta();
+      v = std::move(back);
+      v.setRescale(slope, inter);
+    } else {
+      v.setRescale(1.0, 0.0);  // real values already; int32/float data rescaled by ITK stay float32
+      v.meta()["rescale_applied"] = "scl_slope/scl_inter applied by ITK into float32 voxels";
+    }
+  } else {
+    v.setRescale(slope, inter);
+  }
 
   // Geometry: the NIfTI standard (sform if sform_code > 0, else qform, else pixdim); ITK's
   // reading is kept when it agrees and replaced (and noted) when it does not.

@@ -6,6 +6,7 @@
 
 #include "app/controller/controller.hpp"
 #include "app/controller/replay_session.hpp"
+#include "core/error.hpp"
 #include "support/test_data.hpp"
 
 using namespace ll;

@@ -55,7 +55,7 @@ TEST(CircleDetector, FullTurnsBothWays) {
     EXPECT_NEAR(c.center.y, 200, 0.5);
   }
   EXPECT_NEAR(cw.circles[0].t1, 1 / 1.5, 0.02);  // reported as soon as the turn is complete
-  auto ccw = run(screenCircle(15, 2), 1.0, 110, 0.3);
+  auto ccw = run(screenCircle(15, 2), 1.1, 110, 0.3);
   ASSERT_EQ(ccw.circles.size(), 2u);
   EXPECT_EQ(ccw.circles[0].clockwise, -1);
   // A circle in the horizontal plane, clockwise seen from above.

@@ -88,9 +88,9 @@ TEST(FrameJson, MalformedFramesAreRejectedWithTheField) {
   std::vector<Case> cases;
   {
     std::string t = leapFrame().dump();
-    auto p = t.find("[10.0,200.0,5.0]");
+    auto p = t.find("[10,200,5]");
     ASSERT_NE(p, std::string::npos);
-    cases.push_back({t.substr(0, p) + "[NaN,200,5]" + t.substr(p + 16), ""});  // NaN is not JSON
+    cases.push_back({t.substr(0, p) + "[NaN,200,5]" + t.substr(p + 10), ""});  // NaN is not JSON
   }
   { json j = leapFrame(); j["hands"][0].erase("palmPosition"); cases.push_back({j.dump(), "hands[0].palmPosition"}); }
   { json j = leapFrame(); j["hands"][0]["grabStrength"] = "high"; cases.push_back({j.dump(), "hands[0].grabStrength"}); }
@@ -98,7 +98,12 @@ TEST(FrameJson, MalformedFramesAreRejectedWithTheField) {
   { json j = leapFrame(); j["pointables"][2]["handId"] = 99; cases.push_back({j.dump(), "pointables[2].handId"}); }
   { json j = leapFrame(); j["pointables"][1]["tipPosition"] = {1, 2}; cases.push_back({j.dump(), "pointables[1].tipPosition"}); }
   { json j = leapFrame(); j["hands"][0]["direction"] = {0, 0, 0}; cases.push_back({j.dump(), "hands[0].direction"}); }
-  { json j = leapFrame(); j["hands"][0]["palmPosition"][1] = 1e400; cases.push_back({j.dump(), "hands[0].palmPosition"}); }
+  {
+    std::string t = leapFrame().dump();
+    auto p = t.find("[10,200,5]");
+    ASSERT_NE(p, std::string::npos);
+    cases.push_back({t.substr(0, p) + "[10,1e400,5]" + t.substr(p + 10), ""});  // out of range: a parse error
+  }
   { json j = leapFrame(); j.erase("timestamp"); cases.push_back({j.dump(), "timestamp"}); }
   { json j = leapFrame(); j["hands"] = "none"; cases.push_back({j.dump(), "hands"}); }
   cases.push_back({"[1,2,3]", ""});
@@ -106,7 +111,9 @@ TEST(FrameJson, MalformedFramesAreRejectedWithTheField) {
   for (const auto& c : cases) {
     auto info = parseMessage(c.text, f);
     EXPECT_EQ(info.kind, MessageKind::Malformed) << c.text;
-    if (!c.field.empty()) EXPECT_EQ(info.error.rfind(c.field, 0), 0u) << info.error;
+    if (!c.field.empty()) {
+      EXPECT_EQ(info.error.rfind(c.field, 0), 0u) << info.error;
+    }
   }
 }
 

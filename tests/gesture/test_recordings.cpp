@@ -96,8 +96,10 @@ TEST(Recordings, CirclesAgainstTheServiceLabels) {
   // Recordings in which the service had gesture recognition on. The counts are the ones in
   // docs/gesture.md; see there why precision is far below recall.
   int tp = 0, fp = 0, refs = 0, hit = 0;
-  for (const char* name : {"Waiting-110fps.json", "confidence-demo-quarter-res.json", "flapping.json", "pinch.json",
-                           "rollAndPitchCropped.json", "test-paddle-rightwards.json", "three-claps.json", "wave.json"}) {
+  for (const char* name : {"Waiting-110fps.json", "confidence-demo.json", "confidence-demo-half-res.json",
+                           "confidence-demo-quarter-res.json", "confidence-demo-eighth-res.json", "flapping.json",
+                           "pinch.json", "rollAndPitchCropped.json", "test-paddle-rightwards.json", "three-claps.json",
+                           "wave.json"}) {
     NEED(name);
     RecordingEval ev = evaluateRecording(rec(name), {});
     EXPECT_TRUE(ev.labelled) << name;

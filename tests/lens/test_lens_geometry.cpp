@@ -42,10 +42,14 @@ TEST(LensWeight, SoftBorderIsMonotoneAndExactOutside) {
         ASSERT_LE(w, prev + 1e-6f) << "shape " << int(shape) << " dir " << dir << " r " << r;
         prev = w;
         float d = lensSignedDistance(l, l.cx + r * std::cos(a), l.cy + r * std::sin(a));
-        if (d >= 0.f) ASSERT_EQ(w, 0.f);
-        if (d <= -12.f) ASSERT_EQ(w, 1.f);
-        if (d > -12.f && d < 0.f) ASSERT_GT(w, 0.f);
-        if (d > -12.f && d < 0.f) ASSERT_LT(w, 1.f);
+        if (d >= 0.f) {
+          ASSERT_EQ(w, 0.f);
+        } else if (d <= -12.f) {
+          ASSERT_EQ(w, 1.f);
+        } else {
+          ASSERT_GT(w, 0.f);
+          ASSERT_LT(w, 1.f);
+        }
       }
     }
   }

@@ -1,9 +1,9 @@
-// Viewer options and the view maths that need no window.
+// Viewer options and the ViewState -> renderer mapping (no window needed).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "app/viewer/core/view_pose.hpp"
+#include "app/viewer/core/view_mapping.hpp"
 #include "app/viewer/core/viewer_options.hpp"
 #include "core/error.hpp"
 
@@ -17,7 +17,7 @@ std::optional<ViewerOptions> parse(std::vector<const char*> args) {
 
 TEST(ViewerOptions, ParsesEverything) {
   auto o = parse({"head.nii.gz", "--size", "640x480", "--exit-after-frames", "12", "--screenshot", "s.png",
-                  "--lens", "0.25,0.75,0.1", "--layer", "bone", "--hide-ui"});
+                  "--lens", "0.25,0.75,0.1", "--layer", "bone", "--hide-ui", "--replay-speed", "4"});
   ASSERT_TRUE(o);
   EXPECT_EQ(o->input, "head.nii.gz");
   EXPECT_EQ(o->width, 640);
@@ -29,50 +29,64 @@ TEST(ViewerOptions, ParsesEverything) {
   EXPECT_DOUBLE_EQ(o->lens[2], 0.1);
   EXPECT_EQ(o->layer, "bone");
   EXPECT_TRUE(o->hideUi);
+  EXPECT_DOUBLE_EQ(o->replaySpeed, 4);
 }
 
 TEST(ViewerOptions, BadInputIsAnInputError) {
-  EXPECT_THROW(parse({}), InputError);                                   // PATH missing
-  EXPECT_THROW(parse({"x", "--size", "640"}), InputError);               // not WxH
-  EXPECT_THROW(parse({"x", "--size", "10x10"}), InputError);             // too small
-  EXPECT_THROW(parse({"x", "--lens", "2,0.5,0.1"}), InputError);         // centre outside [0,1]
+  EXPECT_THROW(parse({}), InputError);                            // PATH missing
+  EXPECT_THROW(parse({"x", "--size", "640"}), InputError);        // not WxH
+  EXPECT_THROW(parse({"x", "--size", "10x10"}), InputError);      // too small
+  EXPECT_THROW(parse({"x", "--lens", "2,0.5,0.1"}), InputError);  // centre outside [0,1]
   EXPECT_THROW(parse({"x", "--exit-after-frames", "-1"}), InputError);
   EXPECT_THROW(parse({"x", "--replay", "/no/such/file.json"}), InputError);
   EXPECT_FALSE(parse({"--help"}));  // help printed, nothing to run
 }
 
-TEST(ViewPose, AnteriorCameraFramesTheSphere) {
-  auto c = anteriorCamera(Vec3{10, 20, 30}, 100, 400, 200, 1.0, render::Projection::Perspective);
-  // right = forward x up; looking posterior with superior up puts patient-left (-x) on the right.
-  EXPECT_FLOAT_EQ(c.forward.y, -1.f);
-  EXPECT_FLOAT_EQ(c.up.z, 1.f);
-  EXPECT_FLOAT_EQ(c.right.x, -1.f);
-  // The sphere's silhouette half-angle equals the vertical half field of view (height is the short side).
-  double d = length(Vec3(c.position) - Vec3{10, 20, 30});
-  EXPECT_NEAR(std::asin(100 / d), std::atan(double(c.tanHalfFovY)), 1e-6);
+TEST(ViewMapping, LensesInPixelsOfTheRenderView) {
+  ViewState v;
+  v.lenses[0].x = 0.25;
+  v.lenses[0].y = 0.5;
+  v.lenses[0].radius = 0.1;     // of the shorter side (200 px)
+  v.lenses[0].softBorder = 0.2;  // of the radius
+  v.lenses[0].layer = 7;         // clamped to the bands
+  v.lenses[0].mode = LensMode::CutAway;
+  LensState off = v.lenses[0];
+  off.enabled = false;
+  v.lenses.push_back(off);
+  Box b{{-50, -60, -70}, {50, 60, 70}};
+  RenderView rv = renderViewFor(v, b, 400, 200, render::Projection::Perspective, 3);
+  ASSERT_EQ(rv.lenses.count, 1);  // the disabled lens is not rendered
+  const Lens& l = rv.lenses.lenses[0];
+  EXPECT_FLOAT_EQ(l.cx, 100.f);
+  EXPECT_FLOAT_EQ(l.cy, 100.f);
+  EXPECT_FLOAT_EQ(l.radius, 20.f);
+  EXPECT_FLOAT_EQ(l.soft, 4.f);
+  EXPECT_EQ(l.band, 2);
+  EXPECT_EQ(l.mode, ll::LensMode::Cutaway);
+  EXPECT_EQ(rv.camera.width, 400);
+  EXPECT_EQ(rv.camera.height, 200);
 }
 
-TEST(ViewPose, TrackballDragRightTurnsTheFrontRight) {
-  render::Camera c = anteriorCamera(Vec3{0, 0, 0}, 100, 200, 200, 1.0, render::Projection::Perspective);
-  Mat4 r = trackballRotation(c, 10, 0, 200);  // 10 px of 200: 9 degrees
-  Vec3 front = -Vec3(c.forward);                // the surface point facing the camera
-  Vec3 moved = r.transformVector(front);
-  EXPECT_GT(dot(moved, Vec3(c.right)), 0.1);
-  EXPECT_NEAR(std::acos(dot(moved, front)), 3.14159265358979 * 10 / 200, 1e-9);
-  // Drag up turns the front up.
-  Mat4 u = trackballRotation(c, 0, -10, 200);
-  EXPECT_GT(dot(u.transformVector(front), Vec3(c.up)), 0.1);
-}
-
-TEST(ViewPose, WorldFromModelRotatesAboutTheCentre) {
-  ViewPose p;
-  p.rotation = axisAngle(Vec3{0, 0, 1}, 1.0);
-  p.shift = Vec3{1, 2, 3};
-  Vec3 c{5, 6, 7};
-  Vec3 q = worldFromModel(p, c).transformPoint(c);
-  EXPECT_NEAR(q.x, 6, 1e-12);
-  EXPECT_NEAR(q.y, 8, 1e-12);
-  EXPECT_NEAR(q.z, 10, 1e-12);
+TEST(ViewMapping, CameraLooksAtTheFaceAndFramesTheVolume) {
+  ViewState v;
+  Box b{{-50, -60, -70}, {50, 60, 70}};
+  RenderView rv = renderViewFor(v, b, 300, 300, render::Projection::Perspective, 3);
+  // Anterior view (DESIGN: world RAS+): looking posterior (-y), up superior, right = patient left.
+  EXPECT_NEAR(rv.camera.forward.y, -1.f, 1e-6);
+  EXPECT_NEAR(rv.camera.up.z, 1.f, 1e-6);
+  EXPECT_NEAR(rv.camera.right.x, -1.f, 1e-6);
+  // The bounding sphere's silhouette fills the vertical field of view at zoom 1.
+  double d = length(Vec3(rv.camera.position) - b.center());
+  double radius = 0.5 * length(b.size());
+  EXPECT_NEAR(std::asin(radius / d), std::atan(double(rv.camera.tanHalfFovY)), 1e-5);
+  // A model rotation pivots about the volume centre.
+  v.model.rotation = Quat::fromAxisAngle(Vec3{0, 0, 1}, 0.7);
+  v.model.translation = Vec3{1, 2, 3};
+  rv = renderViewFor(v, b, 300, 300, render::Projection::Perspective, 3);
+  Vec3 c = rv.worldFromModel.transformPoint(b.center());
+  EXPECT_NEAR(c.x, 1, 1e-9);
+  EXPECT_NEAR(c.y, 2, 1e-9);
+  EXPECT_NEAR(c.z, 3, 1e-9);
 }
 
 }  // namespace

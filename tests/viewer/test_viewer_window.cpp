@@ -66,37 +66,30 @@ TEST(ViewCommand, HelpIsTheViewersHelp) {
   EXPECT_NE(r.out.find("--exit-after-frames"), std::string::npos) << r.out;
 }
 
+// Pixels in the annulus [r0, r1) around (cx, cy): how many are lit (not the dark background),
+// and how many of those are reddish (skin and muscle in the ct-head TF; bone is grey-white).
 struct Stats {
-  double mean = 0;   // mean luminance
-  double lit = 0;    // share of pixels brighter than the background
-  double r = 0, g = 0, b = 0;
+  double pixels = 0, lit = 0, red = 0;
+  double litShare() const { return pixels > 0 ? lit / pixels : 0; }
+  double redShare() const { return lit > 0 ? red / lit : 0; }
 };
 
-Stats disc(const Image& im, double cx, double cy, double r0, double r1) {
+Stats annulus(const Image& im, double cx, double cy, double r0, double r1) {
   Stats s;
-  double n = 0;
   for (int y = 0; y < im.height(); ++y)
     for (int x = 0; x < im.width(); ++x) {
       double d = std::hypot(x + 0.5 - cx, y + 0.5 - cy);
       if (d < r0 || d >= r1) continue;
       const Rgba8& p = im.at(x, y);
-      double l = 0.299 * p.r + 0.587 * p.g + 0.114 * p.b;
-      s.mean += l;
-      s.lit += l > 40 ? 1 : 0;
-      s.r += p.r;
-      s.g += p.g;
-      s.b += p.b;
-      ++n;
+      ++s.pixels;
+      if (0.299 * p.r + 0.587 * p.g + 0.114 * p.b <= 40) continue;
+      ++s.lit;
+      if (p.r - p.g > 30) ++s.red;
     }
-  if (n > 0) {
-    s.mean /= n;
-    s.lit /= n;
-    s.r /= n;
-    s.g /= n;
-    s.b /= n;
-  }
   return s;
 }
+
+bool isOutline(const Rgba8& p) { return p.r > 200 && p.g > 180 && p.b < 140 && p.r - p.b > 100; }
 
 TEST(ViewerWindow, ReplayScreenshotShowsHeadAndLens) {
   const fs::path ct = dataPath("ct/invesalius_cranium0051_head_ct_hu.nii.gz");
@@ -105,9 +98,13 @@ TEST(ViewerWindow, ReplayScreenshotShowsHeadAndLens) {
   LL_REQUIRE_DATA(rec);
   if (!displayPrefix()) GTEST_SKIP() << "no display: DISPLAY is unset and xvfb-run is not installed";
   const fs::path out = scratchDir() / "view.png";
-  // Panels hidden: the whole 640x480 window is the render view (the lens outline stays).
-  CliResult r = runView(ct.string() + " --replay " + rec.string() + " --screenshot " + out.string() +
-                        " --exit-after-frames 30 --size 640x480 --hide-ui --lens 0.5,0.5,0.2");
+  // gun.json: a right hand pointing, which steers the lens. Played 1000x fast, the whole
+  // recording is in before the frames run out, so the final view (and the screenshot, taken when
+  // the sharp pass is in) does not depend on the machine's speed. Panels hidden: the whole
+  // 640x480 window is the render view; the lens outline stays. The lens shows bone (ct-head's
+  // innermost band); around it the context TF shows skin and muscle.
+  CliResult r = runView(ct.string() + " --replay " + rec.string() + " --replay-speed 1000 --screenshot " +
+                        out.string() + " --exit-after-frames 20 --size 640x480 --hide-ui");
   if (r.code == 3) GTEST_SKIP() << "no window could be opened (no OpenGL 3.3 display): " << r.out;
   ASSERT_EQ(r.code, 0) << r.out;
   ASSERT_TRUE(fs::exists(out)) << r.out;
@@ -115,42 +112,44 @@ TEST(ViewerWindow, ReplayScreenshotShowsHeadAndLens) {
   ASSERT_EQ(im.width(), 640);
   ASSERT_EQ(im.height(), 480);
 
-  // The lens outline (drawn in yellow 255,230,80 over the image): find it, fit centre and radius.
+  // The lens outline (drawn in yellow over the image): find it, fit centre and radius.
   double sx = 0, sy = 0, n = 0;
   for (int y = 0; y < im.height(); ++y)
-    for (int x = 0; x < im.width(); ++x) {
-      const Rgba8& p = im.at(x, y);
-      if (p.r > 200 && p.g > 180 && p.b < 140 && p.r - p.b > 100) {
+    for (int x = 0; x < im.width(); ++x)
+      if (isOutline(im.at(x, y))) {
         sx += x + 0.5;
         sy += y + 0.5;
         ++n;
       }
-    }
   ASSERT_GT(n, 200) << "no lens outline in the screenshot";
   const double cx = sx / n, cy = sy / n;
   double rr = 0;
   for (int y = 0; y < im.height(); ++y)
-    for (int x = 0; x < im.width(); ++x) {
-      const Rgba8& p = im.at(x, y);
-      if (p.r > 200 && p.g > 180 && p.b < 140 && p.r - p.b > 100) rr += std::hypot(x + 0.5 - cx, y + 0.5 - cy);
-    }
+    for (int x = 0; x < im.width(); ++x)
+      if (isOutline(im.at(x, y))) rr += std::hypot(x + 0.5 - cx, y + 0.5 - cy);
   const double radius = rr / n;
+  // The replay moved the lens off the default centre (0.5, 0.5) of the 640x480 view.
+  EXPECT_GT(std::hypot(cx - 320, cy - 240), 10.0) << "lens at " << cx << "," << cy;
   EXPECT_GT(radius, 0.05 * 480);
   EXPECT_LT(radius, 0.6 * 480);
 
-  // The head: most of the central region is lit (not the background).
-  Stats centre = disc(im, 320, 240, 0, 150);
-  EXPECT_GT(centre.lit, 0.5) << "head not visible: mean " << centre.mean;
-  Stats whole = disc(im, 320, 240, 0, 1000);
-  EXPECT_GT(whole.lit, 0.2);
-  EXPECT_LT(whole.lit, 0.95);  // and there is background around it
+  // The head: lit pixels fill the middle of the view, with background around.
+  Stats centre = annulus(im, 320, 240, 0, 60);
+  EXPECT_GT(centre.litShare(), 0.8) << "head not visible in the middle";
+  Stats whole = annulus(im, 320, 240, 0, 1e9);
+  EXPECT_GT(whole.litShare(), 0.1);
+  EXPECT_LT(whole.litShare(), 0.9);
 
-  // The lens: inside differs from the ring of context just outside it.
-  Stats inside = disc(im, cx, cy, 0, radius - 4);
-  Stats ring = disc(im, cx, cy, radius + 4, radius * 1.4);
-  double colourDiff = std::abs(inside.r - ring.r) + std::abs(inside.g - ring.g) + std::abs(inside.b - ring.b);
-  EXPECT_GT(colourDiff, 15.0) << "inside lens rgb " << inside.r << "," << inside.g << "," << inside.b
-                              << " ring " << ring.r << "," << ring.g << "," << ring.b;
+  // The lens: inside, only bone (grey-white, hardly any reddish pixel); outside, the context
+  // still shows reddish skin and muscle.
+  Stats inside = annulus(im, cx, cy, 0, radius - 4);
+  Stats outside = annulus(im, cx, cy, radius + 4, 1e9);
+  std::printf("lens at (%.1f, %.1f) r %.1f; inside: lit %.0f red share %.3f; outside: lit %.0f red share %.3f\n", cx,
+              cy, radius, inside.lit, inside.redShare(), outside.lit, outside.redShare());
+  EXPECT_GT(inside.lit, 2000);
+  EXPECT_GT(outside.lit, 2000);
+  EXPECT_LT(inside.redShare(), 0.02);
+  EXPECT_GT(outside.redShare(), 0.05);
 }
 
 #else

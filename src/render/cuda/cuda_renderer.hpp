@@ -72,7 +72,7 @@ struct CudaRendererOptions {
   GradientMode gradients = GradientMode::OnTheFly;
   CudaVolumeStorage storage = CudaVolumeStorage::Linear;
   int brickSize = 8;             // voxels per skipping brick edge (as the CPU's)
-  int blockW = 16, blockH = 8;   // threads per block: one per pixel (128: 4 warps, 2 rows of 8x8)
+  int blockW = 8, blockH = 8;    // threads per block, one per pixel: 2 warps of 8 x 4 pixels (compact)
   bool countSamples = true;      // per-warp sums of samples/skipped/shaded into FrameStats
 };
 
