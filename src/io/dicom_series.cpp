@@ -271,7 +271,9 @@ Volume readDicom(const fs::path& path, const ReadOptions& opt) {
     auto names = itk::GDCMSeriesFileNames::New();
     std::vector<std::string> uids;
     try {
-      names->SetUseSeriesDetails(true);
+      // Series details would split on SliceThickness, and the GE tilt series has two thicknesses;
+      // we group by SeriesInstanceUID only and check rows, columns and orientation ourselves.
+      names->SetUseSeriesDetails(false);
       names->SetDirectory(where);
       uids = names->GetSeriesUIDs();
     } catch (const itk::ExceptionObject& e) {

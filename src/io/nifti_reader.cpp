@@ -34,15 +34,14 @@ Volume readNifti(const fs::path& path, const ReadOptions& opt) {
   Volume& v = r.volume;
   if (!(v.dims() == dims))
     throw InputError(file, "dim", "ITK and the header disagree on the dimensions");
-  // ITK 5.2 applies scl_slope/scl_inter itself and then hands out float voxels; we want the
-  // stored values plus the rescale, so an integer file read back as float is un-scaled here.
   double slope = h.sclSlope, inter = h.sclInter;
   const bool scaled = std::isfinite(slope) && slope != 0.0 && std::isfinite(inter) && !(slope == 1.0 && inter == 0.0);
   if (!scaled) { slope = 1.0; inter = 0.0; }
   const bool small = h.fileType == FileType::UInt8 || h.fileType == FileType::Int8 || h.fileType == FileType::Int16 ||
                      h.fileType == FileType::UInt16;
-  if (scaled && r.fileType != fileTypeName(h.fileType) && v.type() == VoxelType::Float32) {
-    // ITK applied the rescale and handed out float32 real values. For 8/16-bit files the stored
+  if (scaled && v.type() == VoxelType::Float32) {
+    // ITK 5.2 applies scl_* itself and hands out float real values (checked: int16 with slope 2,
+    // intercept 10 reads back as float 10, 12, ...; a float32 file is scaled too). For 8/16-bit files the stored
     // integers come back exactly as round((real - inter) / slope) (float32 holds them with room
     // to spare), so we restore them and keep the rescale on the Volume instead.
     if (small) {

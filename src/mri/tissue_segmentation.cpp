@@ -192,6 +192,11 @@ SegmentationResult segmentTissues(const FloatGrid& img, const MaskGrid& mask, co
                                               1e-6 * range * range));
       pi[std::size_t(t)] = w[std::size_t(t)] / double(N);
     }
+    if (o.tiedVariance) {
+      double num = 0, den = 0;
+      for (int t = 0; t < K; ++t) { num += w[std::size_t(t)] * sd[std::size_t(t)] * sd[std::size_t(t)]; den += w[std::size_t(t)]; }
+      for (auto& x : sd) x = std::sqrt(num / std::max(den, 1.0));
+    }
   };
 
   SegmentationResult r;
@@ -266,6 +271,12 @@ SegmentationResult segmentTissues(const FloatGrid& img, const MaskGrid& mask, co
       z = 1.0;
     }
     for (int t = 0; t < K; ++t) r.pve[std::size_t(t)][v] = float(f[std::size_t(t)] / z);
+    if (o.labelsFromPve) {
+      int bp = 0;
+      for (int t = 1; t < K; ++t)
+        if (f[std::size_t(t)] > f[std::size_t(bp)]) bp = t;
+      r.labels[v] = std::uint8_t(bp + 1);
+    }
   }
   r.corrected = FloatGrid::like(img);
   for (std::int64_t n = 0; n < img.size(); ++n) r.corrected[n] = img[n] / r.bias[n];

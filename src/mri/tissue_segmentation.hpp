@@ -24,6 +24,8 @@ struct SegmentationOptions {
   int iterations = 15;         // EM / mean-field iterations
   bool biasCorrection = true;  // in-loop bias field (FAST's default: on)
   double biasFwhmMm = 20.0;    // FAST -l
+  bool tiedVariance = false;   // one pooled variance for all classes
+  bool labelsFromPve = false;  // hard labels = argmax of the partial-volume fractions (FAST pveseg)
   int threads = 0;
 };
 

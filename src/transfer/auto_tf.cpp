@@ -156,8 +156,14 @@ TransferFunction autoTransferFunction(const Histogram& hist, const AutoTfOptions
       b0[0] = fl;
     }
     if (i == m - 1) {
-      int fr = p;
-      while (fr < n - 1 && hs[std::size_t(fr + 1)] >= o.footFraction * peak) ++fr;
+      // The last peak's right foot ends where the count falls below footFraction of the peak or
+      // where the log-histogram stops falling (less than 5 % per bin): there a tail begins (CT
+      // bone is a plateau of ~1 % of the soft-tissue peak per bin, a fixed fraction alone would
+      // swallow it).
+      int fr = hr;
+      while (fr < n - 1 && hs[std::size_t(fr + 1)] >= o.footFraction * peak &&
+             L[std::size_t(fr)] - L[std::size_t(fr + 1)] >= o.footSlope)
+        ++fr;
       b3[std::size_t(i)] = fr;
     }
   }

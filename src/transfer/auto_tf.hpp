@@ -20,6 +20,7 @@ struct AutoTfOptions {
   double prominence = 0.35;      // minimum peak prominence in the natural-log histogram
   double backgroundEdge = 0.02;  // a peak this close (fraction of bins) to the minimum is background
   double footFraction = 0.02;    // a peak's outer feet: where the count falls to this fraction of it
+  double footSlope = 0.05;       // ... or where the log-count falls by less than this per bin
   double tailFraction = 0.02;    // a tail holding at least this fraction of the foreground gets a band
   float minOpacity = 0.05f, maxOpacity = 0.6f;
 };

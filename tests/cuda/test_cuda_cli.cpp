@@ -12,14 +12,15 @@
 using namespace ll;
 
 namespace {
-const char* kCt = "ct/invesalius_cranium0051_head_ct_hu.nii.gz";
+// A small volume keeps the CLI runs short (also under the sanitizers).
+const char* kVol = "groundtruth/tissue/mni152_2mm_fast/MNI152_T1_2mm_Brain.nii.gz";
 }
 
 TEST(CudaCli, RejectsAnUnknownBackend) {
-  auto ct = test::dataPath(kCt);
+  auto ct = test::dataPath(kVol);
   LL_REQUIRE_DATA(ct);
   auto dir = test::scratchDir();
-  auto r = test::runCli("render " + ct.string() + " --tf ct-head --size 32x32 --backend opencl -o " +
+  auto r = test::runCli("render " + ct.string() + " --tf mri-t1 --size 32x32 --backend opencl -o " +
                         (dir / "x.png").string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--backend"), std::string::npos) << r.out;
@@ -29,10 +30,10 @@ TEST(CudaCli, RejectsAnUnknownBackend) {
 TEST(CudaCli, FallsBackToTheCpuWithoutAGpu) {
   std::string why;
   if (render::cudaAvailable(&why)) GTEST_SKIP() << "a GPU is present: the fallback is not exercised";
-  auto ct = test::dataPath(kCt);
+  auto ct = test::dataPath(kVol);
   LL_REQUIRE_DATA(ct);
   auto dir = test::scratchDir();
-  const std::string common = "render " + ct.string() + " --tf ct-head --size 96x96 --view left ";
+  const std::string common = "render " + ct.string() + " --tf mri-t1 --size 64x64 --view left ";
   auto cpu = test::runCli(common + "--backend cpu -o " + (dir / "cpu.png").string());
   ASSERT_EQ(cpu.code, 0) << cpu.out;
   for (const char* b : {"cuda", "auto"}) {
@@ -47,9 +48,9 @@ TEST(CudaCli, FallsBackToTheCpuWithoutAGpu) {
 }
 
 TEST(CudaCli, BenchReportsTheBackend) {
-  auto ct = test::dataPath(kCt);
+  auto ct = test::dataPath(kVol);
   LL_REQUIRE_DATA(ct);
-  auto r = test::runCli("bench " + ct.string() + " --tf ct-head --size 48x48 --frames 2 --warmup 0 --backend auto --json");
+  auto r = test::runCli("bench " + ct.string() + " --tf mri-t1 --size 48x48 --frames 2 --warmup 0 --backend auto --json");
   ASSERT_EQ(r.code, 0) << r.out;
   const bool gpu = render::cudaAvailable();
   EXPECT_NE(r.out.find(gpu ? "\"backend\":\"cuda\"" : "\"backend\":\"cpu\""), std::string::npos) << r.out;

@@ -84,7 +84,7 @@ TEST(NiftiIo, SformWinsWhenItsCodeIsPositiveElseQform) {
   Volume a = io::readVolume(p);
   EXPECT_NEAR(a.worldFromVoxel().m[0][3], v.worldFromVoxel().m[0][3] + 10.0, 1e-4);
   EXPECT_EQ(a.meta().at("geometry_source"), "sform");
-  EXPECT_TRUE(a.meta().count("geometry_note")) << "ITK 5.2 reads the qform here; the deviation is noted";
+  EXPECT_EQ(a.meta().count("geometry_note"), 0u) << "ITK 5.2 also takes the sform here";
   // sform_code 0: the qform is used.
   patch<std::int16_t>(p, 254, 0);
   Volume b = io::readVolume(p);

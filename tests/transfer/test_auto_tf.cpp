@@ -75,12 +75,19 @@ TEST(AutoTf, RealHeadCtFindsSoftTissueAndBone) {
   ASSERT_NE(soft, nullptr);
   EXPECT_GE(soft->shape.b1, -60.f);
   EXPECT_LE(soft->shape.b2, 100.f);
-  // Bone: the last band is a dense tail starting above soft tissue with its plateau above 300 HU.
+  // Soft tissue's ramp ends below bone; it does not reach into the bone plateau.
+  EXPECT_LT(soft->shape.b3, 300.f);
+  // Bone: the last band is a dense tail starting above soft tissue with its plateau from a few
+  // hundred HU (CT-Bone's knee is at 641 HU) to well above 1000 HU.
   const Band& bone = tf.bands.back();
   EXPECT_EQ(bone.name, "dense");
   EXPECT_GT(bone.shape.b0, 80.f);
+  EXPECT_LT(bone.shape.b0, 300.f);
   EXPECT_GT(bone.shape.b1, 300.f);
+  EXPECT_LT(bone.shape.b1, 800.f);
   EXPECT_GT(bone.shape.b2, 1000.f);
+  EXPECT_GT(tf.evaluate(1000).a, 0.5f);
+  EXPECT_LT(tf.evaluate(60).a, 0.1f);
   EXPECT_GT(bone.shape.opacity, soft->shape.opacity);
   // Air is transparent.
   EXPECT_EQ(tf.evaluate(-1000).a, 0.f);

@@ -136,7 +136,8 @@ int runEval(const EvalArgs& a) {
     if (e.path().extension() == ".json" || e.path().extension() == ".jsonl") files.push_back(e.path());
   std::sort(files.begin(), files.end());
   RecognizerParams p;
-  int tp = 0, fp = 0, refs = 0, hit = 0, ignored = 0;
+  int tp = 0, fp = 0, refs = 0, hit = 0, ignored = 0, unlabelledDetections = 0;
+  int htp = 0, hfp = 0, hrefs = 0, hhit = 0;
   if (!a.json) {
     std::printf("| recording | frames | 2-hand | poses found | events (pose/clutch/model/lens/layer) | ref circles | "
                 "detected (TP/FP/ignored) | refs found | lens jitter px (raw) | model+lens frames |\n");
@@ -145,11 +146,20 @@ int runEval(const EvalArgs& a) {
   for (const auto& f : files) {
     Recording rec = readRecording(f);
     RecordingEval ev = evaluateRecording(rec, p);
-    tp += ev.truePositives;
-    fp += ev.falsePositives;
-    ignored += ev.ignoredDetections;
-    refs += int(ev.references.size());
-    hit += ev.matchedReferences;
+    // Precision needs labels: recordings made with the service's gestures off have none at all.
+    if (ev.labelled) {
+      tp += ev.truePositives;
+      fp += ev.falsePositives;
+      ignored += ev.ignoredDetections;
+      refs += int(ev.references.size());
+      hit += ev.matchedReferences;
+      htp += ev.handTruePositives;
+      hfp += ev.handFalsePositives;
+      hrefs += ev.handReferences;
+      hhit += ev.handMatchedReferences;
+    } else {
+      unlabelledDetections += int(ev.detections.size());
+    }
     auto count = [&](const char* k) { auto it = ev.eventsByType.find(k); return it == ev.eventsByType.end() ? 0 : it->second; };
     if (a.json) {
       json j = {{"file", f.filename().string()}, {"frames", ev.frames}, {"two_hand_frames", ev.twoHandFrames},
@@ -158,7 +168,7 @@ int runEval(const EvalArgs& a) {
                 {"true_positives", ev.truePositives}, {"false_positives", ev.falsePositives},
                 {"ignored", ev.ignoredDetections}, {"references_found", ev.matchedReferences},
                 {"layer_events", ev.layerEvents}, {"lens_frames", ev.lensFrames},
-                {"lens_jitter_px", round6(ev.lensJitterPx)}, {"raw_jitter_px", round6(ev.rawJitterPx)},
+                {"labelled", ev.labelled}, {"lens_hold_frames", ev.holdFrames}, {"lens_jitter_px", round6(ev.lensJitterPx)}, {"raw_jitter_px", round6(ev.rawJitterPx)},
                 {"model_engaged_and_pointing_frames", ev.bothHandsFrames}, {"model_and_lens_event_frames", ev.modelAndLensFrames}};
       std::printf("%s\n", j.dump().c_str());
     } else {
@@ -166,20 +176,27 @@ int runEval(const EvalArgs& a) {
       for (const auto& [k, v] : ev.posesFound) poses += (poses.empty() ? "" : " ") + k + ":" + std::to_string(v);
       char jit[64] = "-";
       if (ev.lensFrames > 0) std::snprintf(jit, sizeof jit, "%.2f (%.2f)", ev.lensJitterPx, ev.rawJitterPx);
-      std::printf("| %s | %d | %d | %s | %d/%d/%d/%d/%d | %zu | %zu (%d/%d/%d) | %d | %s | %d |\n", f.filename().c_str(),
+      std::printf("| %s%s | %d | %d | %s | %d/%d/%d/%d/%d | %zu | %zu (%d/%d/%d) | %d | %s | %d |\n", f.filename().c_str(),
+                  ev.labelled ? "" : " (no labels)",
                   ev.frames, ev.twoHandFrames, poses.c_str(), count("pose"), count("clutch"), count("model"), count("lens"),
                   count("layer"), ev.references.size(), ev.detections.size(), ev.truePositives, ev.falsePositives,
                   ev.ignoredDetections, ev.matchedReferences, jit, ev.modelAndLensFrames);
     }
   }
-  double precision = tp + fp > 0 ? double(tp) / (tp + fp) : 1.0;
-  double recall = refs > 0 ? double(hit) / refs : 1.0;
+  auto ratio = [](int a, int b) { return b > 0 ? double(a) / b : 1.0; };
   json total = {{"type", "total"}, {"recordings", files.size()}, {"reference_circles", refs}, {"references_found", hit},
                 {"true_positives", tp}, {"false_positives", fp}, {"ignored", ignored},
-                {"precision", round6(precision)}, {"recall", round6(recall)}};
-  if (a.json) std::printf("%s\n", total.dump().c_str());
-  else std::printf("\ncircles: precision %.3f (%d/%d), recall %.3f (%d/%d), %d detections ignored (matched only sub-threshold references)\n",
-                   precision, tp, tp + fp, recall, hit, refs, ignored);
+                {"precision", round6(ratio(tp, tp + fp))}, {"recall", round6(ratio(hit, refs))},
+                {"hand_precision", round6(ratio(htp, htp + hfp))}, {"hand_recall", round6(ratio(hhit, hrefs))},
+                {"detections_in_unlabelled_recordings", unlabelledDetections}};
+  if (a.json) {
+    std::printf("%s\n", total.dump().c_str());
+  } else {
+    std::printf("\ncircles (recordings with service labels): per finger precision %.3f (%d/%d), recall %.3f (%d/%d), %d ignored;\n"
+                "per hand precision %.3f (%d/%d), recall %.3f (%d/%d); %d detections in recordings without labels\n",
+                ratio(tp, tp + fp), tp, tp + fp, ratio(hit, refs), hit, refs, ignored, ratio(htp, htp + hfp), htp, htp + hfp,
+                ratio(hhit, hrefs), hhit, hrefs, unlabelledDetections);
+  }
   return 0;
 }
 

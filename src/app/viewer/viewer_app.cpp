@@ -100,6 +100,7 @@ class Viewer {
     ViewState initial;
     initial.layerCount = std::max(1, int(scene_.tf.bands.size()));
     initial.layer = initialLayer(o.layer);
+    initial.camera.zoom = 1.25;  // the bounding sphere holds the box's corners: closer looks better
     for (auto& l : initial.lenses) l.layer = initial.layer;
     if (o.lens.size() == 3) {
       initial.lenses[0].x = o.lens[0];

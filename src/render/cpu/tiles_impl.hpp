@@ -14,8 +14,11 @@ inline std::uint8_t toByte(float v) {
   return std::uint8_t(v <= 0.f ? 0.f : (v >= 255.f ? 255.f : v));
 }
 
+// One function per (sampler, classifier) variant, everything inlined into it: internal linkage
+// (anonymous namespace), so the per-ISA copies cannot collide, and each variant's hot loop gets
+// the registers to itself (flattening all variants into the entry point spilled them).
 template <class Sampler, class Classifier>
-inline void tilesBody(const TileJob& job, const Sampler& sampler, const Classifier& classifier, int tile0,
+__attribute__((flatten, noinline)) void tilesBody(const TileJob& job, const Sampler& sampler, const Classifier& classifier, int tile0,
                       int tile1, TileStats& st) {
   const FrameParams& f = job.frame;
   for (int tile = tile0; tile < tile1; ++tile) {
