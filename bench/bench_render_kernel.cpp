@@ -52,7 +52,7 @@ TransferFunction ctTf() {
 std::vector<Vec3f> randomPoints(int n) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(0.f, float(kN - 1));
-  std::vector<Vec3f> p(std::size_t(n));
+  std::vector<Vec3f> p(static_cast<std::size_t>(n));
   for (auto& q : p) q = Vec3f{u(rng), u(rng), u(rng)};
   return p;
 }

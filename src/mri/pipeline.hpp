@@ -28,7 +28,7 @@ struct PipelineOptions {
   BrainExtractionOptions extraction;
   bool skipExtraction = false;       // input is already a brain: mask = input > 0 (holes filled)
   std::optional<MaskGrid> mask;      // an explicit brain mask (implies skipping extraction)
-  BiasMethod bias = BiasMethod::InLoop;  // chosen by measurement, see docs/mri.md
+  BiasMethod bias = BiasMethod::N4;  // chosen by measurement (`layerlens eval bias`, docs/mri.md)
   N4Options n4;
   SegmentationOptions segmentation;
   BandSet bands;

@@ -25,7 +25,7 @@ struct SegmentationOptions {
   bool biasCorrection = true;  // in-loop bias field (FAST's default: on)
   double biasFwhmMm = 20.0;    // FAST -l
   bool tiedVariance = false;   // one pooled variance for all classes
-  bool labelsFromPve = false;  // hard labels = argmax of the partial-volume fractions (FAST pveseg)
+  bool labelsFromPve = true;   // hard labels = argmax of the PVE fractions (FAST pveseg); measured better on MNI152 than the MRF posterior
   int threads = 0;
 };
 

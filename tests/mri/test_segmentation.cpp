@@ -49,6 +49,7 @@ TEST(Segmentation, MrfBeatsNoMrfOnNoisyPhantom) {
   test::Phantom ph = test::makePhantom(s);
   SegmentationOptions with, without;
   with.biasCorrection = without.biasCorrection = false;
+  with.labelsFromPve = without.labelsFromPve = false;  // compare the MRF posteriors themselves
   without.beta = 0.0;
   MaskGrid truth = brainLabels(ph);
   double dWith = diceLabel(segmentTissues(ph.image, ph.brain, with).labels, truth, 2);

@@ -125,7 +125,8 @@ TEST(RenderKernel, NamedViewConventions) {
   v.elevationDeg = 30;
   c = makeViewCamera(v, g);
   EXPECT_NEAR(c.forward.z, -0.5f, 1e-5);
-  EXPECT_GT(c.up.y, 0.f);
+  EXPECT_GT(c.up.z, 0.8f);
+  EXPECT_LT(c.up.y, 0.f);  // tilted away from the camera, which sits in front (+y)
 }
 
 TEST(RenderKernel, JitterIsDeterministicAndUniform) {

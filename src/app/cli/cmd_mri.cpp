@@ -22,7 +22,7 @@ namespace ll::cli {
 namespace {
 
 struct MriArgs {
-  std::string input, outDir, centre, mask, bias = "inloop", csf = "1,1892", gm = "1900,3013", wm = "3020,4095";
+  std::string input, outDir, centre, mask, bias = "n4", csf = "1,1892", gm = "1900,3013", wm = "3020,4095";
   std::string percentiles = "0.5,99.5";
   double f = 0.5, g = 0.0, beta = 0.1, biasFwhm = 20.0;
   bool skipExtraction = false, noQc = false;
@@ -152,7 +152,7 @@ void addMriCommand(CLI::App& app, Context& ctx) {
   sub->add_flag("--skip-extraction", a->skipExtraction, "Input is already a brain: mask = voxels > 0");
   sub->add_option("-m,--mask", a->mask, "Use this brain mask (on the input's grid) instead of extraction");
   sub->add_option("-n,--classes", a->classes, "Number of tissue classes (2..8; bands need 3)")->capture_default_str();
-  sub->add_option("--bias", a->bias, "Bias field: inloop (FAST-style, default), n4, both, none")->capture_default_str();
+  sub->add_option("--bias", a->bias, "Bias field: n4 (ITK N4, default: segments best), inloop (FAST-style), both, none")->capture_default_str();
   sub->add_option("--bias-fwhm", a->biasFwhm, "In-loop bias field smoothing FWHM in mm (FAST -l)")->capture_default_str();
   sub->add_option("-H,--beta", a->beta, "MRF smoothness (per neighbour weight)")->capture_default_str();
   sub->add_option("--iterations", a->iterations, "EM / MRF iterations")->capture_default_str();
