@@ -1,6 +1,8 @@
 // `layerlens info --json` and `layerlens convert`.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <nlohmann/json.hpp>
 #include <sstream>
 

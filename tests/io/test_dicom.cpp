@@ -1,6 +1,8 @@
 // DICOM: the gantry-tilted GE series lands where dcm2niix put it; single slices; series choice.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include "core/error.hpp"
 #include "io/volume_io.hpp"
 #include "io_test_util.hpp"

@@ -1,6 +1,8 @@
 // InVesalius .inv3: synthetic archives (made with tar) and the installed Cranium sample.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <cstdlib>
 
 #include "core/error.hpp"

@@ -1,6 +1,8 @@
 // RAW: sidecar parsing, command-line geometry, headsq, per-slice folder.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include "core/error.hpp"
 #include "io/raw_sidecar.hpp"
 #include "io/volume_io.hpp"

@@ -1,6 +1,8 @@
 // Every volume in shared/data reads with the dims, type, spacing and orientation SOURCES.md gives.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <regex>
 
 #include "io/volume_io.hpp"

@@ -1,2 +1,4 @@
+# cli_lens_options.cpp is compiled in directly so the lens tests do not wait for every CLI command.
 ll_add_test(test_lens SOURCES test_lens_geometry.cpp test_lens_render.cpp test_labeled_sampler.cpp test_lens_cli.cpp
-            LIBS ll::lens ll::render_cpu ll::transfer)
+            ${PROJECT_SOURCE_DIR}/src/app/cli/cli_lens_options.cpp
+            LIBS ll::lens ll::render_cpu ll::transfer CLI11::CLI11)

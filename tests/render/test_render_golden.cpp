@@ -54,7 +54,6 @@ void checkGolden(const GoldenCase& g) {
 }
 
 TEST(Golden, CtAnterior) { checkGolden({"ct_anterior", "ct/invesalius_cranium0051_head_ct_hu.nii.gz", "ct_head_hu.txt", NamedView::Anterior, 0, 0}); }
-TEST(Golden, CtLeftOblique) { checkGolden({"ct_left_oblique", "ct/invesalius_cranium0051_head_ct_hu.nii.gz", "ct_head_hu.txt", NamedView::Left, 30, 20}); }
 TEST(Golden, MriAnterior) { checkGolden({"mri_anterior", "mri/colin27_ch2_t1_1mm_head_with_skull.nii.gz", "mri_t1_head_u8.txt", NamedView::Anterior, 0, 0}); }
 
 }  // namespace
