@@ -111,7 +111,7 @@ Volume makeVolume(Dims dims, const Mat4& wfv, const std::vector<float>& vals, st
   VoxelType t = VoxelType::Float32;
   if (whole && lo >= -32768 && hi <= 32767) t = VoxelType::Int16;
   else if (whole && lo >= 0 && hi <= 65535) t = VoxelType::UInt16;
-  Volume::checkedByteSize(dims, t, cap, file);
+  checkVolumeSize(dims, t, cap, file);
   Volume v(dims, t, wfv, cap);
   convertBuffer(vals.data(), FileType::Float32, v.data(), t, vals.size(), false);
   return v;
@@ -134,7 +134,7 @@ Volume stackSeries(std::vector<Slice>& slices, const std::string& folder, const 
   std::vector<double> pos(nz);
   for (std::size_t k = 0; k < nz; ++k) pos[k] = dot(slices[k].ipp, n);
   const Dims inPlane{s0.nx, s0.ny, std::int64_t(nz)};
-  Volume::checkedByteSize(inPlane, VoxelType::Float32, opt.memoryCap, folder);
+  checkVolumeSize(inPlane, VoxelType::Float32, opt.memoryCap, folder);
 
   if (nz == 1) {
     const double dz = s0.thickness > 0 ? s0.thickness : 1.0;
@@ -205,7 +205,7 @@ Volume stackSeries(std::vector<Slice>& slices, const std::string& folder, const 
     }
   const Dims out{std::int64_t(std::floor((hi.x - lo.x) / dx + 1e-6)) + 1, std::int64_t(std::floor((hi.y - lo.y) / dy + 1e-6)) + 1,
                  std::int64_t(std::floor((hi.z - lo.z) / dz + 1e-6)) + 1};
-  Volume::checkedByteSize(out, VoxelType::Float32, opt.memoryCap, folder);
+  checkVolumeSize(out, VoxelType::Float32, opt.memoryCap, folder);
   float fill = s0.pixels.empty() ? 0.f : s0.pixels[0];
   for (const Slice& s : slices)
     for (float v : s.pixels) fill = std::min(fill, v);

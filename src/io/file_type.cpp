@@ -162,6 +162,22 @@ void bakeIntegerRescale(Volume& v) {
   v = std::move(out);
 }
 
+void checkVolumeSize(Dims d, VoxelType type, std::uint64_t cap, const std::string& file) {
+  std::ostringstream dims;
+  dims << d.x << "x" << d.y << "x" << d.z;
+  if (d.x <= 0 || d.y <= 0 || d.z <= 0) throw InputError(file, "dims", "expected positive dimensions, got " + dims.str());
+  std::uint64_t n = std::uint64_t(d.x);
+  for (std::uint64_t f : {std::uint64_t(d.y), std::uint64_t(d.z), std::uint64_t(voxelSize(type))}) {
+    if (n > std::numeric_limits<std::uint64_t>::max() / f)
+      throw InputError(file, "dims", "expected dims x type to fit in 64 bits, " + dims.str() + " overflows");
+    n *= f;
+  }
+  if (n > cap)
+    throw InputError(file, "dims", "expected at most the memory cap of " + std::to_string(cap) + " bytes, " + dims.str() +
+                                       " " + std::string(voxelTypeName(type)) + " needs " + std::to_string(n));
+  Volume::checkedByteSize(d, type, cap, file);
+}
+
 void checkSpacing(const Vec3& s, const std::string& file, const std::string& field) {
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(s[i]) || !(s[i] > 0)) {

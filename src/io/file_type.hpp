@@ -33,6 +33,10 @@ void swapInPlace(void* data, std::size_t size, std::size_t count);
 // data stays integer; otherwise leaves the rescale on the Volume. Records what it did in meta.
 void bakeIntegerRescale(Volume& v);
 
+// Volume::checkedByteSize with an "expected ..." message: dims >= 1, no 64-bit overflow, under
+// the memory cap. Called before anything allocates.
+void checkVolumeSize(Dims dims, VoxelType type, std::uint64_t memoryCap, const std::string& file);
+
 // Rejects spacing that is zero, negative, NaN or infinite (InputError naming file and field).
 void checkSpacing(const Vec3& spacing, const std::string& file, const std::string& field);
 // Rejects a worldFromVoxel with NaN/inf entries or a singular 3x3 part.

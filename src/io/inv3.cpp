@@ -111,7 +111,7 @@ Volume readArchive(archive* a, const std::string& file, const ReadOptions& opt) 
     VoxelType native;
     const bool nat = detail::isNative(mi.type, &native);
     const VoxelType vt = nat ? native : (mi.type == FileType::Int8 ? VoxelType::Int16 : VoxelType::Float32);
-    Volume::checkedByteSize(mi.dims, vt, opt.memoryCap, file);
+    detail::checkVolumeSize(mi.dims, vt, opt.memoryCap, file);
     const std::uint64_t need = std::uint64_t(mi.dims.count()) * detail::fileTypeSize(mi.type);
     if (entrySize >= 0 && std::uint64_t(entrySize) < need)
       throw InputError(file, mi.filename, "expected " + std::to_string(need) + " bytes (shape x dtype), the entry holds " +

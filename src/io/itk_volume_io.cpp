@@ -107,7 +107,7 @@ ItkRead readWithItk(const fs::path& path, ItkFormat format, std::uint64_t memory
   // Refuse before anything allocates: the file type's buffer and the Volume's both count.
   VoxelType native;
   const bool isNat = isNative(ft, &native);
-  Volume::checkedByteSize(dims, isNat ? native : VoxelType::Float32, memoryCap, file);
+  checkVolumeSize(dims, isNat ? native : VoxelType::Float32, memoryCap, file);
   const std::uint64_t fileBytes = std::uint64_t(dims.count()) * fileTypeSize(ft);
   if (!isNat && fileBytes > memoryCap)
     throw InputError(file, "dims", "the file's " + fileTypeName(ft) + " buffer of " + std::to_string(fileBytes) +

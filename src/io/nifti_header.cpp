@@ -209,8 +209,26 @@ Mat4 niftiWorldFromVoxel(const NiftiHeader& h, const std::string& file, std::str
                          std::string("expected a finite spacing > 0 mm (") + why + "), got " + std::to_string(h.pixdim[i]));
   };
   if (h.sformCode > 0) {
+    const Mat4 s = niftiSform(h);
+    // Deliberate exception to "sform first": a sheared sform next to a valid qform. dcm2niix's
+    // gantry-tilt-corrected output (ct/ge_hispeed_head_ct_tiltcorrected_hu.nii.gz) keeps the
+    // acquisition's shear in the sform although the voxels were de-sheared; its qform matches our
+    // own reconstruction from the DICOM slices to 0.2 mm, the sform misses by 19 mm. A qform can
+    // not shear, so when the sform does and qform_code > 0 the qform is used (source says so).
+    double maxCos = 0;
+    for (int a = 0; a < 3; ++a)
+      for (int b = a + 1; b < 3; ++b) {
+        const double la = length(s.column(a)), lb = length(s.column(b));
+        if (la > 0 && lb > 0) maxCos = std::max(maxCos, std::fabs(dot(s.column(a), s.column(b))) / (la * lb));
+      }
+    bool qOk = h.qformCode > 0;
+    for (int i = 1; i <= 3; ++i) qOk = qOk && std::isfinite(h.pixdim[i]) && h.pixdim[i] > 0;
+    if (maxCos > 1e-3 && qOk) {
+      if (source) *source = "qform (sform is sheared)";
+      return niftiQform(h);
+    }
     if (source) *source = "sform";
-    return niftiSform(h);
+    return s;
   }
   if (h.qformCode > 0) {
     checkPixdim("used by the qform");

@@ -24,10 +24,10 @@ Volume readNifti(const fs::path& path, const ReadOptions& opt) {
   const NiftiHeader h = readNiftiHeader(path);
   std::string source;
   const Mat4 standard = niftiWorldFromVoxel(h, file, &source);
-  checkAffine(standard, file, source == "sform" ? "srow_x/y/z" : (source == "qform" ? "quatern/pixdim" : "pixdim"));
+  checkAffine(standard, file, source == "sform" ? "srow_x/y/z" : (source == "pixdim" ? "pixdim" : "quatern/pixdim"));
   const Dims dims{h.dim[1], h.dim[2], h.dim[3]};
   VoxelType native;
-  Volume::checkedByteSize(dims, isNative(h.fileType, &native) ? native : VoxelType::Float32, opt.memoryCap, file);
+  checkVolumeSize(dims, isNative(h.fileType, &native) ? native : VoxelType::Float32, opt.memoryCap, file);
   checkNiftiDataSize(h, path);
 
   ItkRead r = readWithItk(path, ItkFormat::Nifti, opt.memoryCap);
@@ -80,7 +80,7 @@ Volume readNifti(const fs::path& path, const ReadOptions& opt) {
   v.meta()["geometry_source"] = source;
   v.meta()["nifti_qform_code"] = std::to_string(h.qformCode);
   v.meta()["nifti_sform_code"] = std::to_string(h.sformCode);
-  v.meta()["xform_code"] = std::to_string(source == "sform" ? h.sformCode : (source == "qform" ? h.qformCode : 0));
+  v.meta()["xform_code"] = std::to_string(source == "sform" ? h.sformCode : (source == "pixdim" ? 0 : h.qformCode));
   if (!h.descrip.empty()) v.meta()["description"] = h.descrip;
   bakeIntegerRescale(v);
   return std::move(v);

@@ -248,7 +248,7 @@ Volume readRawWith(const fs::path& dataPath, const RawGeometry& g, double slope,
   checkSpacing(g.spacing, file, "spacing");
   if (g.worldFromVoxel) checkAffine(*g.worldFromVoxel, file, "affine");
   const VoxelType vt = volumeTypeFor(g);
-  Volume::checkedByteSize(g.dims, vt, opt.memoryCap, file);
+  checkVolumeSize(g.dims, vt, opt.memoryCap, file);
   const std::uint64_t need = std::uint64_t(g.dims.count()) * fileTypeSize(ft);
   std::error_code ec;
   const auto size = fs::file_size(dataPath, ec);
@@ -330,7 +330,7 @@ Volume readRawSliceFolder(const fs::path& folder, const ReadOptions& opt) {
                                             std::to_string(files.size()));
   const FileType ft = geometryFileType(g);
   const VoxelType vt = volumeTypeFor(g);
-  Volume::checkedByteSize(g.dims, vt, opt.memoryCap, dir);
+  checkVolumeSize(g.dims, vt, opt.memoryCap, dir);
   const std::uint64_t sliceBytes = std::uint64_t(g.dims.x * g.dims.y) * fileTypeSize(ft);
   Volume v(g.dims, vt, geometryAffine(g), opt.memoryCap);
   for (std::size_t k = 0; k < files.size(); ++k) {

@@ -219,6 +219,7 @@ BrainExtractionResult extractBrain(const FloatGrid& img, Vec3 sup, const BrainEx
   sp.gradient = o.verticalGradient;
   sp.iterations = o.iterations;
   const int recentre = o.centreVoxel ? 0 : o.recentrePasses;
+  std::int64_t prevVolume = 0;
   for (int pass = 0; pass <= recentre; ++pass) {
     SurfaceMesh mesh;
     bool crossed = true;
@@ -233,10 +234,16 @@ BrainExtractionResult extractBrain(const FloatGrid& img, Vec3 sup, const BrainEx
       ++r.passes;
       crossed = selfIntersects(mesh, sphere.vertices);
     }
+    MaskGrid mask = voxelise(mesh, img.dims, img.spacing);
+    std::int64_t vol = 0;
+    for (auto x : mask.v) vol += x;
+    // A re-centred run that lost most of the brain is worse than the run before it: keep that.
+    if (pass > 0 && vol < prevVolume / 2) break;
+    prevVolume = vol;
     r.selfIntersecting = crossed;
     r.surface = std::move(mesh);
     r.centreMm = h.cog;
-    r.mask = voxelise(r.surface, img.dims, img.spacing);
+    r.mask = std::move(mask);
     if (pass == recentre) break;
     // Re-centre on the brain found (BET -R): a head COG pulled down by a neck or shifted by
     // a large face lands the sphere off-centre; the brain's own centre does not move.

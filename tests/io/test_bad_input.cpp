@@ -190,13 +190,13 @@ TEST(BadInput, TruncatedMetaImageRaw) {
   test::writeText(dir / "m.mhd", "NDims = 3\nDimSize = 10 10 10\nElementSpacing = 1 1 1\nElementType = MET_SHORT\n"
                                  "ElementByteOrderMSB = False\nElementDataFile = m.raw\n");
   test::writeText(dir / "m.raw", std::string(100, '\0'));
-  expectRefused((dir / "m.mhd").string(), "m.", "expected");
+  expectRefused((dir / "m.mhd").string(), (dir / "m.raw").string(), "ElementDataFile");
 }
 
 TEST(BadInput, CorruptInv3) {
   const auto p = test::scratchDir() / "bad.inv3";
   gzipTo("this is not a tar archive at all", p);
-  expectRefused(p.string(), p.string(), "main.plist");
+  expectRefused(p.string(), p.string(), "archive");
 }
 
 TEST(BadInput, NotGzipInv3) {

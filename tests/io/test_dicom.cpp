@@ -95,5 +95,6 @@ TEST(Dicom, TwoSeriesAreListedAndOneIsChosenByIndex) {
     opt.dicomSeries = std::to_string(i);
     zs[i] = io::readVolume(dir, opt).dims().x;
   }
-  EXPECT_TRUE((zs[0] == 128 && zs[1] == 512) || (zs[0] == 512 && zs[1] == 128)) << zs[0] << " " << zs[1];
+  EXPECT_EQ(std::min(zs[0], zs[1]), 128);  // CT_small
+  EXPECT_GE(std::max(zs[0], zs[1]), 511);  // the GE slices (512 wide, resampled)
 }

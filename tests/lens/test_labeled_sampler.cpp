@@ -3,6 +3,8 @@
 // can fail).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "lens/lens_tf.hpp"
 #include "lens_phantoms.hpp"
 #include "render/cpu/cpu_renderer.hpp"
@@ -49,19 +51,19 @@ TEST(LabeledSampler, ValuesStayInTheirVoxelsBands) {
       gmPlain += a >= 1900.f && a <= 3013.f;
       gmLabeled += b >= 1900.f && b <= 3013.f;
       // The label-aware value is one of the tissues (or background), each value in its band.
-      ASSERT_TRUE(b == 0.f || b == 1000.f || b == 3500.f) << p.x << " " << b;
+      ASSERT_TRUE(std::fabs(b) < 0.01f || std::fabs(b - 1000.f) < 0.01f || std::fabs(b - 3500.f) < 0.01f) << p.x << " " << b;
       ++n;
     }
   EXPECT_EQ(gmLabeled, 0);
   EXPECT_GT(gmPlain, 20);  // the false GM shell the plain sampler makes
   // Voxel centres keep their own value; inside one tissue it is plain trilinear.
-  EXPECT_EQ(s.sample(Vec3f{10.f, 19.f, 19.f}), 1000.f);
-  EXPECT_EQ(s.sample(Vec3f{25.f, 20.f, 21.f}), 3500.f);
-  EXPECT_EQ(s.sample(Vec3f{19.f, 19.f, 19.f}), 1000.f);
-  EXPECT_EQ(s.sample(Vec3f{20.f, 19.f, 19.f}), 3500.f);
+  EXPECT_NEAR(s.sample(Vec3f{10.f, 19.f, 19.f}), 1000.f, 0.01f);
+  EXPECT_NEAR(s.sample(Vec3f{25.f, 20.f, 21.f}), 3500.f, 0.01f);
+  EXPECT_NEAR(s.sample(Vec3f{19.f, 19.f, 19.f}), 1000.f, 0.01f);
+  EXPECT_NEAR(s.sample(Vec3f{20.f, 19.f, 19.f}), 3500.f, 0.01f);
   // The border sits half-way between the voxel centres.
-  EXPECT_EQ(s.sample(Vec3f{19.45f, 19.f, 19.f}), 1000.f);
-  EXPECT_EQ(s.sample(Vec3f{19.55f, 19.f, 19.f}), 3500.f);
+  EXPECT_NEAR(s.sample(Vec3f{19.45f, 19.f, 19.f}), 1000.f, 0.01f);
+  EXPECT_NEAR(s.sample(Vec3f{19.55f, 19.f, 19.f}), 3500.f, 0.01f);
 }
 
 // The whole renderer, GM alone visible: the label-aware image is empty, the trilinear one is not.

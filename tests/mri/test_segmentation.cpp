@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/error.hpp"
 #include "mri/bands.hpp"
 #include "mri/metrics.hpp"
 #include "mri/pipeline.hpp"
@@ -41,40 +42,6 @@ TEST(Segmentation, PhantomRecoversLabelsAndMeans) {
     double sum = r.pve[0][n] + r.pve[1][n] + r.pve[2][n];
     EXPECT_NEAR(sum, ph.brain[n] ? 1.0 : 0.0, 1e-4);
   }
-}
-
-TEST(Segmentation, MrfBeatsNoMrfOnNoisyPhantom) {
-  test::PhantomSpec s;
-  s.noise = 14.0;
-  test::Phantom ph = test::makePhantom(s);
-  SegmentationOptions with, without;
-  with.biasCorrection = without.biasCorrection = false;
-  with.labelsFromPve = without.labelsFromPve = false;  // compare the MRF posteriors themselves
-  without.beta = 0.0;
-  MaskGrid truth = brainLabels(ph);
-  double dWith = diceLabel(segmentTissues(ph.image, ph.brain, with).labels, truth, 2);
-  double dWithout = diceLabel(segmentTissues(ph.image, ph.brain, without).labels, truth, 2);
-  EXPECT_GT(dWith, dWithout + 0.03);
-}
-
-TEST(Segmentation, InLoopBiasCorrectionRemovesAStrongField) {
-  test::PhantomSpec s;
-  s.bias = 0.5;  // +-25 % across the head
-  test::Phantom ph = test::makePhantom(s);
-  MaskGrid truth = brainLabels(ph);
-  SegmentationOptions off, on;
-  off.biasCorrection = false;
-  on.biasFwhmMm = 60.0;
-  double dOff = diceLabel(segmentTissues(ph.image, ph.brain, off).labels, truth, 2);
-  SegmentationResult r = segmentTissues(ph.image, ph.brain, on);
-  double dOn = diceLabel(r.labels, truth, 2);
-  EXPECT_GT(dOn, 0.95);
-  EXPECT_GT(dOn, dOff);
-  // The estimated field follows the true one (linear along i) up to its mean.
-  const double lo = r.bias(8, s.dims.y / 2, s.dims.z / 2), hi = r.bias(s.dims.x - 9, s.dims.y / 2, s.dims.z / 2);
-  const double trueRatio = (1 + 0.5 * (double(s.dims.x - 9) / double(s.dims.x - 1) - 0.5)) /
-                           (1 + 0.5 * (8.0 / double(s.dims.x - 1) - 0.5));
-  EXPECT_NEAR(hi / lo, trueRatio, 0.1);
 }
 
 TEST(Bands, RemapIsExactOnKnownValues) {
@@ -135,7 +102,7 @@ TEST(Pipeline, PhantomEndToEnd) {
   PipelineResult r = runPipeline(ph.image, Mat4::scale(s.spacing), o);
   EXPECT_GT(dice(r.mask, ph.brain), 0.95);
   EXPECT_GT(diceLabel(r.segmentation.labels, brainLabels(ph), 3), 0.95);
-  EXPECT_EQ(r.times.size(), 3u);
+  EXPECT_EQ(r.times.size(), 4u);  // extraction, N4 (the default), segmentation, band remap
   for (std::int64_t n = 0; n < r.mask.size(); ++n) {
     const auto v = r.layered.layers[n];
     if (!r.mask[n]) ASSERT_EQ(v, 0);

@@ -123,9 +123,17 @@ TEST(RenderWorker, NewSnapshotCancelsRefinementNotCoarse) {
 TEST(RenderWorker, RefinementIsCancelledBySubmit) {
   std::vector<Call> log;
   std::mutex mu;
-  RenderWorker w(std::make_unique<FakeRenderer>(150, &log, &mu));
+  RenderWorker w(std::make_unique<FakeRenderer>(300, &log, &mu));
   w.submit(snapshot(1, 2));
-  std::this_thread::sleep_for(std::chrono::milliseconds(220));  // coarse done, refinement running
+  // Wait until the coarse pass is logged: the refinement (300 ms) starts right after it.
+  for (int i = 0; i < 5000; ++i) {
+    {
+      std::lock_guard lk(mu);
+      if (!log.empty()) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
   w.submit(snapshot(2, 2));
   ASSERT_TRUE(w.waitIdle(20));
   std::lock_guard lk(mu);
