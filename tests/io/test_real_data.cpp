@@ -69,8 +69,9 @@ TEST_P(RealData, ReadsWithTheStatedGeometry) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(s[i], e.spacing[i], e.tolSpacing) << "axis " << i;
   EXPECT_EQ(v.orientationCode(), e.orientation);
   EXPECT_EQ(v.meta().count("geometry_note"), 0u) << v.meta()["geometry_note"];
-  if (std::string(e.path).find("tiltcorrected") != std::string::npos)
+  if (std::string(e.path).find("tiltcorrected") != std::string::npos) {
     EXPECT_EQ(v.meta().at("geometry_source"), "qform (sform is sheared)");
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedData, RealData, ::testing::ValuesIn(kTable), [](const auto& info) {
