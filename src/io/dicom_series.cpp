@@ -296,14 +296,17 @@ Volume readDicom(const fs::path& path, const ReadOptions& opt) {
         os << "; choose one with --dicom-series INDEX|UID";
         throw InputError(where, "DICOM series", os.str());
       }
+      // Exact UID first, then an index ("1" is also the prefix of most UIDs), then a UID prefix.
       bool found = false;
-      for (std::size_t i = 0; i < uids.size(); ++i)
-        if (uids[i] == opt.dicomSeries || uids[i].rfind(opt.dicomSeries, 0) == 0) { chosen = i; found = true; break; }
+      for (std::size_t i = 0; i < uids.size() && !found; ++i)
+        if (uids[i] == opt.dicomSeries) { chosen = i; found = true; }
       if (!found) {
         char* end = nullptr;
         const unsigned long idx = std::strtoul(opt.dicomSeries.c_str(), &end, 10);
         if (end && *end == '\0' && idx < uids.size()) { chosen = idx; found = true; }
       }
+      for (std::size_t i = 0; i < uids.size() && !found && opt.dicomSeries.size() >= 8; ++i)
+        if (uids[i].rfind(opt.dicomSeries, 0) == 0) { chosen = i; found = true; }
       if (!found)
         throw InputError(where, "--dicom-series", "expected an index 0.." + std::to_string(uids.size() - 1) +
                                                       " or a series UID in the folder, got \"" + opt.dicomSeries + "\"");
