@@ -16,7 +16,13 @@ void checkMriInput(const Volume& vol, const std::string& file, const Sinks& sink
   const Vec3 sp = vol.spacing();
   if (!(sp.x > 0 && sp.y > 0 && sp.z > 0) || !std::isfinite(sp.x + sp.y + sp.z))
     throw InputError(file, "spacing", "expected positive finite voxel sizes");
-  if (std::uint64_t nan = vol.nanCount(); nan > 0)
+  std::uint64_t nan = vol.nanCount();
+  if (vol.type() == VoxelType::Float32) {  // count here too: NaN and Inf both make the run meaningless
+    nan = 0;
+    const float* p = vol.dataAs<float>();
+    for (std::int64_t n = 0; n < vol.voxelCount(); ++n) nan += !std::isfinite(p[n]);
+  }
+  if (nan > 0)
     throw InputError(file, "data", "expected finite intensities, found " + std::to_string(nan) + " NaN/Inf voxels");
   const ValueRange r = vol.valueRange();
   if (!std::isfinite(r.min) || !std::isfinite(r.max))
