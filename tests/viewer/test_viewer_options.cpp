@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "app/viewer/core/view_mapping.hpp"
+#include "app/controller/view_mapping.hpp"
 #include "app/viewer/core/viewer_options.hpp"
 #include "core/error.hpp"
 

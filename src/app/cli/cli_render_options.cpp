@@ -168,12 +168,16 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads) {
 }
 
 render::FrameStats renderFrame(RenderSetup& s, const render::Camera& camera, Image& out) {
-  if (!s.cuda) return s.renderer->render(camera, s.settings, out);
+  return renderFrame(s, camera, Mat4::identity(), out);
+}
+
+render::FrameStats renderFrame(RenderSetup& s, const render::Camera& camera, const Mat4& worldFromModel, Image& out) {
+  if (!s.cuda) return s.renderer->render(camera, worldFromModel, s.settings, out);
   // The CPU renderer holds the lens and label state (commands set it there); copying it is
   // cheap: the CUDA renderer re-uploads a lens table only when its band, mode or step changes.
   s.cuda->setLenses(s.renderer->lenses());
   s.cuda->setLabelBands(s.renderer->labelBands());
-  return s.cuda->render(camera, s.settings, out);
+  return s.cuda->render(camera, worldFromModel, s.settings, out);
 }
 
 std::string backendLabel(const RenderSetup& s) {

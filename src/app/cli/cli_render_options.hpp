@@ -57,6 +57,8 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads);
 // One frame on the chosen backend (CUDA when s.cuda, else the CPU). FrameStats::ms is the
 // kernel time (CUDA events) on the GPU, the wall time of the frame on the CPU.
 render::FrameStats renderFrame(RenderSetup& s, const render::Camera& camera, Image& out);
+// The same with a model pose (worldFromModel: the gesture/mouse-driven turn and shift of the head).
+render::FrameStats renderFrame(RenderSetup& s, const render::Camera& camera, const Mat4& worldFromModel, Image& out);
 // "cuda" or "cpu" and the SIMD level, for logs.
 std::string backendLabel(const RenderSetup& s);
 

@@ -1,5 +1,7 @@
 // `layerlens render VOLUME [options] -o out.png`: one image, or a turntable of N frames
-// (out_0000.png, out_0001.png, ...: the camera turns 360/N degrees about the view-up axis).
+// (out_0000.png, out_0001.png, ...: the camera turns 360/N degrees about the view-up axis), or
+// with --replay REC the movie of a recorded hand session: N frames of the view state the
+// session drives (left hand turns/moves the head, right index steers the lens and the layer).
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -7,6 +9,9 @@
 #include "app/cli/cli_lens_options.hpp"
 #include "app/cli/cli_render_options.hpp"
 #include "app/cli/commands.hpp"
+#include "app/controller/replay_session.hpp"
+#include "app/controller/view_mapping.hpp"
+#include "gesture/recording.hpp"
 #include "core/error.hpp"
 #include "io/png.hpp"
 
@@ -20,6 +25,8 @@ struct RenderArgs {
   std::string output;
   int frames = 1;
   bool stats = false;
+  std::string replay;       // a hand recording: render what it does to the view
+  bool leftHanded = false;  // with --replay: swap the hands
 };
 
 std::filesystem::path framePath(const std::filesystem::path& out, int i) {
@@ -31,6 +38,43 @@ std::filesystem::path framePath(const std::filesystem::path& out, int i) {
   return p.parent_path() / (p.stem().string() + num + ext);
 }
 
+void report(const Context& ctx, const RenderArgs& a, const std::filesystem::path& p, const Image& img,
+            const render::FrameStats& st, const RenderSetup& s) {
+  if (!ctx.quiet || a.stats)
+    std::fprintf(stderr, "%s: %dx%d %.1f ms, %.2f M samples, %.1f%% skipped (%s)\n", p.string().c_str(), img.width(),
+                 img.height(), st.ms, double(st.samples) * 1e-6, 100.0 * st.skippedShare(), backendLabel(s).c_str());
+}
+
+// The view states of the recorded session at N evenly spaced times, mapped to camera, model
+// pose and lenses exactly as the viewer maps them (app/viewer/core/view_mapping).
+int runReplay(const RenderArgs& a, const Context& ctx, RenderSetup& s, const std::filesystem::path& out) {
+  gesture::Recording rec = gesture::readRecording(a.replay);
+  app::ReplayOptions opts;
+  opts.initial.layerCount = int(s.tf.bands.size());
+  opts.initial.camera.azimuthDeg = s.view.azimuthDeg;
+  opts.initial.camera.elevationDeg = s.view.elevationDeg;
+  opts.initial.camera.zoom = s.view.zoom;
+  if (!opts.initial.lenses.empty()) {
+    opts.initial.lenses[0].layer = int(s.tf.bands.size()) - 1;
+    opts.initial.layer = opts.initial.lenses[0].layer;
+  }
+  if (a.leftHanded) opts.recognizer.leftHanded = true;
+  std::vector<app::ViewState> states = app::replaySession(rec, a.frames, opts);
+  const Box bounds = s.volume->worldBounds();
+  const int w = s.view.width, h = s.view.height;
+  const render::Projection proj = s.view.projection;
+  Image img;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    app::RenderView rv = app::renderViewFor(states[i], bounds, w, h, proj, int(s.tf.bands.size()));
+    s.renderer->setLenses(rv.lenses);
+    render::FrameStats st = renderFrame(s, rv.camera, rv.worldFromModel, img);
+    std::filesystem::path p = framePath(out, int(i));
+    io::writePng(img, p);
+    report(ctx, a, p, img, st, s);
+  }
+  return 0;
+}
+
 int runRender(const RenderArgs& a, const Context& ctx) {
   if (a.frames < 1 || a.frames > 100000) throw InputError("", "--frames", "expected 1..100000 frames");
   std::filesystem::path out(a.output);
@@ -39,6 +83,7 @@ int runRender(const RenderArgs& a, const Context& ctx) {
   RenderSetup s = makeRenderSetup(a.r, ctx.threads);
   applyLensOptions(a.lens, s);
   Image img;
+  if (!a.replay.empty()) return runReplay(a, ctx, s, out);
   for (int i = 0; i < a.frames; ++i) {
     render::ViewSpec v = s.view;
     v.azimuthDeg += 360.0 * double(i) / double(a.frames);
@@ -46,10 +91,7 @@ int runRender(const RenderArgs& a, const Context& ctx) {
     render::FrameStats st = renderFrame(s, cam, img);
     std::filesystem::path p = a.frames == 1 ? out : framePath(out, i);
     io::writePng(img, p);
-    if (!ctx.quiet || a.stats)
-      std::fprintf(stderr, "%s: %dx%d %.1f ms, %.2f M samples, %.1f%% skipped (%s)\n", p.string().c_str(),
-                   img.width(), img.height(), st.ms, double(st.samples) * 1e-6, 100.0 * st.skippedShare(),
-                   backendLabel(s).c_str());
+    report(ctx, a, p, img, st, s);
   }
   return 0;
 }
@@ -64,6 +106,10 @@ void addRenderCommand(CLI::App& app, Context& ctx) {
   sub->add_option("-o,--output", args->output, "Output PNG (a turntable writes OUT_0000.png, ...)")->required();
   sub->add_option("--frames", args->frames, "Turntable frames (360/N degrees apart)")->capture_default_str();
   sub->add_flag("--stats", args->stats, "Print frame statistics even with --quiet");
+  sub->add_option("--replay", args->replay,
+                  "Hand recording (leapjs-playback JSON or LayerLens JSON lines): render --frames N frames of what "
+                  "the session does to the view (model pose, lens, layer) as OUT_0000.png ...");
+  sub->add_flag("--left-handed", args->leftHanded, "With --replay: the right hand turns the head, the left steers the lens");
   sub->callback([args, &ctx] { ctx.run = [args, &ctx] { return runRender(*args, ctx); }; });
 }
 

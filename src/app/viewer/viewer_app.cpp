@@ -27,7 +27,7 @@
 #include "gesture/recognizer.hpp"
 #include "app/viewer/core/cpu_frame_renderer.hpp"
 #include "app/viewer/core/render_worker.hpp"
-#include "app/viewer/core/view_mapping.hpp"
+#include "app/controller/view_mapping.hpp"
 #include "app/viewer/gl_image_quad.hpp"
 #include "app/viewer/gui_state.hpp"
 #include "app/viewer/panels.hpp"

@@ -1,4 +1,4 @@
-#include "app/viewer/core/view_mapping.hpp"
+#include "app/controller/view_mapping.hpp"
 
 #include <algorithm>
 #include <cmath>
