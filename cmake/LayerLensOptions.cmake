@@ -9,6 +9,10 @@ endif()
 if(LAYERLENS_SANITIZE)
   target_compile_options(ll_options INTERFACE
     $<$<COMPILE_LANGUAGE:CXX>:-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer>)
+  # GCC 12's flow warnings misfire on libstdc++ inlined under the sanitizers' instrumentation
+  # (e.g. -Wrestrict on std::string appends); the Release build keeps them as errors.
+  target_compile_options(ll_options INTERFACE
+    $<$<COMPILE_LANGUAGE:CXX>:-Wno-restrict -Wno-maybe-uninitialized -Wno-stringop-overflow -Wno-array-bounds -Wno-stringop-overread>)
   target_link_options(ll_options INTERFACE -fsanitize=address,undefined)
 endif()
 target_include_directories(ll_options INTERFACE ${PROJECT_SOURCE_DIR}/src)
