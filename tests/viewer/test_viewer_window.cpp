@@ -27,7 +27,7 @@ std::optional<std::string> displayPrefix() {
   return std::nullopt;
 }
 
-CliResult runView(const std::string& args) {
+[[maybe_unused]] CliResult runView(const std::string& args) {
   auto prefix = displayPrefix();
   std::string cmd = *prefix + layerlensExe().string() + " view " + args + " 2>&1";
   CliResult r;
