@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli/cli_read_options.hpp"
 #include "app/cli/commands.hpp"
 #include "core/error.hpp"
 #include "io/volume_io.hpp"
@@ -17,12 +18,7 @@ namespace {
 struct InfoArgs {
   std::vector<std::string> inputs;
   bool json = false;
-  std::string rawDims, rawType = "int16", rawSpacing = "1,1,1";
-  bool bigEndian = false;
-  std::uint64_t headerBytes = 0;
-  std::string dicomSeries;
-  bool dicomNoResample = false;
-  double memCapGiB = 0;
+  ReadCliOptions read;
 };
 
 
@@ -95,22 +91,10 @@ void addInfoCommand(CLI::App& app, Context& ctx) {
   auto* sub = app.add_subcommand("info", "Print format, dims, voxel type, spacing, orientation, world box and value range");
   sub->add_option("inputs", args->inputs, "Volume files or DICOM folders")->required();
   sub->add_flag("--json", args->json, "One JSON object per input, one per line");
-  sub->add_option("--raw-dims", args->rawDims, "Headerless RAW: dimensions, e.g. 64,64,93");
-  sub->add_option("--raw-type", args->rawType, "Headerless RAW: voxel type (uint8, int16, uint16, int32, float32, int8, uint32, float64)");
-  sub->add_option("--raw-spacing", args->rawSpacing, "Headerless RAW: spacing in mm, e.g. 3.2,3.2,1.5");
-  sub->add_flag("--big-endian", args->bigEndian, "Headerless RAW: big-endian voxels");
-  sub->add_option("--header-bytes", args->headerBytes, "Headerless RAW: bytes to skip before the voxels");
-  sub->add_option("--dicom-series", args->dicomSeries, "DICOM folder with several series: SeriesInstanceUID or index");
-  sub->add_flag("--dicom-no-resample", args->dicomNoResample, "Refuse gantry-tilted/unevenly spaced series instead of resampling");
-  sub->add_option("--mem-cap-gib", args->memCapGiB, "Refuse volumes larger than this (GiB; default 8)");
+  addReadOptions(*sub, args->read);
   sub->callback([&ctx, args] {
     ctx.run = [args]() -> int {
-      io::ReadOptions opt;
-      if (!args->rawDims.empty())
-        opt.raw = io::parseRawGeometry(args->rawDims, args->rawType, args->rawSpacing, args->bigEndian, args->headerBytes);
-      opt.dicomSeries = args->dicomSeries;
-      opt.dicomRefuseResample = args->dicomNoResample;
-      if (args->memCapGiB > 0) opt.memoryCap = std::uint64_t(args->memCapGiB * double(1ull << 30));
+      io::ReadOptions opt = toReadOptions(args->read);
       for (const auto& in : args->inputs) {
         Volume v = io::readVolume(in, opt);
         nlohmann::json j = describe(v);
