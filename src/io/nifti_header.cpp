@@ -67,6 +67,31 @@ std::string str(const unsigned char* b, std::size_t n) {
   return s;
 }
 
+// Byte offsets of the fields NIfTI-1 and NIfTI-2 share (same order, other widths). quatern_b..d,
+// qoffset_x..z and srow_x/y/z follow each other, so one offset places all three.
+struct FieldOffsets {
+  std::size_t dim, datatype, pixdim, sclSlope, descrip, qformCode, quatern;
+};
+
+// Reads the shared fields; Dim, Real and Code are the version's widths of dim[], of the float
+// fields and of the xform codes.
+template <class Dim, class Real, class Code>
+void readFields(const unsigned char* b, bool s, const FieldOffsets& o, NiftiHeader& h) {
+  h.datatype = rd<std::int16_t>(b, o.datatype, s);
+  for (int i = 0; i < 8; ++i) h.dim[i] = rd<Dim>(b, o.dim + sizeof(Dim) * i, s);
+  for (int i = 0; i < 8; ++i) h.pixdim[i] = rd<Real>(b, o.pixdim + sizeof(Real) * i, s);
+  h.sclSlope = rd<Real>(b, o.sclSlope, s);
+  h.sclInter = rd<Real>(b, o.sclSlope + sizeof(Real), s);
+  h.descrip = str(b + o.descrip, 80);
+  h.qformCode = rd<Code>(b, o.qformCode, s);
+  h.sformCode = rd<Code>(b, o.qformCode + sizeof(Code), s);
+  const std::size_t q = o.quatern, r = sizeof(Real);
+  for (int i = 0; i < 3; ++i) h.quatern[i] = rd<Real>(b, q + r * i, s);
+  for (int i = 0; i < 3; ++i) h.qoffset[i] = rd<Real>(b, q + r * (3 + i), s);
+  for (int row = 0; row < 3; ++row)
+    for (int c = 0; c < 4; ++c) h.srow[row][c] = rd<Real>(b, q + r * (6 + 4 * row + c), s);
+}
+
 }  // namespace
 
 NiftiHeader parseNiftiHeader(const unsigned char* b, std::size_t size, const std::string& file) {
@@ -91,43 +116,21 @@ NiftiHeader parseNiftiHeader(const unsigned char* b, std::size_t size, const std
     const std::string magic = str(b + 344, 4);
     if (magic != "n+1" && magic != "ni1")
       throw InputError(file, "magic", "expected \"n+1\" or \"ni1\", got \"" + magic + "\"");
-    for (int i = 0; i < 8; ++i) h.dim[i] = rd<std::int16_t>(b, 40 + 2 * i, s);
-    h.datatype = rd<std::int16_t>(b, 70, s);
-    for (int i = 0; i < 8; ++i) h.pixdim[i] = rd<float>(b, 76 + 4 * i, s);
+    readFields<std::int16_t, float, std::int16_t>(b, s, {40, 70, 76, 112, 148, 252, 256}, h);
     const float vo = rd<float>(b, 108, s);
     if (!std::isfinite(vo) || vo < 0 || vo > 1e9)
       throw InputError(file, "vox_offset", "expected a finite offset >= 0, got " + std::to_string(vo));
     h.voxOffset = std::int64_t(vo);
-    h.sclSlope = rd<float>(b, 112, s);
-    h.sclInter = rd<float>(b, 116, s);
-    h.descrip = str(b + 148, 80);
-    h.qformCode = rd<std::int16_t>(b, 252, s);
-    h.sformCode = rd<std::int16_t>(b, 254, s);
-    for (int i = 0; i < 3; ++i) h.quatern[i] = rd<float>(b, 256 + 4 * i, s);
-    for (int i = 0; i < 3; ++i) h.qoffset[i] = rd<float>(b, 268 + 4 * i, s);
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) h.srow[r][c] = rd<float>(b, 280 + 16 * r + 4 * c, s);
     if (magic == "n+1" && h.voxOffset < 348)
       throw InputError(file, "vox_offset", "expected >= 348 for a single-file NIfTI-1, got " + std::to_string(h.voxOffset));
   } else {
     const std::string magic = str(b + 4, 3);
     if (magic != "n+2" && magic != "ni2")
       throw InputError(file, "magic", "expected \"n+2\" or \"ni2\", got \"" + magic + "\"");
-    h.datatype = rd<std::int16_t>(b, 12, s);
-    for (int i = 0; i < 8; ++i) h.dim[i] = rd<std::int64_t>(b, 16 + 8 * i, s);
-    for (int i = 0; i < 8; ++i) h.pixdim[i] = rd<double>(b, 104 + 8 * i, s);
+    readFields<std::int64_t, double, std::int32_t>(b, s, {16, 12, 104, 176, 240, 344, 352}, h);
     h.voxOffset = rd<std::int64_t>(b, 168, s);
     if (h.voxOffset < 0 || (magic == "n+2" && h.voxOffset < 540))
       throw InputError(file, "vox_offset", "expected >= 540 for a single-file NIfTI-2, got " + std::to_string(h.voxOffset));
-    h.sclSlope = rd<double>(b, 176, s);
-    h.sclInter = rd<double>(b, 184, s);
-    h.descrip = str(b + 240, 80);
-    h.qformCode = rd<std::int32_t>(b, 344, s);
-    h.sformCode = rd<std::int32_t>(b, 348, s);
-    for (int i = 0; i < 3; ++i) h.quatern[i] = rd<double>(b, 352 + 8 * i, s);
-    for (int i = 0; i < 3; ++i) h.qoffset[i] = rd<double>(b, 376 + 8 * i, s);
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) h.srow[r][c] = rd<double>(b, 400 + 32 * r + 8 * c, s);
   }
   if (h.dim[0] < 1 || h.dim[0] > 7)
     throw InputError(file, "dim[0]", "expected a rank of 1..7, got " + std::to_string(h.dim[0]));

@@ -4,11 +4,15 @@
 
 #include <cmath>
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "core/error.hpp"
 #include "core/volume.hpp"
+#include "support/test_data.hpp"
 
 namespace ll::test {
 
@@ -47,6 +51,38 @@ inline Vec3 centroidAbove(const Volume& v, double threshold, std::int64_t* count
         }
   if (count) *count = n;
   return n ? s / double(n) : s;
+}
+
+// Runs f, which must throw an ll::InputError naming `field`; returns its message for further checks
+// (empty, with a test failure, when f does not throw or names another field).
+template <class F>
+std::string inputErrorOf(F&& f, const std::string& field) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), field) << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "expected an InputError naming '" << field << "'";
+  return {};
+}
+
+// A fresh folder holding two DICOM series (links to the first three slices of the GE tilted series
+// and to pydicom's CT_small); empty when the shared data is missing, so the caller can skip.
+inline std::filesystem::path twoSeriesFolder() {
+  namespace fs = std::filesystem;
+  const fs::path ge = dataPath("dicom/ct_head_ge_gantry_tilt");
+  const fs::path single = dataPath("dicom/pydicom_single_slices/CT_small.dcm");
+  if (!fs::exists(ge) || !fs::exists(single)) return {};
+  const fs::path dir = scratchDir() / "two";
+  fs::create_directories(dir);
+  for (int i = 1; i <= 3; ++i) {
+    char n[16];
+    std::snprintf(n, sizeof n, "%02d.dcm", i);
+    fs::create_symlink(ge / n, dir / n);
+  }
+  fs::create_symlink(single, dir / "ct_small.dcm");
+  return dir;
 }
 
 }  // namespace ll::test

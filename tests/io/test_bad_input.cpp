@@ -162,15 +162,8 @@ TEST(BadInput, EmptyDicomFolder) {
 }
 
 TEST(BadInput, FolderWithTwoSeries) {
-  const auto ge = test::dataPath("dicom/ct_head_ge_gantry_tilt");
-  const auto single = test::dataPath("dicom/pydicom_single_slices/CT_small.dcm");
-  LL_REQUIRE_DATA(ge);
-  LL_REQUIRE_DATA(single);
-  const auto dir = test::scratchDir() / "two";
-  fs::create_directories(dir);
-  fs::create_symlink(ge / "01.dcm", dir / "01.dcm");
-  fs::create_symlink(ge / "02.dcm", dir / "02.dcm");
-  fs::create_symlink(single, dir / "x.dcm");
+  const auto dir = test::twoSeriesFolder();
+  if (dir.empty()) GTEST_SKIP() << "missing test data: the GE tilted series or pydicom's CT_small";
   expectRefused(dir.string(), dir.string(), "DICOM series");
   const test::CliResult ok = test::runCli("info --dicom-series 1 " + dir.string());
   EXPECT_EQ(ok.code, 0) << ok.out;

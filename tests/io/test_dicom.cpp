@@ -40,12 +40,7 @@ TEST(Dicom, TiltedSeriesCanBeRefused) {
   LL_REQUIRE_DATA(dir);
   io::ReadOptions opt;
   opt.dicomRefuseResample = true;
-  try {
-    io::readVolume(dir, opt);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "GantryDetectorTilt");
-  }
+  test::inputErrorOf([&] { io::readVolume(dir, opt); }, "GantryDetectorTilt");
 }
 
 TEST(Dicom, SingleSlicesReadInEveryTransferSyntax) {
@@ -66,29 +61,13 @@ TEST(Dicom, SingleSlicesReadInEveryTransferSyntax) {
 }
 
 TEST(Dicom, TwoSeriesAreListedAndOneIsChosenByIndex) {
-  const auto ge = test::dataPath("dicom/ct_head_ge_gantry_tilt");
-  const auto single = test::dataPath("dicom/pydicom_single_slices/CT_small.dcm");
-  LL_REQUIRE_DATA(ge);
-  LL_REQUIRE_DATA(single);
-  const auto dir = test::scratchDir() / "two";
-  std::filesystem::create_directories(dir);
-  for (int i = 1; i <= 3; ++i) {
-    char n[16];
-    std::snprintf(n, sizeof n, "%02d.dcm", i);
-    std::filesystem::create_symlink(ge / n, dir / n);
-  }
-  std::filesystem::create_symlink(single, dir / "ct_small.dcm");
-  try {
-    io::readVolume(dir);
-    FAIL();
-  } catch (const InputError& e) {
-    const std::string w = e.what();
-    EXPECT_EQ(e.field(), "DICOM series");
-    EXPECT_NE(w.find("found 2"), std::string::npos) << w;
-    EXPECT_NE(w.find("[0]"), std::string::npos) << w;
-    EXPECT_NE(w.find("[1]"), std::string::npos) << w;
-    EXPECT_EQ(w.find('\n'), std::string::npos);
-  }
+  const auto dir = test::twoSeriesFolder();
+  if (dir.empty()) GTEST_SKIP() << "missing test data: the GE tilted series or pydicom's CT_small";
+  const std::string w = test::inputErrorOf([&] { io::readVolume(dir); }, "DICOM series");
+  EXPECT_NE(w.find("found 2"), std::string::npos) << w;
+  EXPECT_NE(w.find("[0]"), std::string::npos) << w;
+  EXPECT_NE(w.find("[1]"), std::string::npos) << w;
+  EXPECT_EQ(w.find('\n'), std::string::npos);
   io::ReadOptions opt;
   std::int64_t zs[2];
   for (int i = 0; i < 2; ++i) {

@@ -66,24 +66,14 @@ TEST(Inv3, SyntheticProjectReadsWithCentredLasGeometry) {
 TEST(Inv3, TruncatedMatrixIsRefused) {
   const auto dir = test::scratchDir();
   const auto p = makeInv3(dir, mainPlist("<integer>2</integer><integer>3</integer><integer>4</integer>"), std::string(20, '\0'));
-  try {
-    io::readVolume(p);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "matrix.dat");
-    EXPECT_NE(std::string(e.what()).find("48 bytes"), std::string::npos) << e.what();
-  }
+  const std::string w = test::inputErrorOf([&] { io::readVolume(p); }, "matrix.dat");
+  EXPECT_NE(w.find("48 bytes"), std::string::npos) << w;
 }
 
 TEST(Inv3, BadPlistIsRefused) {
   const auto dir = test::scratchDir();
   const auto p = makeInv3(dir, mainPlist("<integer>2</integer><integer>3</integer>"), std::string(48, '\0'));
-  try {
-    io::readVolume(p);
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "matrix.shape") << e.what();
-  }
+  test::inputErrorOf([&] { io::readVolume(p); }, "matrix.shape");
 }
 
 TEST(Inv3, InstalledCraniumEqualsItsNiftiTwin) {

@@ -100,12 +100,7 @@ TEST(LabeledSampler, SkippingAgreesWithLabelsAndLens) {
   r.setTransferFunction(test::layersTf(0.2f, 0.3f, 0.4f));
   r.setLabelBands(bandsOf(test::layersTf()));
   LensSet s;
-  Lens l;
-  l.cx = 30;
-  l.cy = 34;
-  l.radius = 15;
-  l.soft = 4;
-  l.band = 2;
+  Lens l{.cx = 30, .cy = 34, .radius = 15, .soft = 4, .band = 2};
   s.add(l);
   r.setLenses(s);
   ViewSpec v;

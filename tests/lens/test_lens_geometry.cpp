@@ -22,14 +22,7 @@ Camera testCamera(Projection proj, int w = 400, int h = 300) {
 
 TEST(LensWeight, SoftBorderIsMonotoneAndExactOutside) {
   for (LensShape shape : {LensShape::Circle, LensShape::RoundedRect}) {
-    Lens l;
-    l.cx = 100;
-    l.cy = 80;
-    l.radius = 40;
-    l.aspect = 0.7f;
-    l.corner = 10;
-    l.shape = shape;
-    l.soft = 12;
+    Lens l{.cx = 100, .cy = 80, .radius = 40, .shape = shape, .aspect = 0.7f, .corner = 10, .soft = 12};
     EXPECT_EQ(lensWeight(l, l.cx, l.cy), 1.f);
     for (int dir = 0; dir < 16; ++dir) {
       float a = float(dir) * 6.2831853f / 16.f;
@@ -54,21 +47,11 @@ TEST(LensWeight, SoftBorderIsMonotoneAndExactOutside) {
     }
   }
   // Circle: half weight halfway through the border (smoothstep(0.5) = 0.5).
-  Lens c;
-  c.cx = 0;
-  c.cy = 0;
-  c.radius = 50;
-  c.soft = 10;
+  Lens c{.cx = 0, .cy = 0, .radius = 50, .soft = 10};
   EXPECT_NEAR(lensWeight(c, 45.f, 0.f), 0.5f, 1e-6f);
   EXPECT_EQ(lensWeight(c, 50.f, 0.f), 0.f);
   // Rounded rectangle: half width radius, half height radius * aspect.
-  Lens r;
-  r.cx = 0;
-  r.cy = 0;
-  r.radius = 50;
-  r.aspect = 0.5f;
-  r.corner = 5;
-  r.shape = LensShape::RoundedRect;
+  Lens r{.cx = 0, .cy = 0, .radius = 50, .shape = LensShape::RoundedRect, .aspect = 0.5f, .corner = 5};
   EXPECT_EQ(lensWeight(r, 49.f, 0.f), 1.f);
   EXPECT_EQ(lensWeight(r, 0.f, 24.f), 1.f);
   EXPECT_EQ(lensWeight(r, 0.f, 26.f), 0.f);
@@ -120,10 +103,7 @@ TEST(LensRoi, PerspectiveCone) {
 // Orthographic: the ROI is a cylinder along the view direction, radius R * 2 h / H mm.
 TEST(LensRoi, OrthographicCylinder) {
   Camera cam = testCamera(Projection::Orthographic);
-  Lens l;
-  l.cx = 150;
-  l.cy = 200;
-  l.radius = 30;
+  Lens l{.cx = 150, .cy = 200, .radius = 30};
   const float mmPerPx = 2.f * cam.orthoHalfHeight / float(cam.height);
   const float aspect = float(cam.width) / float(cam.height);
   Vec3f axis0 = cam.position + cam.right * ((2.f * l.cx / float(cam.width) - 1.f) * aspect * cam.orthoHalfHeight) +
@@ -149,13 +129,7 @@ TEST(LensRoi, PerRayWeightMatchesPointTest) {
     f.renderHeight = cam.height;
     LensClassifier c;
     c.viewForward = cam.forward;
-    Lens l;
-    l.cx = 45;
-    l.cy = 25;
-    l.radius = 18;
-    l.soft = 6;
-    l.depthNear = 480;
-    l.depthFar = 530;
+    Lens l{.cx = 45, .cy = 25, .radius = 18, .soft = 6, .depthNear = 480, .depthFar = 530};
     c.lenses.add(l);
     int in = 0;
     for (int y = 0; y < cam.height; ++y)

@@ -37,12 +37,7 @@ Camera camFor(const CpuRenderer& r, int size = 64) {
 }
 
 Lens centreLens(int band, float radius = 14.f, float soft = 0.f) {
-  Lens l;
-  l.cx = 32;
-  l.cy = 32;
-  l.radius = radius;
-  l.soft = soft;
-  l.band = band;
+  Lens l{.cx = 32, .cy = 32, .radius = radius, .soft = soft, .band = band};
   return l;
 }
 
@@ -184,11 +179,7 @@ TEST(LensRender, SkippingOnAndOffAgreeWithALens) {
 
 TEST(LensTf, BandScalesPerMode) {
   TransferFunction tf = test::layersTf();
-  Lens l;
-  l.band = 1;
-  l.boost = 2.f;
-  l.xray = 0.25f;
-  l.mode = LensMode::Select;
+  Lens l{.band = 1, .mode = LensMode::Select, .boost = 2.f, .xray = 0.25f};
   EXPECT_EQ(lensBandScale(tf, l), (std::vector<float>{0.f, 2.f, 0.f}));
   l.mode = LensMode::Cutaway;
   EXPECT_EQ(lensBandScale(tf, l), (std::vector<float>{0.f, 2.f, 1.f}));

@@ -201,6 +201,23 @@ Image renderScene(const Scene& s, const LensSet& lenses, bool outline) {
   return img;
 }
 
+// Renders one picture, writes it and files it under its caption and its row of the contact sheet.
+struct Album {
+  const Context& ctx;
+  fs::path out;
+  std::vector<Figure> figs;
+  std::vector<std::vector<Image>> rows;
+
+  void shoot(const Scene& sc, const LensSet& lenses, bool outline, const std::string& file,
+             const std::string& caption, std::vector<Image>& row) {
+    Image img = renderScene(sc, lenses, outline);
+    io::writePng(img, out / file);
+    figs.push_back({file, caption});
+    row.push_back(std::move(img));
+    say(ctx, "wrote " + file);
+  }
+};
+
 void writeSheet(const std::vector<std::vector<Image>>& rows, const fs::path& path) {
   int w = 0, h = 0, gap = 8, cols = 0;
   for (const auto& r : rows) {
@@ -231,6 +248,10 @@ int runFigures(const FiguresArgs& a, const Context& ctx) {
     if (lf.size() != 3 || !(lf[2] > 0 && lf[2] < 1))
       throw InputError("", "--lens-at", "expected X,Y,R as fractions of the image size, got '" + a.lensFrac + "'");
   }
+  // Every input is checked before the first figure is written, so a wrong path does not leave
+  // half a page behind.
+  for (auto [path, field] : {std::pair{&a.ct, "--ct"}, std::pair{&a.mri, "--mri"}, std::pair{&a.labels, "--labels"}})
+    if (!path->empty() && !fs::exists(*path)) throw InputError(*path, field, "no such file or folder");
   fs::path out(a.out);
   fs::create_directories(out);
   const int S = a.size;
@@ -240,8 +261,7 @@ int runFigures(const FiguresArgs& a, const Context& ctx) {
   base.radius = float(lf[2] * S);
   base.soft = 0.02f * float(S);
   const bool outline = !a.noOutline;
-  std::vector<Figure> figs;
-  std::vector<std::vector<Image>> rows;
+  Album album{ctx, out, {}, {}};
   render::CpuRendererOptions ro;
   ro.threads = ctx.threads;
 
@@ -268,18 +288,11 @@ int runFigures(const FiguresArgs& a, const Context& ctx) {
       l.boost = i == 2 ? 4.f : (i == 1 ? 1.5f : 1.f);
       LensSet s;
       s.add(l);
-      Image img = renderScene(sc, s, outline);
-      std::string f = std::string("fig6_") + letters[i] + "_" + names[i] + ".png";
-      io::writePng(img, out / f);
-      figs.push_back({f, std::string("Fig. 6(") + letters[i] + "): CT, the lens shows " + names[i] + " only"});
-      row.push_back(std::move(img));
-      say(ctx, "wrote " + f);
+      album.shoot(sc, s, outline, std::string("fig6_") + letters[i] + "_" + names[i] + ".png",
+                  std::string("Fig. 6(") + letters[i] + "): CT, the lens shows " + names[i] + " only", row);
     }
-    Image full = renderScene(sc, {}, false);
-    io::writePng(full, out / "fig6_d_full.png");
-    figs.push_back({"fig6_d_full.png", "Fig. 6(d): CT, the full head (ct-head: skin, muscle, bone)"});
-    row.push_back(std::move(full));
-    rows.push_back(std::move(row));
+    album.shoot(sc, {}, false, "fig6_d_full.png", "Fig. 6(d): CT, the full head (ct-head: skin, muscle, bone)", row);
+    album.rows.push_back(std::move(row));
   }
 
   // ---- Fig. 7: MRI
@@ -307,19 +320,15 @@ int runFigures(const FiguresArgs& a, const Context& ctx) {
       l.boost = i == 0 ? 3.f : 1.f;
       LensSet s;
       s.add(l);
-      Image img = renderScene(sc, s, outline);
-      std::string f = std::string("fig7_") + letters[i] + "_" + m.tf.bands[std::size_t(i)].name + ".png";
-      io::writePng(img, out / f);
-      figs.push_back({f, std::string("Fig. 7(") + letters[i] + "): MRI, the lens shows " +
-                             (m.layered ? captions[i] : m.tf.bands[std::size_t(i)].name.c_str()) + " only"});
-      row.push_back(std::move(img));
-      say(ctx, "wrote " + f);
+      const std::string& band = m.tf.bands[std::size_t(i)].name;
+      album.shoot(sc, s, outline, std::string("fig7_") + letters[i] + "_" + band + ".png",
+                  std::string("Fig. 7(") + letters[i] + "): MRI, the lens shows " + (m.layered ? captions[i] : band.c_str()) +
+                      " only",
+                  row);
     }
-    Image full = renderScene(sc, {}, false);
-    io::writePng(full, out / "fig7_d_all.png");
-    figs.push_back({"fig7_d_all.png", m.layered ? "Fig. 7(d): MRI, all three tissues (mri-layers)" : "Fig. 7(d): the T1 (mri-t1)"});
-    row.push_back(std::move(full));
-    rows.push_back(std::move(row));
+    album.shoot(sc, {}, false, "fig7_d_all.png",
+                m.layered ? "Fig. 7(d): MRI, all three tissues (mri-layers)" : "Fig. 7(d): the T1 (mri-t1)", row);
+    album.rows.push_back(std::move(row));
 
     // Sampling comparison: only GM, inside a slab through the middle of the brain (context
     // faded out), so the slab's cut face shows the tissue pattern; trilinear vs label-aware.
@@ -346,25 +355,23 @@ int runFigures(const FiguresArgs& a, const Context& ctx) {
       std::vector<Image> cmp;
       for (int labels = 0; labels < 2; ++labels) {
         r.setLabelBands(labels ? labelBandsFor("labels", m.tf) : render::LabelBandsView{});
-        Image img = renderScene(cut, s, false);
-        std::string f = labels ? "sampling_labels_gm.png" : "sampling_trilinear_gm.png";
-        io::writePng(img, out / f);
-        figs.push_back({f, labels ? "Label-aware sampling, GM only, cut 12 mm above the centre: no false GM"
-                                  : "Plain trilinear sampling, GM only, same cut: a false GM shell lines every CSF|WM and WM|background border"});
-        cmp.push_back(std::move(img));
+        album.shoot(cut, s, false, labels ? "sampling_labels_gm.png" : "sampling_trilinear_gm.png",
+                    labels ? "Label-aware sampling, GM only, cut 12 mm above the centre: no false GM"
+                           : "Plain trilinear sampling, GM only, same cut: a false GM shell lines every CSF|WM and WM|background border",
+                    cmp);
       }
-      rows.push_back(std::move(cmp));
+      album.rows.push_back(std::move(cmp));
     }
   }
 
-  writeSheet(rows, out / "figures.png");
+  writeSheet(album.rows, out / "figures.png");
   std::ostringstream html;
   html << "<!doctype html><html><head><meta charset=\"utf-8\"><title>LayerLens figures</title>"
           "<style>body{font-family:sans-serif;background:#222;color:#eee}figure{display:inline-block;margin:8px}"
           "img{width:320px}figcaption{width:320px;font-size:13px}</style></head><body>"
        << "<h1>LayerLens: the paper's Fig. 6 and Fig. 7 on real scans</h1>"
        << "<p>CT: " << a.ct << "<br>MRI: " << a.mri << " &mdash; " << mriHow << "</p>";
-  for (const auto& f : figs)
+  for (const auto& f : album.figs)
     html << "<figure><a href=\"" << f.file << "\"><img src=\"" << f.file << "\"></a><figcaption>" << f.caption
          << "</figcaption></figure>\n";
   html << "<p>Contact sheet: <a href=\"figures.png\">figures.png</a></p></body></html>\n";
