@@ -1,5 +1,6 @@
 #include "gesture/circle_detector.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ll::gesture {
@@ -31,11 +32,11 @@ bool solve3(double a[3][3], double b[3], double x[3]) {
 
 }  // namespace
 
-std::optional<Circle> CircleDetector::update(double t, Vec3 tip) {
+std::optional<Circle> CircleDetector::update(double t, Vec3 tip, Vec3 fingerDir, Vec3 palmNormal) {
   while (!path_.empty() && t - path_.front().t > p_.maxSeconds) path_.pop_front();
   if (!path_.empty() && !(t > path_.back().t)) return std::nullopt;  // repeated or out-of-order frame
   double arc = path_.empty() ? 0.0 : path_.back().arc + length(tip - path_.back().p);
-  path_.push_back({t, tip, arc});
+  path_.push_back({t, tip, fingerDir, palmNormal, arc});
   if (int(path_.size()) < p_.minSamples) return std::nullopt;
   // A full turn of radius >= minRadius is at least this long; noise only lengthens a path, so
   // shorter stretches are skipped without fitting (most of the time the finger is not circling).
@@ -45,6 +46,9 @@ std::optional<Circle> CircleDetector::update(double t, Vec3 tip) {
     if (t - path_[first].t < p_.minSeconds || arc - path_[first].arc < minArc) continue;
     if (auto c = fit(first)) {
       path_.erase(path_.begin(), path_.end() - 1);
+      // The turn is judged once, as found: a loop that fails the pointing or palm criteria is
+      // consumed, not searched again for a slightly different stretch that would just pass.
+      if (c->alignment < p_.minAlignment || c->palmSwingDeg > p_.maxPalmSwingDeg) return std::nullopt;
       return c;
     }
   }
@@ -103,7 +107,32 @@ std::optional<Circle> CircleDetector::fit(std::size_t first) const {
   if (std::sqrt(sumZ2 / double(n)) > p_.maxOutOfPlane * meanR) return std::nullopt;
   if (std::fabs(sweep) < p_.minTurns * 2 * M_PI) return std::nullopt;
   if (sweep < 0) normal = -normal;  // keep "counter-clockwise about normal"
+  // Measured here, judged in update(): does the finger point along the circle's axis (as the 2.x
+  // service documents its circle gesture: the normal follows the pointable; paddling and
+  // clapping loops have the finger in the plane), and does the palm keep its orientation (loops
+  // drawn because the whole hand turns, e.g. flapping, are no circles)?
+  double align = 0;
+  int nDir = 0, palmN = 0;
+  Vec3 palmSum{};
+  for (std::size_t i = first; i < path_.size(); ++i) {
+    if (length(path_[i].dir) > 0.5) { align += std::fabs(dot(path_[i].dir, normal)); ++nDir; }
+    if (length(path_[i].palm) > 0.5) { palmSum = palmSum + path_[i].palm; ++palmN; }
+  }
+  align = nDir > 0 ? align / nDir : 1.0;
+  double swing = 0;
+  if (palmN > 0 && length(palmSum) > 1e-9) {
+    Vec3 mean = normalize(palmSum);
+    double s2 = 0;
+    for (std::size_t i = first; i < path_.size(); ++i)
+      if (length(path_[i].palm) > 0.5) {
+        double a = std::acos(std::clamp(dot(normalize(path_[i].palm), mean), -1.0, 1.0));
+        s2 += a * a;
+      }
+    swing = std::sqrt(s2 / palmN) * 180 / M_PI;
+  }
   Circle out;
+  out.alignment = align;
+  out.palmSwingDeg = swing;
   out.t0 = path_[first].t;
   out.t1 = path_.back().t;
   out.center = c + u * cx + v * cy;

@@ -25,6 +25,7 @@ std::vector<CircleLabel> referenceCircles(const Recording& rec, const CircleMatc
       CircleLabel& c = it->second;
       if (fresh) {
         c.t0 = t;
+        c.id = g.id;
         c.fingerId = g.pointableIds.front();
         c.handId = g.handIds.empty() ? c.fingerId / 10 : g.handIds.front();
       }
@@ -45,28 +46,6 @@ namespace {
 
 bool overlaps(const CircleLabel& a, const CircleLabel& b, double slack) {
   return a.fingerId == b.fingerId && a.handId == b.handId && a.t0 <= b.t1 + slack && b.t0 <= a.t1 + slack;
-}
-
-struct MatchCount {
-  int tp = 0, fp = 0, ignored = 0, hit = 0;
-};
-
-MatchCount match(const std::vector<CircleLabel>& dets, const std::vector<CircleLabel>& refs,
-                 const std::vector<CircleLabel>& dontCare, double slack) {
-  MatchCount m;
-  std::vector<bool> refHit(refs.size(), false);
-  for (const auto& d : dets) {
-    bool tp = false;
-    for (std::size_t i = 0; i < refs.size(); ++i)
-      if (overlaps(d, refs[i], slack)) { tp = true; refHit[i] = true; }
-    if (tp) { ++m.tp; continue; }
-    bool ignored = false;
-    for (const auto& c : dontCare) ignored |= overlaps(d, c, slack);
-    if (ignored) ++m.ignored;
-    else ++m.fp;
-  }
-  m.hit = int(std::count(refHit.begin(), refHit.end(), true));
-  return m;
 }
 
 struct LensSample {
@@ -94,6 +73,7 @@ std::vector<CircleLabel> groupByHand(std::vector<CircleLabel> v, double slack) {
   for (const auto& c : v) {
     if (!out.empty() && out.back().handId == c.handId && c.t0 <= out.back().t1 + slack) {
       out.back().t1 = std::max(out.back().t1, c.t1);
+      out.back().progress = std::max(out.back().progress, c.progress);
       continue;
     }
     CircleLabel g = c;
@@ -124,6 +104,115 @@ double jitter(const std::vector<LensSample>& s, const std::vector<bool>& use, bo
 
 }  // namespace
 
+void CircleScore::add(const CircleScore& o) {
+  truePositives += o.truePositives;
+  falsePositives += o.falsePositives;
+  ignored += o.ignored;
+  referenceTurns += o.referenceTurns;
+  foundTurns += o.foundTurns;
+}
+
+CircleScore matchCircles(const std::vector<CircleLabel>& dets, const std::vector<CircleLabel>& refs,
+                         const std::vector<CircleLabel>& dontCare, double slack) {
+  CircleScore m;
+  m.found.assign(refs.size(), 0);
+  for (const auto& r : refs) m.referenceTurns += r.turns();
+  // Detections in the order they were emitted, each taking the earliest reference with a free turn.
+  std::vector<std::size_t> order(dets.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return dets[a].t1 < dets[b].t1; });
+  m.status.assign(dets.size(), MatchStatus::FalsePositive);
+  for (std::size_t k : order) {
+    const CircleLabel& d = dets[k];
+    bool overlapsRef = false;
+    for (std::size_t i = 0; i < refs.size() && m.status[k] != MatchStatus::TruePositive; ++i) {
+      if (!overlaps(d, refs[i], slack)) continue;
+      overlapsRef = true;
+      if (m.found[i] < refs[i].turns()) {
+        ++m.found[i];
+        m.status[k] = MatchStatus::TruePositive;
+      }
+    }
+    if (m.status[k] == MatchStatus::TruePositive) { ++m.truePositives; continue; }
+    bool ignored = !overlapsRef && std::any_of(dontCare.begin(), dontCare.end(), [&](const CircleLabel& c) { return overlaps(d, c, slack); });
+    m.status[k] = ignored ? MatchStatus::Ignored : MatchStatus::FalsePositive;
+    ++(ignored ? m.ignored : m.falsePositives);
+  }
+  for (int f : m.found) m.foundTurns += f;
+  return m;
+}
+
+namespace {
+
+std::vector<CircleLabel> passing(const std::vector<CircleLabel>& candidates, double minAlignment, double maxPalmSwingDeg) {
+  std::vector<CircleLabel> out;
+  for (const auto& c : candidates)
+    if (c.alignment >= minAlignment && c.palmSwingDeg <= maxPalmSwingDeg) out.push_back(c);
+  return out;
+}
+
+}  // namespace
+
+CircleScore scoreCircles(const RecordingEval& ev, double minAlignment, double maxPalmSwingDeg, const CircleMatchParams& m) {
+  return matchCircles(passing(ev.candidates, minAlignment, maxPalmSwingDeg), ev.references, ev.dontCare, m.slackSeconds);
+}
+
+CircleThresholds selectCircleThresholds(const std::vector<const RecordingEval*>& train, const CircleMatchParams& m) {
+  // Alignment 0 (off) and 0.80 .. 0.95 (37 .. 18 degrees between finger and axis); palm swing
+  // from a steady hand to off. Ascending alignment and descending swing: the first best wins.
+  std::vector<double> aligns{0};
+  for (int i = 0; i <= 15; ++i) aligns.push_back(0.80 + 0.01 * i);
+  const double swings[] = {180, 30, 20, 15, 12, 10, 9, 8, 7, 6, 5, 4};
+  CircleThresholds best;
+  best.trainF1 = -1;
+  for (double a : aligns)
+    for (double s : swings) {
+      CircleScore total;
+      for (const RecordingEval* ev : train) total.add(scoreCircles(*ev, a, s, m));
+      if (total.f1() > best.trainF1 + 1e-12) best = {a, s, total.f1()};
+    }
+  return best;
+}
+
+std::vector<HeldOutSession> leaveOneSessionOut(const std::vector<RecordingEval>& evals, const CircleMatchParams& m) {
+  std::vector<const RecordingEval*> labelled;
+  for (const auto& ev : evals)
+    if (ev.labelled) labelled.push_back(&ev);
+  // Sessions: connected groups of overlapping service-clock ranges.
+  std::vector<int> session(labelled.size(), -1);
+  int sessions = 0;
+  for (std::size_t i = 0; i < labelled.size(); ++i) {
+    if (session[i] >= 0) continue;
+    session[i] = sessions;
+    for (bool grew = true; grew;) {
+      grew = false;
+      for (std::size_t j = 0; j < labelled.size(); ++j) {
+        if (session[j] >= 0) continue;
+        for (std::size_t k = 0; k < labelled.size(); ++k)
+          if (session[k] == sessions && labelled[j]->firstUs <= labelled[k]->lastUs && labelled[k]->firstUs <= labelled[j]->lastUs) {
+            session[j] = sessions;
+            grew = true;
+            break;
+          }
+      }
+    }
+    ++sessions;
+  }
+  std::vector<HeldOutSession> out;
+  for (int s = 0; s < sessions; ++s) {
+    HeldOutSession h;
+    std::vector<const RecordingEval*> train, test;
+    for (std::size_t i = 0; i < labelled.size(); ++i) (session[i] == s ? test : train).push_back(labelled[i]);
+    h.chosen = selectCircleThresholds(train, m);
+    for (const RecordingEval* ev : test) {
+      h.recordings.push_back(ev->name);
+      h.test.add(scoreCircles(*ev, h.chosen.minAlignment, h.chosen.maxPalmSwingDeg, m));
+    }
+    out.push_back(h);
+  }
+  return out;
+}
+
 RecordingEval evaluateRecording(const Recording& rec, const RecognizerParams& p, const CircleMatchParams& m,
                                 double holdSpeed) {
   RecordingEval ev;
@@ -132,8 +221,15 @@ RecordingEval evaluateRecording(const Recording& rec, const RecognizerParams& p,
   ev.malformed = rec.malformed;
   if (rec.frames.empty()) return ev;
   std::int64_t t0 = rec.frames.front().timestampUs;
+  ev.firstUs = t0;
+  ev.lastUs = rec.frames.back().timestampUs;
   ev.seconds = double(rec.frames.back().timestampUs - t0) * 1e-6;
   Recognizer r(p);
+  // Candidates: the geometric criteria only (the others accept or reject a found turn and do not
+  // change which turns are found), so any thresholds can be scored afterwards.
+  CircleParams geometric = p.circle;
+  geometric.minAlignment = 0;
+  geometric.maxPalmSwingDeg = 180;
   std::map<int, CircleDetector> detectors;  // one per pointable id (hand and finger)
   std::set<int> hands;
   std::vector<LensSample> lensSeries;
@@ -146,8 +242,8 @@ RecordingEval evaluateRecording(const Recording& rec, const RecognizerParams& p,
     for (const auto& h : f.hands) {
       hands.insert(h.id);
       for (const auto& g : h.fingers) {
-        auto [it, fresh] = detectors.try_emplace(g.id, p.circle);
-        if (auto c = it->second.update(t, g.tipPosition)) {
+        auto [it, fresh] = detectors.try_emplace(g.id, geometric);
+        if (auto c = it->second.update(t, g.tipPosition, g.direction, h.palmNormal)) {
           CircleLabel d;
           d.handId = h.id;
           d.fingerId = g.id;
@@ -155,7 +251,9 @@ RecordingEval evaluateRecording(const Recording& rec, const RecognizerParams& p,
           d.t1 = c->t1;
           d.progress = c->turns;
           d.radius = c->radius;
-          ev.detections.push_back(d);
+          d.alignment = c->alignment;
+          d.palmSwingDeg = c->palmSwingDeg;
+          ev.candidates.push_back(d);
         }
       }
     }
@@ -200,21 +298,13 @@ RecordingEval evaluateRecording(const Recording& rec, const RecognizerParams& p,
   ev.lensJitterPx = jitter(lensSeries, hold, false);
   ev.rawJitterPx = jitter(lensSeries, hold, true);
   ev.references = referenceCircles(rec, m, true);
-  auto dontCare = referenceCircles(rec, m, false);  // below the thresholds, or begun before the file
-  MatchCount fm = match(ev.detections, ev.references, dontCare, m.slackSeconds);
-  ev.truePositives = fm.tp;
-  ev.falsePositives = fm.fp;
-  ev.ignoredDetections = fm.ignored;
-  ev.matchedReferences = fm.hit;
-  auto hd = groupByHand(ev.detections, m.slackSeconds), hr = groupByHand(ev.references, m.slackSeconds),
-       hdc = groupByHand(dontCare, m.slackSeconds);
-  MatchCount hm = match(hd, hr, hdc, m.slackSeconds);
+  ev.dontCare = referenceCircles(rec, m, false);
+  ev.detections = passing(ev.candidates, p.circle.minAlignment, p.circle.maxPalmSwingDeg);
+  ev.circles = matchCircles(ev.detections, ev.references, ev.dontCare, m.slackSeconds);
+  auto hd = groupByHand(ev.detections, m.slackSeconds), hr = groupByHand(ev.references, m.slackSeconds);
   ev.handDetections = int(hd.size());
   ev.handReferences = int(hr.size());
-  ev.handTruePositives = hm.tp;
-  ev.handFalsePositives = hm.fp;
-  ev.handIgnored = hm.ignored;
-  ev.handMatchedReferences = hm.hit;
+  ev.handCircles = matchCircles(hd, hr, groupByHand(ev.dontCare, m.slackSeconds), m.slackSeconds);
   for (const auto& f : rec.frames) ev.labelled |= !f.gestures.empty();
   return ev;
 }

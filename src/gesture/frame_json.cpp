@@ -31,6 +31,25 @@ struct Reader {
     v = it->get<std::int64_t>();
     return true;
   }
+  // The start both frame formats share: id, time (us) and rate under their keys, then the hands
+  // array (nullptr and the error set when any of it is wrong).
+  const json* frameStart(const json& j, const char* idKey, const char* timeKey, const char* fpsKey, HandFrame& out) {
+    if (!j.is_object()) return fail("frame", "expected an object"), nullptr;
+    out = HandFrame{};
+    if (!integer(j, idKey, "", out.id) || !integer(j, timeKey, "", out.timestampUs) ||
+        !number(j, fpsKey, "", out.frameRate, false))
+      return nullptr;
+    auto hs = j.find("hands");
+    if (hs == j.end()) return fail("hands", "missing"), nullptr;
+    if (!hs->is_array()) return fail("hands", "expected an array"), nullptr;
+    return &*hs;
+  }
+  // Element i of an array of objects: its path prefix ("name[i].") or empty with the error set.
+  std::string element(const json& a, const std::string& name, std::size_t i) {
+    std::string p = name + "[" + std::to_string(i) + "]";
+    if (!a[i].is_object()) return fail(p, "expected an object"), std::string{};
+    return p + ".";
+  }
   bool vec3(const json& o, const char* key, const std::string& path, Vec3& v, bool required = true) {
     auto it = o.find(key);
     if (it == o.end() || it->is_null()) return required ? fail(path + key, "missing") : true;
@@ -53,15 +72,25 @@ struct Reader {
   }
 };
 
-bool parseSide(const json& h, Reader& r, const std::string& path, Side& s) {
-  auto it = h.find("type");
-  if (it == h.end()) return r.fail(path + "type", "missing");
-  if (!it->is_string()) return r.fail(path + "type", "expected \"left\" or \"right\"");
+bool parseSide(const json& h, Reader& r, const std::string& path, const char* key, Side& s) {
+  auto it = h.find(key);
+  if (it == h.end()) return r.fail(path + key, "missing");
+  if (!it->is_string()) return r.fail(path + key, "expected \"left\" or \"right\"");
   const auto& v = it->get_ref<const std::string&>();
   if (v == "left") s = Side::Left;
   else if (v == "right") s = Side::Right;
-  else return r.fail(path + "type", "expected \"left\" or \"right\"");
+  else return r.fail(path + key, "expected \"left\" or \"right\"");
   return true;
+}
+
+// Hand i of a frame: its path prefix, id and side (the key of the side differs by format).
+bool handStart(const json& hands, std::size_t i, Reader& r, const char* sideKey, std::string& p, Hand& hand) {
+  p = r.element(hands, "hands", i);
+  if (p.empty()) return false;
+  std::int64_t id = 0;
+  if (!r.integer(hands[i], "id", p, id)) return false;
+  hand.id = int(id);
+  return parseSide(hands[i], r, p, sideKey, hand.side);
 }
 
 }  // namespace
@@ -78,23 +107,13 @@ bool estimateExtended(const Hand& h, const Finger& f) {
 bool parseV6Frame(const json& j, HandFrame& out, std::string& error) {
   error.clear();
   Reader r{error};
-  if (!j.is_object()) return r.fail("frame", "expected an object");
-  out = HandFrame{};
-  if (!r.integer(j, "id", "", out.id)) return false;
-  if (!r.integer(j, "timestamp", "", out.timestampUs)) return false;
-  if (!r.number(j, "currentFrameRate", "", out.frameRate, false)) return false;
-  auto hs = j.find("hands");
-  if (hs == j.end()) return r.fail("hands", "missing");
-  if (!hs->is_array()) return r.fail("hands", "expected an array");
+  const json* hs = r.frameStart(j, "id", "timestamp", "currentFrameRate", out);
+  if (!hs) return false;
   for (std::size_t i = 0; i < hs->size(); ++i) {
     const json& h = (*hs)[i];
-    std::string p = "hands[" + std::to_string(i) + "].";
-    if (!h.is_object()) return r.fail(p.substr(0, p.size() - 1), "expected an object");
+    std::string p;
     Hand hand;
-    std::int64_t id = 0;
-    if (!r.integer(h, "id", p, id)) return false;
-    hand.id = int(id);
-    if (!parseSide(h, r, p, hand.side)) return false;
+    if (!handStart(*hs, i, r, "type", p, hand)) return false;
     if (!r.vec3(h, "palmPosition", p, hand.palmPosition)) return false;
     if (!r.unit(h, "palmNormal", p, hand.palmNormal)) return false;
     if (!r.unit(h, "direction", p, hand.direction)) return false;
@@ -108,8 +127,8 @@ bool parseV6Frame(const json& j, HandFrame& out, std::string& error) {
   if (!ps->is_array()) return r.fail("pointables", "expected an array");
   for (std::size_t i = 0; i < ps->size(); ++i) {
     const json& q = (*ps)[i];
-    std::string p = "pointables[" + std::to_string(i) + "].";
-    if (!q.is_object()) return r.fail(p.substr(0, p.size() - 1), "expected an object");
+    std::string p = r.element(*ps, "pointables", i);
+    if (p.empty()) return false;
     if (auto tool = q.find("tool"); tool != q.end() && tool->is_boolean() && tool->get<bool>()) continue;
     Finger f;
     std::int64_t id = 0, handId = 0, type = -1;
@@ -256,25 +275,13 @@ json frameToJson(const HandFrame& f) {
 bool parseOwnFrame(const json& j, HandFrame& out, std::string& error) {
   error.clear();
   Reader r{error};
-  if (!j.is_object()) return r.fail("frame", "expected an object");
-  out = HandFrame{};
-  if (!r.integer(j, "t", "", out.timestampUs)) return false;
-  if (!r.integer(j, "id", "", out.id)) return false;
-  if (!r.number(j, "fps", "", out.frameRate, false)) return false;
-  auto hs = j.find("hands");
-  if (hs == j.end() || !hs->is_array()) return r.fail("hands", "expected an array");
+  const json* hs = r.frameStart(j, "id", "t", "fps", out);
+  if (!hs) return false;
   for (std::size_t i = 0; i < hs->size(); ++i) {
     const json& h = (*hs)[i];
-    std::string p = "hands[" + std::to_string(i) + "].";
-    if (!h.is_object()) return r.fail(p, "expected an object");
+    std::string p;
     Hand hand;
-    std::int64_t id = 0;
-    if (!r.integer(h, "id", p, id)) return false;
-    hand.id = int(id);
-    auto side = h.find("side");
-    if (side == h.end() || !side->is_string() || (*side != "left" && *side != "right"))
-      return r.fail(p + "side", "expected \"left\" or \"right\"");
-    hand.side = *side == "left" ? Side::Left : Side::Right;
+    if (!handStart(*hs, i, r, "side", p, hand)) return false;
     if (!r.vec3(h, "palm", p, hand.palmPosition) || !r.unit(h, "normal", p, hand.palmNormal) ||
         !r.unit(h, "dir", p, hand.direction) || !r.number(h, "grab", p, hand.grabStrength, false) ||
         !r.number(h, "pinch", p, hand.pinchStrength, false) || !r.number(h, "conf", p, hand.confidence, false))
@@ -283,8 +290,8 @@ bool parseOwnFrame(const json& j, HandFrame& out, std::string& error) {
     if (fs == h.end() || !fs->is_array()) return r.fail(p + "fingers", "expected an array");
     for (std::size_t k = 0; k < fs->size(); ++k) {
       const json& g = (*fs)[k];
-      std::string q = p + "fingers[" + std::to_string(k) + "].";
-      if (!g.is_object()) return r.fail(q, "expected an object");
+      std::string q = r.element(*fs, p + "fingers", k);
+      if (q.empty()) return false;
       Finger f;
       std::int64_t fid = 0, type = 0;
       if (!r.integer(g, "id", q, fid) || !r.integer(g, "type", q, type)) return false;

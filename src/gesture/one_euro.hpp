@@ -13,62 +13,34 @@ struct OneEuroParams {
   double derivCutoffHz = 1.0;
 };
 
-class OneEuro {
- public:
-  explicit OneEuro(OneEuroParams p = {}) : p_(p) {}
-  void reset() { init_ = false; }
-  double filter(double x, double t) {
-    if (!init_ || !(t > t_)) {
-      if (!init_) { x_ = x; dx_ = 0; }
-      init_ = true;
-      t_ = t;
-      return x_;
-    }
-    double dt = t - t_;
-    t_ = t;
-    double dx = (x - x_) / dt;
-    dx_ += alpha(p_.derivCutoffHz, dt) * (dx - dx_);
-    double cutoff = p_.minCutoffHz + p_.beta * std::fabs(dx_);
-    x_ += alpha(cutoff, dt) * (x - x_);
-    return x_;
-  }
-  double value() const { return x_; }
-
- private:
-  static double alpha(double cutoff, double dt) {
-    double tau = 1.0 / (2 * M_PI * cutoff);
-    return 1.0 / (1.0 + tau / dt);
-  }
-  OneEuroParams p_;
-  bool init_ = false;
-  double t_ = 0, x_ = 0, dx_ = 0;
-};
-
-// Component-wise filter for a point or direction. Speed is the vector's, so all three axes
+// One filter for scalars and vectors. For a vector the speed is its length, so all three axes
 // share one cutoff (a diagonal motion is not smoothed differently from an axis-aligned one).
-class OneEuro3 {
+template <class T>
+class BasicOneEuro {
  public:
-  explicit OneEuro3(OneEuroParams p = {}) : p_(p) {}
+  explicit BasicOneEuro(OneEuroParams p = {}) : p_(p) {}
   void reset() { init_ = false; }
-  Vec3 filter(Vec3 x, double t) {
+  T filter(T x, double t) {
     if (!init_ || !(t > t_)) {
-      if (!init_) { x_ = x; dx_ = {}; }
+      if (!init_) { x_ = x; dx_ = T{}; }
       init_ = true;
       t_ = t;
       return x_;
     }
     double dt = t - t_;
     t_ = t;
-    Vec3 dx = (x - x_) / dt;
+    T dx = (x - x_) / dt;
     dx_ = dx_ + (dx - dx_) * alpha(p_.derivCutoffHz, dt);
-    double cutoff = p_.minCutoffHz + p_.beta * length(dx_);
+    double cutoff = p_.minCutoffHz + p_.beta * magnitude(dx_);
     x_ = x_ + (x - x_) * alpha(cutoff, dt);
     return x_;
   }
-  Vec3 value() const { return x_; }
+  T value() const { return x_; }
   bool initialized() const { return init_; }
 
  private:
+  static double magnitude(double v) { return std::fabs(v); }
+  static double magnitude(const Vec3& v) { return length(v); }
   static double alpha(double cutoff, double dt) {
     double tau = 1.0 / (2 * M_PI * cutoff);
     return 1.0 / (1.0 + tau / dt);
@@ -76,7 +48,10 @@ class OneEuro3 {
   OneEuroParams p_;
   bool init_ = false;
   double t_ = 0;
-  Vec3 x_, dx_;
+  T x_{}, dx_{};
 };
+
+using OneEuro = BasicOneEuro<double>;
+using OneEuro3 = BasicOneEuro<Vec3>;  // a point or a direction
 
 }  // namespace ll::gesture

@@ -135,7 +135,7 @@ void Recognizer::lensHand(const HandFrame& f, const Hand& h, HandState& st, doub
   else if (st.pointSince < 0) st.pointSince = t;
   // The whole circle must be drawn while pointing (a circle that began as an open-hand wave is no
   // command); the pose needs holdSeconds to settle, hence the slack.
-  auto c = st.circles.update(t, index->tipPosition);
+  auto c = st.circles.update(t, index->tipPosition, index->direction, h.palmNormal);
   if (c && (!p_.layerNeedsPoint || (pointing && st.pointSince <= c->t0 + p_.pose.holdSeconds))) {
     GestureEvent e;
     e.type = EventType::Layer;

@@ -1,5 +1,6 @@
 // Circle detector on synthetic fingertip paths: full turns in both senses and planes are found;
-// wobble, swipes, tiny loops and too-slow loops are not.
+// wobble, swipes, tiny loops and too-slow loops are not; nor loops drawn with the finger lying in
+// the circle's plane or while the palm turns.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,8 +18,12 @@ struct Run {
   std::vector<Circle> circles;
 };
 
-// Samples path(t) at `hz` for `seconds`, with optional tracking noise (mm).
-Run run(const std::function<Vec3(double)>& path, double seconds, double hz = 100, double noise = 0, CircleParams p = {}) {
+using VecFn = std::function<Vec3(double)>;
+
+// Samples path(t) at `hz` for `seconds`, with optional tracking noise (mm), and optionally the
+// finger direction and palm normal.
+Run run(const VecFn& path, double seconds, double hz = 100, double noise = 0, CircleParams p = {}, const VecFn& dir = {},
+        const VecFn& palm = {}) {
   CircleDetector d(p);
   Run r;
   std::mt19937 rng(7);
@@ -27,7 +32,7 @@ Run run(const std::function<Vec3(double)>& path, double seconds, double hz = 100
     double t = i / hz;
     Vec3 q = path(t);
     if (noise > 0) q = q + Vec3{n(rng), n(rng), n(rng)} * 1.0;
-    if (auto c = d.update(t, q)) r.circles.push_back(*c);
+    if (auto c = d.update(t, q, dir ? dir(t) : Vec3{}, palm ? palm(t) : Vec3{})) r.circles.push_back(*c);
   }
   return r;
 }
@@ -80,4 +85,36 @@ TEST(CircleDetector, RejectsWobbleSwipesAndNoise) {
   EXPECT_TRUE(run(screenCircle(30, 0.5), 3.0).circles.empty());
   // A 3/4 turn is not a circle.
   EXPECT_TRUE(run(screenCircle(20, 1.0), 0.75).circles.empty());
+}
+
+TEST(CircleDetector, FingerAlongTheAxisAndSteadyPalm) {
+  auto down = [](double) { return Vec3{0, -1, 0}; };  // palm normal of a hand held flat
+  // The finger tilted by `deg` from the screen normal (-z) towards +y.
+  auto tilted = [](double deg) {
+    double a = deg * M_PI / 180;
+    return [a](double) { return Vec3{0, std::sin(a), -std::cos(a)}; };
+  };
+  auto pointing = run(screenCircle(20, 1.5), 1.4, 100, 0, {}, tilted(0), down);
+  ASSERT_EQ(pointing.circles.size(), 2u);
+  EXPECT_GT(pointing.circles[0].alignment, 0.999);
+  EXPECT_LT(pointing.circles[0].palmSwingDeg, 1e-6);
+  EXPECT_EQ(run(screenCircle(20, 1.5), 1.4, 100, 0, {}, tilted(20), down).circles.size(), 2u);  // cos 20 = 0.94
+  EXPECT_TRUE(run(screenCircle(20, 1.5), 1.4, 100, 0, {}, tilted(35), down).circles.empty());   // cos 35 = 0.82
+  EXPECT_TRUE(run(screenCircle(20, 1.5), 1.4, 100, 0, {}, tilted(90), down).circles.empty());   // in the plane
+  // The palm rocking about the z axis with amplitude A: rms swing A / sqrt 2.
+  auto rocking = [](double amplitudeDeg) {
+    return [amplitudeDeg](double t) {
+      double a = amplitudeDeg * M_PI / 180 * std::sin(2 * M_PI * 1.5 * t);
+      return Vec3{std::sin(a), -std::cos(a), 0};
+    };
+  };
+  auto gentle = run(screenCircle(20, 1.5), 1.4, 100, 0, {}, tilted(0), rocking(10));
+  ASSERT_EQ(gentle.circles.size(), 2u);
+  EXPECT_NEAR(gentle.circles[0].palmSwingDeg, 10 / std::sqrt(2.0), 0.5);
+  EXPECT_TRUE(run(screenCircle(20, 1.5), 1.4, 100, 0, {}, tilted(0), rocking(30)).circles.empty());  // 21 deg rms
+  // A rejected turn is used up: the finger lies in the plane for the first turn and points along
+  // the axis from then on; only the second turn is reported, drawn after the first.
+  auto late = run(screenCircle(20, 1.5), 1.4, 100, 0, {}, [](double t) { return t < 0.7 ? Vec3{0, 1, 0} : Vec3{0, 0, -1}; }, down);
+  ASSERT_EQ(late.circles.size(), 1u);
+  EXPECT_GT(late.circles[0].t0, 0.6);
 }

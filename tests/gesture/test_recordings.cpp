@@ -94,22 +94,54 @@ TEST(Recordings, TwoHandsDriveModelAndLensAtOnce) {
 
 TEST(Recordings, CirclesAgainstTheServiceLabels) {
   // Recordings in which the service had gesture recognition on. The counts are the ones in
-  // docs/gesture.md; see there why precision is far below recall.
-  int tp = 0, fp = 0, refs = 0, hit = 0;
+  // docs/gesture.md (per finger, one detection per service turn).
+  std::vector<RecordingEval> evals;
   for (const char* name : {"Waiting-110fps.json", "confidence-demo.json", "confidence-demo-half-res.json",
                            "confidence-demo-quarter-res.json", "confidence-demo-eighth-res.json", "flapping.json",
                            "pinch.json", "rollAndPitchCropped.json", "test-paddle-rightwards.json", "three-claps.json",
                            "wave.json"}) {
     NEED(name);
-    RecordingEval ev = evaluateRecording(rec(name), {});
-    EXPECT_TRUE(ev.labelled) << name;
-    tp += ev.truePositives;
-    fp += ev.falsePositives;
-    refs += int(ev.references.size());
-    hit += ev.matchedReferences;
+    evals.push_back(evaluateRecording(rec(name), {}));
+    EXPECT_TRUE(evals.back().labelled) << name;
   }
-  ASSERT_GT(refs, 8);
-  double recall = double(hit) / refs, precision = double(tp) / (tp + fp);
-  EXPECT_GE(recall, 0.8) << hit << "/" << refs;
-  EXPECT_GE(precision, 0.2) << tp << "/" << (tp + fp);
+  CircleScore total;
+  std::vector<const RecordingEval*> all;
+  for (const auto& ev : evals) {
+    total.add(ev.circles);
+    all.push_back(&ev);
+  }
+  EXPECT_EQ(total.referenceTurns, 16);
+  EXPECT_EQ(total.foundTurns, 13);
+  EXPECT_EQ(total.truePositives, 13);
+  EXPECT_EQ(total.falsePositives, 1);  // three-claps: the ring finger of the clapping hand
+  EXPECT_GE(total.recall(), 0.8);
+  EXPECT_GE(total.precision(), 0.8);
+  // The recognizer's thresholds are the ones the documented selection picks on these recordings.
+  CircleParams defaults;
+  CircleThresholds chosen = selectCircleThresholds(all);
+  EXPECT_NEAR(chosen.minAlignment, defaults.minAlignment, 1e-9);
+  EXPECT_NEAR(chosen.maxPalmSwingDeg, defaults.maxPalmSwingDeg, 1e-9);
+  // Chosen without the held-out session (the four confidence-demo files are one take), the
+  // thresholds still give 12 of 16 turns with 1 false positive.
+  CircleScore loso;
+  auto held = leaveOneSessionOut(evals);
+  EXPECT_EQ(held.size(), 8u);
+  for (const auto& h : held) loso.add(h.test);
+  EXPECT_EQ(loso.foundTurns, 12);
+  EXPECT_EQ(loso.falsePositives, 1);
+}
+
+TEST(Recordings, FewCirclesOnRecordingsWithoutCircling) {
+  // Any finger, not only the lens hand's index: the detector itself rarely fires where nobody
+  // circled (these recordings were not used to choose its thresholds). Before the pointing and
+  // palm criteria: 3, 8, 0, 0, 0.
+  int detections = 0, candidates = 0;
+  for (const char* name : {"HandSplay-110fps.json", "grab.json", "gun.json", "wave.json", "brian.json"}) {
+    NEED(name);
+    RecordingEval ev = evaluateRecording(rec(name), {});
+    detections += int(ev.detections.size());
+    candidates += int(ev.candidates.size());
+  }
+  EXPECT_EQ(candidates, 11);
+  EXPECT_LE(detections, 2);
 }

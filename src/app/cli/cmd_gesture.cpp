@@ -1,13 +1,14 @@
 // `layerlens gesture`: replay, record and evaluate hand-tracking sessions.
 //   gesture replay FILE [--events] [--left-handed]   events as JSON lines, then a summary
 //   gesture record [--url URL] -o FILE [--seconds S] a live stream -> LayerLens JSON lines
-//   gesture eval [--data DIR] [--json]               the measured table of docs/gesture.md
+//   gesture eval [--data DIR] [--json] [--circles] [--slack S]   the measured table of docs/gesture.md
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -82,7 +83,8 @@ struct RecordArgs {
 
 struct EvalArgs {
   std::string data;
-  bool json = false;
+  bool json = false, circles = false;
+  double slack = CircleMatchParams{}.slackSeconds;
 };
 
 int runReplay(const ReplayArgs& a) {
@@ -128,6 +130,51 @@ int runRecord(const RecordArgs& a, bool quiet) {
   return st.connects > 0 ? 0 : 1;
 }
 
+// `eval --circles`: every detection with its verdict and what the service reported around it
+// (its circles of any finger, and its other gestures, within +-0.5 s), then every reference with
+// whether it was found. The material for judging a false positive by hand.
+void printCircleDiagnostics(const Recording& rec, const RecordingEval& ev, const std::string& file, const CircleParams& cp,
+                            const CircleMatchParams& m) {
+  const char* verdict[] = {"TP", "FP", "ignored"};
+  const char* fingers[] = {"thumb", "index", "middle", "ring", "pinky"};
+  auto all = referenceCircles(rec, m, true), below = referenceCircles(rec, m, false);
+  all.insert(all.end(), below.begin(), below.end());
+  std::sort(all.begin(), all.end(), [](const CircleLabel& x, const CircleLabel& y) { return x.t0 < y.t0; });
+  std::int64_t t0 = rec.frames.empty() ? 0 : rec.frames.front().timestampUs;
+  // Every candidate turn: its verdict with the criteria off ("before") and as shipped.
+  CircleScore before = matchCircles(ev.candidates, ev.references, ev.dontCare, m.slackSeconds);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < ev.candidates.size(); ++i) {
+    const CircleLabel& d = ev.candidates[i];
+    std::string now = d.alignment < cp.minAlignment    ? "rejected (alignment)"
+                      : d.palmSwingDeg > cp.maxPalmSwingDeg ? "rejected (palm swing)"
+                                                            : verdict[int(ev.circles.status[kept++])];
+    std::printf("%s det %s (before: %s) t %.3f-%.3f hand %d finger %d (%s) swept %.0f deg radius %.1f mm duration %.3f s align %.4f palm swing %.2f deg | service:",
+                file.c_str(), now.c_str(), verdict[int(before.status[i])], d.t0, d.t1, d.handId, d.fingerId,
+                fingers[((d.fingerId % 10) + 10) % 10 % 5], d.progress * 360, d.radius, d.t1 - d.t0, d.alignment, d.palmSwingDeg);
+    bool any = false;
+    for (const auto& c : all)
+      if (c.t0 <= d.t1 + 0.5 && d.t0 <= c.t1 + 0.5) {
+        std::printf(" circle#%d p%d %.3f-%.3f progress %.2f r %.1f;", c.id, c.fingerId, c.t0, c.t1, c.progress, c.radius);
+        any = true;
+      }
+    std::map<std::string, int> others;
+    for (const auto& f : rec.frames) {
+      double t = double(f.timestampUs - t0) * 1e-6;
+      if (t < d.t0 - 0.5 || t > d.t1 + 0.5) continue;
+      for (const auto& g : f.gestures)
+        if (g.type != "circle") others[g.type]++;
+    }
+    for (const auto& [k, v] : others) { std::printf(" %s x%d frames;", k.c_str(), v); any = true; }
+    std::printf("%s\n", any ? "" : " nothing");
+  }
+  for (std::size_t i = 0; i < ev.references.size(); ++i) {
+    const CircleLabel& c = ev.references[i];
+    std::printf("%s ref circle#%d %s t %.3f-%.3f hand %d finger %d progress %.2f radius %.1f\n", file.c_str(), c.id,
+                ev.circles.found[i] > 0 ? "found" : "MISSED", c.t0, c.t1, c.handId, c.fingerId, c.progress, c.radius);
+  }
+}
+
 int runEval(const EvalArgs& a) {
   std::filesystem::path dir = a.data;
   if (!std::filesystem::is_directory(dir)) throw InputError(a.data, "--data", "expected a folder of recordings");
@@ -136,67 +183,98 @@ int runEval(const EvalArgs& a) {
     if (e.path().extension() == ".json" || e.path().extension() == ".jsonl") files.push_back(e.path());
   std::sort(files.begin(), files.end());
   RecognizerParams p;
-  int tp = 0, fp = 0, refs = 0, hit = 0, ignored = 0, unlabelledDetections = 0;
-  int htp = 0, hfp = 0, hrefs = 0, hhit = 0;
-  if (!a.json) {
-    std::printf("| recording | frames | 2-hand | poses found | events (pose/clutch/model/lens/layer) | ref circles | "
-                "detected (TP/FP/ignored) | refs found | lens jitter px (raw) | model+lens frames |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
-  }
+  CircleMatchParams m;
+  m.slackSeconds = a.slack;
+  std::vector<RecordingEval> evals;
   for (const auto& f : files) {
     Recording rec = readRecording(f);
-    RecordingEval ev = evaluateRecording(rec, p);
-    // Precision needs labels: recordings made with the service's gestures off have none at all.
+    evals.push_back(evaluateRecording(rec, p, m));
+    evals.back().name = f.filename().string();
+    if (a.circles) printCircleDiagnostics(rec, evals.back(), evals.back().name, p.circle, m);
+  }
+  if (a.circles) return 0;
+  if (!a.json) {
+    std::printf("| recording | frames | 2-hand | poses found | events (pose/clutch/model/lens/layer) | circle refs | "
+                "circles TP/FP/FN (ignored) | precision | recall | lens jitter px (raw) | model+lens frames |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  }
+  // Precision needs labels: recordings made with the service's gestures off have none at all.
+  CircleScore total, hand;
+  int unlabelledDetections = 0;
+  for (const RecordingEval& ev : evals) {
+    const CircleScore& c = ev.circles;
     if (ev.labelled) {
-      tp += ev.truePositives;
-      fp += ev.falsePositives;
-      ignored += ev.ignoredDetections;
-      refs += int(ev.references.size());
-      hit += ev.matchedReferences;
-      htp += ev.handTruePositives;
-      hfp += ev.handFalsePositives;
-      hrefs += ev.handReferences;
-      hhit += ev.handMatchedReferences;
+      total.add(c);
+      hand.add(ev.handCircles);
     } else {
       unlabelledDetections += int(ev.detections.size());
     }
     auto count = [&](const char* k) { auto it = ev.eventsByType.find(k); return it == ev.eventsByType.end() ? 0 : it->second; };
     if (a.json) {
-      json j = {{"file", f.filename().string()}, {"frames", ev.frames}, {"two_hand_frames", ev.twoHandFrames},
+      json j = {{"file", ev.name}, {"frames", ev.frames}, {"two_hand_frames", ev.twoHandFrames},
                 {"malformed", ev.malformed}, {"poses_found", ev.posesFound}, {"events_by_type", ev.eventsByType},
-                {"reference_circles", ev.references.size()}, {"detected_circles", ev.detections.size()},
-                {"true_positives", ev.truePositives}, {"false_positives", ev.falsePositives},
-                {"ignored", ev.ignoredDetections}, {"references_found", ev.matchedReferences},
+                {"labelled", ev.labelled}, {"reference_turns", c.referenceTurns}, {"detected_circles", ev.detections.size()},
+                {"true_positives", c.truePositives}, {"false_positives", c.falsePositives},
+                {"false_negatives", c.referenceTurns - c.foundTurns}, {"ignored", c.ignored},
                 {"layer_events", ev.layerEvents}, {"lens_frames", ev.lensFrames},
-                {"labelled", ev.labelled}, {"lens_hold_frames", ev.holdFrames}, {"lens_jitter_px", round6(ev.lensJitterPx)}, {"raw_jitter_px", round6(ev.rawJitterPx)},
+                {"lens_hold_frames", ev.holdFrames}, {"lens_jitter_px", round6(ev.lensJitterPx)}, {"raw_jitter_px", round6(ev.rawJitterPx)},
                 {"model_engaged_and_pointing_frames", ev.bothHandsFrames}, {"model_and_lens_event_frames", ev.modelAndLensFrames}};
       std::printf("%s\n", j.dump().c_str());
-    } else {
-      std::string poses;
-      for (const auto& [k, v] : ev.posesFound) poses += (poses.empty() ? "" : " ") + k + ":" + std::to_string(v);
-      char jit[64] = "-";
-      if (ev.lensFrames > 0) std::snprintf(jit, sizeof jit, "%.2f (%.2f)", ev.lensJitterPx, ev.rawJitterPx);
-      std::printf("| %s%s | %d | %d | %s | %d/%d/%d/%d/%d | %zu | %zu (%d/%d/%d) | %d | %s | %d |\n", f.filename().c_str(),
-                  ev.labelled ? "" : " (no labels)",
-                  ev.frames, ev.twoHandFrames, poses.c_str(), count("pose"), count("clutch"), count("model"), count("lens"),
-                  count("layer"), ev.references.size(), ev.detections.size(), ev.truePositives, ev.falsePositives,
-                  ev.ignoredDetections, ev.matchedReferences, jit, ev.modelAndLensFrames);
+      continue;
     }
+    std::string poses;
+    for (const auto& [k, v] : ev.posesFound) poses += (poses.empty() ? "" : " ") + k + ":" + std::to_string(v);
+    char jit[64] = "-", pr[32] = "-", rc[32] = "-";
+    if (ev.lensFrames > 0) std::snprintf(jit, sizeof jit, "%.2f (%.2f)", ev.lensJitterPx, ev.rawJitterPx);
+    if (ev.labelled && c.truePositives + c.falsePositives > 0) std::snprintf(pr, sizeof pr, "%.2f", c.precision());
+    if (ev.labelled && c.referenceTurns > 0) std::snprintf(rc, sizeof rc, "%.2f", c.recall());
+    std::printf("| %s%s | %d | %d | %s | %d/%d/%d/%d/%d | %d | %d/%d/%d (%d) | %s | %s | %s | %d |\n", ev.name.c_str(),
+                ev.labelled ? "" : " (no labels)", ev.frames, ev.twoHandFrames, poses.c_str(), count("pose"), count("clutch"),
+                count("model"), count("lens"), count("layer"), c.referenceTurns,
+                ev.labelled ? c.truePositives : 0, ev.labelled ? c.falsePositives : int(ev.detections.size()),
+                c.referenceTurns - c.foundTurns, c.ignored, pr, rc, jit, ev.modelAndLensFrames);
   }
-  auto ratio = [](int a, int b) { return b > 0 ? double(a) / b : 1.0; };
-  json total = {{"type", "total"}, {"recordings", files.size()}, {"reference_circles", refs}, {"references_found", hit},
-                {"true_positives", tp}, {"false_positives", fp}, {"ignored", ignored},
-                {"precision", round6(ratio(tp, tp + fp))}, {"recall", round6(ratio(hit, refs))},
-                {"hand_precision", round6(ratio(htp, htp + hfp))}, {"hand_recall", round6(ratio(hhit, hrefs))},
-                {"detections_in_unlabelled_recordings", unlabelledDetections}};
+  // How the pointing/palm thresholds generalize: chosen without the held-out session.
+  CircleScore loso;
+  json sessions = json::array();
+  for (const auto& h : leaveOneSessionOut(evals, m)) {
+    loso.add(h.test);
+    sessions.push_back({{"held_out", h.recordings}, {"min_alignment", round6(h.chosen.minAlignment)},
+                        {"max_palm_swing_deg", h.chosen.maxPalmSwingDeg}, {"tp", h.test.truePositives},
+                        {"fp", h.test.falsePositives}, {"found", h.test.foundTurns}, {"turns", h.test.referenceTurns}});
+  }
+  std::vector<const RecordingEval*> labelled;
+  for (const auto& ev : evals)
+    if (ev.labelled) labelled.push_back(&ev);
+  CircleThresholds all = selectCircleThresholds(labelled, m);
+  json totalJson = {{"type", "total"}, {"recordings", evals.size()}, {"reference_turns", total.referenceTurns},
+                    {"found_turns", total.foundTurns}, {"true_positives", total.truePositives},
+                    {"false_positives", total.falsePositives}, {"ignored", total.ignored},
+                    {"precision", round6(total.precision())}, {"recall", round6(total.recall())},
+                    {"hand_precision", round6(hand.precision())}, {"hand_recall", round6(hand.recall())},
+                    {"detections_in_unlabelled_recordings", unlabelledDetections},
+                    {"loso_precision", round6(loso.precision())}, {"loso_recall", round6(loso.recall())},
+                    {"loso_sessions", sessions},
+                    {"selected_on_all", {{"min_alignment", round6(all.minAlignment)}, {"max_palm_swing_deg", all.maxPalmSwingDeg}}},
+                    {"used", {{"min_alignment", p.circle.minAlignment}, {"max_palm_swing_deg", p.circle.maxPalmSwingDeg}}}};
   if (a.json) {
-    std::printf("%s\n", total.dump().c_str());
-  } else {
-    std::printf("\ncircles (recordings with service labels): per finger precision %.3f (%d/%d), recall %.3f (%d/%d), %d ignored;\n"
-                "per hand precision %.3f (%d/%d), recall %.3f (%d/%d); %d detections in recordings without labels\n",
-                ratio(tp, tp + fp), tp, tp + fp, ratio(hit, refs), hit, refs, ignored, ratio(htp, htp + hfp), htp, htp + hfp,
-                ratio(hhit, hrefs), hhit, hrefs, unlabelledDetections);
+    std::printf("%s\n", totalJson.dump().c_str());
+    return 0;
   }
+  std::printf("\ncircles (recordings with service labels): per finger precision %.3f (%d/%d), recall %.3f (%d/%d), %d ignored;\n"
+              "per hand precision %.3f (%d/%d), recall %.3f (%d/%d); %d detections in recordings without labels\n",
+              total.precision(), total.truePositives, total.truePositives + total.falsePositives, total.recall(),
+              total.foundTurns, total.referenceTurns, total.ignored, hand.precision(), hand.truePositives,
+              hand.truePositives + hand.falsePositives, hand.recall(), hand.foundTurns, hand.referenceTurns,
+              unlabelledDetections);
+  std::printf("thresholds used: alignment >= %.2f, palm swing <= %g deg; selected on all labelled sessions: %.2f, %g deg\n",
+              p.circle.minAlignment, p.circle.maxPalmSwingDeg, all.minAlignment, all.maxPalmSwingDeg);
+  std::printf("leave one session out: precision %.3f (%d/%d), recall %.3f (%d/%d)\n", loso.precision(), loso.truePositives,
+              loso.truePositives + loso.falsePositives, loso.recall(), loso.foundTurns, loso.referenceTurns);
+  for (const auto& h : sessions)
+    std::printf("  held out %s: alignment >= %.2f, swing <= %g -> TP %d FP %d, found %d/%d\n", h["held_out"].dump().c_str(),
+                h["min_alignment"].get<double>(), h["max_palm_swing_deg"].get<double>(), h["tp"].get<int>(),
+                h["fp"].get<int>(), h["found"].get<int>(), h["turns"].get<int>());
   return 0;
 }
 
@@ -225,6 +303,8 @@ void addGestureCommand(CLI::App& app, Context& ctx) {
   auto* e = sub->add_subcommand("eval", "Measure the recognizer on a folder of recordings (circles, poses, lens jitter)");
   e->add_option("--data", eval->data, "Folder of recordings")->capture_default_str();
   e->add_flag("--json", eval->json, "JSON lines instead of a Markdown table");
+  e->add_option("--slack", eval->slack, "Matching: intervals within this many seconds count as overlapping")->capture_default_str();
+  e->add_flag("--circles", eval->circles, "List every circle detection and reference with its verdict instead");
   e->callback([&ctx, eval] { ctx.run = [eval] { return runEval(*eval); }; });
 }
 
