@@ -5,9 +5,9 @@
 #include <cmath>
 #include <numbers>
 #include <string>
-#include <unordered_map>
 
 #include "core/error.hpp"
+#include "mri/morphology.hpp"
 #include "mri/parallel.hpp"
 #include "mri/stats.hpp"
 
@@ -77,6 +77,8 @@ HeadStats headStats(const FloatGrid& img, Vec3 sup, std::optional<Vec3> centreMm
 struct SurfaceParams {
   double bt = 0.5, gradient = 0.0;
   double rmin = 3.33, rmax = 10.0;  // mm, Smith 2002
+  double stiffness = 1.0;            // > 1 on a retry: radii scaled up early, back to 1 by 3/4 of the run
+  bool edge = false;                 // the edge refinement's threshold (see BrainExtractionOptions)
   int iterations = 1000;
 };
 
@@ -105,13 +107,18 @@ void computeNormals(const SurfaceMesh& m, std::vector<Vec3>& normals) {
 
 void deform(const FloatGrid& img, const HeadStats& h, Vec3 sup, const SurfaceParams& sp, SurfaceMesh& mesh,
             int threads, const Sinks& sinks, const std::string& stage) {
-  const double E = 6.0 / (1.0 / sp.rmin - 1.0 / sp.rmax);
-  const double F = 0.5 * (1.0 / sp.rmin + 1.0 / sp.rmax);
   const double d1 = 20.0, d2 = d1 / 2.0, step = std::min(1.0, std::min({img.spacing.x, img.spacing.y, img.spacing.z}));
   const int n1 = int(d1 / step), n2 = int(d2 / step);
   std::vector<Vec3> normals, next(mesh.vertices.size());
   const auto nv = std::int64_t(mesh.vertices.size());
   for (int it = 0; it < sp.iterations; ++it) {
+    // Smith 2002 retry: a much smoother surface in the early iterations (where folds form),
+    // relaxing to the normal smoothness so the final surface still follows the brain.
+    const double relax = std::max(0.0, 1.0 - double(it) / (0.75 * double(sp.iterations)));
+    const double scale = 1.0 + (sp.stiffness - 1.0) * relax;
+    const double rmin = sp.rmin * scale, rmax = sp.rmax * scale;
+    const double E = 6.0 / (1.0 / rmin - 1.0 / rmax);
+    const double F = 0.5 * (1.0 / rmin + 1.0 / rmax);
     computeNormals(mesh, normals);
     const double l = meanEdgeLength(mesh);
     parallelFor(nv, threads, [&](std::int64_t b, std::int64_t e) {
@@ -137,7 +144,14 @@ void deform(const FloatGrid& img, const HeadStats& h, Vec3 sup, const SurfacePar
         imax = std::min(h.tm, imax);
         double bt = sp.bt;
         if (sp.gradient != 0.0) bt = std::clamp(bt + sp.gradient * dot(p - h.cog, sup) / h.radius, 0.0, 1.0);
-        const double tl = (imax - h.t2) * bt + h.t2;
+        // Paper: the edge lies a fraction bt of the way from t2 up to Imax. Edge threshold: from
+        // the background threshold t instead, so bt of the way from "not head" to the local
+        // brain intensity. With t2 ~ 0 (air) the paper's edge sits out in the CSF, which on a T1
+        // is far brighter than air; tm still caps Imax, so the edge stays below grey matter
+        // even under a strong bias field (a cap at t98 instead stalled the surface inside the
+        // dark side's GM on the biased phantom).
+        const double dark = sp.edge ? h.t : h.t2;
+        const double tl = (imax - dark) * bt + dark;
         const double denom = imax - h.t2;
         const double f3 = denom > 0 ? 2.0 * (imin - tl) / denom : 0.0;
         next[std::size_t(v)] = p + st * 0.5 + snv * f2 + n * (0.05 * f3 * l);
@@ -148,39 +162,109 @@ void deform(const FloatGrid& img, const HeadStats& h, Vec3 sup, const SurfacePar
   }
 }
 
-// Self-intersection test: two vertices that were far apart on the sphere but now lie closer
-// than half an edge mean the surface folded through itself.
-bool selfIntersects(const SurfaceMesh& mesh, const std::vector<Vec3>& unitSphere) {
-  const double l = meanEdgeLength(mesh);
-  if (!(l > 0)) return true;
-  double l0 = 0;
-  std::size_t cnt = 0;
-  for (std::size_t v = 0; v < unitSphere.size(); ++v)
-    for (int o : mesh.neighbours[v]) { l0 += length(unitSphere[v] - unitSphere[std::size_t(o)]); ++cnt; }
-  l0 /= double(cnt);
-  const double cell = l;
-  auto key = [&](Vec3 p) {
-    auto c = [&](double x) { return std::int64_t(std::floor(x / cell)) & 0x1fffff; };
-    return (c(p.x) << 42) | (c(p.y) << 21) | c(p.z);
+// Removes the dark pockets a smooth surface bridges over: mask voxels below `t` that are
+// reachable from outside the mask through other such voxels, at most maxDepthMm deep. With the
+// background threshold t: air in the sphenoid sinus, bone under the skull base (brain tissue
+// on a T1 is never that dark). Then the largest component is kept and its holes filled, so
+// dark ventricles stay in.
+MaskGrid peelDarkPockets(const MaskGrid& in, const FloatGrid& img, double t, double maxDepthMm) {
+  MaskGrid m = in;
+  const std::int64_t nx = img.nx(), ny = img.ny(), nz = img.nz();
+  const double step = std::min({img.spacing.x, img.spacing.y, img.spacing.z});
+  const int maxDepth = std::max(1, int(std::floor(maxDepthMm / step + 1e-9)));
+  std::vector<std::int64_t> front, next;
+  auto dark = [&](std::int64_t n) { return m[n] && img[n] < t; };
+  const std::int64_t off[6] = {1, -1, nx, -nx, nx * ny, -nx * ny};
+  auto neighbourOk = [&](std::int64_t i, std::int64_t j, std::int64_t k, int d) {
+    switch (d) {
+      case 0: return i + 1 < nx;
+      case 1: return i > 0;
+      case 2: return j + 1 < ny;
+      case 3: return j > 0;
+      case 4: return k + 1 < nz;
+      default: return k > 0;
+    }
   };
-  std::unordered_map<std::int64_t, std::vector<int>> hash;
-  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) hash[key(mesh.vertices[v])].push_back(int(v));
-  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
-    const Vec3 p = mesh.vertices[v];
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          auto it = hash.find(key(p + Vec3(dx * cell, dy * cell, dz * cell)));
-          if (it == hash.end()) continue;
-          for (int o : it->second) {
-            if (std::size_t(o) <= v) continue;
-            if (length(mesh.vertices[std::size_t(o)] - p) < 0.5 * l &&
-                length(unitSphere[std::size_t(o)] - unitSphere[v]) > 4.0 * l0)
-              return true;
-          }
-        }
+  for (std::int64_t k = 0; k < nz; ++k)
+    for (std::int64_t j = 0; j < ny; ++j)
+      for (std::int64_t i = 0; i < nx; ++i) {
+        const std::int64_t n = img.index(i, j, k);
+        if (!dark(n)) continue;
+        for (int d = 0; d < 6; ++d)
+          if (!neighbourOk(i, j, k, d) || !in[n + off[d]]) { front.push_back(n); break; }
+      }
+  // Layer 1 is the seeds; each round removes the next layer, maxDepth layers in all.
+  for (std::int64_t n : front) m[n] = 0;
+  for (int depth = 1; depth < maxDepth && !front.empty(); ++depth) {
+    next.clear();
+    for (std::int64_t n : front) {
+      const std::int64_t i = n % nx, j = (n / nx) % ny, k = n / (nx * ny);
+      for (int d = 0; d < 6; ++d)
+        if (neighbourOk(i, j, k, d) && dark(n + off[d])) { m[n + off[d]] = 0; next.push_back(n + off[d]); }
+    }
+    front.swap(next);
   }
-  return false;
+  return fillHoles(largestComponent(m));
+}
+
+// One surface run of the method: from the sphere at the head's centre, stiffer retries while
+// the surface folds through itself, then BET -R style re-centring. Fills r.surface, r.mask,
+// r.centreMm, r.selfIntersecting and counts r.passes.
+void runSurface(const FloatGrid& img, HeadStats h, Vec3 sup, const SurfaceParams& sp, const SurfaceMesh& sphere,
+                int recentre, int threads, const Sinks& sinks, BrainExtractionResult& r) {
+  r.selfIntersecting = true;
+  r.mask = MaskGrid{};
+  std::int64_t prevVolume = 0;
+  for (int pass = 0; pass <= recentre; ++pass) {
+    SurfaceMesh mesh;
+    bool crossed = true;
+    // Stiffer retries only while there is no clean surface yet: a re-centring run gets one
+    // try when the run before it was clean.
+    const int tries = pass > 0 && !r.selfIntersecting ? 1 : 4;
+    for (int stiff = 0; stiff < tries && crossed; ++stiff) {
+      mesh = sphere;
+      for (auto& v : mesh.vertices) v = h.cog + v * (0.5 * h.radius);
+      SurfaceParams p = sp;
+      // Retry with a stiffer surface: larger radii of curvature count as "too curved".
+      p.stiffness = 1.0 + double(stiff);
+      deform(img, h, sup, p, mesh, threads, sinks, "brain extraction");
+      ++r.passes;
+      crossed = selfIntersects(mesh);
+      sinks.info("brain extraction: pass " + std::to_string(pass) + " stiffness " + std::to_string(stiff) +
+                 (crossed ? ": self-intersecting" : ": ok"));
+    }
+    MaskGrid mask = voxelise(mesh, img.dims, img.spacing);
+    std::int64_t vol = 0;
+    for (auto x : mask.v) vol += x;
+    // A re-centred run that lost most of the brain is worse than the run before it: keep that.
+    sinks.info("brain extraction: volume " + std::to_string(std::lround(double(vol) * img.voxelVolumeMm3() / 1000.0)) + " mL");
+    if (pass > 0 && vol < prevVolume / 2) break;
+    // ... and so is one that still folds through itself when the run before it did not.
+    if (pass > 0 && crossed && !r.selfIntersecting) break;
+    prevVolume = vol;
+    r.selfIntersecting = crossed;
+    r.surface = std::move(mesh);
+    r.centreMm = h.cog;
+    r.mask = std::move(mask);
+    if (pass == recentre || crossed) break;  // re-centring on a folded surface does not help
+    // Re-centre on the brain found (BET -R): a head COG pulled down by a neck or shifted by
+    // a large face lands the sphere off-centre; the brain's own centre does not move.
+    Vec3 acc{};
+    double cnt = 0;
+    for (std::int64_t k = 0; k < img.nz(); ++k)
+      for (std::int64_t j = 0; j < img.ny(); ++j)
+        for (std::int64_t i = 0; i < img.nx(); ++i)
+          if (r.mask(i, j, k)) {
+            acc = acc + Vec3(double(i) * img.spacing.x, double(j) * img.spacing.y, double(k) * img.spacing.z);
+            cnt += 1;
+          }
+    if (cnt == 0) break;
+    Vec3 c = acc / cnt;
+    double moved = length(c - h.cog);
+    h.cog = c;
+    h.radius = std::cbrt(3.0 * cnt * img.voxelVolumeMm3() / (4.0 * std::numbers::pi)) * 1.0;
+    if (moved < 1.0) break;
+  }
 }
 
 }  // namespace
@@ -219,50 +303,44 @@ BrainExtractionResult extractBrain(const FloatGrid& img, Vec3 sup, const BrainEx
   sp.gradient = o.verticalGradient;
   sp.iterations = o.iterations;
   const int recentre = o.centreVoxel ? 0 : o.recentrePasses;
-  std::int64_t prevVolume = 0;
-  for (int pass = 0; pass <= recentre; ++pass) {
-    SurfaceMesh mesh;
-    bool crossed = true;
-    for (int stiff = 0; stiff < 4 && crossed; ++stiff) {
-      mesh = sphere;
-      for (auto& v : mesh.vertices) v = h.cog + v * (0.5 * h.radius);
+  // The edge threshold first (it matches the reference masks best, docs/mri.md). Where that
+  // surface folds through itself even when stiffened (seen on an 8-bit scan with bright
+  // orbital fat and sinuses), the paper's threshold, which is more forgiving, and the edge
+  // refinement from its converged surface.
+  sp.edge = o.edgeThreshold;
+  runSurface(img, h, sup, sp, sphere, recentre, o.threads, sinks, r);
+  if (sp.edge && r.selfIntersecting) {
+    sinks.info("brain extraction: the edge-threshold surface folds; using the paper's threshold + refinement");
+    sp.edge = false;
+    runSurface(img, h, sup, sp, sphere, recentre, o.threads, sinks, r);
+    // Edge refinement from the converged surface; a retry with a stiffer start, and dropped
+    // if it still folds (the BET surface is kept).
+    for (int stiff = 0; stiff < 2 && o.refineIterations > 0 && !r.selfIntersecting && !r.refined; ++stiff) {
+      SurfaceMesh mesh = r.surface;
       SurfaceParams p = sp;
-      // Retry with a stiffer surface: larger radii of curvature count as "too curved".
-      p.rmin = sp.rmin * (1.0 + 0.5 * stiff);
-      p.rmax = sp.rmax * (1.0 + 0.5 * stiff);
+      p.edge = true;
+      p.iterations = o.refineIterations;
+      p.stiffness = 1.0 + 2.0 * double(stiff);
       deform(img, h, sup, p, mesh, o.threads, sinks, "brain extraction");
       ++r.passes;
-      crossed = selfIntersects(mesh, sphere.vertices);
+      const bool crossed = selfIntersects(mesh);
+      sinks.info(std::string("brain extraction: edge refinement") + (crossed ? ": self-intersecting" : ": ok"));
+      if (!crossed) {
+        r.surface = std::move(mesh);
+        r.mask = voxelise(r.surface, img.dims, img.spacing);
+        r.refined = true;
+      }
     }
-    MaskGrid mask = voxelise(mesh, img.dims, img.spacing);
-    std::int64_t vol = 0;
-    for (auto x : mask.v) vol += x;
-    // A re-centred run that lost most of the brain is worse than the run before it: keep that.
-    if (pass > 0 && vol < prevVolume / 2) break;
-    prevVolume = vol;
-    r.selfIntersecting = crossed;
-    r.surface = std::move(mesh);
-    r.centreMm = h.cog;
-    r.mask = std::move(mask);
-    if (pass == recentre) break;
-    // Re-centre on the brain found (BET -R): a head COG pulled down by a neck or shifted by
-    // a large face lands the sphere off-centre; the brain's own centre does not move.
-    Vec3 acc{};
-    double cnt = 0;
-    for (std::int64_t k = 0; k < img.nz(); ++k)
-      for (std::int64_t j = 0; j < img.ny(); ++j)
-        for (std::int64_t i = 0; i < img.nx(); ++i)
-          if (r.mask(i, j, k)) {
-            acc = acc + Vec3(double(i) * img.spacing.x, double(j) * img.spacing.y, double(k) * img.spacing.z);
-            cnt += 1;
-          }
-    if (cnt == 0) break;
-    Vec3 c = acc / cnt;
-    double moved = length(c - h.cog);
-    h.cog = c;
-    h.radius = std::cbrt(3.0 * cnt * img.voxelVolumeMm3() / (4.0 * std::numbers::pi)) * 1.0;
-    if (moved < 1.0) break;
   }
+  r.mask = peelDarkPockets(r.mask, img, h.t, 15.0);
+  // The surface's own edge threshold (with Imax = tm), applied to the voxels of a thin layer
+  // under it: CSF in the sulcal openings and the fissure that the smooth surface bridges.
+  if (o.edgeThreshold && o.edgePeelMm > 0)
+    r.mask = peelDarkPockets(r.mask, img, h.t + o.fractionalThreshold * (h.tm - h.t), o.edgePeelMm);
+  std::int64_t kept = 0;
+  for (auto x : r.mask.v) kept += x;
+  sinks.info("brain extraction: mask " + std::to_string(std::lround(double(kept) * img.voxelVolumeMm3() / 1000.0)) +
+             " mL after removing dark pockets" + (o.edgeThreshold && o.edgePeelMm > 0 ? " and the edge layer" : ""));
   sinks.report("brain extraction", 1.0);
   return r;
 }

@@ -24,9 +24,22 @@ struct BrainExtractionOptions {
   double fractionalThreshold = 0.5;  // BET -f: smaller gives larger brain estimates
   double verticalGradient = 0.0;     // BET -g: positive gives larger brain at the bottom, smaller at top
   std::optional<Vec3> centreVoxel;   // BET -c: initial centre (voxel indices)
-  int subdivisions = 5;              // icosphere level: 10242 vertices
+  int subdivisions = 4;              // icosphere level: 2562 vertices, as in Smith 2002
   int iterations = 1000;
-  int recentrePasses = 2;            // like BET -R: rerun from the centre of the found brain
+  // The edge threshold (default): the surface stops where the intensity is a fraction f of the
+  // way from the background threshold t up to Imax = min(tm, local maximum within 10 mm
+  // inward), instead of the paper's f of the way from t2. It puts the edge at the brain/CSF
+  // transition rather than out in the CSF (docs/mri.md has the numbers). false: the paper's
+  // threshold only.
+  bool edgeThreshold = true;
+  // With the edge threshold: mask voxels under that threshold (with Imax = tm) and reachable
+  // from outside through such voxels are removed down to this depth (the CSF the smooth
+  // surface bridges in sulcal openings and the fissure). 0 = off.
+  double edgePeelMm = 6.0;
+  // When the edge-threshold surface folds through itself even stiffened, the paper's surface
+  // is run instead and refined for this many iterations with the edge threshold.
+  int refineIterations = 300;
+  int recentrePasses = 1;            // like BET -R: rerun from the centre of the found brain
   int threads = 0;
 };
 
@@ -35,7 +48,8 @@ struct BrainExtractionResult {
   SurfaceMesh surface;  // final surface, grid mm
   Vec3 centreMm{};      // the centre the last pass started from
   double radiusMm = 0, t2 = 0, t98 = 0, t = 0, tm = 0;
-  int passes = 0;            // surface runs done (re-centring and stiffening retries)
+  int passes = 0;            // surface runs done (re-centring, stiffening retries, refinement)
+  bool refined = false;      // the edge refinement was applied (it is dropped if it folds the surface)
   bool selfIntersecting = false;  // still self-intersecting after the retries
 };
 

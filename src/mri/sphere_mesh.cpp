@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <unordered_map>
 #include <utility>
 
 namespace ll::mri {
@@ -58,6 +59,84 @@ SurfaceMesh icosphere(int subdivisions) {
     }
   }
   return m;
+}
+
+// Segment [p, q] crosses triangle (a, b, c) at an interior point of both (Moller-Trumbore).
+namespace {
+
+bool segmentCrossesTriangle(Vec3 p, Vec3 q, Vec3 a, Vec3 b, Vec3 c) {
+  const Vec3 d = q - p, e1 = b - a, e2 = c - a, h = cross(d, e2);
+  const double det = dot(e1, h);
+  if (std::fabs(det) < 1e-12) return false;
+  const Vec3 s = p - a;
+  const double u = dot(s, h) / det;
+  if (u <= 0 || u >= 1) return false;
+  const Vec3 qv = cross(s, e1);
+  const double v = dot(d, qv) / det;
+  if (v <= 0 || u + v >= 1) return false;
+  const double t = dot(e2, qv) / det;
+  return t > 0 && t < 1;
+}
+
+}  // namespace
+
+// Self-intersection test: does any mesh edge pass through a triangle it does not belong to?
+// Two closed sheets that cross always have such an edge, so this finds every fold-through and
+// has no false alarms from parts of the surface that merely come close (narrow gyri, the
+// brain stem beside the temporal lobes). Triangles are binned in a hash grid of about one
+// edge length, and each edge is tested only against the triangles in the cells it touches.
+bool selfIntersects(const SurfaceMesh& mesh) {
+  double edgeSum = 0;
+  std::size_t edges = 0;
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
+    for (int o : mesh.neighbours[v]) { edgeSum += length(mesh.vertices[v] - mesh.vertices[std::size_t(o)]); ++edges; }
+  const double cell = std::max(1e-6, 2.0 * edgeSum / double(std::max<std::size_t>(1, edges)));
+  auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
+    return ((x & 0x1fffff) << 42) | ((y & 0x1fffff) << 21) | (z & 0x1fffff);
+  };
+  auto cellOf = [&](double x) { return std::int64_t(std::floor(x / cell)); };
+  std::unordered_map<std::int64_t, std::vector<int>> hash;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tr = mesh.triangles[t];
+    Vec3 lo = mesh.vertices[std::size_t(tr[0])], hi = lo;
+    for (int c = 1; c < 3; ++c) {
+      const Vec3 v = mesh.vertices[std::size_t(tr[std::size_t(c)])];
+      lo = Vec3(std::min(lo.x, v.x), std::min(lo.y, v.y), std::min(lo.z, v.z));
+      hi = Vec3(std::max(hi.x, v.x), std::max(hi.y, v.y), std::max(hi.z, v.z));
+    }
+    for (auto z = cellOf(lo.z); z <= cellOf(hi.z); ++z)
+      for (auto y = cellOf(lo.y); y <= cellOf(hi.y); ++y)
+        for (auto x = cellOf(lo.x); x <= cellOf(hi.x); ++x) hash[key(x, y, z)].push_back(int(t));
+  }
+  std::vector<int> seen(mesh.triangles.size(), -1);
+  int edgeId = 0;
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
+    for (int o : mesh.neighbours[v]) {
+      if (std::size_t(o) < v) continue;
+      ++edgeId;
+      const Vec3 p = mesh.vertices[v], q = mesh.vertices[std::size_t(o)];
+      const Vec3 lo(std::min(p.x, q.x), std::min(p.y, q.y), std::min(p.z, q.z));
+      const Vec3 hi(std::max(p.x, q.x), std::max(p.y, q.y), std::max(p.z, q.z));
+      for (auto z = cellOf(lo.z); z <= cellOf(hi.z); ++z)
+        for (auto y = cellOf(lo.y); y <= cellOf(hi.y); ++y)
+          for (auto x = cellOf(lo.x); x <= cellOf(hi.x); ++x) {
+            auto it = hash.find(key(x, y, z));
+            if (it == hash.end()) continue;
+            for (int t : it->second) {
+              if (seen[std::size_t(t)] == edgeId) continue;
+              seen[std::size_t(t)] = edgeId;
+              const auto& tr = mesh.triangles[std::size_t(t)];
+              bool shares = false;
+              for (int c : tr) shares = shares || c == int(v) || c == o;
+              if (shares) continue;
+              if (segmentCrossesTriangle(p, q, mesh.vertices[std::size_t(tr[0])], mesh.vertices[std::size_t(tr[1])],
+                                         mesh.vertices[std::size_t(tr[2])])) {
+                return true;
+              }
+            }
+          }
+    }
+  return false;
 }
 
 MaskGrid voxelise(const SurfaceMesh& mesh, Dims dims, Vec3 sp) {

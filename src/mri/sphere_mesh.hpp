@@ -17,6 +17,9 @@ struct SurfaceMesh {
 
 // Unit icosphere: 12 vertices at level 0, 10*4^n+2 at level n.
 SurfaceMesh icosphere(int subdivisions);
+// True when an edge of the mesh passes through one of its triangles (the surface folded
+// through itself). Parts of the surface that only come close do not count.
+bool selfIntersects(const SurfaceMesh& mesh);
 // Mask of voxel centres inside the closed mesh (ray parity along i for each (j,k) row).
 MaskGrid voxelise(const SurfaceMesh& mesh, Dims dims, Vec3 spacing);
 

@@ -58,3 +58,48 @@ TEST(BrainExtraction, PhantomRecoversBrainAnisotropicBiased) {
   BrainExtractionResult r = extractBrain(ph.image, Vec3(0, 0, 1), {});
   EXPECT_GT(dice(r.mask, ph.brain), 0.95);
 }
+
+TEST(SphereMesh, SelfIntersectionFindsAFoldNotACloseApproach) {
+  SurfaceMesh m = icosphere(3);
+  for (auto& v : m.vertices) v = v * 20.0;
+  EXPECT_FALSE(selfIntersects(m));
+  // Squash into a thin disc: the two sides come within 0.4 mm but do not cross.
+  SurfaceMesh flat = m;
+  for (auto& v : flat.vertices) v.z *= 0.01;
+  EXPECT_FALSE(selfIntersects(flat));
+  // Push the north pole through the south side: its edges now pierce the lower sheet.
+  std::size_t top = 0;
+  for (std::size_t v = 1; v < m.vertices.size(); ++v)
+    if (m.vertices[v].z > m.vertices[top].z) top = v;
+  SurfaceMesh folded = m;
+  folded.vertices[top] = Vec3(0.3, 0.2, -30.0);
+  EXPECT_TRUE(selfIntersects(folded));
+}
+
+TEST(BrainExtraction, DarkPocketAtTheBaseIsLeftOut) {
+  // An air pocket (a sinus) pressed into the bottom of the brain: the smooth surface bridges
+  // it, the dark-pocket peel must take it out again.
+  test::Phantom ph = test::makePhantom({});
+  const FloatGrid& g = ph.image;
+  const Vec3 c(0.5 * double(g.nx() - 1) * g.spacing.x, 0.5 * double(g.ny() - 1) * g.spacing.y,
+               0.5 * double(g.nz() - 1) * g.spacing.z - 46.0);
+  MaskGrid pocket = MaskGrid::like(g);
+  std::int64_t inBrain = 0;
+  for (std::int64_t k = 0; k < g.nz(); ++k)
+    for (std::int64_t j = 0; j < g.ny(); ++j)
+      for (std::int64_t i = 0; i < g.nx(); ++i) {
+        const Vec3 q(double(i) * g.spacing.x, double(j) * g.spacing.y, double(k) * g.spacing.z);
+        if (length(q - c) < 10.0) {
+          ph.image(i, j, k) = 0.f;
+          pocket(i, j, k) = 1;
+          inBrain += ph.brain(i, j, k);
+          ph.brain(i, j, k) = 0;
+        }
+      }
+  ASSERT_GT(inBrain, 100);
+  BrainExtractionResult r = extractBrain(ph.image, Vec3(0, 0, 1), {});
+  std::int64_t kept = 0;
+  for (std::int64_t n = 0; n < g.size(); ++n) kept += pocket[n] && r.mask[n];
+  EXPECT_LT(double(kept), 0.1 * double(inBrain));
+  EXPECT_GT(dice(r.mask, ph.brain), 0.95);
+}

@@ -19,6 +19,12 @@ MaskGrid toMask(const Volume& v, double threshold) {
   for (std::int64_t n = 0; n < g.size(); ++n) m[n] = g[n] > threshold ? 1 : 0;
   return m;
 }
+MaskGrid labels(const Volume& v) {
+  FloatGrid g = toFloatGrid(v);
+  MaskGrid m = MaskGrid::like(g);
+  for (std::int64_t n = 0; n < g.size(); ++n) m[n] = std::uint8_t(g[n] + 0.5f);
+  return m;
+}
 }  // namespace
 
 TEST(Real2mm, Mni152BrainExtractionMeetsTargets) {
@@ -30,10 +36,10 @@ TEST(Real2mm, Mni152BrainExtractionMeetsTargets) {
   MaskGrid ref = fillHoles(toMask(io::readVolume(maskPath), 0.5));
   FloatGrid img = toFloatGrid(head);
   BrainExtractionResult r = extractBrain(img, superiorInGridMm(head.worldFromVoxel()), {});
-  EXPECT_GE(dice(r.mask, ref), 0.95);  // issue target; measured 0.961
-  // Issue target: 95th-percentile surface distance <= 2 voxels. NOT met yet (measured 4.36:
-  // the surface leaks below the cerebellum / skull base); this bound guards against regressions.
-  EXPECT_LE(surfaceDistance(r.mask, ref).p95Mm / 2.0, 5.0);  // in 2 mm voxels
+  EXPECT_GE(dice(r.mask, ref), 0.95);  // issue target; measured 0.985
+  // Issue target: 95th-percentile surface distance <= 2 voxels (2 mm voxels); measured 2.00,
+  // exactly at the bound (the distances are quantised: the next value is sqrt(5) = 2.24).
+  EXPECT_LE(surfaceDistance(r.mask, ref).p95Mm / 2.0, 2.0);
 }
 
 TEST(Real2mm, Mni152FastInputSegmentationMeetsTargets) {
@@ -47,11 +53,17 @@ TEST(Real2mm, Mni152FastInputSegmentationMeetsTargets) {
   PipelineOptions o;
   o.mask = toMask(io::readVolume(maskPath), 0.5);
   PipelineResult r = runPipeline(toFloatGrid(brain), brain.worldFromVoxel(), o);
-  FloatGrid fs = toFloatGrid(io::readVolume(segPath));
-  MaskGrid ref = MaskGrid::like(fs);
-  for (std::int64_t n = 0; n < fs.size(); ++n) ref[n] = std::uint8_t(fs[n] + 0.5f);
+  const MaskGrid ref = labels(io::readVolume(segPath));
   EXPECT_GE(diceLabel(r.segmentation.labels, ref, 1), 0.80);  // target 0.80; measured 0.849
-  // Target 0.90; measured 0.893 (N4 + PVE labels) -- not met yet, guarded at 0.88.
+  // Target 0.90 against FAST's seg; measured 0.893 (N4 + PVE labels): NOT met, guarded at 0.88.
   EXPECT_GE(diceLabel(r.segmentation.labels, ref, 2), 0.88);
   EXPECT_GE(diceLabel(r.segmentation.labels, ref, 3), 0.90);  // target 0.90; measured 0.956
+  // Like for like: our labels are a PVE argmax, as FAST's pveseg is (measured CSF 0.944,
+  // GM 0.921, WM 0.938; FAST's own seg and pveseg agree only to GM 0.897).
+  const auto pvesegPath = test::dataPath(dir + "MNI152_T1_2mm_Brain_FAST_pveseg.nii.gz");
+  LL_REQUIRE_DATA(pvesegPath);
+  const MaskGrid pref = labels(io::readVolume(pvesegPath));
+  EXPECT_GE(diceLabel(r.segmentation.labels, pref, 1), 0.90);
+  EXPECT_GE(diceLabel(r.segmentation.labels, pref, 2), 0.90);
+  EXPECT_GE(diceLabel(r.segmentation.labels, pref, 3), 0.90);
 }

@@ -1,6 +1,10 @@
 // `layerlens eval skullstrip|tissue|bias|speed|all --data DIR`: scores the MRI pipeline on the
 // shared reference scans and prints metric / target / measured (docs/mri.md).
+#include <sys/resource.h>
+
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -41,6 +45,11 @@ struct Table {
     rows.push_back({std::move(m), std::move(t), b, pass ? 1 : 0});
     std::fprintf(stderr, "  %s = %s\n", rows.back().metric.c_str(), b);
   }
+  // A measured number without a target (the "ok" column stays empty).
+  void report(std::string m, double v, int prec) {
+    add(std::move(m), "(report)", v, prec, true);
+    rows.back().pass = -1;
+  }
   void info(std::string m, std::string v) { rows.push_back({std::move(m), "-", std::move(v), -1}); }
   void print() const {
     std::printf("| metric | target | measured | ok |\n|---|---|---|---|\n");
@@ -55,6 +64,14 @@ struct Table {
   }
 };
 
+// FAST-style integer labels (0 background, 1 CSF, 2 GM, 3 WM) stored in any voxel type.
+mri::MaskGrid labelMap(const Volume& v) {
+  mri::FloatGrid g = mri::toFloatGrid(v);
+  mri::MaskGrid m = mri::MaskGrid::like(g);
+  for (std::int64_t n = 0; n < g.size(); ++n) m[n] = std::uint8_t(std::lround(std::clamp(g[n], 0.f, 255.f)));
+  return m;
+}
+
 mri::MaskGrid toMask(const Volume& v, double threshold) {
   mri::FloatGrid g = mri::toFloatGrid(v);
   mri::MaskGrid m = mri::MaskGrid::like(g);
@@ -68,6 +85,27 @@ void sameGrid(const Volume& a, const Volume& b, const std::string& what) {
     for (int c = 0; c < 4; ++c)
       if (std::fabs(a.worldFromVoxel().m[r][c] - b.worldFromVoxel().m[r][c]) > 1e-2)
         throw InputError(what, "worldFromVoxel", "reference geometry differs from the input's");
+}
+
+// User + system CPU time of this process (all threads): wall time alone is meaningless on a
+// shared machine.
+double processCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// The first three fields of /proc/loadavg ("?" where there is none).
+std::string loadAverage() {
+  std::FILE* f = std::fopen("/proc/loadavg", "r");
+  if (!f) return "?";
+  double a = 0, b = 0, c = 0;
+  const int n = std::fscanf(f, "%lf %lf %lf", &a, &b, &c);
+  std::fclose(f);
+  if (n != 3) return "?";
+  char t[64];
+  std::snprintf(t, sizeof t, "%.2f %.2f %.2f", a, b, c);
+  return t;
 }
 
 double seconds(std::chrono::steady_clock::time_point t0) {
@@ -112,11 +150,11 @@ struct Evaluator {
       const double vs = (head.spacing().x + head.spacing().y + head.spacing().z) / 3.0;
       table.add("MNI152 2 mm: Dice vs FSL mask, holes filled", ">= 0.95", mri::dice(r.mask, filled), 4,
                 mri::dice(r.mask, filled) >= 0.95);
-      table.add("MNI152 2 mm: Dice vs FSL mask, raw", "(report)", mri::dice(r.mask, raw), 4, true);
+      table.report("MNI152 2 mm: Dice vs FSL mask, raw", mri::dice(r.mask, raw), 4);
       auto sd = mri::surfaceDistance(r.mask, filled);
       table.add("MNI152 2 mm: 95th pct surface distance (voxels)", "<= 2", sd.p95Mm / vs, 2, sd.p95Mm / vs <= 2.0);
-      table.add("MNI152 2 mm: mean surface distance (voxels)", "(report)", sd.meanMm / vs, 2, true);
-      table.add("MNI152 2 mm: extraction time (s)", "(report)", s, 2, true);
+      table.report("MNI152 2 mm: mean surface distance (voxels)", sd.meanMm / vs, 2);
+      table.report("MNI152 2 mm: extraction time (s)", s, 2);
       qc(mri::toFloatGrid(head), r.mask, {}, head, "qc_mni152_2mm.png");
     }
     std::fprintf(stderr, "skull stripping: Colin27 1 mm\n");
@@ -130,8 +168,9 @@ struct Evaluator {
       mri::MaskGrid m = toMask(ref, 0.0);
       table.add("Colin27 1 mm: Dice vs BET (ch2bet > 0)", ">= 0.95", mri::dice(r.mask, m), 4, mri::dice(r.mask, m) >= 0.95);
       auto sd = mri::surfaceDistance(r.mask, m);
-      table.add("Colin27 1 mm: 95th pct surface distance (voxels)", "(report)", sd.p95Mm, 2, true);
-      table.add("Colin27 1 mm: extraction time (s)", "(report)", s, 2, true);
+      table.report("Colin27 1 mm: 95th pct surface distance (voxels = mm)", sd.p95Mm, 2);
+      table.report("Colin27 1 mm: mean surface distance (voxels = mm)", sd.meanMm, 2);
+      table.report("Colin27 1 mm: extraction time (s)", s, 2);
       qc(mri::toFloatGrid(head), r.mask, {}, head, "qc_colin27.png");
     }
     std::fprintf(stderr, "skull stripping: chris_t1 0.88 mm (look at the QC picture)\n");
@@ -164,9 +203,7 @@ struct Evaluator {
     auto t0 = std::chrono::steady_clock::now();
     auto r = segmentOn(brain, toMask(mask, 0.5), bias);
     const double s = seconds(t0);
-    mri::FloatGrid sg = mri::toFloatGrid(seg);
-    mri::MaskGrid ref = mri::MaskGrid::like(sg);
-    for (std::int64_t n = 0; n < sg.size(); ++n) ref[n] = std::uint8_t(std::lround(std::max(0.f, sg[n])));
+    const mri::MaskGrid ref = labelMap(seg);
     const char* names[] = {"", "CSF", "GM", "WM"};
     const double targets[] = {0, 0.80, 0.90, 0.90};
     for (int l = 1; l <= 3; ++l) {
@@ -174,9 +211,23 @@ struct Evaluator {
       std::string m = "MNI152 2 mm FAST input" + tag + ": Dice " + names[l] + " vs FAST seg";
       char t[16];
       std::snprintf(t, sizeof t, ">= %.2f", targets[l]);
-      table.add(m, withTargets ? t : "(report)", d, 4, !withTargets || d >= targets[l]);
+      if (withTargets)
+        table.add(m, t, d, 4, d >= targets[l]);
+      else
+        table.report(m, d, 4);
     }
     if (withTargets) {
+      // FAST writes two hard label maps: seg (its MRF posterior) and pveseg (the argmax of its
+      // partial volumes). Ours are a PVE argmax, so pveseg is the like-for-like comparison;
+      // the target is scored against seg. FAST's own seg vs pveseg is the agreement ceiling.
+      Volume pveseg = read("groundtruth/tissue/mni152_2mm_fast/MNI152_T1_2mm_Brain_FAST_pveseg.nii.gz");
+      sameGrid(brain, pveseg, "MNI152_T1_2mm_Brain_FAST_pveseg.nii.gz");
+      const mri::MaskGrid pref = labelMap(pveseg);
+      for (int l = 1; l <= 3; ++l)
+        table.report(std::string("MNI152 2 mm FAST input: Dice ") + names[l] + " vs FAST pveseg",
+                     mri::diceLabel(r.segmentation.labels, pref, std::uint8_t(l)), 4);
+      for (int l = 1; l <= 3; ++l)
+        table.report(std::string("FAST's own seg vs its pveseg: Dice ") + names[l], mri::diceLabel(ref, pref, std::uint8_t(l)), 4);
       const double vox = r.mask.voxelVolumeMm3() / 1000.0;
       char b[96];
       double v[3]{};
@@ -184,7 +235,7 @@ struct Evaluator {
         for (float x : r.segmentation.pve[std::size_t(k)].v) v[k] += x * vox;
       std::snprintf(b, sizeof b, "%.0f / %.0f / %.0f (FAST: 435 / 841 / 822)", v[0], v[1], v[2]);
       table.info("MNI152 2 mm: PVE volumes CSF / GM / WM (mL)", b);
-      table.add("MNI152 2 mm: segmentation time (s)", "(report)", s, 2, true);
+      table.report("MNI152 2 mm: segmentation time (s)", s, 2);
       qc(r.biasCorrected, r.mask, r.segmentation.labels, brain, "qc_mni152_2mm_fast_seg.png");
     }
   }
@@ -202,8 +253,8 @@ struct Evaluator {
       lg[n] = r.segmentation.labels[n] == 2;
       lw[n] = r.segmentation.labels[n] == 3;
     }
-    table.add("ICBM 2009a: Dice GM vs prior > 0.5", "(report)", mri::dice(lg, g), 4, true);
-    table.add("ICBM 2009a: Dice WM vs prior > 0.5", "(report)", mri::dice(lw, w), 4, true);
+    table.report("ICBM 2009a: Dice GM vs prior > 0.5", mri::dice(lg, g), 4);
+    table.report("ICBM 2009a: Dice WM vs prior > 0.5", mri::dice(lw, w), 4);
     qc(r.biasCorrected, r.mask, r.segmentation.labels, t1, "qc_icbm2009a_seg.png");
   }
 
@@ -211,11 +262,15 @@ struct Evaluator {
     Volume head = read("mri/colin27_ch2_t1_1mm_head_with_skull.nii.gz");
     mri::PipelineOptions o = base;
     o.threads = threads;
+    const std::string load0 = loadAverage();
+    const double cpu0 = processCpuSeconds();
     auto t0 = std::chrono::steady_clock::now();
     auto r = mri::runPipeline(mri::toFloatGrid(head), head.worldFromVoxel(), o);
-    const double total = seconds(t0);
-    for (const auto& s : r.times) table.add("Colin27 pipeline: " + s.stage + " (s)", "(report)", s.seconds, 2, true);
-    table.add("Colin27 pipeline: total (s), threads=" + std::to_string(threads), "<= 60", total, 2, total <= 60.0);
+    const double total = seconds(t0), cpu = processCpuSeconds() - cpu0;
+    for (const auto& s : r.times) table.report("Colin27 pipeline: " + s.stage + " (s)", s.seconds, 2);
+    table.add("Colin27 pipeline: total wall (s), threads=" + std::to_string(threads), "<= 60", total, 2, total <= 60.0);
+    table.report("Colin27 pipeline: process CPU (s)", cpu, 2);
+    table.info("load average (1/5/15 min) before / after", load0 + " / " + loadAverage());
     qc(r.biasCorrected, r.mask, r.segmentation.labels, head, "qc_colin27_pipeline.png");
   }
 };
