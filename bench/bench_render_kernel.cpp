@@ -130,6 +130,25 @@ void BM_GradientPrecomputed(benchmark::State& st) {
 }
 BENCHMARK(BM_GradientPrecomputed);
 
+// Value and gradient from one packed record per voxel (int16 gx, gy, gz, value), as the shaded
+// CPU march of an integer volume reads them.
+void BM_SampleAndGradientPacked(benchmark::State& st) {
+  auto v = phantom();
+  std::vector<std::int16_t> g(std::size_t(kN) * kN * kN * 4, 100);
+  const std::int16_t* d = v->dataAs<std::int16_t>();
+  for (std::size_t i = 0; i < std::size_t(kN) * kN * kN; ++i) g[i * 4 + 3] = d[i];
+  PackedSampler<std::int16_t> s{d, GridShape{kN, kN, kN}, 1.f, 0.f, GradientGridView{g.data(), 0.01f, true, 0.f}};
+  auto pts = randomPoints(4096);
+  for (auto _ : st) {
+    float acc = 0;
+    Vec3f gr;
+    for (const auto& p : pts) acc += s.sampleWithGradient(p, gr) + gr.x;
+    benchmark::DoNotOptimize(acc);
+  }
+  st.SetItemsProcessed(st.iterations() * int64_t(pts.size()));
+}
+BENCHMARK(BM_SampleAndGradientPacked);
+
 // Whole frames through the CPU renderer (one thread): samples per second of the march.
 void BM_MarchFrame(benchmark::State& st) {
   CpuRendererOptions o;

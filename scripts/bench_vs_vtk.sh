@@ -29,7 +29,7 @@ OUT="${OUT:-/tmp/bench_vs_vtk}"
 mkdir -p "$OUT"
 "$VTKDIR/run.sh" --build-only >/dev/null
 
-median_of() { sort -g | awk '{a[NR]=$1} END {if (NR%2) print a[(NR+1)/2]; else print (a[NR/2]+a[NR/2+1])/2}'; }
+median_of() { sort -g | awk 'NF {a[++n]=$1} END {if (n == 0) exit; if (n%2) print a[(n+1)/2]; else print (a[n/2]+a[n/2+1])/2}'; }
 
 echo "# machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores; load: $(cut -d' ' -f1-3 /proc/loadavg)" | tee "$OUT/summary.txt"
 for shade in $CASES; do

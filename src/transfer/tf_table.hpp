@@ -41,19 +41,27 @@ struct TfTableView {
   int preintSize = 0;
   const Rgbaf* bandPreint = nullptr;  // per band, or null
 
-  LL_HD_INLINE float indexOf(float v) const {
-    float t = (v - lo) / (hi - lo) * float(size - 1);
-    return t < 0.f ? 0.f : (t > float(size - 1) ? float(size - 1) : t);
+  // Entries per value unit; a caller that looks up many values (the march) computes it once
+  // and uses the *Scaled lookups: no division per sample.
+  LL_HD_INLINE float scale() const { return float(size - 1) / (hi - lo); }
+  LL_HD_INLINE float preintScale() const { return float(preintSize - 1) / (hi - lo); }
+  // (Clamps as max then min: maxss/minss, no branches; a NaN maps to entry 0.)
+  LL_HD_INLINE static float clampIndex(float t, float last) {
+    t = t > 0.f ? t : 0.f;
+    return t < last ? t : last;
   }
+  LL_HD_INLINE float indexOf(float v) const { return clampIndex((v - lo) * scale(), float(size - 1)); }
   // Linear interpolation between entries.
-  LL_HD_INLINE Rgbaf lookup(float v) const { return lookupIn(entries, v); }
+  LL_HD_INLINE Rgbaf lookup(float v) const { return lookupScaled(entries, v, scale()); }
   LL_HD_INLINE Rgbaf lookupBand(int band, float v) const {
-    return lookupIn(bandEntries + std::ptrdiff_t(band) * size, v);
+    return lookupScaled(bandEntries + std::ptrdiff_t(band) * size, v, scale());
   }
-  LL_HD_INLINE Rgbaf lookupIn(const Rgbaf* e, float v) const {
-    float t = indexOf(v);
+  LL_HD_INLINE Rgbaf lookupIn(const Rgbaf* e, float v) const { return lookupScaled(e, v, scale()); }
+  LL_HD_INLINE Rgbaf lookupScaled(const Rgbaf* e, float v, float scale) const {
+    if (size < 2) return e[0];
+    float t = clampIndex((v - lo) * scale, float(size - 1));
     int i = int(t);
-    if (i >= size - 1) return e[size - 1];
+    i = i < size - 2 ? i : size - 2;  // t = size - 1 interpolates to the last entry (f = 1)
     float f = t - float(i);
     const Rgbaf& a = e[i];
     const Rgbaf& b = e[i + 1];
@@ -62,18 +70,19 @@ struct TfTableView {
 
   // --- pre-integrated lookups (only when preint != null) ---
   LL_HD_INLINE bool hasPreintegrated() const { return preint != nullptr && preintSize >= 2; }
-  LL_HD_INLINE float preintIndexOf(float v) const {
-    float t = (v - lo) / (hi - lo) * float(preintSize - 1);
-    return t < 0.f ? 0.f : (t > float(preintSize - 1) ? float(preintSize - 1) : t);
-  }
+  LL_HD_INLINE float preintIndexOf(float v) const { return clampIndex((v - lo) * preintScale(), float(preintSize - 1)); }
   // Segment from value `front` to value `back`, of length opacityUnit. Bilinear in the table.
   LL_HD_INLINE Rgbaf lookupPreint(float front, float back) const { return lookupPreintIn(preint, front, back); }
   LL_HD_INLINE Rgbaf lookupPreintBand(int band, float front, float back) const {
     return lookupPreintIn(bandPreint + std::ptrdiff_t(band) * preintSize * preintSize, front, back);
   }
   LL_HD_INLINE Rgbaf lookupPreintIn(const Rgbaf* t, float front, float back) const {
+    return lookupPreintScaled(t, front, back, preintScale());
+  }
+  LL_HD_INLINE Rgbaf lookupPreintScaled(const Rgbaf* t, float front, float back, float scale) const {
     const int n = preintSize;
-    float x = preintIndexOf(front), y = preintIndexOf(back);
+    const float last = float(n - 1);
+    float x = clampIndex((front - lo) * scale, last), y = clampIndex((back - lo) * scale, last);
     int i = int(x), j = int(y);
     if (i > n - 2) i = n - 2;
     if (j > n - 2) j = n - 2;

@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 
 #include "phantoms.hpp"
 #include "render/cpu/cpu_renderer.hpp"
@@ -182,6 +183,38 @@ TEST(CpuRenderer, ModelPoseRotatesTheVolume) {
   r.render(makeViewCamera(ViewSpec{.azimuthDeg = -90, .width = 64, .height = 64}, r.geometry()), s, b);
   test::ImageDiff d = test::compareImages(a, b, 8);
   EXPECT_LT(d.badShare, 0.01);
+}
+
+
+// Pre-integration (Engel 2001) keeps a layer thinner than the step: a TF band 30 values wide on
+// the sphere phantom (40 values per voxel) is a shell 0.75 voxel thick; at step 4 the plain
+// classification hits it on a few rays only, the pre-integrated one on all of them.
+TEST(CpuRenderer, PreintegratedKeepsAThinShellAtALargeStep) {
+  auto vol = test::sphereVolume(64, 20.0);
+  CpuRenderer r(vol, {.threads = 2});
+  r.setTransferFunction(test::oneBand(100, 110, 120, 130, 1.f, 0.8f, 0.6f, 1.f));
+  RenderSettings s;
+  s.shading = false;
+  Camera cam = makeViewCamera(ViewSpec{.view = NamedView::Anterior, .zoom = 1.5, .width = 96, .height = 96}, r.geometry());
+  Image ref, plain, pre, preFine;
+  s.stepVoxels = 0.125f;
+  r.render(cam, s, ref);
+  s.stepVoxels = 4.f;
+  r.render(cam, s, plain);
+  s.preintegrated = true;
+  r.render(cam, s, pre);
+  s.stepVoxels = 0.125f;
+  r.render(cam, s, preFine);
+  test::ImageDiff dPlain = test::compareImages(plain, ref, 24), dPre = test::compareImages(pre, ref, 24),
+                  dFine = test::compareImages(preFine, ref, 24);
+  std::printf("mean |diff| vs step 0.125: plain step 4 %.2f, pre-integrated step 4 %.2f, pre-integrated step 0.125 %.2f\n",
+              dPlain.meanDiff, dPre.meanDiff, dFine.meanDiff);
+  std::printf("bad share (> 24/255): plain %.3f, pre-integrated %.3f\n", dPlain.badShare, dPre.badShare);
+  // Measured: plain 24.9, pre-integrated 0.33 (of 255, mean over RGB); fine step 0.28.
+  EXPECT_GT(dPlain.meanDiff, 10.0);
+  EXPECT_LT(dPre.meanDiff, 1.0);
+  EXPECT_LT(dPre.badShare, 0.01);
+  EXPECT_LT(dFine.meanDiff, 0.5);  // at a fine step both classifications agree
 }
 
 }  // namespace

@@ -29,6 +29,8 @@ void addRenderOptions(CLI::App& sub, RenderCliOptions& o) {
   sub.add_option("--simd", o.simd, "auto|scalar|avx2|avx512")->capture_default_str();
   sub.add_flag("--no-skip", o.noSkip, "Disable empty-space skipping");
   sub.add_flag("--no-jitter", o.noJitter, "Disable the per-pixel jittered ray start");
+  sub.add_flag("--preintegrated", o.preintegrated,
+               "Pre-integrated classification (Engel 2001): keeps thin layers at a large --step (plain TF, CPU backend)");
   sub.add_option("--ert", o.ert, "Early ray termination opacity")->capture_default_str();
   sub.add_option("--phong", o.phong, "Phong coefficients ka,kd,ks,power (default 0.2,0.7,0.3,10)");
   sub.add_option("--downsample", o.downsample, "Render at 1/N resolution and upscale")->check(CLI::PositiveNumber);
@@ -111,6 +113,7 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads) {
   s.background = parseBackground(o.background);
   s.emptySpaceSkipping = !o.noSkip;
   s.jitter = !o.noJitter;
+  s.preintegrated = o.preintegrated;
   if (!(o.ert > 0.f && o.ert <= 1.f)) throw InputError("", "--ert", "expected an opacity in (0, 1]");
   s.earlyTermination = o.ert;
   if (!o.phong.empty()) {
@@ -159,6 +162,8 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads) {
         why = e.what();
       }
     }
+    if (r.cuda && o.preintegrated)
+      std::fprintf(stderr, "layerlens: --preintegrated: the CUDA backend renders post-classified (1-D table)\n");
     if (!r.cuda) std::fprintf(stderr, "layerlens: --backend %s: %s; using the CPU backend\n", o.backend.c_str(), why.c_str());
   }
   auto t2 = std::chrono::steady_clock::now();

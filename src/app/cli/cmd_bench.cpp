@@ -3,6 +3,8 @@
 // second and the share of samples skipped.
 #include <nlohmann/json.hpp>
 
+#include <time.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -15,6 +17,14 @@
 namespace ll::cli {
 
 namespace {
+
+// Process CPU time (all threads), ms: on a shared machine the CPU time a frame takes is steadier
+// than its wall time (other jobs' time slices are not in it).
+double processCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
 
 struct BenchArgs {
   RenderCliOptions r;
@@ -37,6 +47,7 @@ int runBench(const BenchArgs& a, const Context& ctx) {
   std::vector<double> ms, frameTotalMs;
   std::uint64_t samples = 0, skipped = 0, rays = 0, shaded = 0;
   double totalMs = 0;
+  const double cpu0 = processCpuMs();
   for (int i = 0; i < a.frames; ++i) {
     render::FrameStats st = renderFrame(s, cameraFor(i), img);
     ms.push_back(st.ms);
@@ -48,6 +59,7 @@ int runBench(const BenchArgs& a, const Context& ctx) {
     shaded += st.shaded;
     if (a.perFrame && !a.json) std::printf("frame %d azimuth=%.1f ms=%.2f samples=%llu\n", i, 360.0 * i / a.frames, st.ms, (unsigned long long)st.samples);
   }
+  const double cpuPerFrame = (processCpuMs() - cpu0) / double(a.frames);
   std::vector<double> sorted = ms;
   std::sort(sorted.begin(), sorted.end());
   const std::size_t n = sorted.size();
@@ -69,6 +81,7 @@ int runBench(const BenchArgs& a, const Context& ctx) {
     j["min_ms"] = sorted.front();
     j["max_ms"] = sorted.back();
     j["mean_ms"] = totalMs / double(n);
+    j["cpu_ms_per_frame"] = cpuPerFrame;
     j["fps"] = fps;
     j["samples_per_s"] = samplesPerS;
     j["samples_per_frame"] = double(samples) / double(n);
@@ -97,11 +110,11 @@ int runBench(const BenchArgs& a, const Context& ctx) {
   } else {
     std::printf("size=%dx%d render=%dx%d frames=%d median_ms=%.2f min_ms=%.2f max_ms=%.2f fps=%.2f "
                 "samples_per_s=%.3g skipped=%.1f%% threads=%d simd=%s shading=%s step=%.2g warmup_ms=%.1f "
-                "gradient_build_ms=%.1f backend=%s\n",
+                "gradient_build_ms=%.1f backend=%s cpu_ms_per_frame=%.1f\n",
                 s.view.width, s.view.height, rw, rh, a.frames, median, sorted.front(), sorted.back(), fps, samplesPerS,
                 100.0 * skipShare, s.renderer->threads(), render::simdLevelName(s.renderer->simdLevel()),
                 st.shading ? "on" : "off", double(st.stepVoxels * st.stepScale), warmMs,
-                s.cuda ? s.cuda->gradientBuildMs() : s.renderer->gradientBuildMs(), backendLabel(s).c_str());
+                s.cuda ? s.cuda->gradientBuildMs() : s.renderer->gradientBuildMs(), backendLabel(s).c_str(), cpuPerFrame);
   }
   return 0;
 }

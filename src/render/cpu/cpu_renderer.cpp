@@ -12,6 +12,7 @@
 
 #include "core/error.hpp"
 #include "render/cpu/tile_job.hpp"
+#include "render/kernel/volume_prep.hpp"
 
 namespace ll::render {
 
@@ -103,28 +104,9 @@ void CpuRenderer::buildBricks() {
     using T = decltype(tag);
     const T* data = static_cast<const T*>(volume_->data());
     forRange(arena_->arena, bz_, [&](int kz) {
-      int z0 = std::max(kz * B - 1, 0), z1 = std::min((kz + 1) * B + 1, nz - 1);
-      for (int ky = 0; ky < by_; ++ky) {
-        int y0 = std::max(ky * B - 1, 0), y1 = std::min((ky + 1) * B + 1, ny - 1);
-        for (int kx = 0; kx < bx_; ++kx) {
-          int x0 = std::max(kx * B - 1, 0), x1 = std::min((kx + 1) * B + 1, nx - 1);
-          double lo = std::numeric_limits<double>::max(), hi = std::numeric_limits<double>::lowest();
-          for (int z = z0; z <= z1; ++z)
-            for (int y = y0; y <= y1; ++y) {
-              const T* row = data + (std::int64_t(z) * ny + y) * std::int64_t(nx);
-              T mn = row[x0], mx = row[x0];
-              for (int x = x0 + 1; x <= x1; ++x) {
-                mn = row[x] < mn ? row[x] : mn;
-                mx = row[x] > mx ? row[x] : mx;
-              }
-              lo = std::min(lo, double(mn));
-              hi = std::max(hi, double(mx));
-            }
-          double a = slope * lo + icpt, b = slope * hi + icpt;
-          if (a > b) std::swap(a, b);
-          brickRanges_[(std::size_t(kz) * by_ + ky) * bx_ + kx] = BrickRange{float(a), float(b)};
-        }
-      }
+      for (int ky = 0; ky < by_; ++ky)
+        for (int kx = 0; kx < bx_; ++kx)
+          brickRanges_[(std::size_t(kz) * by_ + ky) * bx_ + kx] = brickValueRange(data, nx, ny, nz, B, kx, ky, kz, slope, icpt);
     });
   });
 }
@@ -133,6 +115,8 @@ void CpuRenderer::setTransferFunction(const TransferFunction& tf) {
   baked_ = BakedTf(resolveUnits(tf, *volume_), float(range_.min), float(range_.max));
   haveTf_ = true;
   stepCache_.clear();
+  preintBaked_ = BakedTf();  // re-baked on the next pre-integrated frame
+  preintSteps_ = StepTables();
   lensTables_.invalidate();
   classifyBricks();
 }
@@ -161,6 +145,20 @@ const StepTables& CpuRenderer::stepTables(float exponent) {
   return stepCache_.back();
 }
 
+const StepTables& CpuRenderer::preintStepTables(float exponent) {
+  if (preintBaked_.preintSize() == 0) {
+    BakeOptions o;
+    o.size = baked_.size();
+    o.perBand = false;
+    o.preintegrated = true;
+    preintBaked_ = BakedTf(baked_.source(), float(range_.min), float(range_.max), o);
+    preintSteps_ = StepTables();
+  }
+  if (preintSteps_.exponent() != exponent || !preintSteps_.view().hasPreintegrated())
+    preintSteps_ = StepTables(preintBaked_.view(), exponent);
+  return preintSteps_;
+}
+
 void CpuRenderer::buildGradients() {
   auto t0 = std::chrono::steady_clock::now();
   const int nx = geometry_.nx, ny = geometry_.ny, nz = geometry_.nz;
@@ -170,21 +168,17 @@ void CpuRenderer::buildGradients() {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) G[i][j] = inv.m[j][i];
   const double slope = volume_->slope();
+  // The record's 4th int16 holds the stored value where that is exact (PackedSampler).
+  const VoxelType type = volume_->type();
+  gradientHasValue_ = type == VoxelType::UInt8 || type == VoxelType::Int16 || type == VoxelType::UInt16;
+  gradientValueOffset_ = type == VoxelType::UInt16 ? 32768.f : 0.f;
+  const int valueOffset = int(gradientValueOffset_);
   std::vector<double> maxPerSlice(std::size_t(nz), 0.0);
   gradients_.assign(std::size_t(volume_->voxelCount()) * 4, 0);
   dispatchVoxelType(volume_->type(), [&](auto tag) {
     using T = decltype(tag);
     const T* data = static_cast<const T*>(volume_->data());
-    auto grad = [&](int x, int y, int z, double out[3]) {
-      int xa = std::max(x - 1, 0), xb = std::min(x + 1, nx - 1);
-      int ya = std::max(y - 1, 0), yb = std::min(y + 1, ny - 1);
-      int za = std::max(z - 1, 0), zb = std::min(z + 1, nz - 1);
-      auto at = [&](int i, int j, int k) { return double(data[(std::int64_t(k) * ny + j) * std::int64_t(nx) + i]); };
-      double g[3] = {xb > xa ? (at(xb, y, z) - at(xa, y, z)) / double(xb - xa) : 0.0,
-                     yb > ya ? (at(x, yb, z) - at(x, ya, z)) / double(yb - ya) : 0.0,
-                     zb > za ? (at(x, y, zb) - at(x, y, za)) / double(zb - za) : 0.0};
-      for (int i = 0; i < 3; ++i) out[i] = slope * (G[i][0] * g[0] + G[i][1] * g[1] + G[i][2] * g[2]);
-    };
+    auto grad = [&](int x, int y, int z, double out[3]) { voxelGradient(data, nx, ny, nz, x, y, z, G, slope, out); };
     // Pass 1: the largest component, for the int16 scale. Pass 2: quantize.
     forRange(arena_->arena, nz, [&](int z) {
       double m = 0.0, g[3];
@@ -206,6 +200,8 @@ void CpuRenderer::buildGradients() {
           grad(x, y, z, g);
           std::int16_t* o = gradients_.data() + ((std::int64_t(z) * ny + y) * std::int64_t(nx) + x) * 4;
           for (int i = 0; i < 3; ++i) o[i] = std::int16_t(std::lround(g[i] * q));
+          if (gradientHasValue_)
+            o[3] = std::int16_t(int(data[(std::int64_t(z) * ny + y) * std::int64_t(nx) + x]) - valueOffset);
         }
     });
   });
@@ -220,7 +216,10 @@ FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel,
   detail::TileJob job;
   job.frame = makeFrameParams(camera, worldFromModel, geometry_, settings, float(range_.max - range_.min),
                               baked_.source().opacityUnitVoxels);
-  const StepTables& st = stepTables(job.frame.opacityExponent);
+  // Pre-integration applies to the plain TF only (the lens and label-aware sampling stay
+  // post-classified: RenderSettings::preintegrated).
+  const bool preint = settings.preintegrated && lensSet_.empty() && labels_.count == 0;
+  const StepTables& st = preint ? preintStepTables(job.frame.opacityExponent) : stepTables(job.frame.opacityExponent);
   if (job.frame.shading && options_.gradients == GradientMode::Precomputed && gradients_.empty()) buildGradients();
   job.volume = volume_->view();
   {
@@ -230,10 +229,11 @@ FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel,
       for (int j = 0; j < 3; ++j) job.modelGradFromVoxelGrad.m[i][j] = float(inv.m[j][i]);
   }
   job.gradientMode = options_.gradients;
-  job.gradients = GradientGridView{gradients_.empty() ? nullptr : gradients_.data(), gradientScale_};
+  job.gradients = GradientGridView{gradients_.empty() ? nullptr : gradients_.data(), gradientScale_, gradientHasValue_,
+                                   gradientValueOffset_};
   job.grid = SkipGridView{brickRanges_.data(), brickVisible_.data(), bx_, by_, bz_, options_.brickSize,
                           1.f / float(options_.brickSize)};
-  job.classifier = TfClassifier{st.view(), st.range(), brickVisible_.data()};
+  job.classifier = TfClassifier{st.view(), st.range(), brickVisible_.data(), preint, job.frame.stepMm};
   if (!lensSet_.empty()) {
     lensTables_.prepare(lensSet_, baked_, job.frame.opacityExponent, st, brickVisible_, brickRanges_);
     job.lens = lensTables_.classifier(lensSet_, st, brickVisible_, camera);

@@ -89,6 +89,8 @@ class CpuRenderer {
   double gradientBuildMs() const { return gradientMs_; }
   // The step-corrected tables of the last frame (the lens builds its classifier from these).
   const StepTables& stepTables(float opacityExponent);
+  // The same with the pre-integrated table (baked on first use after a TF change: ~0.1-1 s).
+  const StepTables& preintStepTables(float opacityExponent);
 
   // Lenses (issue 5, docs/lens.md): an empty set renders the plain path. Cheap to change per
   // frame (the per-lens tables are rebuilt only when a lens's band, mode or factors change).
@@ -112,11 +114,15 @@ class CpuRenderer {
   BakedTf baked_;
   bool haveTf_ = false;
   std::vector<StepTables> stepCache_;  // a few exponents (coarse and fine frames alternate)
+  BakedTf preintBaked_;                // with the pre-integrated table, when a frame asked for it
+  StepTables preintSteps_;
   std::vector<BrickRange> brickRanges_;
   std::vector<std::uint8_t> brickVisible_;
   int bx_ = 0, by_ = 0, bz_ = 0;
   std::vector<std::int16_t> gradients_;
   float gradientScale_ = 1.f;
+  bool gradientHasValue_ = false;  // records carry the value too (PackedSampler)
+  float gradientValueOffset_ = 0.f;
   double gradientMs_ = 0.0;
   std::vector<Rgba8> lowRes_;
   LensSet lensSet_;

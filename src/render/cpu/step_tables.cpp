@@ -21,6 +21,17 @@ StepTables::StepTables(const TfTableView& baked, float exponent) : src_(baked), 
     entries_[std::size_t(i)] = e;
   }
   prefix_ = opacityPrefix(entries_.data(), n);
+  if (baked.hasPreintegrated()) {
+    // Pre-integrated entries are per opacity unit too; the same correction is exact for them
+    // (tf_table.hpp).
+    const std::size_t nn = std::size_t(baked.preintSize) * std::size_t(baked.preintSize);
+    preint_.resize(nn);
+    for (std::size_t i = 0; i < nn; ++i) {
+      Rgbaf e = baked.preint[i];
+      e.a = correctOpacity(e.a, exponent);
+      preint_[i] = e;
+    }
+  }
   bandCount_ = baked.bandEntries ? baked.bandCount : 0;
   if (bandCount_ > 0) {
     bands_.resize(std::size_t(n) * std::size_t(bandCount_));
@@ -42,8 +53,9 @@ TfTableView StepTables::view() const {
   v.entries = entries_.data();
   v.bandEntries = bands_.empty() ? nullptr : bands_.data();
   v.bandCount = bandCount_;
-  v.preint = nullptr;  // a pre-integrated table is not step-corrected here
-  v.preintSize = 0;
+  v.preint = preint_.empty() ? nullptr : preint_.data();
+  v.preintSize = preint_.empty() ? 0 : src_.preintSize;
+  v.bandPreint = nullptr;  // per-band pre-integrated tables are not step-corrected here
   return v;
 }
 

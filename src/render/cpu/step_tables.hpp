@@ -1,6 +1,7 @@
 #pragma once
 // Step-corrected TF tables: the baked table with every opacity corrected once for the frame's
-// step (a' = 1 - (1 - a)^(step / unit)), so the march does no powf per sample. Also the
+// step (a' = 1 - (1 - a)^(step / unit)), so the march does no powf per sample (the 2-D
+// pre-integrated table too, when the baked TF has one). Also the
 // per-band tables (corrected the same way, for the lens) and the O(1) "any opacity in [lo, hi]"
 // prefix counts. Cheap (a few thousand entries); rebuilt when the TF or the step changes.
 #include <cstdint>
@@ -26,7 +27,7 @@ class StepTables {
   TfTableView src_;
   float exponent_ = 0.f;
   int bandCount_ = 0;
-  std::vector<Rgbaf> entries_, bands_;
+  std::vector<Rgbaf> entries_, bands_, preint_;
   std::vector<std::int32_t> prefix_, bandPrefix_;
 };
 

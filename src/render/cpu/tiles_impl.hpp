@@ -5,14 +5,10 @@
 // that runs on a machine without it.
 #include "render/cpu/tile_job.hpp"
 #include "render/kernel/march.hpp"
+#include "render/kernel/volume_prep.hpp"
 
 namespace ll::render::detail {
 namespace {
-
-inline std::uint8_t toByte(float v) {
-  v = v * 255.f + 0.5f;
-  return std::uint8_t(v <= 0.f ? 0.f : (v >= 255.f ? 255.f : v));
-}
 
 // One function per (sampler, classifier) variant, everything inlined into it: internal linkage
 // (anonymous namespace), so the per-ISA copies cannot collide, and each variant's hot loop gets
@@ -31,7 +27,7 @@ __attribute__((flatten, noinline)) void tilesBody(const TileJob& job, const Samp
       for (int x = x0; x < x1; ++x) {
         RayResult r;
         Rgbaf c = renderPixel(f, sampler, classifier, job.grid, x, y, &r);
-        row[x] = Rgba8{toByte(c.r), toByte(c.g), toByte(c.b), toByte(c.a)};
+        row[x] = Rgba8{unitToByte(c.r), unitToByte(c.g), unitToByte(c.b), unitToByte(c.a)};
         st.samples += r.samples;
         st.skipped += r.skipped;
         st.shaded += r.shaded;
@@ -59,7 +55,10 @@ template <class T>
 inline void tilesTyped(const TileJob& job, int tile0, int tile1, TileStats& st) {
   GridShape shape{job.volume.nx, job.volume.ny, job.volume.nz};
   const T* data = static_cast<const T*>(job.volume.data);
-  if (job.gradientMode == GradientMode::Precomputed && job.gradients.data) {
+  if (job.gradientMode == GradientMode::Precomputed && job.gradients.data && job.gradients.hasValue && job.frame.shading) {
+    PackedSampler<T> s{data, shape, job.volume.slope, job.volume.intercept, job.gradients};
+    tilesSampled<T>(job, s, tile0, tile1, st);
+  } else if (job.gradientMode == GradientMode::Precomputed && job.gradients.data) {
     PrecomputedGradientSampler<T> s{data, shape, job.volume.slope, job.volume.intercept, job.gradients};
     tilesSampled<T>(job, s, tile0, tile1, st);
   } else {

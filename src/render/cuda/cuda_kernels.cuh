@@ -13,14 +13,9 @@
 #include "render/cuda/cuda_renderer_impl.cuh"
 #include "render/kernel/march.hpp"
 #include "render/kernel/sampler.hpp"
+#include "render/kernel/volume_prep.hpp"
 
 namespace ll::render::cuda {
-
-// Same rounding as the CPU tiles (tiles_impl.hpp toByte): parity depends on it.
-__device__ __forceinline__ unsigned char toByte(float v) {
-  v = v * 255.f + 0.5f;
-  return static_cast<unsigned char>(v <= 0.f ? 0.f : (v >= 255.f ? 255.f : v));
-}
 
 // One thread per pixel. Parameters live in the constant bank (__grid_constant__: the kernel
 // takes their addresses, e.g. the classifier's per-ray object points at it, without a per-thread
@@ -38,7 +33,7 @@ __global__ void __launch_bounds__(256) rayCastKernel(const __grid_constant__ Fra
   if (x < f.renderWidth && y < f.renderHeight) {
     Rgbaf c = renderPixel(f, sampler, classifier, grid, x, y, &r);
     out[std::size_t(y) * std::size_t(f.renderWidth) + std::size_t(x)] =
-        make_uchar4(toByte(c.r), toByte(c.g), toByte(c.b), toByte(c.a));
+        make_uchar4(unitToByte(c.r), unitToByte(c.g), unitToByte(c.b), unitToByte(c.a));  // as the CPU tiles
   }
   if (counters != nullptr) {
     // Every lane reaches this point (no early return above), so the full-mask reduction is safe.
@@ -87,34 +82,13 @@ struct TextureSampler {
 
 // ---- preparation kernels (once per volume / per TF) ----
 
-// Brick (kx, ky, kz) value range over voxels [k*B - 1, (k+1)*B + 1] clamped (skip_grid.hpp), as
-// CpuRenderer::buildBricks: min/max in T, then the rescale in double, rounded to float.
+// One thread per brick: brickValueRange (volume_prep.hpp), as CpuRenderer::buildBricks.
 template <class T>
 __global__ void brickRangeKernel(const T* __restrict__ data, int nx, int ny, int nz, int B, int bx, int by, int bz,
                                  double slope, double icpt, BrickRange* __restrict__ out) {
   const int i = int(blockIdx.x * blockDim.x + threadIdx.x);
   if (i >= bx * by * bz) return;
-  const int kx = i % bx, ky = (i / bx) % by, kz = i / (bx * by);
-  const int x0 = kmaxi(kx * B - 1, 0), x1 = kmini((kx + 1) * B + 1, nx - 1);
-  const int y0 = kmaxi(ky * B - 1, 0), y1 = kmini((ky + 1) * B + 1, ny - 1);
-  const int z0 = kmaxi(kz * B - 1, 0), z1 = kmini((kz + 1) * B + 1, nz - 1);
-  T mn = data[(std::int64_t(z0) * ny + y0) * std::int64_t(nx) + x0], mx = mn;
-  for (int z = z0; z <= z1; ++z)
-    for (int y = y0; y <= y1; ++y) {
-      const T* row = data + (std::int64_t(z) * ny + y) * std::int64_t(nx);
-      for (int x = x0; x <= x1; ++x) {
-        T v = row[x];
-        mn = v < mn ? v : mn;
-        mx = v > mx ? v : mx;
-      }
-    }
-  double a = slope * double(mn) + icpt, b = slope * double(mx) + icpt;
-  if (a > b) {
-    double t = a;
-    a = b;
-    b = t;
-  }
-  out[i] = BrickRange{float(a), float(b)};
+  out[i] = brickValueRange(data, nx, ny, nz, B, i % bx, (i / bx) % by, i / (bx * by), slope, icpt);
 }
 
 __global__ inline void classifyBricksKernel(const BrickRange* __restrict__ ranges, int n, OpacityRangeView range,
@@ -127,20 +101,6 @@ struct Mat3d {
   double m[3][3];
 };
 
-// Model-frame gradient at voxel (x, y, z): one-sided at the border, as CpuRenderer::buildGradients.
-template <class T>
-__device__ inline void voxelGradient(const T* __restrict__ d, int nx, int ny, int nz, int x, int y, int z,
-                                     const Mat3d& G, double slope, double out[3]) {
-  const int xa = kmaxi(x - 1, 0), xb = kmini(x + 1, nx - 1);
-  const int ya = kmaxi(y - 1, 0), yb = kmini(y + 1, ny - 1);
-  const int za = kmaxi(z - 1, 0), zb = kmini(z + 1, nz - 1);
-  auto at = [&](int i, int j, int k) { return double(d[(std::int64_t(k) * ny + j) * std::int64_t(nx) + i]); };
-  const double g[3] = {xb > xa ? (at(xb, y, z) - at(xa, y, z)) / double(xb - xa) : 0.0,
-                       yb > ya ? (at(x, yb, z) - at(x, ya, z)) / double(yb - ya) : 0.0,
-                       zb > za ? (at(x, y, zb) - at(x, y, za)) / double(zb - za) : 0.0};
-  for (int i = 0; i < 3; ++i) out[i] = slope * (G.m[i][0] * g[0] + G.m[i][1] * g[1] + G.m[i][2] * g[2]);
-}
-
 // Pass 1: the largest |component| (non-negative doubles order like their bit patterns).
 template <class T>
 __global__ void gradientMaxKernel(const T* __restrict__ d, int nx, int ny, int nz, Mat3d G, double slope,
@@ -151,7 +111,7 @@ __global__ void gradientMaxKernel(const T* __restrict__ d, int nx, int ny, int n
        i += std::int64_t(gridDim.x) * blockDim.x) {
     const int x = int(i % nx), y = int((i / nx) % ny), z = int(i / (std::int64_t(nx) * ny));
     double g[3];
-    voxelGradient(d, nx, ny, nz, x, y, z, G, slope, g);
+    voxelGradient(d, nx, ny, nz, x, y, z, G.m, slope, g);  // volume_prep.hpp, as the CPU
     m = fmax(m, fmax(fabs(g[0]), fmax(fabs(g[1]), fabs(g[2]))));
   }
   for (int o = 16; o > 0; o >>= 1) m = fmax(m, __shfl_down_sync(0xffffffffu, m, o));
@@ -167,7 +127,7 @@ __global__ void gradientQuantizeKernel(const T* __restrict__ d, int nx, int ny, 
        i += std::int64_t(gridDim.x) * blockDim.x) {
     const int x = int(i % nx), y = int((i / nx) % ny), z = int(i / (std::int64_t(nx) * ny));
     double g[3];
-    voxelGradient(d, nx, ny, nz, x, y, z, G, slope, g);
+    voxelGradient(d, nx, ny, nz, x, y, z, G.m, slope, g);  // volume_prep.hpp, as the CPU
     short4 o = make_short4(short(llround(g[0] * q)), short(llround(g[1] * q)), short(llround(g[2] * q)), 0);
     reinterpret_cast<short4*>(out)[i] = o;
   }

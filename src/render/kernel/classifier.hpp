@@ -4,8 +4,9 @@
 // A Classifier is a plain object with
 //   PerRay forRay(const RayContext&) const;
 // and the per-ray object PerRay has
-//   Rgbaf classify(Value v, float tMm) const;    colour (not premultiplied) and the opacity of
-//                                                ONE step (already corrected for the step)
+//   Rgbaf classify(Value v, float tMm);          colour (not premultiplied) and the opacity of
+//                                                ONE step (already corrected for the step);
+//                                                called in ray order (it may keep state)
 //   bool regionVisible(int brick, float lo, float hi) const;
 //                                                can any value in [lo, hi] be non-zero for THIS
 //                                                ray? (empty-space skipping asks it per brick)
@@ -41,19 +42,38 @@ struct OpacityRangeView {
 
 // The plain TF classifier: one step-corrected table for every ray; brick visibility comes from
 // the per-brick flags the backend classified when the TF last changed.
+//
+// Pre-integrated (Engel et al. 2001, RenderSettings::preintegrated): a sample stands for the
+// ray segment from the previous sample to it, classified by the 2-D table over (front, back)
+// values (table.preint, step-corrected like the 1-D table), so a layer thinner than the step
+// that the ray crosses between two samples still adds its colour and opacity. After a skipped
+// brick (the previous sample was not taken, t jumped) the segment starts at the sample's own
+// value: the skipped values had zero opacity.
 struct TfClassifier {
-  TfTableView table;                  // step-corrected opacities
+  TfTableView table;                  // step-corrected opacities (and pre-integrated table)
   OpacityRangeView range;             // over `table`, for bricks without flags
   const std::uint8_t* brickVisible = nullptr;
+  bool preintegrated = false;         // use table.preint (must be set)
+  float stepMm = 0.f;                 // the frame's step (to see that a sample follows the last)
 
   struct PerRay {
     const TfClassifier* c;
-    LL_HD_INLINE Rgbaf classify(float v, float /*tMm*/) const { return c->table.lookup(v); }
+    float scale;  // table entries per value unit (once per ray, not a division per sample)
+    float prevV = 0.f, prevT = -3.0e38f;
+    LL_HD_INLINE Rgbaf classify(float v, float tMm) {
+      if (!c->preintegrated) return c->table.lookupScaled(c->table.entries, v, scale);
+      float front = tMm - prevT < 1.5f * c->stepMm ? prevV : v;
+      prevV = v;
+      prevT = tMm;
+      return c->table.lookupPreintScaled(c->table.preint, front, v, scale);
+    }
     LL_HD_INLINE bool regionVisible(int brick, float lo, float hi) const {
       return c->brickVisible ? c->brickVisible[brick] != 0 : c->range.any(lo, hi);
     }
   };
-  LL_HD_INLINE PerRay forRay(const RayContext&) const { return PerRay{this}; }
+  LL_HD_INLINE PerRay forRay(const RayContext&) const {
+    return PerRay{this, preintegrated ? table.preintScale() : table.scale()};
+  }
 };
 
 }  // namespace ll::render

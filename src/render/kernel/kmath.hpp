@@ -10,7 +10,12 @@ namespace ll::render {
 
 LL_HD_INLINE float kmin(float a, float b) { return a < b ? a : b; }
 LL_HD_INLINE float kmax(float a, float b) { return a > b ? a : b; }
-LL_HD_INLINE float kclamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
+// Written as max then min so that it compiles to maxss/minss, not to branches (the march clamps
+// every sample position); a NaN becomes lo.
+LL_HD_INLINE float kclamp(float v, float lo, float hi) {
+  v = v > lo ? v : lo;
+  return v < hi ? v : hi;
+}
 LL_HD_INLINE int kmini(int a, int b) { return a < b ? a : b; }
 LL_HD_INLINE int kmaxi(int a, int b) { return a > b ? a : b; }
 LL_HD_INLINE int kclampi(int v, int lo, int hi) { return v < lo ? lo : (v > hi ? hi : v); }

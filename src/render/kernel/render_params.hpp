@@ -56,6 +56,10 @@ struct RenderSettings {
   float earlyTermination = 0.99f;   // stop a ray once its accumulated opacity reaches this
   bool jitter = true;               // deterministic per-pixel start offset in [0, step)
   bool emptySpaceSkipping = true;
+  // Pre-integrated classification (Engel et al. 2001) for the plain TF: each step is classified
+  // from its front and back values, so a large step keeps thin layers. The lens and the
+  // label-aware sampling of layered MRI stay post-classified (1-D table per sample).
+  bool preintegrated = false;
   Rgbaf background{0.f, 0.f, 0.f, 1.f};  // composited behind the volume (alpha 0: transparent)
   // Progressive rendering: render at 1/downsample of the camera's resolution (the result is
   // upscaled to the full size) and with stepVoxels * stepScale.

@@ -5,6 +5,8 @@
 //   using Value = ...;                   what the classifier receives (float: the real value)
 //   Value sample(Vec3f pVoxel) const;    trilinear, rescaled (slope * stored + intercept)
 //   Vec3f gradient(Vec3f pVoxel) const;  value units per mm in the MODEL frame
+// and optionally (kFusedGradient = true) Value sampleWithGradient(Vec3f, Vec3f& g) const, which
+// the march then calls instead of both (PackedSampler: one fetch for the two).
 // (A label-aware sampler for layered MRI returns a struct with the value and the label.)
 #include <cstdint>
 
@@ -86,12 +88,52 @@ struct TrilinearSampler {
   }
 };
 
-// Precomputed gradients: one int16 x 4 (x, y, z, unused) per voxel, model frame, value units per
+// Precomputed gradients: one int16 x 4 (x, y, z, w) per voxel, model frame, value units per
 // mm = q * scale. Built once per volume by the backend (central differences at voxel centres).
+// w is the stored value minus valueOffset when hasValue (integer volumes of at most 16 bits:
+// exact), so one 8-byte record serves a sample and its gradient (PackedSampler); else unused.
 struct GradientGridView {
   const std::int16_t* data = nullptr;  // 4 per voxel
   float scale = 1.f;
+  bool hasValue = false;
+  float valueOffset = 0.f;  // stored value = w + valueOffset
 };
+
+// Trilinear interpolation of 4-component int16 records (the gradient grid) at cell c, all four
+// lanes at once: the x neighbours are adjacent records, so each (y, z) corner pair is one
+// 16-byte load (4 loads per sample instead of 24 scalar ones). The lerps go y, z, then x on
+// every path, so the vector and the scalar code agree up to FMA contraction.
+LL_HD_INLINE void trilinearRecords4(const std::int16_t* records, const Cell& c, float out[4]) {
+  const std::int16_t* q = records + c.base * 4;
+  const std::int64_t oy = std::int64_t(c.dy) * 4, oz = std::int64_t(c.dz) * 4;
+#if !defined(__CUDACC__) && (defined(__GNUC__) || defined(__clang__))
+  if (c.dx == 1) {
+    typedef short S8 __attribute__((vector_size(16)));
+    typedef float F8 __attribute__((vector_size(32)));
+    typedef float F4 __attribute__((vector_size(16)));
+    S8 s00, s10, s01, s11;  // (no helper returning F8: a vector return is an ABI question without AVX)
+    __builtin_memcpy(&s00, q, sizeof s00);
+    __builtin_memcpy(&s10, q + oy, sizeof s10);
+    __builtin_memcpy(&s01, q + oz, sizeof s01);
+    __builtin_memcpy(&s11, q + oz + oy, sizeof s11);
+    F8 r00 = __builtin_convertvector(s00, F8), r10 = __builtin_convertvector(s10, F8);
+    F8 r01 = __builtin_convertvector(s01, F8), r11 = __builtin_convertvector(s11, F8);
+    F8 a = r00 + (r10 - r00) * c.fy, b = r01 + (r11 - r01) * c.fy;
+    F8 m = a + (b - a) * c.fz;
+    F4 x0 = __builtin_shufflevector(m, m, 0, 1, 2, 3), x1 = __builtin_shufflevector(m, m, 4, 5, 6, 7);
+    F4 x = x0 + (x1 - x0) * c.fx;
+    for (int i = 0; i < 4; ++i) out[i] = x[i];
+    return;
+  }
+#endif
+  const std::int64_t ox = std::int64_t(c.dx) * 4;
+  for (int i = 0; i < 4; ++i) {
+    float a0 = klerp(float(q[i]), float(q[oy + i]), c.fy), b0 = klerp(float(q[oz + i]), float(q[oz + oy + i]), c.fy);
+    float a1 = klerp(float(q[ox + i]), float(q[ox + oy + i]), c.fy),
+          b1 = klerp(float(q[ox + oz + i]), float(q[ox + oz + oy + i]), c.fy);
+    out[i] = klerp(klerp(a0, b0, c.fz), klerp(a1, b1, c.fz), c.fx);
+  }
+}
 
 template <class T>
 struct PrecomputedGradientSampler {
@@ -103,20 +145,52 @@ struct PrecomputedGradientSampler {
 
   LL_HD_INLINE float sample(Vec3f p) const { return trilinearStored(data, shape.cell(p)) * slope + intercept; }
   LL_HD_INLINE Vec3f gradient(Vec3f p) const {
-    Cell c = shape.cell(p);
-    const std::int16_t* g = grad.data;
-    float out[3];
-    for (int a = 0; a < 3; ++a) {
-      const std::int16_t* q = g + a;
-      auto at = [&](std::int64_t o) { return float(q[(c.base + o) * 4]); };
-      float v000 = at(0), v100 = at(c.dx), v010 = at(c.dy), v110 = at(c.dy + c.dx);
-      float v001 = at(c.dz), v101 = at(c.dz + c.dx), v011 = at(c.dz + c.dy), v111 = at(c.dz + c.dy + c.dx);
-      float x0 = klerp(klerp(v000, v100, c.fx), klerp(v010, v110, c.fx), c.fy);
-      float x1 = klerp(klerp(v001, v101, c.fx), klerp(v011, v111, c.fx), c.fy);
-      out[a] = klerp(x0, x1, c.fz);
-    }
-    return Vec3f{out[0], out[1], out[2]} * grad.scale;
+    float g[4];
+    trilinearRecords4(grad.data, shape.cell(p), g);
+    return Vec3f{g[0], g[1], g[2]} * grad.scale;
   }
+};
+
+// Value and gradient from the packed records (GradientGridView with hasValue), interpolated
+// together in one trilinearRecords4: a shaded sample then costs about what an unshaded one
+// does. Measured on the CT with Phong: ~8 % faster than the value from the plain volume and
+// the gradient from the grid for the shaded samples only (PrecomputedGradientSampler), although
+// every sample reads 8 bytes per voxel instead of 2.
+template <class T>
+struct PackedSampler {
+  using Value = float;
+  static constexpr bool kFusedGradient = true;  // march.hpp: use sampleWithGradient
+  const T* data = nullptr;  // the plain volume (LabeledSampler reads its corners from it)
+  GridShape shape;
+  float slope = 1.f, intercept = 0.f;
+  GradientGridView grad;
+
+  // Returns the real value; g = the model-frame gradient (value units per mm).
+  LL_HD_INLINE float sampleWithGradient(Vec3f p, Vec3f& g) const {
+    float r[4];
+    trilinearRecords4(grad.data, shape.cell(p), r);
+    g = Vec3f{r[0], r[1], r[2]} * grad.scale;
+    return (r[3] + grad.valueOffset) * slope + intercept;
+  }
+  LL_HD_INLINE float sample(Vec3f p) const {
+    Vec3f g;
+    return sampleWithGradient(p, g);
+  }
+  LL_HD_INLINE Vec3f gradient(Vec3f p) const {
+    Vec3f g;
+    sampleWithGradient(p, g);
+    return g;
+  }
+};
+
+// Does the sampler give the gradient with the value (one fetch)?
+template <class S, class = void>
+struct FusesGradient {
+  static constexpr bool value = false;
+};
+template <class S>
+struct FusesGradient<S, decltype(void(S::kFusedGradient))> {
+  static constexpr bool value = S::kFusedGradient;
 };
 
 }  // namespace ll::render
