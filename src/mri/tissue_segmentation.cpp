@@ -88,6 +88,7 @@ FloatGrid smoothWeighted(const FloatGrid& f, const FloatGrid& w, double fwhmMm) 
 SegmentationResult segmentTissues(const FloatGrid& img, const MaskGrid& mask, const SegmentationOptions& o,
                                   const Sinks& sinks) {
   const int K = o.classes;
+  const bool logDom = o.logIntensities, noPi = !o.classPriors;
   if (K < 2 || K > kMaxClasses) throw InputError("", "-n", "number of classes must be 2..8, got " + std::to_string(K));
   LL_CHECK(img.dims == mask.dims);
   // Compact list of the voxels to classify.
@@ -103,6 +104,13 @@ SegmentationResult segmentTissues(const FloatGrid& img, const MaskGrid& mask, co
   std::vector<float> y(static_cast<std::size_t>(N)), yc(static_cast<std::size_t>(N));
   for (std::int64_t c = 0; c < N; ++c) y[std::size_t(c)] = yc[std::size_t(c)] = img[vox[std::size_t(c)]];
   sinks.report("segmentation", 0.0);
+  // Feature the class Gaussians live on: log(y + 1) like FAST, or y.
+  std::vector<float> lx(static_cast<std::size_t>(N));
+  auto refreshFeature = [&] {
+    for (std::int64_t c = 0; c < N; ++c)
+      lx[std::size_t(c)] = logDom ? float(std::log(std::max(0.f, yc[std::size_t(c)]) + 1.0)) : yc[std::size_t(c)];
+  };
+  refreshFeature();
 
   // --- k-means initialisation on the intensities (centres at evenly spaced quantiles).
   std::vector<double> mu(static_cast<std::size_t>(K)), sd(static_cast<std::size_t>(K)), pi(std::size_t(K), 1.0 / K);
@@ -130,10 +138,17 @@ SegmentationResult segmentTissues(const FloatGrid& img, const MaskGrid& mask, co
       }
     }
   }
+  const double linRange = std::max(1e-6, mu.back() - mu.front());
+  for (auto& s : sd) s = std::max(s, 1e-3 * linRange);
+  if (logDom)  // k-means ran on the intensities; carry the classes to log(y + 1) (delta method)
+    for (int k = 0; k < K; ++k) {
+      sd[std::size_t(k)] /= std::max(mu[std::size_t(k)], 0.0) + 1.0;
+      mu[std::size_t(k)] = std::log(std::max(mu[std::size_t(k)], 0.0) + 1.0);
+    }
   const double range = std::max(1e-6, mu.back() - mu.front());
   for (auto& s : sd) s = std::max(s, 1e-3 * range);
 
-  // --- 26-neighbourhood with weights (min spacing) / distance.
+  // --- 26-neighbourhood with weights 1 / distance in mm (FAST's), or (min spacing) / distance.
   struct Nb { int di, dj, dk; std::int64_t off; float w; };
   std::vector<Nb> nbs;
   const double smin = std::min({img.spacing.x, img.spacing.y, img.spacing.z});
@@ -142,7 +157,7 @@ SegmentationResult segmentTissues(const FloatGrid& img, const MaskGrid& mask, co
       for (int di = -1; di <= 1; ++di) {
         if (!di && !dj && !dk) continue;
         double d = length(Vec3(di * img.spacing.x, dj * img.spacing.y, dk * img.spacing.z));
-        nbs.push_back({di, dj, dk, (std::int64_t(dk) * img.ny() + dj) * img.nx() + di, float(smin / d)});
+        nbs.push_back({di, dj, dk, (std::int64_t(dk) * img.ny() + dj) * img.nx() + di, float(o.weightsPerMm ? 1.0 / d : smin / d)});
       }
 
   std::vector<float> q(static_cast<std::size_t>(N * K)), qn(static_cast<std::size_t>(N * K));
@@ -162,10 +177,10 @@ SegmentationResult segmentTissues(const FloatGrid& img, const MaskGrid& mask, co
           }
         }
         double mx = -1e300;
-        const double x = yc[std::size_t(c)];
+        const double x = lx[std::size_t(c)];
         for (int t = 0; t < K; ++t) {
           const double z = (x - mu[std::size_t(t)]) / sd[std::size_t(t)];
-          lp[std::size_t(t)] = std::log(pi[std::size_t(t)] + 1e-12) - std::log(sd[std::size_t(t)]) - 0.5 * z * z -
+          lp[std::size_t(t)] = (noPi ? 0.0 : std::log(pi[std::size_t(t)] + 1e-12)) - std::log(sd[std::size_t(t)]) - 0.5 * z * z -
                                o.beta * u[std::size_t(t)];
           mx = std::max(mx, lp[std::size_t(t)]);
         }
@@ -176,11 +191,11 @@ SegmentationResult segmentTissues(const FloatGrid& img, const MaskGrid& mask, co
     });
     q.swap(qn);
   };
-  auto mstep = [&] {
+  auto mstep = [&](bool linear = false) {
     std::vector<double> s(std::size_t(K), 0), s2(std::size_t(K), 0), w(std::size_t(K), 0);
     for (std::int64_t c = 0; c < N; ++c)
       for (int t = 0; t < K; ++t) {
-        const double p = q[std::size_t(c) * K + std::size_t(t)], x = yc[std::size_t(c)];
+        const double p = q[std::size_t(c) * K + std::size_t(t)], x = linear ? yc[std::size_t(c)] : lx[std::size_t(c)];
         s[std::size_t(t)] += p * x;
         s2[std::size_t(t)] += p * x * x;
         w[std::size_t(t)] += p;
@@ -188,8 +203,9 @@ SegmentationResult segmentTissues(const FloatGrid& img, const MaskGrid& mask, co
     for (int t = 0; t < K; ++t) {
       if (w[std::size_t(t)] < 1) continue;
       mu[std::size_t(t)] = s[std::size_t(t)] / w[std::size_t(t)];
+      const double rg = linear ? linRange : range;
       sd[std::size_t(t)] = std::sqrt(std::max(s2[std::size_t(t)] / w[std::size_t(t)] - mu[std::size_t(t)] * mu[std::size_t(t)],
-                                              1e-6 * range * range));
+                                              1e-6 * rg * rg));
       pi[std::size_t(t)] = w[std::size_t(t)] / double(N);
     }
     if (o.tiedVariance) {
@@ -211,8 +227,13 @@ SegmentationResult segmentTissues(const FloatGrid& img, const MaskGrid& mask, co
         double m = 0, w = 0;
         for (int t = 0; t < K; ++t) {
           const double p = q[std::size_t(c) * K + std::size_t(t)];
-          m += p * mu[std::size_t(t)];
-          w += p * mu[std::size_t(t)] * mu[std::size_t(t)] / (sd[std::size_t(t)] * sd[std::size_t(t)]);
+          if (logDom) {  // the class sd is already relative (log scale): weight 1 / sigma_log^2
+            m += p * std::expm1(mu[std::size_t(t)]);
+            w += p / (sd[std::size_t(t)] * sd[std::size_t(t)]);
+          } else {
+            m += p * mu[std::size_t(t)];
+            w += p * mu[std::size_t(t)] * mu[std::size_t(t)] / (sd[std::size_t(t)] * sd[std::size_t(t)]);
+          }
         }
         const double x = y[std::size_t(c)];
         if (x > 0 && m > 0) {
@@ -227,15 +248,16 @@ SegmentationResult segmentTissues(const FloatGrid& img, const MaskGrid& mask, co
       const float off = sw > 0 ? float(s / sw) : 0.f;
       for (std::int64_t n = 0; n < img.size(); ++n) r.bias[n] = std::exp(lb[n] - off);
       for (std::int64_t c = 0; c < N; ++c) yc[std::size_t(c)] = float(y[std::size_t(c)] / r.bias[vox[std::size_t(c)]]);
+      refreshFeature();
       mstep();
     }
     posterior(true);
     r.iterationsRun = it + 1;
     sinks.report("segmentation", double(it + 1) / double(o.iterations + 1));
   }
-  mstep();
+  mstep(true);  // the mixel model works on the intensities themselves (as FAST's PVE step)
 
-  // --- Labels (hard MRF posterior) and partial-volume fractions (mixel model).
+  // --- Labels (hard MRF posterior, or the PVE argmax) and partial-volume fractions (mixel model).
   r.labels = MaskGrid::like(img);
   r.pve.assign(std::size_t(K), FloatGrid::like(img));
   constexpr int kSteps = 10;

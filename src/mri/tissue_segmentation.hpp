@@ -3,8 +3,9 @@
 // hidden Markov random field model and the expectation-maximization algorithm", IEEE TMI 20(1)
 // 2001 (FSL FAST) -- implemented from the paper:
 //   * k-means initialisation of n Gaussian classes on the brain's intensities;
-//   * EM with a Potts MRF prior solved by mean field: q_i(k) ∝ π_k N(y_i; μ_k, σ_k)
-//     exp(-β Σ_j w_ij (1 - q_j(k))), j over the 26 neighbours, w_ij = (min spacing) / d_ij;
+//   * EM with a Potts MRF prior solved by mean field: q_i(k) ∝ π_k N(log(y_i + 1); μ_k, σ_k)
+//     exp(-β Σ_j w_ij (1 - q_j(k))), j over the 26 neighbours, w_ij = 1 / d_ij (mm), the
+//     Gaussians on log intensities as FAST's (options switch each choice back);
 //   * optionally, a multiplicative bias field estimated inside the loop (Wells et al. 1996, as
 //     FAST does): the weighted residual log y - log Σ_k q_k μ_k is smoothed with a Gaussian
 //     of the given FWHM and divided out;
@@ -25,6 +26,15 @@ struct SegmentationOptions {
   bool biasCorrection = true;  // in-loop bias field (FAST's default: on)
   double biasFwhmMm = 20.0;    // FAST -l
   bool tiedVariance = false;   // one pooled variance for all classes
+  // FAST's choices (FAST4 source and Zhang et al. 2001): the class Gaussians of the EM / MRF
+  // live on log(y + 1), which widens the dark CSF class against GM (MNI152 vs FAST seg: CSF
+  // 0.849 -> 0.886, GM 0.893 -> 0.902); the partial volumes still use the intensities.
+  bool logIntensities = true;
+  // Neighbour weight 1 / distance in mm, as FAST's (halves the MRF on a 2 mm grid); false: (min spacing) / distance.
+  bool weightsPerMm = true;
+  // Mixing proportions pi_k in the posterior. FAST's HMRF posterior has none (only the MRF prior):
+  // false reproduces FAST's seg far closer (MNI152 CSF/GM 0.98/0.95) but costs ICBM 2009a GM 0.08.
+  bool classPriors = true;
   bool labelsFromPve = true;   // hard labels = argmax of the PVE fractions (FAST pveseg); measured better on MNI152 than the MRF posterior
   int threads = 0;
 };

@@ -54,12 +54,12 @@ TEST(Real2mm, Mni152FastInputSegmentationMeetsTargets) {
   o.mask = toMask(io::readVolume(maskPath), 0.5);
   PipelineResult r = runPipeline(toFloatGrid(brain), brain.worldFromVoxel(), o);
   const MaskGrid ref = labels(io::readVolume(segPath));
-  EXPECT_GE(diceLabel(r.segmentation.labels, ref, 1), 0.80);  // target 0.80; measured 0.849
-  // Target 0.90 against FAST's seg; measured 0.893 (N4 + PVE labels): NOT met, guarded at 0.88.
-  EXPECT_GE(diceLabel(r.segmentation.labels, ref, 2), 0.88);
-  EXPECT_GE(diceLabel(r.segmentation.labels, ref, 3), 0.90);  // target 0.90; measured 0.956
-  // Like for like: our labels are a PVE argmax, as FAST's pveseg is (measured CSF 0.944,
-  // GM 0.921, WM 0.938; FAST's own seg and pveseg agree only to GM 0.897).
+  // Targets against FAST's seg; measured with log-domain classes and 1/mm MRF weights (FAST's).
+  EXPECT_GE(diceLabel(r.segmentation.labels, ref, 1), 0.80);  // target 0.80; measured 0.906
+  EXPECT_GE(diceLabel(r.segmentation.labels, ref, 2), 0.90);  // target 0.90; measured 0.910
+  EXPECT_GE(diceLabel(r.segmentation.labels, ref, 3), 0.90);  // target 0.90; measured 0.953
+  // Like for like: our labels are a PVE argmax, as FAST's pveseg is (measured CSF 0.978,
+  // GM 0.940, WM 0.948; FAST's own seg and pveseg agree only to GM 0.897).
   const auto pvesegPath = test::dataPath(dir + "MNI152_T1_2mm_Brain_FAST_pveseg.nii.gz");
   LL_REQUIRE_DATA(pvesegPath);
   const MaskGrid pref = labels(io::readVolume(pvesegPath));

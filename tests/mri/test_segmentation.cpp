@@ -26,21 +26,27 @@ TEST(Segmentation, PhantomRecoversLabelsAndMeans) {
   test::PhantomSpec s;
   s.noise = 8.0;  // SNR ~ 5 between GM and WM
   test::Phantom ph = test::makePhantom(s);
-  SegmentationOptions o;
-  o.biasCorrection = false;
-  SegmentationResult r = segmentTissues(ph.image, ph.brain, o);
-  MaskGrid truth = brainLabels(ph);
-  EXPECT_GT(diceLabel(r.labels, truth, 1), 0.90);
-  EXPECT_GT(diceLabel(r.labels, truth, 2), 0.95);
-  EXPECT_GT(diceLabel(r.labels, truth, 3), 0.97);
-  ASSERT_EQ(r.mean.size(), 3u);
-  EXPECT_NEAR(r.mean[0], s.csf, 4.0);
-  EXPECT_NEAR(r.mean[1], s.gm, 3.0);
-  EXPECT_NEAR(r.mean[2], s.wm, 3.0);
-  // Partial-volume fractions sum to 1 in the mask and are 0 outside.
-  for (std::int64_t n = 0; n < ph.brain.size(); n += 97) {
-    double sum = r.pve[0][n] + r.pve[1][n] + r.pve[2][n];
-    EXPECT_NEAR(sum, ph.brain[n] ? 1.0 : 0.0, 1e-4);
+  const MaskGrid truth = brainLabels(ph);
+  // Default (FAST's log-domain classes, 1/mm weights) and the linear-intensity variant.
+  for (bool fastChoices : {true, false}) {
+    SCOPED_TRACE(fastChoices ? "log-domain classes" : "linear classes");
+    SegmentationOptions o;
+    o.biasCorrection = false;
+    o.logIntensities = o.weightsPerMm = fastChoices;
+    SegmentationResult r = segmentTissues(ph.image, ph.brain, o);
+    EXPECT_GT(diceLabel(r.labels, truth, 1), 0.90);
+    EXPECT_GT(diceLabel(r.labels, truth, 2), 0.95);
+    EXPECT_GT(diceLabel(r.labels, truth, 3), 0.97);
+    // Means are reported on the intensities themselves either way.
+    ASSERT_EQ(r.mean.size(), 3u);
+    EXPECT_NEAR(r.mean[0], s.csf, 4.0);
+    EXPECT_NEAR(r.mean[1], s.gm, 3.0);
+    EXPECT_NEAR(r.mean[2], s.wm, 3.0);
+    // Partial-volume fractions sum to 1 in the mask and are 0 outside.
+    for (std::int64_t n = 0; n < ph.brain.size(); n += 97) {
+      double sum = r.pve[0][n] + r.pve[1][n] + r.pve[2][n];
+      EXPECT_NEAR(sum, ph.brain[n] ? 1.0 : 0.0, 1e-4);
+    }
   }
 }
 

@@ -3,3 +3,6 @@ ll_add_test(test_render SOURCES test_render_kernel.cpp test_render_cpu.cpp test_
 target_compile_definitions(test_render PRIVATE
   LAYERLENS_RENDER_GOLDEN="${CMAKE_CURRENT_SOURCE_DIR}/golden"
   LAYERLENS_VTK_TF="${PROJECT_SOURCE_DIR}/../shared/baselines/vtk/tf")
+# `layerlens render` / `bench` end to end (runs the binary).
+ll_add_test(test_render_cli SOURCES test_render_cli.cpp LIBS ll::io)
+add_dependencies(test_render_cli layerlens)

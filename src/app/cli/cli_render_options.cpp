@@ -15,7 +15,7 @@ namespace ll::cli {
 void addRenderOptions(CLI::App& sub, RenderCliOptions& o) {
   sub.add_option("volume", o.volume, "Volume file or DICOM folder")->required();
   sub.add_option("--tf", o.tf, "Transfer function: preset name (ct-head, mri-t1, ...) or file (JSON or the VTK harness .txt); default: automatic from the histogram");
-  sub.add_option("--size", o.size, "Image size WxH")->capture_default_str();
+  sub.add_option("--size", o.size, "Image size WxH, or N for NxN")->capture_default_str();
   sub.add_option("--view", o.view, "anterior|posterior|left|right|superior|inferior")->capture_default_str();
   sub.add_option("--azimuth", o.azimuth, "Degrees about the view-up axis (right-hand rule)")->capture_default_str();
   sub.add_option("--elevation", o.elevation, "Degrees up about the camera's right axis")->capture_default_str();
@@ -89,10 +89,14 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads) {
   // Parse everything cheap before reading the volume, so bad options fail fast.
   int w = 0, h = 0;
   {
+    // "WxH", or one number for a square image ("512").
     char x = 0;
     std::stringstream ss(o.size);
-    if (!(ss >> w >> x >> h) || (x != 'x' && x != 'X') || w <= 0 || h <= 0 || w > 16384 || h > 16384 || !ss.eof())
-      throw InputError("", "--size", "expected WxH with 1..16384 pixels each, got '" + o.size + "'");
+    bool ok = bool(ss >> w);
+    if (ok && ss.eof()) h = w;
+    else ok = ok && (ss >> x >> h) && (x == 'x' || x == 'X') && ss.eof();
+    if (!ok || w <= 0 || h <= 0 || w > 16384 || h > 16384)
+      throw InputError("", "--size", "expected WxH (or N for NxN) with 1..16384 pixels each, got '" + o.size + "'");
   }
   r.view.view = parseView(o.view);
   r.view.azimuthDeg = o.azimuth;
