@@ -30,7 +30,12 @@ void checkGolden(const GoldenCase& g) {
   LL_REQUIRE_DATA(path);
   auto vol = std::make_shared<const Volume>(io::readVolume(path));
   CpuRenderer r(vol, {.threads = 2});
-  r.setTransferFunction(loadTransferFunction(std::string(LAYERLENS_VTK_TF) + "/" + g.tf));
+  // The VTK harness's trapezoid files sit beside the data (../shared/baselines next to
+  // ../shared/data); follow LAYERLENS_DATA when it points elsewhere.
+  std::filesystem::path tf = std::filesystem::path(LAYERLENS_VTK_TF) / g.tf;
+  if (!std::filesystem::exists(tf)) tf = test::dataRoot() / ".." / "baselines" / "vtk" / "tf" / g.tf;
+  LL_REQUIRE_DATA(tf);
+  r.setTransferFunction(loadTransferFunction(tf.string()));
   ViewSpec v{.view = g.view, .azimuthDeg = g.azimuth, .elevationDeg = g.elevation, .width = 128, .height = 128};
   Image img;
   r.render(makeViewCamera(v, r.geometry()), RenderSettings{}, img);
