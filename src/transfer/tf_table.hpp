@@ -50,13 +50,11 @@ struct TfTableView {
     t = t > 0.f ? t : 0.f;
     return t < last ? t : last;
   }
-  LL_HD_INLINE float indexOf(float v) const { return clampIndex((v - lo) * scale(), float(size - 1)); }
   // Linear interpolation between entries.
   LL_HD_INLINE Rgbaf lookup(float v) const { return lookupScaled(entries, v, scale()); }
   LL_HD_INLINE Rgbaf lookupBand(int band, float v) const {
     return lookupScaled(bandEntries + std::ptrdiff_t(band) * size, v, scale());
   }
-  LL_HD_INLINE Rgbaf lookupIn(const Rgbaf* e, float v) const { return lookupScaled(e, v, scale()); }
   LL_HD_INLINE Rgbaf lookupScaled(const Rgbaf* e, float v, float scale) const {
     if (size < 2) return e[0];
     float t = clampIndex((v - lo) * scale, float(size - 1));
@@ -70,7 +68,6 @@ struct TfTableView {
 
   // --- pre-integrated lookups (only when preint != null) ---
   LL_HD_INLINE bool hasPreintegrated() const { return preint != nullptr && preintSize >= 2; }
-  LL_HD_INLINE float preintIndexOf(float v) const { return clampIndex((v - lo) * preintScale(), float(preintSize - 1)); }
   // Segment from value `front` to value `back`, of length opacityUnit. Bilinear in the table.
   LL_HD_INLINE Rgbaf lookupPreint(float front, float back) const { return lookupPreintIn(preint, front, back); }
   LL_HD_INLINE Rgbaf lookupPreintBand(int band, float front, float back) const {
