@@ -92,23 +92,34 @@ void CpuRenderer::setSimdLevel(SimdLevel s) {
   simd_ = (s == SimdLevel::Auto || int(s) > int(best)) ? best : s;
 }
 
-void CpuRenderer::buildBricks() {
-  const int B = options_.brickSize;
-  const int nx = geometry_.nx, ny = geometry_.ny, nz = geometry_.nz;
-  bx_ = (std::max(nx - 1, 1) + B - 1) / B;
-  by_ = (std::max(ny - 1, 1) + B - 1) / B;
-  bz_ = (std::max(nz - 1, 1) + B - 1) / B;
-  brickRanges_.assign(std::size_t(bx_) * by_ * bz_, BrickRange{0.f, 0.f});
-  const double slope = volume_->slope(), icpt = volume_->intercept();
-  dispatchVoxelType(volume_->type(), [&](auto tag) {
+namespace {
+// Min-max ranges of the B-voxel bricks of a volume (brickValueRange per brick); n* are the brick counts.
+void buildRanges(tbb::task_arena& arena, const Volume& v, const VolumeGeometry& g, int B, int& bx, int& by, int& bz,
+                 std::vector<BrickRange>& out) {
+  const int nx = g.nx, ny = g.ny, nz = g.nz;
+  bx = (std::max(nx - 1, 1) + B - 1) / B;
+  by = (std::max(ny - 1, 1) + B - 1) / B;
+  bz = (std::max(nz - 1, 1) + B - 1) / B;
+  out.assign(std::size_t(bx) * by * bz, BrickRange{0.f, 0.f});
+  const double slope = v.slope(), icpt = v.intercept();
+  dispatchVoxelType(v.type(), [&](auto tag) {
     using T = decltype(tag);
-    const T* data = static_cast<const T*>(volume_->data());
-    forRange(arena_->arena, bz_, [&](int kz) {
-      for (int ky = 0; ky < by_; ++ky)
-        for (int kx = 0; kx < bx_; ++kx)
-          brickRanges_[(std::size_t(kz) * by_ + ky) * bx_ + kx] = brickValueRange(data, nx, ny, nz, B, kx, ky, kz, slope, icpt);
+    const T* data = static_cast<const T*>(v.data());
+    forRange(arena, bz, [&](int kz) {
+      for (int ky = 0; ky < by; ++ky)
+        for (int kx = 0; kx < bx; ++kx)
+          out[(std::size_t(kz) * by + ky) * bx + kx] = brickValueRange(data, nx, ny, nz, B, kx, ky, kz, slope, icpt);
     });
   });
+}
+}  // namespace
+
+void CpuRenderer::buildBricks() {
+  buildRanges(arena_->arena, *volume_, geometry_, options_.brickSize, bx_, by_, bz_, brickRanges_);
+  auto pow2 = [](int v) { return v > 0 && (v & (v - 1)) == 0; };
+  const int F = options_.fineBrickSize, B = options_.brickSize;
+  if (F > 0 && F < B && pow2(F) && pow2(B) && (options_.coarseBricks <= 1 || pow2(options_.coarseBricks)))
+    buildRanges(arena_->arena, *volume_, geometry_, options_.fineBrickSize, fbx_, fby_, fbz_, fineRanges_);
 }
 
 void CpuRenderer::setTransferFunction(const TransferFunction& tf) {
@@ -128,6 +139,42 @@ void CpuRenderer::classifyBricks() {
   brickVisible_.resize(brickRanges_.size());
   for (std::size_t i = 0; i < brickRanges_.size(); ++i)
     brickVisible_[i] = range.any(brickRanges_[i].lo, brickRanges_[i].hi) ? 1 : 0;
+  const int C = options_.coarseBricks;
+  coarseFlags_.clear();
+  if (C > 1 && !brickVisible_.empty()) {
+    cbx_ = (bx_ + C - 1) / C;
+    cby_ = (by_ + C - 1) / C;
+    cbz_ = (bz_ + C - 1) / C;
+    coarseFlags_.assign(std::size_t(cbx_) * cby_ * cbz_, 0);
+    for (int cz = 0; cz < cbz_; ++cz)
+      for (int cy = 0; cy < cby_; ++cy)
+        for (int cx = 0; cx < cbx_; ++cx) {
+          bool any = false, all = true;
+          for (int z = cz * C; z < std::min((cz + 1) * C, bz_); ++z)
+            for (int y = cy * C; y < std::min((cy + 1) * C, by_); ++y)
+              for (int x = cx * C; x < std::min((cx + 1) * C, bx_); ++x) {
+                const bool v = brickVisible_[(std::size_t(z) * by_ + y) * bx_ + x] != 0;
+                any = any || v;
+                all = all && v;
+              }
+          coarseFlags_[(std::size_t(cz) * cby_ + cy) * cbx_ + cx] = std::uint8_t((any ? 1 : 0) | (all ? 2 : 0));
+        }
+  }
+  // The fine blocks' flags with their brick's and coarse block's (skip_grid.hpp).
+  fineFlags_.assign(fineRanges_.empty() ? 0 : fineRanges_.size() + 3, 0);
+  if (!fineRanges_.empty()) {
+    const int per = options_.brickSize / options_.fineBrickSize;  // fine blocks per brick edge
+    for (int z = 0; z < fbz_; ++z)
+      for (int y = 0; y < fby_; ++y)
+        for (int x = 0; x < fbx_; ++x) {
+          const std::size_t i = (std::size_t(z) * fby_ + y) * fbx_ + x;
+          const int bx = x / per, by = y / per, bz = z / per;
+          const bool brick = brickVisible_[(std::size_t(bz) * by_ + by) * bx_ + bx] != 0;
+          const bool coarse = coarseFlags_.empty() || (coarseFlags_[(std::size_t(bz / C) * cby_ + by / C) * cbx_ + bx / C] & 1) != 0;
+          const bool own = range.any(fineRanges_[i].lo, fineRanges_[i].hi);
+          fineFlags_[i] = std::uint8_t((own ? 1 : 0) | (brick ? 2 : 0) | (coarse ? 4 : 0));
+        }
+  }
 }
 
 double CpuRenderer::visibleBrickShare() const {
@@ -233,6 +280,22 @@ FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel,
                                    gradientValueOffset_};
   job.grid = SkipGridView{brickRanges_.data(), brickVisible_.data(), bx_, by_, bz_, options_.brickSize,
                           1.f / float(options_.brickSize)};
+  if (!coarseFlags_.empty()) {
+    job.grid.coarseFlags = coarseFlags_.data();
+    job.grid.cbx = cbx_;
+    job.grid.cby = cby_;
+    job.grid.cbz = cbz_;
+    job.grid.coarseSize = options_.brickSize * options_.coarseBricks;
+    job.grid.invCoarseSize = 1.f / float(job.grid.coarseSize);
+  }
+  if (!fineFlags_.empty()) {
+    job.grid.fineFlags = fineFlags_.data();
+    job.grid.fbx = fbx_;
+    job.grid.fby = fby_;
+    job.grid.fbz = fbz_;
+    job.grid.fineSize = options_.fineBrickSize;
+    job.grid.invFineSize = 1.f / float(options_.fineBrickSize);
+  }
   job.classifier = TfClassifier{st.view(), st.range(), brickVisible_.data(), preint, job.frame.stepMm};
   if (!lensSet_.empty()) {
     lensTables_.prepare(lensSet_, baked_, job.frame.opacityExponent, st, brickVisible_, brickRanges_);
@@ -250,6 +313,7 @@ FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel,
     lowRes_.resize(std::size_t(rw) * std::size_t(rh));
     job.out = lowRes_.data();
   }
+  job.packets = options_.packets;
   job.tileW = job.tileH = options_.tileSize;
   job.tilesX = (rw + job.tileW - 1) / job.tileW;
   job.tilesY = (rh + job.tileH - 1) / job.tileH;

@@ -51,7 +51,11 @@ struct CpuRendererOptions {
   SimdLevel simd = SimdLevel::Auto; // forced level (clamped to what the CPU supports)
   GradientMode gradients = GradientMode::Precomputed;
   int brickSize = 8;                // voxels per skipping brick edge
+  int coarseBricks = 4;             // bricks per edge of the octree's upper level (0: off)
+  int fineBrickSize = 2;            // ray packets: finer skipping blocks inside bricks (0: off;
+                                    // powers of two only, else off)
   int tileSize = 16;                // pixels per tile edge
+  bool packets = true;              // AVX2 / AVX-512: plain 16-bit frames in ray packets
 };
 
 class CpuRenderer {
@@ -119,6 +123,11 @@ class CpuRenderer {
   std::vector<BrickRange> brickRanges_;
   std::vector<std::uint8_t> brickVisible_;
   int bx_ = 0, by_ = 0, bz_ = 0;
+  std::vector<std::uint8_t> coarseFlags_;  // coarse level (skip_grid.hpp), from brickVisible_
+  int cbx_ = 0, cby_ = 0, cbz_ = 0;
+  std::vector<BrickRange> fineRanges_;     // options_.fineBrickSize blocks (empty when off)
+  std::vector<std::uint8_t> fineFlags_;    // three levels per fine block, + 3 bytes of padding
+  int fbx_ = 0, fby_ = 0, fbz_ = 0;
   std::vector<std::int16_t> gradients_;
   float gradientScale_ = 1.f;
   bool gradientHasValue_ = false;  // records carry the value too (PackedSampler)

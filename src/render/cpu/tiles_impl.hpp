@@ -3,6 +3,9 @@
 // with its own -m flags). Everything below the entry point is inlined into it (flatten), so no
 // out-of-line copy of a kernel function built for AVX-512 can be picked by the linker for code
 // that runs on a machine without it.
+#include <type_traits>
+
+#include "render/cpu/packet_march.hpp"
 #include "render/cpu/tile_job.hpp"
 #include "render/kernel/march.hpp"
 #include "render/kernel/volume_prep.hpp"
@@ -53,6 +56,15 @@ inline void tilesSampled(const TileJob& job, const Base& base, int tile0, int ti
 
 template <class T>
 inline void tilesTyped(const TileJob& job, int tile0, int tile1, TileStats& st) {
+#if defined(__AVX2__)
+  if constexpr (sizeof(T) == 2 && std::is_integral_v<T>) {  // ray packets (packet_march.hpp)
+    if (packetsApply<T>(job)) {
+      if (job.frame.shading) tilesPacket<T, true>(job, tile0, tile1, st);
+      else tilesPacket<T, false>(job, tile0, tile1, st);
+      return;
+    }
+  }
+#endif
   GridShape shape{job.volume.nx, job.volume.ny, job.volume.nz};
   const T* data = static_cast<const T*>(job.volume.data);
   if (job.gradientMode == GradientMode::Precomputed && job.gradients.data && job.gradients.hasValue && job.frame.shading) {

@@ -57,6 +57,7 @@ struct TfClassifier {
   float stepMm = 0.f;                 // the frame's step (to see that a sample follows the last)
 
   struct PerRay {
+    static constexpr bool kBrickFlags = true;  // regionVisible = the brick flags (march.hpp)
     const TfClassifier* c;
     float scale;  // table entries per value unit (once per ray, not a division per sample)
     float prevV = 0.f, prevT = -3.0e38f;

@@ -36,44 +36,98 @@ constexpr int kMarchBatch = 1;
 constexpr int kMarchBatch = 8;
 #endif
 
+// One ray's sample grid in voxel space: sample k sits at o + d * (tStart + k * step), k = 0..kEnd.
+struct MarchSpan {
+  Vec3f o, d, invD;
+  float tStart = 0.f, step = 1.f;
+  int kEnd = -1;
+};
+
+// The ray's samples (jittered start, last sample t_k <= tExit). False when it has none.
+LL_HD_INLINE bool beginMarch(const FrameParams& f, const RayContext& ray, MarchSpan& s) {
+  s.step = f.stepMm;
+  s.tStart = ray.tEnter + (f.jitter ? pixelJitter(std::uint32_t(ray.px), std::uint32_t(ray.py)) * s.step : 0.f);
+  if (s.tStart > ray.tExit) return false;
+  s.kEnd = int((ray.tExit - s.tStart) / s.step);
+  s.o = ray.originVoxel;
+  s.d = ray.dirVoxel;
+  s.invD = Vec3f{s.d.x != 0.f ? 1.f / s.d.x : 0.f, s.d.y != 0.f ? 1.f / s.d.y : 0.f, s.d.z != 0.f ? 1.f / s.d.z : 0.f};
+  return true;
+}
+
+// Empty-space skipping, the one copy (the scalar march below and the CPU's ray packets use it):
+// from sample k, jumps over bricks that perRay calls empty (counting them in `skipped`), and
+// sets kSeg to the last sample of the brick where the ray goes on (kEnd without skipping).
+// False when the ray has no samples left (k > kEnd).
+// Does a classifier's per-ray object see visibility exactly through the grid's brick flags
+// (PerRay::kBrickFlags = true)? Then the coarse level made from those flags applies.
+template <class P, class = void>
+struct UsesBrickFlags {
+  static constexpr bool value = false;
+};
+template <class P>
+struct UsesBrickFlags<P, decltype(void(P::kBrickFlags))> {
+  static constexpr bool value = P::kBrickFlags;
+};
+
+template <class PerRay>
+LL_HD_INLINE bool nextSegment(const SkipGridView& grid, bool skip, const PerRay& perRay, const MarchSpan& s, int& k,
+                              int& kSeg, std::uint32_t& skipped) {
+  if (!skip) {
+    kSeg = s.kEnd;
+    return k <= s.kEnd;
+  }
+  const float B = float(grid.brickSize);
+  const bool coarse = UsesBrickFlags<PerRay>::value && grid.coarseFlags != nullptr;
+  const float C = float(grid.coarseSize);
+  while (k <= s.kEnd) {
+    float t = s.tStart + float(k) * s.step;
+    Vec3f p = s.o + s.d * t;
+    int ix, iy, iz;
+    if (coarse) {
+      const std::uint8_t fl = grid.coarseFlags[grid.coarseOf(p, ix, iy, iz)];
+      if (fl != 1) {  // empty: jump over the block; all visible: one segment through it
+        Vec3f lo{float(ix) * C, float(iy) * C, float(iz) * C};
+        float tb = exitDistance(s.o, s.invD, lo, lo + Vec3f{C, C, C});
+        int kb = int(ceilf((tb - s.tStart) / s.step)) - 1;
+        if (kb < k) kb = k;
+        kSeg = kmini(kb, s.kEnd);
+        if (fl & 2) return true;
+        skipped += std::uint32_t(kSeg - k + 1);
+        k = kSeg + 1;
+        continue;
+      }
+    }
+    int b = grid.brickOf(p, ix, iy, iz);
+    Vec3f lo{float(ix) * B, float(iy) * B, float(iz) * B};
+    float tb = exitDistance(s.o, s.invD, lo, lo + Vec3f{B, B, B});
+    // Samples with t_k < tb lie in this brick (up to rounding, which the border covers).
+    int kb = int(ceilf((tb - s.tStart) / s.step)) - 1;
+    if (kb < k) kb = k;
+    kSeg = kmini(kb, s.kEnd);
+    const BrickRange& r = grid.ranges[b];
+    if (perRay.regionVisible(b, r.lo, r.hi)) return true;
+    skipped += std::uint32_t(kSeg - k + 1);
+    k = kSeg + 1;
+  }
+  return false;
+}
+
 template <class Sampler, class Classifier>
 LL_HD inline RayResult marchRay(const FrameParams& f, const Sampler& sampler, const Classifier& classifier,
                                 const SkipGridView& grid, const RayContext& ray) {
   RayResult res;
   Rgbaf acc{0.f, 0.f, 0.f, 0.f};
-  const float step = f.stepMm;
-  const float tStart = ray.tEnter + (f.jitter ? pixelJitter(std::uint32_t(ray.px), std::uint32_t(ray.py)) * step : 0.f);
-  if (tStart > ray.tExit) { res.color = acc; return res; }
-  // Last sample index: t_k <= tExit.
-  const int kEnd = int((ray.tExit - tStart) / step);
+  res.color = acc;
+  MarchSpan span;
+  if (!beginMarch(f, ray, span)) return res;
+  const float tStart = span.tStart, step = span.step;
+  const Vec3f o = span.o, d = span.d;
   auto perRay = classifier.forRay(ray);
-  const Vec3f o = ray.originVoxel, d = ray.dirVoxel;
-  const Vec3f invD{d.x != 0.f ? 1.f / d.x : 0.f, d.y != 0.f ? 1.f / d.y : 0.f, d.z != 0.f ? 1.f / d.z : 0.f};
   const bool skip = f.skipping && grid.valid();
-  const float B = float(grid.brickSize);
   std::uint32_t samples = 0, skipped = 0, shaded = 0;
-  int k = 0;
-  while (k <= kEnd) {
-    int kSeg = kEnd;  // last sample of this segment
-    if (skip) {
-      float t = tStart + float(k) * step;
-      Vec3f p = o + d * t;
-      int ix, iy, iz;
-      int b = grid.brickOf(p, ix, iy, iz);
-      Vec3f lo{float(ix) * B, float(iy) * B, float(iz) * B};
-      float tb = exitDistance(o, invD, lo, lo + Vec3f{B, B, B});
-      // Samples with t_k < tb lie in this brick (up to rounding, which the border covers).
-      int kb = int(ceilf((tb - tStart) / step)) - 1;
-      if (kb < k) kb = k;
-      const BrickRange& r = grid.ranges[b];
-      if (!perRay.regionVisible(b, r.lo, r.hi)) {
-        int n = kmini(kb, kEnd) - k + 1;
-        skipped += std::uint32_t(n);
-        k += n;
-        continue;
-      }
-      kSeg = kmini(kb, kEnd);
-    }
+  int k = 0, kSeg = -1;
+  while (nextSegment(grid, skip, perRay, span, k, kSeg, skipped)) {
     // Samples go in batches: first fetch and classify kMarchBatch samples (independent work, so
     // the CPU overlaps their long latency chains: cell, 8 loads, lerps, table), then shade and
     // composite them in order. One sample at a time, each sample's chain ran almost alone

@@ -24,6 +24,24 @@ struct SkipGridView {
   int bx = 0, by = 0, bz = 0;
   int brickSize = 8;
   float invBrickSize = 0.125f;
+  // A coarser level, the upper nodes of the octree (the CPU backend sets it; null elsewhere):
+  // blocks of coarseBricks^3 bricks with one byte each, bit 0 = some brick of the block is
+  // visible (else the march jumps over the whole block), bit 1 = all are (the march takes the
+  // block as one segment). Made from `visible`, so only classifiers whose visibility is those
+  // brick flags use it (PerRay::kBrickFlags, march.hpp).
+  const std::uint8_t* coarseFlags = nullptr;
+  int cbx = 0, cby = 0, cbz = 0;
+  int coarseSize = 32;  // voxels (brickSize * coarseBricks)
+  float invCoarseSize = 1.f / 32.f;
+  // A finer level, for the CPU's ray packets (render/cpu/packet_march.hpp; null elsewhere):
+  // blocks of fineSize voxels (a power of two that divides brickSize, itself a power of two),
+  // x fastest, one byte each: bit 0 = the block is visible (its range, with the bricks' 1-voxel
+  // border, can be non-zero under the context TF), bit 1 = its brick's `visible`, bit 2 = its
+  // coarse block's "some brick visible". 3 bytes of padding follow the last (32-bit gathers).
+  const std::uint8_t* fineFlags = nullptr;
+  int fbx = 0, fby = 0, fbz = 0;
+  int fineSize = 2;
+  float invFineSize = 0.5f;
 
   LL_HD_INLINE bool valid() const { return ranges != nullptr && bx > 0; }
   LL_HD_INLINE int brickOf(Vec3f p, int& ix, int& iy, int& iz) const {
@@ -31,6 +49,12 @@ struct SkipGridView {
     iy = kclampi(int(p.y * invBrickSize), 0, by - 1);
     iz = kclampi(int(p.z * invBrickSize), 0, bz - 1);
     return (iz * by + iy) * bx + ix;
+  }
+  LL_HD_INLINE int coarseOf(Vec3f p, int& ix, int& iy, int& iz) const {
+    ix = kclampi(int(p.x * invCoarseSize), 0, cbx - 1);
+    iy = kclampi(int(p.y * invCoarseSize), 0, cby - 1);
+    iz = kclampi(int(p.z * invCoarseSize), 0, cbz - 1);
+    return (iz * cby + iy) * cbx + ix;
   }
 };
 
