@@ -5,7 +5,7 @@ add_library(ll::render_cpu ALIAS ll_render_cpu)
 target_link_libraries(ll_render_cpu PUBLIC ll::render_kernel ll::transfer ll::lens TBB::tbb)
 if(LAYERLENS_SIMD STREQUAL "AUTO" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   target_sources(ll_render_cpu PRIVATE tiles_avx2.cpp tiles_avx512.cpp)
-  set_source_files_properties(tiles_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-mbmi2")
+  set_source_files_properties(tiles_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-mbmi2;-mf16c")
   set_source_files_properties(tiles_avx512.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512dq;-mavx512vl;-mavx2;-mfma;-mbmi2;-mprefer-vector-width=512")
   target_compile_definitions(ll_render_cpu PUBLIC LAYERLENS_HAVE_AVX2_TILES LAYERLENS_HAVE_AVX512_TILES)

@@ -297,6 +297,7 @@ FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel,
     job.grid.invFineSize = 1.f / float(options_.fineBrickSize);
   }
   job.classifier = TfClassifier{st.view(), st.range(), brickVisible_.data(), preint, job.frame.stepMm};
+  job.tfHalf = st.halfEntries();
   if (!lensSet_.empty()) {
     lensTables_.prepare(lensSet_, baked_, job.frame.opacityExponent, st, brickVisible_, brickRanges_);
     job.lens = lensTables_.classifier(lensSet_, st, brickVisible_, camera);

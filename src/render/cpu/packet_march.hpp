@@ -45,6 +45,9 @@ inline VI gatherBytes(const std::uint8_t* base, VI idx) { return VI(_mm512_i32ga
 inline VF gatherF(const float* base, VI idx) { return VF(_mm512_i32gather_ps(__m512i(idx), base, 4)); }
 // 32 bits at base + 2 * idx bytes: two neighbouring 16-bit voxels.
 inline VI gatherPairs(const void* base, VI idx) { return VI(_mm512_i32gather_epi32(__m512i(idx), base, 2)); }
+// binary16 -> float of the low / high 16 bits of each lane.
+inline VF halfLow(VI w) { return VF(_mm512_cvtph_ps(_mm512_cvtepi32_epi16(__m512i(w)))); }
+inline VF halfHigh(VI w) { return VF(_mm512_cvtph_ps(_mm512_cvtepi32_epi16(_mm512_srli_epi32(__m512i(w), 16)))); }
 // The 8-byte record rec[idx] (4 x int16) of every lane: lo = its first 32 bits, hi = the rest.
 inline void gatherRecords(const std::int16_t* rec, VI idx, VI& lo, VI& hi) {
   const __m512i i = __m512i(idx);
@@ -70,6 +73,12 @@ inline VF gatherF(const float* base, VI idx) { return VF(_mm256_i32gather_ps(bas
 inline VI gatherPairs(const void* base, VI idx) {
   return VI(_mm256_i32gather_epi32(static_cast<const int*>(base), __m256i(idx), 2));
 }
+inline VF halfOf(VI w16) {  // w16: values < 2^16
+  const __m256i t = __m256i(w16);
+  return VF(_mm256_cvtph_ps(_mm_packus_epi32(_mm256_castsi256_si128(t), _mm256_extracti128_si256(t, 1))));
+}
+inline VF halfLow(VI w) { return halfOf(w & 0xffff); }
+inline VF halfHigh(VI w) { return halfOf(VI(_mm256_srli_epi32(__m256i(w), 16))); }
 inline void gatherRecords(const std::int16_t* rec, VI idx, VI& lo, VI& hi) {
   const __m256i i = __m256i(idx);
   const auto* q = reinterpret_cast<const long long*>(rec);
@@ -399,15 +408,35 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     VF ti = vclamp0((value - tfLo) * tfScale, tfLast);
     const VI ii = vmini(toI(ti), splati(tfMaxI));
     const VF fr = ti - toF(ii);
-    const VI e4 = ii * 4;
-    VF alpha = vlerp(gatherF(tfF + 3, e4), gatherF(tfF + 7, e4), fr);
-    const VI vis = act & (alpha > 0.f);
-    const unsigned visBits = laneBits(vis);
-    if (visBits) {
+    VF alpha, r, g, bl;
+    VI vis;
+    unsigned visBits;
+    if (job.tfHalf) {
+      // One 8-byte binary16 entry per lookup: 4 gathers of 8 bytes, not 8 of 4.
+      const auto* h = reinterpret_cast<const std::int16_t*>(job.tfHalf);
+      VI lo0, hi0, lo1, hi1;
+      gatherRecords(h, ii, lo0, hi0);
+      gatherRecords(h, ii + 1, lo1, hi1);
+      alpha = vlerp(halfHigh(hi0), halfHigh(hi1), fr);
+      vis = act & (alpha > 0.f);
+      visBits = laneBits(vis);
+      if (!visBits) { k -= act; continue; }
+      r = vlerp(halfLow(lo0), halfLow(lo1), fr);
+      g = vlerp(halfHigh(lo0), halfHigh(lo1), fr);
+      bl = vlerp(halfLow(hi0), halfLow(hi1), fr);
+    } else {
+      // Classification (TfTableView::lookupScaled): alpha first; colours only if a lane is visible.
+      const VI e4 = ii * 4;
+      alpha = vlerp(gatherF(tfF + 3, e4), gatherF(tfF + 7, e4), fr);
+      vis = act & (alpha > 0.f);
+      visBits = laneBits(vis);
+      if (!visBits) { k -= act; continue; }
+      r = vlerp(gatherF(tfF, e4), gatherF(tfF + 4, e4), fr);
+      g = vlerp(gatherF(tfF + 1, e4), gatherF(tfF + 5, e4), fr);
+      bl = vlerp(gatherF(tfF + 2, e4), gatherF(tfF + 6, e4), fr);
+    }
+    {
       alpha = vis ? alpha : 0.f;
-      VF r = vlerp(gatherF(tfF, e4), gatherF(tfF + 4, e4), fr);
-      VF g = vlerp(gatherF(tfF + 1, e4), gatherF(tfF + 5, e4), fr);
-      VF bl = vlerp(gatherF(tfF + 2, e4), gatherF(tfF + 6, e4), fr);
       if (f.shading) {
         // shadePhong, all lanes: a zero gradient is the unlit colour (w = 0, no specular).
         shaded += std::uint64_t(__builtin_popcount(visBits));

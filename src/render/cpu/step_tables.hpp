@@ -22,6 +22,9 @@ class StepTables {
   OpacityRangeView range() const;                // over the combined table
   OpacityRangeView bandRange(int band) const;    // over band `band` alone
   int bandCount() const { return bandCount_; }
+  // The combined table in IEEE binary16, r g b a per entry (the ray packets gather one 8-byte
+  // entry per lookup instead of four floats).
+  const std::uint16_t* halfEntries() const { return half_.empty() ? nullptr : half_.data(); }
 
  private:
   TfTableView src_;
@@ -29,6 +32,7 @@ class StepTables {
   int bandCount_ = 0;
   std::vector<Rgbaf> entries_, bands_, preint_;
   std::vector<std::int32_t> prefix_, bandPrefix_;
+  std::vector<std::uint16_t> half_;
 };
 
 // prefix[i] = number of entries < i with alpha > 0 (size + 1 values).

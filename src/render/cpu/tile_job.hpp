@@ -30,6 +30,7 @@ struct TileJob {
   bool labelAware = false;
   // A classifier added later (the lens) goes here next to `classifier` and is chosen in
   // tiles_impl.hpp's dispatch: the march and the compositing stay the one copy in the kernel.
+  const std::uint16_t* tfHalf = nullptr;  // classifier.table in binary16 (StepTables::halfEntries)
   bool packets = true;   // SIMD tiles: march the plain path in ray packets (packet_march.hpp)
   Rgba8* out = nullptr;  // renderWidth x renderHeight, row-major
   int tileW = 16, tileH = 16;
