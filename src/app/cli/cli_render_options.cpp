@@ -28,6 +28,7 @@ void addRenderOptions(CLI::App& sub, RenderCliOptions& o) {
   sub.add_option("--gradients", o.gradients, "precomputed|onthefly")->capture_default_str();
   sub.add_option("--simd", o.simd, "auto|scalar|avx2|avx512")->capture_default_str();
   sub.add_flag("--no-skip", o.noSkip, "Disable empty-space skipping");
+  sub.add_flag("--no-packets", o.noPackets, "AVX2/AVX-512: march one ray at a time instead of in ray packets (for comparisons)");
   sub.add_flag("--no-jitter", o.noJitter, "Disable the per-pixel jittered ray start");
   sub.add_flag("--preintegrated", o.preintegrated,
                "Pre-integrated classification (Engel 2001): keeps thin layers at a large --step (plain TF, CPU backend)");
@@ -129,6 +130,7 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads) {
   if (o.coarse) s = render::coarseSettings(s);
   render::CpuRendererOptions ro;
   ro.threads = threads;
+  ro.packets = !o.noPackets;
   if (o.gradients == "precomputed") ro.gradients = render::GradientMode::Precomputed;
   else if (o.gradients == "onthefly") ro.gradients = render::GradientMode::OnTheFly;
   else throw InputError("", "--gradients", "expected precomputed|onthefly, got '" + o.gradients + "'");

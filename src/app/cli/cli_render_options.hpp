@@ -27,7 +27,7 @@ struct RenderCliOptions {
   std::string background = "black";
   std::string gradients = "precomputed";
   std::string simd = "auto";
-  bool noSkip = false, noJitter = false, preintegrated = false;
+  bool noSkip = false, noJitter = false, preintegrated = false, noPackets = false;
   float ert = 0.99f;
   std::string phong;  // "ka,kd,ks,power"
   int downsample = 1;

@@ -93,6 +93,7 @@ int runBench(const BenchArgs& a, const Context& ctx) {
     j["gradient_build_ms"] = s.cuda ? s.cuda->gradientBuildMs() : s.renderer->gradientBuildMs();
     j["threads"] = s.renderer->threads();
     j["simd"] = render::simdLevelName(s.renderer->simdLevel());
+    j["packets"] = s.renderer->options().packets && s.renderer->simdLevel() != render::SimdLevel::Scalar;
     j["shading"] = st.shading;
     j["step_vox"] = st.stepVoxels * st.stepScale;
     j["skipping"] = st.emptySpaceSkipping;
