@@ -94,8 +94,8 @@ void CpuRenderer::setSimdLevel(SimdLevel s) {
 
 namespace {
 // Min-max ranges of the B-voxel bricks of a volume (brickValueRange per brick); n* are the brick counts.
-void buildRanges(tbb::task_arena& arena, const Volume& v, const VolumeGeometry& g, int B, int& bx, int& by, int& bz,
-                 std::vector<BrickRange>& out) {
+void buildRanges(tbb::task_arena& arena, const Volume& v, const VolumeGeometry& g, int B, int border, int& bx, int& by,
+                 int& bz, std::vector<BrickRange>& out) {
   const int nx = g.nx, ny = g.ny, nz = g.nz;
   bx = (std::max(nx - 1, 1) + B - 1) / B;
   by = (std::max(ny - 1, 1) + B - 1) / B;
@@ -108,18 +108,23 @@ void buildRanges(tbb::task_arena& arena, const Volume& v, const VolumeGeometry& 
     forRange(arena, bz, [&](int kz) {
       for (int ky = 0; ky < by; ++ky)
         for (int kx = 0; kx < bx; ++kx)
-          out[(std::size_t(kz) * by + ky) * bx + kx] = brickValueRange(data, nx, ny, nz, B, kx, ky, kz, slope, icpt);
+          out[(std::size_t(kz) * by + ky) * bx + kx] = brickValueRange(data, nx, ny, nz, B, kx, ky, kz, slope, icpt, border);
     });
   });
 }
 }  // namespace
 
+// The fine blocks' ranges cover exactly the voxels their points interpolate from, [kF, (k+1)F]:
+// a sample the packets jump over lies in the block, or, by a rounding error past an exit face,
+// interpolates the voxel beyond it with a weight of that error.
+constexpr int kFineBorder = 0;
+
 void CpuRenderer::buildBricks() {
-  buildRanges(arena_->arena, *volume_, geometry_, options_.brickSize, bx_, by_, bz_, brickRanges_);
+  buildRanges(arena_->arena, *volume_, geometry_, options_.brickSize, 1, bx_, by_, bz_, brickRanges_);
   auto pow2 = [](int v) { return v > 0 && (v & (v - 1)) == 0; };
   const int F = options_.fineBrickSize, B = options_.brickSize;
   if (F > 0 && F < B && pow2(F) && pow2(B) && (options_.coarseBricks <= 1 || pow2(options_.coarseBricks)))
-    buildRanges(arena_->arena, *volume_, geometry_, options_.fineBrickSize, fbx_, fby_, fbz_, fineRanges_);
+    buildRanges(arena_->arena, *volume_, geometry_, options_.fineBrickSize, kFineBorder, fbx_, fby_, fbz_, fineRanges_);
 }
 
 void CpuRenderer::setTransferFunction(const TransferFunction& tf) {

@@ -17,15 +17,16 @@ LL_HD_INLINE std::uint8_t unitToByte(float v) {
   return std::uint8_t(v <= 0.f ? 0.f : (v >= 255.f ? 255.f : v));
 }
 
-// The value range of brick (kx, ky, kz) of edge B over voxels [k*B - 1, (k+1)*B + 1] per axis,
-// clamped to the grid (skip_grid.hpp says why the border), as real values: min/max in T, then
-// the rescale in double, rounded to float.
+// The value range of brick (kx, ky, kz) of edge B over voxels [k*B - border, (k+1)*B + border]
+// per axis, clamped to the grid (skip_grid.hpp says why the bricks' border of 1), as real
+// values: min/max in T, then the rescale in double, rounded to float. With border 0 the range
+// is exactly the voxels the cells of points in the brick interpolate from.
 template <class T>
 LL_HD inline BrickRange brickValueRange(const T* data, int nx, int ny, int nz, int B, int kx, int ky, int kz,
-                                        double slope, double intercept) {
-  const int x0 = kmaxi(kx * B - 1, 0), x1 = kmini((kx + 1) * B + 1, nx - 1);
-  const int y0 = kmaxi(ky * B - 1, 0), y1 = kmini((ky + 1) * B + 1, ny - 1);
-  const int z0 = kmaxi(kz * B - 1, 0), z1 = kmini((kz + 1) * B + 1, nz - 1);
+                                        double slope, double intercept, int border = 1) {
+  const int x0 = kmaxi(kx * B - border, 0), x1 = kmini((kx + 1) * B + border, nx - 1);
+  const int y0 = kmaxi(ky * B - border, 0), y1 = kmini((ky + 1) * B + border, ny - 1);
+  const int z0 = kmaxi(kz * B - border, 0), z1 = kmini((kz + 1) * B + border, nz - 1);
   T mn = data[(std::int64_t(z0) * ny + y0) * std::int64_t(nx) + x0], mx = mn;
   for (int z = z0; z <= z1; ++z)
     for (int y = y0; y <= y1; ++y) {
