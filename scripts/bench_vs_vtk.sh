@@ -40,7 +40,11 @@ for shade in $CASES; do
     "$LL" --threads "$THREADS" bench "$VOLUME" --tf "$TF" --view "$VIEW" --shading "$shade" --step 0.5 \
         --size "$SIZE" --frames "$FRAMES" --json > "$OUT/ll_${shade}_$rep.json"
     l=$(grep -o '"median_ms":[0-9.e+-]*' "$OUT/ll_${shade}_$rep.json" | cut -d: -f2)
-    echo "shade=$shade rep=$rep vtk_median_ms=${v:-NA} layerlens_median_ms=$l" | tee -a "$OUT/summary.txt"
+    # CPU ms per frame: VTK mean_ms x cpu_util (its log), ours cpu_ms_per_frame (bench --json).
+    vc=$(grep -o 'mean_ms=[0-9.]* .*cpu_util=[0-9.]*' "$OUT/vtk_${shade}_$rep.log" | tail -1 |
+         awk '{for (i = 1; i <= NF; i++) {split($i, kv, "="); m[kv[1]] = kv[2]} printf "%.1f", m["mean_ms"] * m["cpu_util"]}')
+    lc=$(grep -o '"cpu_ms_per_frame":[0-9.e+-]*' "$OUT/ll_${shade}_$rep.json" | cut -d: -f2)
+    echo "shade=$shade rep=$rep vtk_median_ms=${v:-NA} layerlens_median_ms=$l vtk_cpu_ms=${vc:-NA} layerlens_cpu_ms=$lc" | tee -a "$OUT/summary.txt"
   done
 done
 # Progressive (interactive) quality, ours only: half resolution, double step.
@@ -52,12 +56,15 @@ for rep in $(seq 1 "$REPS"); do
 done
 
 echo
-echo "| setting ($SIZE, step 0.5 voxel, $THREADS threads, $FRAMES-frame turntable) | VTK fixedpoint median ms | LayerLens median ms | VTK / LayerLens |"
-echo "|---|---|---|---|"
+echo "| setting ($SIZE, step 0.5 voxel, $THREADS threads, $FRAMES-frame turntable) | VTK fixedpoint median ms | LayerLens median ms | VTK / LayerLens | VTK / LayerLens, CPU ms per frame |"
+echo "|---|---|---|---|---|"
 for shade in $CASES coarse; do
   v=$(grep "shade=$shade " "$OUT/summary.txt" | grep -o 'vtk_median_ms=[0-9.]*' | cut -d= -f2 | median_of || true)
   l=$(grep "shade=$shade " "$OUT/summary.txt" | grep -o 'layerlens_median_ms=[0-9.e+-]*' | cut -d= -f2 | median_of)
   label="Phong $shade"; [ "$shade" = coarse ] && label="progressive coarse (Phong on, 1/2 res, step 1.0)"
+  vc=$(grep "shade=$shade " "$OUT/summary.txt" | grep -o 'vtk_cpu_ms=[0-9.]*' | cut -d= -f2 | median_of || true)
+  lc=$(grep "shade=$shade " "$OUT/summary.txt" | grep -o 'layerlens_cpu_ms=[0-9.e+-]*' | cut -d= -f2 | median_of || true)
   if [ -n "$v" ]; then r=$(awk -v a="$v" -v b="$l" 'BEGIN{printf "%.2fx", a/b}'); else v="-"; r="-"; fi
-  printf "| %s | %s | %.1f (%.1f fps) | %s |\n" "$label" "$v" "$l" "$(awk -v b="$l" 'BEGIN{print 1000/b}')" "$r"
+  if [ -n "$vc" ] && [ -n "$lc" ]; then rc=$(awk -v a="$vc" -v b="$lc" 'BEGIN{printf "%.2fx (%.0f / %.0f)", a/b, a, b}'); else rc="-"; fi
+  printf "| %s | %s | %.1f (%.1f fps) | %s | %s |\n" "$label" "$v" "$l" "$(awk -v b="$l" 'BEGIN{print 1000/b}')" "$r" "$rc"
 done
