@@ -17,7 +17,7 @@ option(LAYERLENS_BENCH "Build Google Benchmark programs" ON)
 option(LAYERLENS_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 set(LAYERLENS_VIEWER AUTO CACHE STRING "Build the desktop viewer: ON, OFF or AUTO")
 set(LAYERLENS_CUDA AUTO CACHE STRING "Build the CUDA backend: ON, OFF or AUTO (on when nvcc is found)")
-set(LAYERLENS_SIMD AUTO CACHE STRING "SIMD for the CPU renderer: AUTO (runtime dispatch), SCALAR")
+set(LAYERLENS_SIMD AUTO CACHE STRING "SIMD for the CPU renderer: AUTO (runtime dispatch: scalar, AVX2, AVX-512), AVX2 (scalar and AVX2), SCALAR")
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(LayerLensOptions)

@@ -36,11 +36,15 @@ SimdLevel detectSimdLevel() {
   __builtin_cpu_init();
 #if defined(LAYERLENS_HAVE_AVX512_TILES)
   if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
-      __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
+      __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+      __builtin_cpu_supports("bmi2"))
     return SimdLevel::Avx512;
 #endif
 #if defined(LAYERLENS_HAVE_AVX2_TILES)
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return SimdLevel::Avx2;
+  // (the AVX2 unit is built with -mfma -mbmi2 -mf16c: the ray packets' binary16 table)
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2") &&
+      __builtin_cpu_supports("f16c"))
+    return SimdLevel::Avx2;
 #endif
 #endif
   return SimdLevel::Scalar;

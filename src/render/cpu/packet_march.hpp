@@ -334,7 +334,9 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     const VF t = t0 + toF(k) * f.stepMm;
     const VF rx = ox + dx * t, ry = oy_ + dy * t, rz = oz_ + dz * t;
     if (skip) {
-      const VF px = vclamp0(rx, 3.0e38f), py = vclamp0(ry, 3.0e38f), pz = vclamp0(rz, 3.0e38f);
+      // (Bounded so the block indices fit an int even for a degenerate ray: an out-of-range
+      // float-to-int conversion gives INT_MIN, which the clamps below would not catch.)
+      const VF px = vclamp0(rx, 1.0e9f), py = vclamp0(ry, 1.0e9f), pz = vclamp0(rz, 1.0e9f);
       const VI fi = vmini(toI(px * grid.invFineSize), splati(grid.fbx - 1));
       const VI fj = vmini(toI(py * grid.invFineSize), splati(grid.fby - 1));
       const VI fk = vmini(toI(pz * grid.invFineSize), splati(grid.fbz - 1));
