@@ -11,11 +11,12 @@
 // box, or no visible brick left) takes the next pixel of the tile range at once, so lanes do not
 // idle behind the longest ray of a fixed block.
 //
-// Same images as the scalar march: every lane takes the same sample positions t_k (the same
-// MarchSpan and the same empty-space skipping, nextSegment() in march.hpp, run per lane in
-// scalar code when a lane leaves its brick), the same trilinear and table formulas in the same
-// order and the same stopping rule; FMA contraction may change the last bits
-// (tests/render: SimdLevelsAgreeWithScalar and PacketsAgreeWithScalarOnTheCt).
+// Same images as the scalar march: every lane takes the same sample positions t_k (makeRay,
+// clipToBox and beginMarch's formulas, in SIMD in RayQueue; empty-space skipping jumps only over
+// zero opacity, like nextSegment() in march.hpp, but over three levels and vectorised), the same
+// trilinear and table formulas in the same order and the same stopping rule; FMA contraction
+// and the binary16 colour table change the last bits (tests/render: CpuRenderer.SimdLevels-
+// AgreeWithScalar, Packets.AgreeWithScalarOnTheCt, Packets.UnsignedVolumeAndRaggedTiles).
 #if defined(__AVX2__)
 // GCC 12's AVX-512 intrinsics start from _mm512_undefined_*(), which -Wmaybe-uninitialized
 // reports once inlined (GCC bug 105593, fixed in GCC 13); the warning points into the header.
@@ -328,8 +329,9 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     // Empty-space skipping, all lanes at once (the scalar march's nextSegment, vectorised, over
     // three levels): one gather of the flags of the sample's fine block says whether the fine
     // block, its brick and its coarse block are empty; a lane in an empty fine block jumps to
-    // the exit of the largest empty block around it instead of sampling this round. Every
-    // level's ranges have the bricks' 1-voxel border, so the jumped samples have zero opacity.
+    // the exit of the largest empty block around it instead of sampling this round. The bricks'
+    // ranges have a 1-voxel border and the fine blocks' cover exactly the voxels their points
+    // interpolate from (cpu_renderer.cpp, kFineBorder), so the jumped samples have zero opacity.
     VI act = k <= kEnd;
     const VF t = t0 + toF(k) * f.stepMm;
     const VF rx = ox + dx * t, ry = oy_ + dy * t, rz = oz_ + dz * t;
