@@ -43,7 +43,6 @@ inline unsigned laneBits(VI m) { return unsigned(_mm512_movepi32_mask(__m512i(m)
 inline VF vsqrt(VF v) { return VF(_mm512_sqrt_ps(__m512(v))); }
 inline VF vceil(VF v) { return VF(_mm512_roundscale_ps(__m512(v), _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC)); }
 inline VI gatherBytes(const std::uint8_t* base, VI idx) { return VI(_mm512_i32gather_epi32(__m512i(idx), base, 1)) & 0xff; }
-inline VF gatherF(const float* base, VI idx) { return VF(_mm512_i32gather_ps(__m512i(idx), base, 4)); }
 // 32 bits at base + 2 * idx bytes: two neighbouring 16-bit voxels.
 inline VI gatherPairs(const void* base, VI idx) { return VI(_mm512_i32gather_epi32(__m512i(idx), base, 2)); }
 // binary16 -> float of the low / high 16 bits of each lane.
@@ -70,7 +69,6 @@ inline VF vceil(VF v) { return VF(_mm256_ceil_ps(__m256(v))); }
 inline VI gatherBytes(const std::uint8_t* base, VI idx) {
   return VI(_mm256_i32gather_epi32(reinterpret_cast<const int*>(base), __m256i(idx), 1)) & 0xff;
 }
-inline VF gatherF(const float* base, VI idx) { return VF(_mm256_i32gather_ps(base, __m256i(idx), 4)); }
 inline VI gatherPairs(const void* base, VI idx) {
   return VI(_mm256_i32gather_epi32(static_cast<const int*>(base), __m256i(idx), 2));
 }
@@ -248,7 +246,7 @@ inline bool packetsApply(const TileJob& job) {
   if (v.nx < 2 || v.ny < 2 || v.nz < 2) return false;
   // Indices are 32-bit lanes (gathers scale them by 2 or 8 bytes).
   if (double(v.nx) * double(v.ny) * double(v.nz) >= 2147483647.0) return false;
-  if (job.classifier.table.size < 2 || job.classifier.table.entries == nullptr) return false;
+  if (job.classifier.table.size < 2 || job.tfHalf == nullptr) return false;
   // Skipping here reads the three-level flags of the fine grid (skip_grid.hpp).
   if (job.frame.skipping && job.grid.valid() && job.grid.fineFlags == nullptr) return false;
   if (packed) return job.gradientMode == GradientMode::Precomputed && job.gradients.data && job.gradients.hasValue;
@@ -268,7 +266,7 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
   const float slope = job.volume.slope, intercept = job.volume.intercept;
   const GradientGridView& gr = job.gradients;
   const TfTableView& tf = job.classifier.table;
-  const float* tfF = &tf.entries[0].r;
+  const auto* tfHalf = reinterpret_cast<const std::int16_t*>(job.tfHalf);  // 4 x binary16 per entry
   const float tfLo = tf.lo, tfScale = tf.scale(), tfLast = float(tf.size - 1);
   const int tfMaxI = tf.size - 2;
   const bool skip = f.skipping && job.grid.valid();
@@ -425,75 +423,58 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
       value = vlerp(vlerp(a, b, fy), vlerp(e, g, fy), fz) * slope + intercept;
     }
 
-    // Classification (TfTableView::lookupScaled): alpha first; colours only if a lane is visible.
+    // Classification (TfTableView::lookupScaled) from the binary16 copy of the table: one
+    // 8-byte entry per lookup, 4 gathers of 8 bytes rather than 8 of 4. Alpha first; the
+    // colours only if a lane is visible.
     VF ti = vclamp0((value - tfLo) * tfScale, tfLast);
     const VI ii = vmini(toI(ti), splati(tfMaxI));
     const VF fr = ti - toF(ii);
-    VF alpha, r, g, bl;
-    VI vis;
-    unsigned visBits;
-    if (job.tfHalf) {
-      // One 8-byte binary16 entry per lookup: 4 gathers of 8 bytes, not 8 of 4.
-      const auto* h = reinterpret_cast<const std::int16_t*>(job.tfHalf);
-      VI lo0, hi0, lo1, hi1;
-      gatherRecords(h, ii, lo0, hi0);
-      gatherRecords(h, ii + 1, lo1, hi1);
-      alpha = vlerp(halfHigh(hi0), halfHigh(hi1), fr);
-      vis = act & (alpha > 0.f);
-      visBits = laneBits(vis);
-      if (!visBits) { k -= act; continue; }
-      r = vlerp(halfLow(lo0), halfLow(lo1), fr);
-      g = vlerp(halfHigh(lo0), halfHigh(lo1), fr);
-      bl = vlerp(halfLow(hi0), halfLow(hi1), fr);
-    } else {
-      // Classification (TfTableView::lookupScaled): alpha first; colours only if a lane is visible.
-      const VI e4 = ii * 4;
-      alpha = vlerp(gatherF(tfF + 3, e4), gatherF(tfF + 7, e4), fr);
-      vis = act & (alpha > 0.f);
-      visBits = laneBits(vis);
-      if (!visBits) { k -= act; continue; }
-      r = vlerp(gatherF(tfF, e4), gatherF(tfF + 4, e4), fr);
-      g = vlerp(gatherF(tfF + 1, e4), gatherF(tfF + 5, e4), fr);
-      bl = vlerp(gatherF(tfF + 2, e4), gatherF(tfF + 6, e4), fr);
-    }
-    {
-      alpha = vis ? alpha : 0.f;
-      if (f.shading) {
-        // shadePhong, all lanes: a zero gradient is the unlit colour (w = 0, no specular).
-        shaded += std::uint64_t(__builtin_popcount(visBits));
-        const VF len = vsqrt(gx * gx + gy * gy + gz * gz);
-        const VI lit = len > 0.f;
-        const VF safeLen = lit ? len : 1.f;
-        VF w = f.gradientRefInv > 0.f ? vmin(len * f.gradientRefInv, splat(1.f)) : splat(1.f);
-        w = lit ? w : 0.f;
-        VF dot = gx * f.lightModel.x + gy * f.lightModel.y + gz * f.lightModel.z;
-        dot = dot < 0.f ? -dot : dot;
-        const VF nl = lit ? dot / safeLen : 0.f;
-        const VF diffuse = f.phong.ambient + f.phong.diffuse * (w * nl + (1.f - w));
-        VF pw;
-        if (phongInt) {
-          pw = splat(1.f);
-          VF bsq = nl;
-          for (int n = phongN; n; n >>= 1) {
-            if (n & 1) pw *= bsq;
-            bsq *= bsq;
-          }
-        } else {
-          for (int l = 0; l < kLanes; ++l) pw[l] = kpow(nl[l], f.phong.power);
+    VI lo0, hi0, lo1, hi1;
+    gatherRecords(tfHalf, ii, lo0, hi0);
+    gatherRecords(tfHalf, ii + 1, lo1, hi1);
+    VF alpha = vlerp(halfHigh(hi0), halfHigh(hi1), fr);
+    const VI vis = act & (alpha > 0.f);
+    const unsigned visBits = laneBits(vis);
+    if (!visBits) { k -= act; continue; }
+    VF r = vlerp(halfLow(lo0), halfLow(lo1), fr);
+    VF g = vlerp(halfHigh(lo0), halfHigh(lo1), fr);
+    VF bl = vlerp(halfLow(hi0), halfLow(hi1), fr);
+    alpha = vis ? alpha : 0.f;
+    if (f.shading) {
+      // shadePhong, all lanes: a zero gradient is the unlit colour (w = 0, no specular).
+      shaded += std::uint64_t(__builtin_popcount(visBits));
+      const VF len = vsqrt(gx * gx + gy * gy + gz * gz);
+      const VI lit = len > 0.f;
+      const VF safeLen = lit ? len : 1.f;
+      VF w = f.gradientRefInv > 0.f ? vmin(len * f.gradientRefInv, splat(1.f)) : splat(1.f);
+      w = lit ? w : 0.f;
+      VF dot = gx * f.lightModel.x + gy * f.lightModel.y + gz * f.lightModel.z;
+      dot = dot < 0.f ? -dot : dot;
+      const VF nl = lit ? dot / safeLen : 0.f;
+      const VF diffuse = f.phong.ambient + f.phong.diffuse * (w * nl + (1.f - w));
+      VF pw;
+      if (phongInt) {
+        pw = splat(1.f);
+        VF bsq = nl;
+        for (int n = phongN; n; n >>= 1) {
+          if (n & 1) pw *= bsq;
+          bsq *= bsq;
         }
-        const VF spec = w * f.phong.specular * pw;
-        r = vmin(r * diffuse + spec, splat(1.f));
-        g = vmin(g * diffuse + spec, splat(1.f));
-        bl = vmin(bl * diffuse + spec, splat(1.f));
+      } else {
+        for (int l = 0; l < kLanes; ++l) pw[l] = kpow(nl[l], f.phong.power);
       }
-      // Eq. 3 (compositeFrontToBack).
-      const VF wgt = (1.f - accA) * alpha;
-      accR += wgt * r;
-      accG += wgt * g;
-      accB += wgt * bl;
-      accA += wgt;
-      done |= laneBits(act & (accA >= f.earlyTermination));
+      const VF spec = w * f.phong.specular * pw;
+      r = vmin(r * diffuse + spec, splat(1.f));
+      g = vmin(g * diffuse + spec, splat(1.f));
+      bl = vmin(bl * diffuse + spec, splat(1.f));
     }
+    // Eq. 3 (compositeFrontToBack).
+    const VF wgt = (1.f - accA) * alpha;
+    accR += wgt * r;
+    accG += wgt * g;
+    accB += wgt * bl;
+    accA += wgt;
+    done |= laneBits(act & (accA >= f.earlyTermination));
     k -= act;  // act is -1 on active lanes: k + 1
   }
   st.samples += samples;

@@ -1,7 +1,7 @@
-#include <cstring>
 #include "render/cpu/step_tables.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 #include "render/kernel/shading.hpp"
 

@@ -55,10 +55,6 @@ LL_HD_INLINE bool beginMarch(const FrameParams& f, const RayContext& ray, MarchS
   return true;
 }
 
-// Empty-space skipping, the one copy (the scalar march below and the CPU's ray packets use it):
-// from sample k, jumps over bricks that perRay calls empty (counting them in `skipped`), and
-// sets kSeg to the last sample of the brick where the ray goes on (kEnd without skipping).
-// False when the ray has no samples left (k > kEnd).
 // Does a classifier's per-ray object see visibility exactly through the grid's brick flags
 // (PerRay::kBrickFlags = true)? Then the coarse level made from those flags applies.
 template <class P, class = void>
@@ -70,6 +66,20 @@ struct UsesBrickFlags<P, decltype(void(P::kBrickFlags))> {
   static constexpr bool value = P::kBrickFlags;
 };
 
+// The last sample (at least k, at most kEnd) before the ray leaves the cube [lo, lo + size]
+// that sample k is in: samples with t < the exit distance lie in it (up to rounding, which the
+// bricks' border covers).
+LL_HD_INLINE int lastSampleInCube(const MarchSpan& s, int k, Vec3f lo, float size) {
+  const float tb = exitDistance(s.o, s.invD, lo, lo + Vec3f{size, size, size});
+  const int kb = int(ceilf((tb - s.tStart) / s.step)) - 1;
+  return kmini(kb < k ? k : kb, s.kEnd);
+}
+
+// Empty-space skipping for the scalar march (the CPU's ray packets do the same over three levels
+// in SIMD, packet_march.hpp): from sample k, jumps over bricks (and coarse blocks) that perRay
+// calls empty, counting them in `skipped`, and sets kSeg to the last sample of the brick (or
+// all-visible coarse block) where the ray goes on; kEnd without skipping. False when the ray
+// has no samples left (k > kEnd).
 template <class PerRay>
 LL_HD_INLINE bool nextSegment(const SkipGridView& grid, bool skip, const PerRay& perRay, const MarchSpan& s, int& k,
                               int& kSeg, std::uint32_t& skipped) {
@@ -87,11 +97,7 @@ LL_HD_INLINE bool nextSegment(const SkipGridView& grid, bool skip, const PerRay&
     if (coarse) {
       const std::uint8_t fl = grid.coarseFlags[grid.coarseOf(p, ix, iy, iz)];
       if (fl != 1) {  // empty: jump over the block; all visible: one segment through it
-        Vec3f lo{float(ix) * C, float(iy) * C, float(iz) * C};
-        float tb = exitDistance(s.o, s.invD, lo, lo + Vec3f{C, C, C});
-        int kb = int(ceilf((tb - s.tStart) / s.step)) - 1;
-        if (kb < k) kb = k;
-        kSeg = kmini(kb, s.kEnd);
+        kSeg = lastSampleInCube(s, k, Vec3f{float(ix) * C, float(iy) * C, float(iz) * C}, C);
         if (fl & 2) return true;
         skipped += std::uint32_t(kSeg - k + 1);
         k = kSeg + 1;
@@ -99,12 +105,7 @@ LL_HD_INLINE bool nextSegment(const SkipGridView& grid, bool skip, const PerRay&
       }
     }
     int b = grid.brickOf(p, ix, iy, iz);
-    Vec3f lo{float(ix) * B, float(iy) * B, float(iz) * B};
-    float tb = exitDistance(s.o, s.invD, lo, lo + Vec3f{B, B, B});
-    // Samples with t_k < tb lie in this brick (up to rounding, which the border covers).
-    int kb = int(ceilf((tb - s.tStart) / s.step)) - 1;
-    if (kb < k) kb = k;
-    kSeg = kmini(kb, s.kEnd);
+    kSeg = lastSampleInCube(s, k, Vec3f{float(ix) * B, float(iy) * B, float(iz) * B}, B);
     const BrickRange& r = grid.ranges[b];
     if (perRay.regionVisible(b, r.lo, r.hi)) return true;
     skipped += std::uint32_t(kSeg - k + 1);

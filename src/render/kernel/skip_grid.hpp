@@ -35,9 +35,10 @@ struct SkipGridView {
   float invCoarseSize = 1.f / 32.f;
   // A finer level, for the CPU's ray packets (render/cpu/packet_march.hpp; null elsewhere):
   // blocks of fineSize voxels (a power of two that divides brickSize, itself a power of two),
-  // x fastest, one byte each: bit 0 = the block is visible (its range, with the bricks' 1-voxel
-  // border, can be non-zero under the context TF), bit 1 = its brick's `visible`, bit 2 = its
-  // coarse block's "some brick visible". 3 bytes of padding follow the last (32-bit gathers).
+  // x fastest, one byte each: bit 0 = the block is visible (its range, over exactly the voxels
+  // its points interpolate from, can be non-zero under the context TF), bit 1 = its brick's
+  // `visible`, bit 2 = its coarse block's "some brick visible". 3 bytes of padding follow the
+  // last (32-bit gathers).
   const std::uint8_t* fineFlags = nullptr;
   int fbx = 0, fby = 0, fbz = 0;
   int fineSize = 2;
