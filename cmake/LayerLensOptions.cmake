@@ -15,11 +15,16 @@ if(LAYERLENS_SANITIZE)
     $<$<COMPILE_LANGUAGE:CXX>:-Wno-restrict -Wno-maybe-uninitialized -Wno-stringop-overflow -Wno-array-bounds -Wno-stringop-overread>)
   target_link_options(ll_options INTERFACE -fsanitize=address,undefined)
 endif()
-target_include_directories(ll_options INTERFACE ${PROJECT_SOURCE_DIR}/src)
-# Where the installed/dev presets live: the CLI looks here when no install prefix holds them.
-target_compile_definitions(ll_options INTERFACE
-  LAYERLENS_SOURCE_PRESETS="${PROJECT_SOURCE_DIR}/presets"
-  LAYERLENS_INSTALL_PRESETS="${CMAKE_INSTALL_PREFIX}/share/layerlens/presets")
+# The version comes from project(VERSION) once, through a generated header (core/version.hpp).
+configure_file(${PROJECT_SOURCE_DIR}/src/core/version.hpp.in ${PROJECT_BINARY_DIR}/generated/core/version.hpp @ONLY)
+target_include_directories(ll_options INTERFACE ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/generated)
+# No absolute path of the source or install tree is compiled into a binary: executables find
+# their presets relative to themselves (bin/../share/layerlens/presets), in the build tree as
+# installed. The build tree mirrors the install layout: bin/ and share/layerlens/presets.
+set(LAYERLENS_BUILD_BIN ${PROJECT_BINARY_DIR}/bin)
+add_custom_target(ll_presets ALL
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/presets ${PROJECT_BINARY_DIR}/share/layerlens/presets
+  COMMENT "presets -> share/layerlens/presets")
 
 find_package(Threads REQUIRED)
 find_package(nlohmann_json REQUIRED)

@@ -13,9 +13,9 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${1:-}"
 if [ -z "$BUILD" ]; then
-  for b in "$ROOT/build-render" "$ROOT/build"; do [ -x "$b/src/app/cli/layerlens" ] && { BUILD="$b"; break; }; done
+  for b in "$ROOT/build-render" "$ROOT/build"; do [ -x "$b/bin/layerlens" ] && { BUILD="$b"; break; }; done
 fi
-LL="$BUILD/src/app/cli/layerlens"
+LL="$BUILD/bin/layerlens"
 [ -x "$LL" ] || { echo "bench_vs_vtk: no layerlens binary under '$BUILD'" >&2; exit 1; }
 VTKDIR="$ROOT/../shared/baselines/vtk"
 export VTK_BENCH_BUILD="${VTK_BENCH_BUILD:-/tmp/vtk_bench_build}"

@@ -11,7 +11,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 if [ "$(id -u)" -eq 0 ]; then bash "$root/scripts/setup.sh"; fi
 bash "$root/scripts/build.sh"
 build="${LAYERLENS_BUILD:-$root/build}"
-ll="$build/src/app/cli/layerlens"
+ll="$build/bin/layerlens"
 out="${LAYERLENS_DEMO_OUT:-$root/out/demo}"
 mkdir -p "$out"
 MRI=/usr/share/mricron/templates/ch2.nii.gz

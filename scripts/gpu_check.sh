@@ -41,7 +41,7 @@ if [ -z "${SKIP_BUILD:-}" ]; then
     { tail -40 "$out/build.log"; log "build FAILED"; exit 1; }
   log "build took $(($(date +%s) - t0)) s"
 fi
-exe="$build/src/app/cli/layerlens"
+exe="$build/bin/layerlens"
 tests="$build/tests/cuda/test_cuda"
 
 log "CUDA tests"

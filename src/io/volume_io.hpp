@@ -40,6 +40,9 @@ struct ReadOptions {
   // (meta "dicom_tilt" says so); set this to refuse it with an InputError instead.
   bool dicomRefuseResample = false;
   std::uint64_t memoryCap = kDefaultMemoryCap;
+  // The 3-D volume to read from a 4-D file (fMRI, multi-echo, DWI): 0-based. Readers refuse a
+  // frame past the file's count with an InputError naming it; meta "frames" holds the count.
+  int frame = 0;
 };
 
 Volume readVolume(const std::filesystem::path& path, const ReadOptions& options = {});

@@ -270,12 +270,6 @@ std::vector<std::filesystem::path> presetSearchPath() {
     }
   }
   if (auto d = exeDir(); !d.empty()) dirs.push_back(d / ".." / "share" / "layerlens" / "presets");
-#ifdef LAYERLENS_INSTALL_PRESETS
-  dirs.emplace_back(LAYERLENS_INSTALL_PRESETS);
-#endif
-#ifdef LAYERLENS_SOURCE_PRESETS
-  dirs.emplace_back(LAYERLENS_SOURCE_PRESETS);
-#endif
   std::vector<std::filesystem::path> out;
   for (auto& d : dirs) {
     std::error_code ec;

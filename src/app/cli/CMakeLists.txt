@@ -6,4 +6,6 @@ target_link_libraries(ll_cli_commands PUBLIC ll::io ll::transfer ll::lens ll::re
                                              ll::controller CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_executable(layerlens main.cpp)
 target_link_libraries(layerlens PRIVATE ll_cli_commands)
+set_target_properties(layerlens PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${LAYERLENS_BUILD_BIN})
+add_dependencies(layerlens ll_presets)
 install(TARGETS layerlens RUNTIME DESTINATION bin)

@@ -34,13 +34,9 @@ bool isExecutable(const fs::path& p) { return !p.empty() && ::access(p.c_str(), 
 // The viewer executable, or empty. LAYERLENS_VIEWER_EXE overrides the search (tests, packagers).
 fs::path findViewer(const std::string& argv0) {
   if (const char* e = std::getenv("LAYERLENS_VIEWER_EXE"); e && *e) return isExecutable(e) ? fs::path(e) : fs::path();
-  std::vector<fs::path> candidates = {selfDir(argv0) / kViewerName};
-  // The install prefix is where the presets are installed: PREFIX/share/layerlens/presets.
-  candidates.push_back(fs::path(LAYERLENS_INSTALL_PRESETS).parent_path().parent_path().parent_path() / "bin" /
-                       kViewerName);
-  for (const auto& c : candidates)
-    if (isExecutable(c)) return c;
-  return {};
+  // Installed and in the build tree alike, the viewer sits beside `layerlens` in bin/.
+  const fs::path c = selfDir(argv0) / kViewerName;
+  return isExecutable(c) ? c : fs::path();
 }
 
 }  // namespace

@@ -4,11 +4,12 @@
 
 #include "app/cli/commands.hpp"
 #include "core/error.hpp"
+#include "core/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"LayerLens: inspect the tissue layers of head CT and brain MRI"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "layerlens 0.1.0");
+  app.set_version_flag("--version", std::string("layerlens ") + ll::kVersion);
   ll::cli::Context ctx;
   ctx.argv0 = argc > 0 ? argv[0] : "layerlens";
   app.add_option("--threads", ctx.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);

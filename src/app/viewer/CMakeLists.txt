@@ -70,5 +70,6 @@ file(GLOB ll_viewer_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(layerlens-viewer ${ll_viewer_src})
 target_link_libraries(layerlens-viewer PRIVATE ll_viewer_core ll_imgui_backends)
 # Next to the `layerlens` binary, where `layerlens view` looks for it.
-set_target_properties(layerlens-viewer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/src/app/cli)
+set_target_properties(layerlens-viewer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${LAYERLENS_BUILD_BIN})
+add_dependencies(layerlens-viewer ll_presets)
 install(TARGETS layerlens-viewer RUNTIME DESTINATION bin)

@@ -4,13 +4,14 @@
 #include <cstdio>
 
 #include "core/error.hpp"
+#include "core/version.hpp"
 
 namespace ll::app {
 
 std::optional<ViewerOptions> parseViewerOptions(int argc, const char* const* argv) {
   ViewerOptions o;
   CLI::App app{"LayerLens viewer: look into a head CT or brain MRI through a lens", "layerlens view"};
-  app.set_version_flag("--version", "layerlens-viewer 0.1.0");
+  app.set_version_flag("--version", std::string("layerlens-viewer ") + ll::kVersion);
   app.add_option("PATH", o.input, "Volume (NIfTI, NRRD, MHA, RAW, .inv3), DICOM folder, or a `layerlens mri` folder")
       ->required();
   app.add_option("--tf", o.tf, "Transfer function: preset name or JSON file (default: the scene's own, or automatic)");
@@ -39,7 +40,7 @@ std::optional<ViewerOptions> parseViewerOptions(int argc, const char* const* arg
     std::fputs(app.help().c_str(), stdout);
     return std::nullopt;
   } catch (const CLI::CallForVersion&) {
-    std::puts("layerlens-viewer 0.1.0");
+    std::printf("layerlens-viewer %s\n", ll::kVersion);
     return std::nullopt;
   } catch (const CLI::ParseError& e) {
     throw InputError("command line", "", e.what());
