@@ -4,7 +4,8 @@ include(GoogleTest)
 # Real scans are read through LAYERLENS_DATA (default: ../shared/data next to the checkout).
 set(LAYERLENS_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder with the shared test scans")
 
-add_library(ll_test_support STATIC support/test_data.cpp)
+# OBJECT: every test links test_data.cpp itself (its static initialiser sets LAYERLENS_PRESETS).
+add_library(ll_test_support OBJECT support/test_data.cpp)
 target_include_directories(ll_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ll_test_support PUBLIC GTest::gtest GTest::gtest_main ll::core)
 target_compile_definitions(ll_test_support PRIVATE
@@ -18,7 +19,7 @@ function(ll_add_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ll_test_support ${T_LIBS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "LAYERLENS_BIN_DIR=${PROJECT_BINARY_DIR};LAYERLENS_PRESETS=${PROJECT_SOURCE_DIR}/presets" TIMEOUT 600)
+    PROPERTIES ENVIRONMENT "LAYERLENS_BIN_DIR=${PROJECT_BINARY_DIR}" TIMEOUT 600)
 endfunction()
 
 file(GLOB ll_test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)

@@ -25,4 +25,16 @@ std::filesystem::path binDir() {
   return std::filesystem::path(LAYERLENS_BIN_DIR) / "bin";
 }
 
+namespace {
+// Test programs live under build/tests/, not in bin/, so they find the presets the way the
+// installed programs do only through LAYERLENS_PRESETS: point it at the build tree's copy.
+const bool kPresetsSet = [] {
+  if (!std::getenv("LAYERLENS_PRESETS")) {
+    const auto dir = binDir().parent_path() / "share" / "layerlens" / "presets";
+    ::setenv("LAYERLENS_PRESETS", dir.c_str(), 0);
+  }
+  return true;
+}();
+}  // namespace
+
 }  // namespace ll::test
