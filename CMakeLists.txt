@@ -21,6 +21,9 @@ set(LAYERLENS_SIMD AUTO CACHE STRING "SIMD for the CPU renderer: AUTO (runtime d
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(LayerLensOptions)
+# install() lines without a COMPONENT (the programs, the presets) make the runtime package;
+# the libraries' headers and CMake package are component dev (cmake/LayerLensPackage.cmake).
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME runtime)
 
 add_subdirectory(src)
 if(LAYERLENS_TESTS)
@@ -35,4 +38,30 @@ if(LAYERLENS_FUZZ)
 endif()
 add_subdirectory(examples)
 
-install(DIRECTORY presets/ DESTINATION share/layerlens/presets)
+install(DIRECTORY presets/ DESTINATION share/layerlens/presets PATTERN .keep EXCLUDE)
+
+# The exported CMake package, find_package(LayerLens): one line per library (LayerLens::<name>),
+# with the folders under src/ whose headers are public, and the third-party packages that
+# consumers must find again (static libraries carry their private links).
+include(LayerLensPackage)
+ll_export_library(ll_options options)
+ll_export_library(ll_core core HEADERS core)
+ll_export_library(ll_io io HEADERS io EXCLUDE io/itk_support.hpp io/itk_volume_io.hpp)
+ll_export_library(ll_transfer transfer HEADERS transfer)
+ll_export_library(ll_lens lens HEADERS lens)
+ll_export_library(ll_render_kernel render_kernel HEADERS render/kernel)
+ll_export_library(ll_render_cpu render_cpu HEADERS render render/cpu
+                  EXCLUDE render/cpu/tiles_impl.hpp render/cpu/packet_march.hpp render/cpu/tile_job.hpp)
+ll_export_library(ll_mri mri HEADERS mri)
+ll_export_library(ll_gesture gesture HEADERS gesture)
+ll_export_dependency(Threads)
+ll_export_dependency(TBB)
+ll_export_dependency(nlohmann_json)
+ll_export_dependency(PNG)
+ll_export_dependency(ZLIB)
+ll_export_dependency(LibArchive)
+ll_export_dependency(Boost 1.74)
+# The union of io's and mri's ITK components (Debian's ITK 5.2 loads all its modules anyway).
+ll_export_dependency(ITK 5.2 COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIONRRD ITKIOMeta ITKIOGDCM
+                     ITKBiasCorrection ITKSmoothing ITKImageGrid)
+ll_package_finish()

@@ -10,6 +10,7 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 PKGS=(
   build-essential cmake ninja-build pkg-config git
+  help2man dpkg-dev
   clang clang-format libclang-rt-14-dev
   libinsighttoolkit5-dev
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
