@@ -86,7 +86,8 @@ macro(ll_package_finish)
 endmacro()
 
 # layerlens.1 from `layerlens --help` and every subcommand's --help (help2man), into the build
-# tree's share/man/man1 (the install layout) and installed from there.
+# tree's share/man/man1 (the install layout; `man -l build/share/man/man1/layerlens.1`), and
+# installed gzipped (layerlens.1.gz).
 function(ll_man_page)
   if(LAYERLENS_SANITIZE)
     # The sanitizer build is for tests, never packaged; its leak checker would fail the step.
@@ -98,13 +99,13 @@ function(ll_man_page)
     return()
   endif()
   set(man ${PROJECT_BINARY_DIR}/share/man/man1/layerlens.1)
-  add_custom_command(OUTPUT ${man}
+  add_custom_command(OUTPUT ${man} ${man}.gz
     COMMAND ${CMAKE_COMMAND} -DHELP2MAN=${LAYERLENS_HELP2MAN} -DEXE=$<TARGET_FILE:layerlens>
             -DVERSION=${PROJECT_VERSION} -DOUT=${man} -P ${PROJECT_SOURCE_DIR}/cmake/make_man_page.cmake
     DEPENDS layerlens ${PROJECT_SOURCE_DIR}/cmake/make_man_page.cmake
     COMMENT "help2man -> share/man/man1/layerlens.1" VERBATIM)
-  add_custom_target(ll_man_page ALL DEPENDS ${man})
-  install(FILES ${man} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  add_custom_target(ll_man_page ALL DEPENDS ${man} ${man}.gz)
+  install(FILES ${man}.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 endfunction()
 
 # A macro: include(CPack) writes CPackConfig.cmake from the variables of the calling scope.
@@ -112,12 +113,12 @@ macro(ll_cpack)
   set(CPACK_PACKAGE_NAME layerlens)
   set(CPACK_PACKAGE_VENDOR "LayerLens")
   set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
-  set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "inspect the tissue layers of head CT and brain MRI")
   set(LAYERLENS_PACKAGE_MAINTAINER "LayerLens developers <layerlens@localhost>"
       CACHE STRING "Maintainer field of the Debian packages")
   set(CPACK_PACKAGE_CONTACT "${LAYERLENS_PACKAGE_MAINTAINER}")
   set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${LAYERLENS_PACKAGE_MAINTAINER}")
   set(CPACK_GENERATOR DEB)
+  set(CPACK_STRIP_FILES ON)  # executables only: install(TARGETS) never strips static libraries
   set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
   set(CPACK_PACKAGE_FILE_NAME layerlens-${PROJECT_VERSION})  # the non-component name; unused
   set(CPACK_DEB_COMPONENT_INSTALL ON)
@@ -132,26 +133,27 @@ macro(ll_cpack)
   # Runtime dependencies from the executables' shared libraries (dpkg-shlibdeps, Debian
   # package dpkg-dev): ITK, GDCM, oneTBB, libpng, zlib, libarchive (+ GLFW, epoxy, GL: viewer).
   set(CPACK_DEBIAN_RUNTIME_PACKAGE_SHLIBDEPS ON)
-  set(CPACK_COMPONENT_RUNTIME_DESCRIPTION
+  # The first line of a description is the package summary, the rest the extended text (no
+  # CPACK_PACKAGE_DESCRIPTION_SUMMARY: CPack would put it before both packages' texts).
+  string(CONCAT CPACK_COMPONENT_RUNTIME_DESCRIPTION
     "inspect the tissue layers of head CT and brain MRI\n"
-    "LayerLens reads head CT and brain MRI (NIfTI, NRRD, MetaImage, DICOM, RAW, InVesalius),\n"
-    "turns a T1 MRI into a layered volume (skull strip; CSF, grey and white matter in their own\n"
-    "intensity bands), and renders it with trapezoid transfer functions on a CPU ray caster,\n"
-    "with a virtual lens that shows one chosen layer inside the lens and the whole head around\n"
-    "it. This package holds the layerlens command, the desktop viewer where it was built, the\n"
-    "transfer function presets and the man page.")
-  list(JOIN CPACK_COMPONENT_RUNTIME_DESCRIPTION "" CPACK_COMPONENT_RUNTIME_DESCRIPTION)
+    "LayerLens reads head CT and brain MRI (NIfTI, NRRD, MetaImage, DICOM, RAW,\n"
+    "InVesalius), turns a T1 MRI into a layered volume (skull strip, then CSF, grey\n"
+    "and white matter, each in its own intensity band) and renders it with trapezoid\n"
+    "transfer functions on a CPU ray caster, with a virtual lens that shows one chosen\n"
+    "layer inside the lens and the whole head around it.\n"
+    "This package holds the layerlens command, the desktop viewer where it was built,\n"
+    "the transfer function presets and the man page.")
 
   set(CPACK_DEBIAN_DEV_PACKAGE_NAME layerlens-dev)
   set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
   # What find_package(LayerLens) finds again (LayerLensConfig.cmake's find_dependency lines).
   set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
     "cmake, libinsighttoolkit5-dev, libtbb-dev, nlohmann-json3-dev, libpng-dev, zlib1g-dev, libarchive-dev, libboost-dev")
-  set(CPACK_COMPONENT_DEV_DESCRIPTION
+  string(CONCAT CPACK_COMPONENT_DEV_DESCRIPTION
     "LayerLens libraries: headers, static libraries and the CMake package\n"
-    "find_package(LayerLens) gives LayerLens::core, ::io, ::transfer, ::lens, ::render,\n"
-    "::mri and ::gesture: the readers, transfer functions, lens and CPU ray caster that the\n"
-    "layerlens command is made of.")
-  list(JOIN CPACK_COMPONENT_DEV_DESCRIPTION "" CPACK_COMPONENT_DEV_DESCRIPTION)
+    "find_package(LayerLens) gives LayerLens::core, ::io, ::transfer, ::lens,\n"
+    "::render, ::mri and ::gesture: the readers, transfer functions, lens and CPU ray\n"
+    "caster that the layerlens command is made of.")
   include(CPack)
 endmacro()

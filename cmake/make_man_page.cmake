@@ -1,4 +1,5 @@
 # cmake -DHELP2MAN=... -DEXE=.../layerlens -DVERSION=x.y.z -DOUT=.../layerlens.1 -P make_man_page.cmake
+# writes OUT and OUT.gz.
 # The man page is help2man's rendering of `layerlens --help`, with a COMMANDS section holding
 # every subcommand's --help (so the page cannot drift from the program), plus FILES and
 # ENVIRONMENT, which --help does not print.
@@ -97,4 +98,8 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "make_man_page.cmake: help2man failed (${rc}): ${err}")
 endif()
 file(RENAME "${OUT}.tmp" "${OUT}")
+# Installed compressed, as Debian's policy asks (man reads both): layerlens.1.gz beside it.
+get_filename_component(name "${OUT}" NAME)
+file(ARCHIVE_CREATE OUTPUT "${OUT}.gz.tmp" PATHS "${OUT}" FORMAT raw COMPRESSION GZip COMPRESSION_LEVEL 9)
+file(RENAME "${OUT}.gz.tmp" "${OUT}.gz")
 message(STATUS "layerlens.1: ${n} command pages")

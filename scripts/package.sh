@@ -5,8 +5,10 @@
 #
 #   bash scripts/package.sh           package the existing build (building it first if there is none)
 #   bash scripts/package.sh --check   also, as root: install layerlens_*.deb with apt-get, render the
-#                                     shared head CT with the installed /usr/bin/layerlens from /tmp,
-#                                     check the PNG, and remove the package again
+#                                     shared head CT with the installed /usr/bin/layerlens from /tmp
+#                                     and check the PNG; then install layerlens-dev_*.deb, build
+#                                     examples/consumer against it (find_package from /usr) and run
+#                                     it; remove both packages again
 #
 # Reuses the Release build in build/ (CI's test step made it); cpack only installs and archives.
 set -euo pipefail
@@ -48,28 +50,54 @@ fi
 data="${LAYERLENS_DATA:-$root/../shared/data}"
 ct="$data/ct/invesalius_cranium0051_head_ct_hu.nii.gz"
 [ -f "$ct" ] || { echo "package.sh --check: missing the shared head CT $ct (set LAYERLENS_DATA)" >&2; exit 2; }
-if dpkg-query -W -f='${Status}' layerlens 2>/dev/null | grep -q "install ok installed"; then
-  echo "package.sh --check: a layerlens package is already installed; not touching it" >&2
-  exit 1
-fi
+ct="$(realpath "$ct")"  # the checks run from /tmp
+for p in layerlens layerlens-dev; do
+  if dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    echo "package.sh --check: the package $p is already installed; not touching it" >&2
+    exit 1
+  fi
+done
 deb="$(ls "$build"/layerlens_*.deb)"
+devdeb="$(ls "$build"/layerlens-dev_*.deb)"
 export DEBIAN_FRONTEND=noninteractive
-trap 'apt-get remove -y -qq layerlens >/dev/null 2>&1 || dpkg -r layerlens >/dev/null 2>&1 || true' EXIT
-apt-get install -y -qq --no-install-recommends "$deb" >/dev/null
 out="$(mktemp -d /tmp/layerlens-deb.XXXXXX)"
+cleanup() {
+  apt-get remove -y -qq layerlens-dev layerlens >/dev/null 2>&1 || dpkg -r layerlens-dev layerlens >/dev/null 2>&1 || true
+  rm -rf "$out"
+}
+trap cleanup EXIT
+fail() { echo "package.sh --check: $*" >&2; exit 1; }
+check_png() {
+  local magic size
+  magic="$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')"
+  size="$(stat -c %s "$1")"
+  [ "$magic" = 89504e470d0a1a0a ] || fail "$1 is not a PNG"
+  [ "$size" -gt 10000 ] || fail "$1 is only $size bytes"
+  echo "$size"
+}
+
+# 1. The runtime package alone: /usr/bin/layerlens renders the CT from another folder.
+apt-get install -y -qq --no-install-recommends "$deb" >/dev/null
 (
   cd /tmp
-  [ "$(command -v layerlens)" = /usr/bin/layerlens ] || { echo "package.sh --check: layerlens is $(command -v layerlens), not /usr/bin/layerlens" >&2; exit 1; }
+  [ "$(command -v layerlens)" = /usr/bin/layerlens ] || fail "layerlens is $(command -v layerlens), not /usr/bin/layerlens"
   layerlens --version
   layerlens render "$ct" -o "$out/x.png" --tf ct-head
 )
-magic="$(head -c 8 "$out/x.png" | od -An -tx1 | tr -d ' \n')"
-size="$(stat -c %s "$out/x.png")"
-[ "$magic" = 89504e470d0a1a0a ] || { echo "package.sh --check: $out/x.png is not a PNG" >&2; exit 1; }
-[ "$size" -gt 10000 ] || { echo "package.sh --check: $out/x.png is only $size bytes" >&2; exit 1; }
-man -w layerlens >/dev/null 2>&1 || [ -f /usr/share/man/man1/layerlens.1 ] || { echo "package.sh --check: no man page installed" >&2; exit 1; }
-rm -rf "$out"
-apt-get remove -y -qq layerlens >/dev/null
-trap - EXIT
-[ ! -e /usr/bin/layerlens ] || { echo "package.sh --check: /usr/bin/layerlens is still there after removal" >&2; exit 1; }
-echo "package.sh --check: $(basename "$deb") installed, rendered a ${size}-byte PNG from /tmp, removed"
+size="$(check_png "$out/x.png")"
+zcat /usr/share/man/man1/layerlens.1.gz 2>/dev/null | grep -q '^\.TH LAYERLENS' || fail "no man page /usr/share/man/man1/layerlens.1.gz"
+echo "package.sh --check: $(basename "$deb"): /usr/bin/layerlens rendered a ${size}-byte PNG from /tmp"
+
+# 2. The dev package: the consumer finds the package in /usr (no CMAKE_PREFIX_PATH).
+apt-get install -y -qq --no-install-recommends "$devdeb" >/dev/null
+cmake -S "$root/examples/consumer" -B "$out/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release >"$out/consumer.log" 2>&1 \
+  || { cat "$out/consumer.log" >&2; fail "configuring examples/consumer against /usr failed"; }
+cmake --build "$out/consumer" >>"$out/consumer.log" 2>&1 || { cat "$out/consumer.log" >&2; fail "building examples/consumer failed"; }
+(cd /tmp && LAYERLENS_PRESETS=/usr/share/layerlens/presets "$out/consumer/render_png" "$ct" ct-head "$out/consumer.png")
+size="$(check_png "$out/consumer.png")"
+echo "package.sh --check: $(basename "$devdeb"): examples/consumer built against /usr rendered a ${size}-byte PNG"
+
+apt-get remove -y -qq layerlens-dev layerlens >/dev/null
+[ ! -e /usr/bin/layerlens ] || fail "/usr/bin/layerlens is still there after removal"
+[ ! -e /usr/lib/cmake/LayerLens ] || fail "/usr/lib/cmake/LayerLens is still there after removal"
+echo "package.sh --check: both packages installed, used and removed"

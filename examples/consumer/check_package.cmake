@@ -36,8 +36,8 @@ foreach(f include/layerlens/io/itk_support.hpp include/layerlens/render/cpu/tile
     message(FATAL_ERROR "installed tree holds the internal header ${f}")
   endif()
 endforeach()
-if(EXISTS ${BUILD_DIR}/share/man/man1/layerlens.1 AND NOT EXISTS ${prefix}/share/man/man1/layerlens.1)
-  message(FATAL_ERROR "installed tree lacks share/man/man1/layerlens.1")
+if(EXISTS ${BUILD_DIR}/share/man/man1/layerlens.1 AND NOT EXISTS ${prefix}/share/man/man1/layerlens.1.gz)
+  message(FATAL_ERROR "installed tree lacks share/man/man1/layerlens.1.gz")
 endif()
 
 set(launcher "")
