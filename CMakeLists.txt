@@ -36,10 +36,6 @@ endif()
 if(LAYERLENS_FUZZ)
   add_subdirectory(fuzz)
 endif()
-add_subdirectory(examples)
-
-install(DIRECTORY presets/ DESTINATION share/layerlens/presets PATTERN .keep EXCLUDE)
-
 # The exported CMake package, find_package(LayerLens): one line per library (LayerLens::<name>),
 # with the folders under src/ whose headers are public, and the third-party packages that
 # consumers must find again (static libraries carry their private links).
@@ -62,6 +58,10 @@ ll_export_dependency(ZLIB)
 ll_export_dependency(LibArchive)
 ll_export_dependency(Boost 1.74)
 # The union of io's and mri's ITK components (Debian's ITK 5.2 loads all its modules anyway).
-ll_export_dependency(ITK 5.2 COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIONRRD ITKIOMeta ITKIOGDCM
-                     ITKBiasCorrection ITKSmoothing ITKImageGrid)
+ll_export_dependency(ITK 5.2 COMPONENTS ITKCommon ITKIOImageBase ITKIONRRD ITKIOMeta ITKIOGDCM ITKBiasCorrection
+                     ITKSmoothing ITKImageGrid)
 ll_package_finish()
+
+add_subdirectory(examples)
+
+install(DIRECTORY presets/ DESTINATION share/layerlens/presets)

@@ -148,8 +148,9 @@ macro(ll_cpack)
   set(CPACK_DEBIAN_DEV_PACKAGE_NAME layerlens-dev)
   set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
   # What find_package(LayerLens) finds again (LayerLensConfig.cmake's find_dependency lines).
+  # libnifti2-dev: ll::io's NIfTI reader links nifti_clib (by library path: no CMake package).
   set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
-    "cmake, libinsighttoolkit5-dev, libtbb-dev, nlohmann-json3-dev, libpng-dev, zlib1g-dev, libarchive-dev, libboost-dev")
+    "cmake, libinsighttoolkit5-dev, libtbb-dev, nlohmann-json3-dev, libpng-dev, zlib1g-dev, libarchive-dev, libboost-dev, libnifti2-dev")
   string(CONCAT CPACK_COMPONENT_DEV_DESCRIPTION
     "LayerLens libraries: headers, static libraries and the CMake package\n"
     "find_package(LayerLens) gives LayerLens::core, ::io, ::transfer, ::lens,\n"
