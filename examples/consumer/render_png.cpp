@@ -40,8 +40,9 @@ int main(int argc, char** argv) {
       const ll::Rgba8& p = image.data()[i];
       covered += (p.r | p.g | p.b) != 0;
     }
-    std::printf("LayerLens %s: wrote %s %dx%d covered=%zu rays=%llu ms=%.1f\n", ll::kVersion, argv[3], image.width(),
-                image.height(), covered, static_cast<unsigned long long>(stats.rays), stats.ms);
+    std::printf("LayerLens %s: wrote %s %dx%d covered=%zu rays=%llu ms=%.1f\n", ll::kVersion, argv[3],
+                image.width(), image.height(), covered, static_cast<unsigned long long>(stats.rays),
+                stats.ms);
     return 0;
   } catch (const ll::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
