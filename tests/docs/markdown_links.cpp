@@ -1,6 +1,7 @@
 #include "markdown_links.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <map>
 #include <regex>

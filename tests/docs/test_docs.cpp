@@ -4,6 +4,8 @@
 // repository path quoted there exists, and the README stays a front page (at most 12 KiB).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -191,6 +193,12 @@ TEST(Docs, ReadmeCommandsUseRealSubcommandsAndOptions) {
     }
     if (i >= q.words.size()) continue;
     std::string cmd = q.words[i++];
+    // An upper-case word is a placeholder (`layerlens SUBCOMMAND --help`): only the options are checked.
+    if (std::all_of(cmd.begin(), cmd.end(), [](char c) { return std::isupper(static_cast<unsigned char>(c)) || c == '_'; })) {
+      for (; i < q.words.size(); ++i)
+        if (q.words[i][0] == '-' && !listsOption(top, q.words[i])) problems.push_back(where + " " + cmd + ": '" + q.words[i] + "' is not a global option");
+      continue;
+    }
     if (!topSubs.count(cmd)) {
       problems.push_back(where + ": no subcommand '" + cmd + "'");
       continue;
