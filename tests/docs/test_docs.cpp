@@ -1,7 +1,7 @@
 // The documentation's links and the README's commands: every relative link and image in
 // README.md and docs/**/*.md points at a file in the repository (and an anchor at a heading),
 // every `layerlens` command quoted in README.md names a real subcommand and real options, every
-// repository path quoted there exists, and the README stays a front page (at most 12 KiB).
+// repository path quoted as code exists, and the README stays a front page (at most 12 KiB).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -126,23 +126,37 @@ TEST(Docs, ReadmeIsAFrontPage) {
   EXPECT_GE(docsLinks, 10) << "links to the module docs";
 }
 
-// Every repository path quoted as code in README.md (scripts/demo.sh, docs/..., presets/...) exists.
-TEST(Docs, ReadmePathsExist) {
+// Every repository path quoted as code in README.md and docs/ (scripts/demo.sh, src/..., presets/...)
+// exists. A name without an extension may be a build target named after its source
+// (`fuzz/fuzz_inv3` for fuzz/fuzz_inv3.cpp).
+TEST(Docs, QuotedRepositoryPathsExist) {
   const fs::path root = sourceRoot();
-  const MarkdownFile md = parseMarkdown(readText(root / "README.md"));
-  static const std::regex repoPath(R"((?:^|[\s(=])(?:\./)?((?:scripts|docs|src|presets|tests|examples|bench|fuzz|cmake|\.ci)/[^\s'"`),;:|]*))");
+  static const std::regex repoPath(
+      R"((?:^|[\s(=])(?:\./)?((?:scripts|docs|src|presets|tests|examples|bench|fuzz|cmake|\.ci)/[^\s'"`),;:|]*))");
+  auto exists = [&](const fs::path& p) {
+    if (fs::exists(root / p)) return true;
+    if (p.has_extension() || !fs::is_directory(root / p.parent_path())) return false;
+    for (const auto& e : fs::directory_iterator(root / p.parent_path()))
+      if (e.path().stem() == p.filename()) return true;
+    return false;
+  };
   std::vector<std::string> missing;
-  int checked = 0;
-  for (const auto& c : md.code) {
-    for (auto it = std::sregex_iterator(c.text.begin(), c.text.end(), repoPath); it != std::sregex_iterator(); ++it) {
-      std::string p = (*it)[1].str();
-      while (!p.empty() && (p.back() == '.' || p.back() == '\\')) p.pop_back();
-      if (p.find_first_of("<>*${}") != std::string::npos) continue;  // a placeholder, not a path
-      ++checked;
-      if (!fs::exists(root / p)) missing.push_back("README.md:" + std::to_string(c.line) + ": " + p);
+  int checked = 0, inReadme = 0;
+  for (const auto& file : markdownFiles(root)) {
+    const MarkdownFile md = parseMarkdown(readText(root / file));
+    for (const auto& c : md.code) {
+      for (auto it = std::sregex_iterator(c.text.begin(), c.text.end(), repoPath); it != std::sregex_iterator(); ++it) {
+        std::string p = (*it)[1].str();
+        while (!p.empty() && (p.back() == '.' || p.back() == '\\')) p.pop_back();
+        if (p.find_first_of("<>*${}") != std::string::npos) continue;  // a placeholder, not a path
+        ++checked;
+        inReadme += file == "README.md";
+        if (!exists(p)) missing.push_back(file + ":" + std::to_string(c.line) + ": " + p);
+      }
     }
   }
-  EXPECT_GE(checked, 2) << "scripts/demo.sh and scripts/test.sh at least";
+  EXPECT_GE(inReadme, 2) << "scripts/demo.sh and scripts/test.sh at least";
+  EXPECT_GE(checked, 20);
   EXPECT_TRUE(missing.empty()) << joinLines(missing);
 }
 
