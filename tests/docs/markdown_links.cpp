@@ -41,9 +41,12 @@ std::string trim(const std::string& s) {
 int indentOf(const std::string& s) {
   int n = 0;
   for (char c : s) {
-    if (c == ' ') ++n;
-    else if (c == '\t') n += 4;
-    else break;
+    if (c == ' ')
+      ++n;
+    else if (c == '\t')
+      n += 4;
+    else
+      break;
   }
   return n;
 }
@@ -142,7 +145,8 @@ void addAnchor(MarkdownFile& md, std::map<std::string, int>& seen, const std::st
 }  // namespace
 
 std::string githubSlug(const std::string& heading) {
-  static const std::regex image(R"(!\[([^\]]*)\]\([^)]*\))"), link(R"(\[([^\]]*)\]\([^)]*\))"), tag(R"(<[^>]+>)");
+  static const std::regex image(R"(!\[([^\]]*)\]\([^)]*\))"), link(R"(\[([^\]]*)\]\([^)]*\))"),
+      tag(R"(<[^>]+>)");
   std::string text = std::regex_replace(heading, image, "$1");
   text = std::regex_replace(text, link, "$1");
   text = std::regex_replace(text, tag, "");
@@ -151,15 +155,18 @@ std::string githubSlug(const std::string& heading) {
   for (size_t i = 0; i < text.size();) {
     const auto b = static_cast<unsigned char>(text[i]);
     if (b < 0x80) {
-      if (std::isalnum(b) || b == '-' || b == '_') slug += static_cast<char>(std::tolower(b));
-      else if (b == ' ') slug += '-';
+      if (std::isalnum(b) || b == '-' || b == '_')
+        slug += static_cast<char>(std::tolower(b));
+      else if (b == ' ')
+        slug += '-';
       ++i;
       continue;
     }
     // Decode one UTF-8 sequence.
     const size_t len = b >= 0xF0 ? 4 : b >= 0xE0 ? 3 : b >= 0xC0 ? 2 : 1;
     char32_t c = len == 4 ? (b & 0x07) : len == 3 ? (b & 0x0F) : len == 2 ? (b & 0x1F) : b;
-    for (size_t k = 1; k < len && i + k < text.size(); ++k) c = (c << 6) | (static_cast<unsigned char>(text[i + k]) & 0x3F);
+    for (size_t k = 1; k < len && i + k < text.size(); ++k)
+      c = (c << 6) | (static_cast<unsigned char>(text[i + k]) & 0x3F);
     if (!droppedFromSlug(c)) {
       if (c >= 0xC0 && c <= 0xDE && c != 0xD7) {  // Latin-1 capitals: lower case, as GitHub does
         c += 0x20;
@@ -191,7 +198,8 @@ MarkdownFile parseMarkdown(const std::string& text) {
     const int lineNo = static_cast<int>(i) + 1;
     const std::string t = trim(raw);
     if (t.rfind("```", 0) == 0 || t.rfind("~~~", 0) == 0) {  // fences may be indented in lists
-      const size_t run = t.find_first_not_of(t[0]) == std::string::npos ? t.size() : t.find_first_not_of(t[0]);
+      const size_t run =
+          t.find_first_not_of(t[0]) == std::string::npos ? t.size() : t.find_first_not_of(t[0]);
       if (!inFence) {
         inFence = true;
         fenceChar = t[0];
@@ -221,14 +229,15 @@ MarkdownFile parseMarkdown(const std::string& text) {
     for (size_t p = line.find("]("); p != std::string::npos; p = line.find("](", p + 2))
       md.links.push_back({inlineTarget(line, p + 2), lineNo});
     if (std::regex_search(line, m, refDef)) md.links.push_back({m[1].str(), lineNo});
-    for (auto it = std::sregex_iterator(line.begin(), line.end(), htmlLink); it != std::sregex_iterator(); ++it)
+    for (auto it = std::sregex_iterator(line.begin(), line.end(), htmlLink); it != std::sregex_iterator();
+         ++it)
       md.links.push_back({(*it)[1].str(), lineNo});
     for (auto it = std::sregex_iterator(line.begin(), line.end(), htmlId); it != std::sregex_iterator(); ++it)
       md.anchors.insert((*it)[1].str());
     // A setext underline only follows plain paragraph text (not a list item, table row, quote).
     const bool plain = !heading && !t.empty() && indentOf(raw) <= 3 && t[0] != '|' && t[0] != '>' &&
-                       t[0] != '<' && t.rfind("- ", 0) != 0 && t.rfind("* ", 0) != 0 && t.rfind("+ ", 0) != 0 &&
-                       !std::isdigit(static_cast<unsigned char>(t[0]));
+                       t[0] != '<' && t.rfind("- ", 0) != 0 && t.rfind("* ", 0) != 0 &&
+                       t.rfind("+ ", 0) != 0 && !std::isdigit(static_cast<unsigned char>(t[0]));
     paragraph = plain ? t : std::string();
   }
   return md;
@@ -267,7 +276,8 @@ std::vector<std::string> brokenLinks(const fs::path& root, const std::vector<std
       if (std::regex_search(link.target, scheme) || link.target.rfind("//", 0) == 0) continue;  // external
       const auto hash = link.target.find('#');
       const std::string path = percentDecode(link.target.substr(0, hash));
-      const std::string anchor = hash == std::string::npos ? std::string() : percentDecode(link.target.substr(hash + 1));
+      const std::string anchor =
+          hash == std::string::npos ? std::string() : percentDecode(link.target.substr(hash + 1));
       fs::path target = self;
       if (!path.empty()) {
         target = fs::weakly_canonical(path[0] == '/' ? top / path.substr(1) : self.parent_path() / path);
@@ -283,7 +293,8 @@ std::vector<std::string> brokenLinks(const fs::path& root, const std::vector<std
       }
       if (!anchor.empty() && fs::is_regular_file(target) && target.extension() == ".md" &&
           !parse(target).anchors.count(anchor))
-        broken.push_back(where + "no heading with that anchor in " + target.lexically_relative(top).generic_string());
+        broken.push_back(where + "no heading with that anchor in " +
+                         target.lexically_relative(top).generic_string());
     }
   }
   return broken;
@@ -302,7 +313,9 @@ std::vector<QuotedCommand> quotedCommands(const MarkdownFile& md) {
       QuotedCommand q{{}, c.line};
       for (size_t k = i + 1; k < words.size(); ++k) {
         std::string a = words[k];
-        if (a == "|" || a == "||" || a == "&&" || a == ";" || a[0] == '#' || a[0] == '>' || a.rfind("2>", 0) == 0) break;
+        if (a == "|" || a == "||" || a == "&&" || a == ";" || a[0] == '#' || a[0] == '>' ||
+            a.rfind("2>", 0) == 0)
+          break;
         if (a == "\\") continue;
         const bool last = a.back() == ';';
         if (last) a.pop_back();

@@ -27,8 +27,8 @@ struct CodeRef {
 };
 
 struct MarkdownFile {
-  std::vector<LinkRef> links;   // outside code
-  std::vector<CodeRef> code;    // fenced lines and inline spans
+  std::vector<LinkRef> links;     // outside code
+  std::vector<CodeRef> code;      // fenced lines and inline spans
   std::set<std::string> anchors;  // GitHub heading slugs (with -1, -2 for repeats) and explicit ids
 };
 
@@ -41,7 +41,8 @@ std::string githubSlug(const std::string& heading);
 // Every broken relative link or image in `files` (paths relative to root), one line each:
 // "docs/x.md:12: images/y.png: no such file". Links with a scheme (https:, mailto:) are not
 // followed; a link that leaves the repository is broken.
-std::vector<std::string> brokenLinks(const std::filesystem::path& root, const std::vector<std::string>& files);
+std::vector<std::string> brokenLinks(const std::filesystem::path& root,
+                                     const std::vector<std::string>& files);
 
 // README.md and every docs/**/*.md under root, relative to root, sorted.
 std::vector<std::string> markdownFiles(const std::filesystem::path& root);

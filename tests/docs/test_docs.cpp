@@ -72,7 +72,8 @@ TEST(DocsChecker, ParsesLinksHeadingsAndCode) {
       "<img src=\"h.png\"> <a name=\"here\"></a>\n");
   std::vector<std::string> targets;
   for (const auto& l : md.links) targets.push_back(l.target);
-  EXPECT_EQ(targets, (std::vector<std::string>{"a.md", "img/p.png", "b.png", "c.md#x", "docs/ref.md", "h.png"}));
+  EXPECT_EQ(targets,
+            (std::vector<std::string>{"a.md", "img/p.png", "b.png", "c.md#x", "docs/ref.md", "h.png"}));
   EXPECT_EQ(md.anchors, (std::set<std::string>{"title", "setext-heading", "title-1", "here"}));
   const auto cmds = quotedCommands(md);
   ASSERT_EQ(cmds.size(), 2u);
@@ -86,19 +87,22 @@ TEST(DocsChecker, ParsesLinksHeadingsAndCode) {
 TEST(DocsChecker, FindsExactlyTheBrokenLinks) {
   const fs::path root = ll::test::scratchDir() / "repo";
   writeText(root / "docs/images/x.png", "png");
-  writeText(root / "docs/a.md", "# A\n## Second part\nBack to [the top](../README.md#layerlens) and [self](#a).\n");
+  writeText(root / "docs/a.md",
+            "# A\n## Second part\nBack to [the top](../README.md#layerlens) and [self](#a).\n");
   writeText(root / "README.md",
             "# LayerLens\n"
             "[a](docs/a.md) ![x](docs/images/x.png) [part](docs/a.md#second-part) [top](#layerlens)\n"
             "[gone](docs/missing.md) [bad anchor](docs/a.md#nope) [out](../outside.md)\n"
-            "[web](https://example.org/x) [mail](mailto:a@b.c) `[code](nothere.md)` [![b](docs/images/x.png)](docs/a.md)\n"
+            "[web](https://example.org/x) [mail](mailto:a@b.c) `[code](nothere.md)` "
+            "[![b](docs/images/x.png)](docs/a.md)\n"
             "[folder](docs/) [space](docs/images/x%2Epng)\n");
   const auto files = markdownFiles(root);
   EXPECT_EQ(files, (std::vector<std::string>{"README.md", "docs/a.md"}));
   const auto broken = brokenLinks(root, files);
-  EXPECT_EQ(broken, (std::vector<std::string>{"README.md:3: docs/missing.md: no such file",
-                                              "README.md:3: docs/a.md#nope: no heading with that anchor in docs/a.md",
-                                              "README.md:3: ../outside.md: leaves the repository"}))
+  EXPECT_EQ(broken,
+            (std::vector<std::string>{"README.md:3: docs/missing.md: no such file",
+                                      "README.md:3: docs/a.md#nope: no heading with that anchor in docs/a.md",
+                                      "README.md:3: ../outside.md: leaves the repository"}))
       << joinLines(broken);
 }
 
@@ -145,7 +149,8 @@ TEST(Docs, QuotedRepositoryPathsExist) {
   for (const auto& file : markdownFiles(root)) {
     const MarkdownFile md = parseMarkdown(readText(root / file));
     for (const auto& c : md.code) {
-      for (auto it = std::sregex_iterator(c.text.begin(), c.text.end(), repoPath); it != std::sregex_iterator(); ++it) {
+      for (auto it = std::sregex_iterator(c.text.begin(), c.text.end(), repoPath);
+           it != std::sregex_iterator(); ++it) {
         std::string p = (*it)[1].str();
         while (!p.empty() && (p.back() == '.' || p.back() == '\\')) p.pop_back();
         if (p.find_first_of("<>*${}") != std::string::npos) continue;  // a placeholder, not a path
@@ -168,7 +173,8 @@ TEST(Docs, ReadmeCommandsUseRealSubcommandsAndOptions) {
   std::map<std::string, ll::test::CliResult> helps;
   auto help = [&](const std::string& cmd) -> const ll::test::CliResult& {
     auto it = helps.find(cmd);
-    if (it == helps.end()) it = helps.emplace(cmd, ll::test::runCli(cmd + (cmd.empty() ? "" : " ") + "--help")).first;
+    if (it == helps.end())
+      it = helps.emplace(cmd, ll::test::runCli(cmd + (cmd.empty() ? "" : " ") + "--help")).first;
     return it->second;
   };
   // CLI11 lists a command's subcommands under "SUBCOMMANDS:" (one indented name a line).
@@ -188,7 +194,8 @@ TEST(Docs, ReadmeCommandsUseRealSubcommandsAndOptions) {
     return names;
   };
   auto listsOption = [](const std::string& text, const std::string& opt) {
-    const std::regex re("(^|[\\s,\\[])" + std::regex_replace(opt, std::regex(R"([.^$|()\[\]{}*+?\\-])"), R"(\$&)") +
+    const std::regex re("(^|[\\s,\\[])" +
+                        std::regex_replace(opt, std::regex(R"([.^$|()\[\]{}*+?\\-])"), R"(\$&)") +
                         "($|[\\s,=\\[])");
     return std::regex_search(text, re);
   };
@@ -208,16 +215,25 @@ TEST(Docs, ReadmeCommandsUseRealSubcommandsAndOptions) {
     if (i >= q.words.size()) continue;
     std::string cmd = q.words[i++];
     // An upper-case word is a placeholder (`layerlens SUBCOMMAND --help`): only the options are checked.
-    if (std::all_of(cmd.begin(), cmd.end(), [](char c) { return std::isupper(static_cast<unsigned char>(c)) || c == '_'; })) {
+    if (std::all_of(cmd.begin(), cmd.end(),
+                    [](char c) { return std::isupper(static_cast<unsigned char>(c)) || c == '_'; })) {
       for (; i < q.words.size(); ++i)
-        if (q.words[i][0] == '-' && !listsOption(top, q.words[i])) problems.push_back(where + " " + cmd + ": '" + q.words[i] + "' is not a global option");
+        if (q.words[i][0] == '-' && !listsOption(top, q.words[i]))
+          problems.push_back(where + " " + cmd + ": '" + q.words[i] + "' is not a global option");
       continue;
     }
     if (!topSubs.count(cmd)) {
       problems.push_back(where + ": no subcommand '" + cmd + "'");
       continue;
     }
-    if (i < q.words.size() && subcommands(help(cmd).out).count(q.words[i])) cmd += " " + q.words[i++];
+    if (const auto subs = subcommands(help(cmd).out);
+        !subs.empty() && i < q.words.size() && q.words[i][0] != '-') {
+      if (!subs.count(q.words[i])) {
+        problems.push_back(where + " " + cmd + ": no subcommand '" + q.words[i] + "'");
+        continue;
+      }
+      cmd += " " + q.words[i++];
+    }
     const auto& h = help(cmd);
     if (h.code != 0) {
       // The viewer is optional (-DLAYERLENS_VIEWER=OFF, the sanitizer build): `view` says so.
@@ -228,7 +244,8 @@ TEST(Docs, ReadmeCommandsUseRealSubcommandsAndOptions) {
     ++checked;
     for (; i < q.words.size(); ++i) {
       std::string w = q.words[i];
-      if (w.size() < 2 || w[0] != '-' || std::isdigit(static_cast<unsigned char>(w[1])) || w[1] == '.') continue;
+      if (w.size() < 2 || w[0] != '-' || std::isdigit(static_cast<unsigned char>(w[1])) || w[1] == '.')
+        continue;
       w = w.substr(0, w.find('='));
       if (!listsOption(h.out, w) && !listsOption(top, w))
         problems.push_back(where + " " + cmd + ": '" + w + "' is not in its --help");
