@@ -3,7 +3,6 @@
 
 #include <itkGDCMImageIO.h>
 #include <itkMetaImageIO.h>
-#include <itkNiftiImageIO.h>
 #include <itkNrrdImageIO.h>
 #include <itkOutputWindow.h>
 
@@ -40,7 +39,7 @@ bool itkComponentToFileType(itk::IOComponentEnum c, FileType& out) {
 }
 
 void quietItkOutput() {
-  // ITK prints warnings (e.g. NIfTI "non-orthogonal sform") through its process-wide output
+  // ITK prints warnings (e.g. about a MetaImage header) through its process-wide output
   // window; we report problems as typed errors instead, so it is silenced once.
   static const bool done = [] {
     itk::OutputWindow::SetInstance(QuietOutputWindow::New());
@@ -71,7 +70,6 @@ Mat4 rasFromItk(const itk::ImageIOBase& io, unsigned nd) {
 
 static itk::ImageIOBase::Pointer makeIo(ItkFormat f) {
   switch (f) {
-    case ItkFormat::Nifti: return itk::NiftiImageIO::New().GetPointer();
     case ItkFormat::Nrrd: return itk::NrrdImageIO::New().GetPointer();
     case ItkFormat::Meta: return itk::MetaImageIO::New().GetPointer();
     case ItkFormat::Dicom: return itk::GDCMImageIO::New().GetPointer();

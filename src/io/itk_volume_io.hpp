@@ -1,5 +1,5 @@
 #pragma once
-// Reading NIfTI, NRRD and MetaImage through ITK's ImageIO classes (internal to ll::io).
+// Reading NRRD and MetaImage through ITK's ImageIO classes (internal to ll::io).
 // ITK's physical space is LPS; the Volume returned is RAS+ (first two rows negated).
 #include <filesystem>
 #include <string>
@@ -8,7 +8,7 @@
 
 namespace ll::io::detail {
 
-enum class ItkFormat { Nifti, Nrrd, Meta, Dicom };
+enum class ItkFormat { Nrrd, Meta, Dicom };
 
 struct ItkRead {
   Volume volume;          // stored type (converted where needed), geometry in RAS+

@@ -1,5 +1,6 @@
 #include "io/nifti_header.hpp"
 
+#include <nifti2_io.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <vector>
 
@@ -47,6 +49,20 @@ bool datatypeToFileType(int dt, FileType& out) {
     case 1024: out = FileType::Int64; return true;
     case 1280: out = FileType::UInt64; return true;
     default: return false;
+  }
+}
+
+// The standard's types a Volume cannot hold, named for the error message.
+const char* unsupportedDatatype(int dt) {
+  switch (dt) {
+    case 1: return "binary (1 bit)";
+    case 32: return "complex64";
+    case 128: return "RGB24";
+    case 1536: return "float128";
+    case 1792: return "complex128";
+    case 2048: return "complex256";
+    case 2304: return "RGBA32";
+    default: return nullptr;
   }
 }
 
@@ -116,6 +132,7 @@ NiftiHeader parseNiftiHeader(const unsigned char* b, std::size_t size, const std
     const std::string magic = str(b + 344, 4);
     if (magic != "n+1" && magic != "ni1")
       throw InputError(file, "magic", "expected \"n+1\" or \"ni1\", got \"" + magic + "\"");
+    h.pair = magic == "ni1";
     readFields<std::int16_t, float, std::int16_t>(b, s, {40, 70, 76, 112, 148, 252, 256}, h);
     const float vo = rd<float>(b, 108, s);
     if (!std::isfinite(vo) || vo < 0 || vo > 1e9)
@@ -127,6 +144,7 @@ NiftiHeader parseNiftiHeader(const unsigned char* b, std::size_t size, const std
     const std::string magic = str(b + 4, 3);
     if (magic != "n+2" && magic != "ni2")
       throw InputError(file, "magic", "expected \"n+2\" or \"ni2\", got \"" + magic + "\"");
+    h.pair = magic == "ni2";
     readFields<std::int64_t, double, std::int32_t>(b, s, {16, 12, 104, 176, 240, 344, 352}, h);
     h.voxOffset = rd<std::int64_t>(b, 168, s);
     if (h.voxOffset < 0 || (magic == "n+2" && h.voxOffset < 540))
@@ -138,24 +156,52 @@ NiftiHeader parseNiftiHeader(const unsigned char* b, std::size_t size, const std
   for (int i = 1; i <= h.dim[0]; ++i)
     if (h.dim[i] < 1)
       throw InputError(file, "dim[" + std::to_string(i) + "]", "expected >= 1, got " + std::to_string(h.dim[i]));
+  // dim[4] is the frame axis (time, echo, diffusion direction): one 3-D volume is read from it.
+  // dim[5..7] (vector/tensor components, further axes) are refused.
   std::int64_t extra = 1;
-  for (int i = 4; i <= 7; ++i) {
+  for (int i = 5; i <= 7; ++i) {
     if (h.dim[i] > 1 && extra > (std::int64_t(1) << 40) / h.dim[i]) extra = std::int64_t(1) << 40;
     else extra *= h.dim[i];
   }
-  if (extra != 1)
-    throw InputError(file, "dim[4..7]", "expected a single 3-D volume, got " + std::to_string(extra) + " volumes");
-  if (!datatypeToFileType(h.datatype, h.fileType))
+  if (extra != 1) {
+    std::ostringstream os;
+    os << "expected a 3-D volume or a 4-D series of them (dim[5..7] = 1), got dim = [";
+    for (int i = 0; i < 8; ++i) os << (i ? ", " : "") << h.dim[i];
+    os << "]";
+    throw InputError(file, "dim[5..7]", os.str());
+  }
+  if (!datatypeToFileType(h.datatype, h.fileType)) {
+    const char* known = unsupportedDatatype(h.datatype);
     throw InputError(file, "datatype",
                      "expected a scalar type (uint8, int8, int16, uint16, int32, uint32, int64, uint64, float32, "
-                     "float64), got code " + std::to_string(h.datatype));
+                     "float64), got code " + std::to_string(h.datatype) +
+                         (known ? std::string(" (") + known + ", which a Volume cannot hold)" : std::string()));
+  }
   return h;
 }
 
-NiftiHeader readNiftiHeader(const fs::path& path) {
-  const std::string file = path.string();
+void quietNiftiLib() {
+  static std::once_flag once;
+  std::call_once(once, [] { nifti_set_debug_level(0); });
+}
+
+fs::path niftiHeaderPath(const fs::path& path) {
+  quietNiftiLib();
+  char* name = nifti_findhdrname(path.string().c_str());
+  if (!name) return {};
+  fs::path p(name);
+  std::free(name);
+  return p;
+}
+
+NiftiHeader readNiftiHeader(const fs::path& given) {
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw InputError(file, "path", "expected a readable file, it does not exist or is not a file");
+  if (!fs::is_regular_file(given, ec))
+    throw InputError(given.string(), "path", "expected a readable file, it does not exist or is not a file");
+  const fs::path path = niftiHeaderPath(given);
+  if (path.empty())
+    throw InputError(given.string(), "header", "expected the .hdr (or .hdr.gz) of this .img beside it, found none");
+  const std::string file = path.string();
   GzPtr gz(gzopen(file.c_str(), "rb"));
   if (!gz) throw InputError(file, "path", "expected a readable file, cannot open it");
   unsigned char buf[540] = {};
@@ -164,43 +210,39 @@ NiftiHeader readNiftiHeader(const fs::path& path) {
   return parseNiftiHeader(buf, std::size_t(got), file);
 }
 
-static Mat4 quaternToMat(double b, double c, double d, double qx, double qy, double qz, double dx, double dy,
-                         double dz, double qfac) {
-  // nifti1_io.c nifti_quatern_to_mat44, in double precision.
-  Mat4 R = Mat4::identity();
-  double a = 1.0 - (b * b + c * c + d * d);
-  if (a < 1e-7) {
-    a = 1.0 / std::sqrt(b * b + c * c + d * d);
-    b *= a; c *= a; d *= a;
-    a = 0.0;
-  } else {
-    a = std::sqrt(a);
-  }
-  const double xd = dx > 0 ? dx : 1.0, yd = dy > 0 ? dy : 1.0;
-  double zd = dz > 0 ? dz : 1.0;
-  if (qfac < 0) zd = -zd;
-  R.m[0][0] = (a * a + b * b - c * c - d * d) * xd;
-  R.m[0][1] = 2.0 * (b * c - a * d) * yd;
-  R.m[0][2] = 2.0 * (b * d + a * c) * zd;
-  R.m[1][0] = 2.0 * (b * c + a * d) * xd;
-  R.m[1][1] = (a * a + c * c - b * b - d * d) * yd;
-  R.m[1][2] = 2.0 * (c * d - a * b) * zd;
-  R.m[2][0] = 2.0 * (b * d - a * c) * xd;
-  R.m[2][1] = 2.0 * (c * d + a * b) * yd;
-  R.m[2][2] = (a * a + d * d - c * c - b * b) * zd;
-  R.m[0][3] = qx; R.m[1][3] = qy; R.m[2][3] = qz;
-  return R;
+namespace {
+
+Mat4 fromDmat(const nifti_dmat44& d) {
+  Mat4 m = Mat4::identity();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) m.m[r][c] = d.m[r][c];
+  return m;
 }
 
+}  // namespace
+
 Mat4 niftiQform(const NiftiHeader& h) {
-  return quaternToMat(h.quatern[0], h.quatern[1], h.quatern[2], h.qoffset[0], h.qoffset[1], h.qoffset[2],
-                      h.pixdim[1], h.pixdim[2], h.pixdim[3], h.pixdim[0] < 0 ? -1.0 : 1.0);
+  // nifti_clib's quaternion -> matrix (double precision); a non-positive pixdim counts as 1, as there.
+  return fromDmat(nifti_quatern_to_dmat44(h.quatern[0], h.quatern[1], h.quatern[2], h.qoffset[0], h.qoffset[1],
+                                          h.qoffset[2], h.pixdim[1], h.pixdim[2], h.pixdim[3],
+                                          h.pixdim[0] < 0 ? -1.0 : 1.0));
 }
 
 Mat4 niftiSform(const NiftiHeader& h) {
   Mat4 m = Mat4::identity();
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 4; ++c) m.m[r][c] = h.srow[r][c];
+  return m;
+}
+
+Mat4 niftiBaseAffine(const NiftiHeader& h) {
+  // nibabel's shape_zoom_affine(shape, zooms, x_flip=True): diag(-dx, dy, dz), centre at 0.
+  Mat4 m = Mat4::identity();
+  for (int i = 0; i < 3; ++i) {
+    const double zoom = h.pixdim[i + 1] * (i == 0 ? -1.0 : 1.0);
+    m.m[i][i] = zoom;
+    m.m[i][3] = -0.5 * double(h.dim[i + 1] - 1) * zoom;
+  }
   return m;
 }
 
@@ -240,10 +282,10 @@ Mat4 niftiWorldFromVoxel(const NiftiHeader& h, const std::string& file, std::str
   }
   checkPixdim("no qform or sform, so the grid is pixdim-scaled");
   if (source) *source = "pixdim";
-  return Mat4::scale({h.pixdim[1], h.pixdim[2], h.pixdim[3]});
+  return niftiBaseAffine(h);
 }
 
-std::uint64_t niftiDataBytes(const NiftiHeader& h) {
+std::uint64_t niftiFrameBytes(const NiftiHeader& h) {
   std::uint64_t n = fileTypeSize(h.fileType);
   for (int i = 1; i <= 3; ++i) {
     const auto d = std::uint64_t(h.dim[i]);
@@ -253,14 +295,14 @@ std::uint64_t niftiDataBytes(const NiftiHeader& h) {
   return n;
 }
 
-void checkNiftiDataSize(const NiftiHeader& h, const fs::path& path) {
-  const std::string file = path.string();
-  fs::path dataPath = path;
-  std::uint64_t offset = std::uint64_t(h.voxOffset);
-  const std::string ext = path.extension().string();
-  if (ext == ".hdr") {  // a .hdr/.img pair keeps the voxels in the .img from byte vox_offset
-    dataPath.replace_extension(".img");
-  }
+std::uint64_t niftiDataBytes(const NiftiHeader& h) {
+  const std::uint64_t frame = niftiFrameBytes(h), frames = std::uint64_t(h.frames());
+  if (frame == std::uint64_t(-1) || (frame != 0 && frames > std::uint64_t(-1) / frame)) return std::uint64_t(-1);
+  return frame * frames;
+}
+
+void checkNiftiDataSize(const NiftiHeader& h, const fs::path& dataPath, std::uint64_t offset) {
+  const std::string file = dataPath.string();
   const std::uint64_t need = niftiDataBytes(h);
   if (need == std::uint64_t(-1) || offset > std::uint64_t(-1) - need)
     throw InputError(file, "dim", "expected dims x type to fit in 64 bits");
@@ -268,7 +310,9 @@ void checkNiftiDataSize(const NiftiHeader& h, const fs::path& path) {
   auto fail = [&](std::uint64_t have) {
     std::ostringstream os;
     os << "expected " << total << " bytes (vox_offset " << offset << " + " << h.dim[1] << "x" << h.dim[2] << "x"
-       << h.dim[3] << " " << fileTypeName(h.fileType) << "), the file holds " << have << " (truncated?)";
+       << h.dim[3];
+    if (h.frames() > 1) os << "x" << h.frames();
+    os << " " << fileTypeName(h.fileType) << "), the file holds " << have << " (truncated?)";
     throw InputError(dataPath.string(), "data size", os.str());
   };
   std::error_code ec;
@@ -322,72 +366,6 @@ void put16(unsigned char* b, std::size_t off, std::int16_t v) { std::memcpy(b + 
 void put32(unsigned char* b, std::size_t off, std::int32_t v) { std::memcpy(b + off, &v, 4); }
 void putf(unsigned char* b, std::size_t off, float v) { std::memcpy(b + off, &v, 4); }
 
-// nifti_mat44_to_quatern: the rotation part of an affine (after removing column scales and
-// forcing it orthogonal by polar iteration) as a quaternion, plus qfac.
-void matToQuatern(const Mat4& m, double q[3], double pix[4]) {
-  double R[3][3];
-  double len[3];
-  for (int c = 0; c < 3; ++c) {
-    len[c] = std::sqrt(m.m[0][c] * m.m[0][c] + m.m[1][c] * m.m[1][c] + m.m[2][c] * m.m[2][c]);
-    if (len[c] == 0) len[c] = 1;
-    for (int r = 0; r < 3; ++r) R[r][c] = m.m[r][c] / len[c];
-  }
-  auto det3 = [](double A[3][3]) {
-    return A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
-           A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
-  };
-  double qfac = 1;
-  if (det3(R) < 0) {
-    qfac = -1;
-    for (int r = 0; r < 3; ++r) R[r][2] = -R[r][2];
-  }
-  // Polar decomposition by Newton iteration: Q <- (Q + Q^-T) / 2 converges to the nearest rotation.
-  for (int it = 0; it < 30; ++it) {
-    const double d = det3(R);
-    if (!(std::fabs(d) > 1e-12)) break;
-    double inv[3][3];
-    inv[0][0] = (R[1][1] * R[2][2] - R[1][2] * R[2][1]) / d;
-    inv[0][1] = (R[0][2] * R[2][1] - R[0][1] * R[2][2]) / d;
-    inv[0][2] = (R[0][1] * R[1][2] - R[0][2] * R[1][1]) / d;
-    inv[1][0] = (R[1][2] * R[2][0] - R[1][0] * R[2][2]) / d;
-    inv[1][1] = (R[0][0] * R[2][2] - R[0][2] * R[2][0]) / d;
-    inv[1][2] = (R[0][2] * R[1][0] - R[0][0] * R[1][2]) / d;
-    inv[2][0] = (R[1][0] * R[2][1] - R[1][1] * R[2][0]) / d;
-    inv[2][1] = (R[0][1] * R[2][0] - R[0][0] * R[2][1]) / d;
-    inv[2][2] = (R[0][0] * R[1][1] - R[0][1] * R[1][0]) / d;
-    double diff = 0;
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) {
-        const double nv = 0.5 * (R[r][c] + inv[c][r]);
-        diff = std::max(diff, std::fabs(nv - R[r][c]));
-        R[r][c] = nv;
-      }
-    if (diff < 1e-15) break;
-  }
-  const double r11 = R[0][0], r12 = R[0][1], r13 = R[0][2], r21 = R[1][0], r22 = R[1][1], r23 = R[1][2],
-               r31 = R[2][0], r32 = R[2][1], r33 = R[2][2];
-  double a = r11 + r22 + r33 + 1.0, b, c, d;
-  if (a > 0.5) {
-    a = 0.5 * std::sqrt(a);
-    b = 0.25 * (r32 - r23) / a;
-    c = 0.25 * (r13 - r31) / a;
-    d = 0.25 * (r21 - r12) / a;
-  } else {
-    const double xd = 1.0 + r11 - (r22 + r33), yd = 1.0 + r22 - (r11 + r33);
-    if (xd > 1.0) {
-      b = 0.5 * std::sqrt(xd); c = 0.25 * (r12 + r21) / b; d = 0.25 * (r13 + r31) / b; a = 0.25 * (r32 - r23) / b;
-    } else if (yd > 1.0) {
-      c = 0.5 * std::sqrt(yd); b = 0.25 * (r12 + r21) / c; d = 0.25 * (r23 + r32) / c; a = 0.25 * (r13 - r31) / c;
-    } else {
-      const double zd = 1.0 + r33 - (r11 + r22);
-      d = 0.5 * std::sqrt(zd); b = 0.25 * (r13 + r31) / d; c = 0.25 * (r23 + r32) / d; a = 0.25 * (r21 - r12) / d;
-    }
-    if (a < 0.0) { b = -b; c = -c; d = -d; }
-  }
-  q[0] = b; q[1] = c; q[2] = d;
-  pix[0] = qfac; pix[1] = len[0]; pix[2] = len[1]; pix[3] = len[2];
-}
-
 }  // namespace
 
 void writeNifti1(const Volume& v, const fs::path& path, bool gzip, int xformCode) {
@@ -406,8 +384,13 @@ void writeNifti1(const Volume& v, const fs::path& path, bool gzip, int xformCode
   put16(h, 70, std::int16_t(fileTypeToDatatype(v.type())));
   put16(h, 72, std::int16_t(voxelSize(v.type()) * 8));
   const Mat4& m = v.worldFromVoxel();
-  double q[3], pix[4];
-  matToQuatern(m, q, pix);
+  // The qform is the affine's closest rotation + scale (nifti_clib: column norms, polar
+  // decomposition, qfac from the determinant).
+  nifti_dmat44 dm{};
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) dm.m[r][c] = m.m[r][c];
+  double q[3], qoff[3], pix[4];
+  nifti_dmat44_to_quatern(dm, &q[0], &q[1], &q[2], &qoff[0], &qoff[1], &qoff[2], &pix[1], &pix[2], &pix[3], &pix[0]);
   putf(h, 76, float(pix[0]));
   for (int i = 1; i <= 3; ++i) putf(h, 76 + 4 * i, float(pix[i]));
   putf(h, 108, 352.0f);

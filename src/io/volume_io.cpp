@@ -24,7 +24,7 @@ namespace detail {
 std::string fullExtension(const fs::path& p) {
   std::string name = p.filename().string();
   std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  for (const char* two : {".nii.gz", ".raw.gz", ".img.gz"}) {
+  for (const char* two : {".nii.gz", ".raw.gz", ".img.gz", ".hdr.gz"}) {
     const std::size_t n = std::strlen(two);
     if (name.size() > n && name.compare(name.size() - n, n, two) == 0) return two;
   }
@@ -45,7 +45,7 @@ std::string sniff(const fs::path& p) {
   if (n >= 4 && std::memcmp(b, "NRRD", 4) == 0) return "nrrd";
   if (n >= 132 && std::memcmp(b + 128, "DICM", 4) == 0) return "dicom";
   if (n >= 348 && (std::memcmp(b + 344, "n+1", 3) == 0 || std::memcmp(b + 344, "ni1", 3) == 0)) return "nifti";
-  if (n >= 8 && (std::memcmp(b + 4, "n+2", 3) == 0)) return "nifti";
+  if (n >= 8 && (std::memcmp(b + 4, "n+2", 3) == 0 || std::memcmp(b + 4, "ni2", 3) == 0)) return "nifti";
   if (n >= 2 && (unsigned char)b[0] == 0x1f && (unsigned char)b[1] == 0x8b) return "gzip";
   return "";
 }
@@ -56,7 +56,12 @@ std::string detectFormat(const fs::path& path, const ReadOptions& opt) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) return opt.raw ? "raw-slices" : "dicom";
   const std::string ext = fullExtension(path);
-  if (ext == ".nii" || ext == ".nii.gz" || ext == ".hdr") return "nifti";
+  if (ext == ".nii" || ext == ".nii.gz" || ext == ".hdr" || ext == ".hdr.gz") return "nifti";
+  // The .img of a NIfTI pair, when its .hdr (or .hdr.gz) is beside it; else a headerless RAW.
+  if (!opt.raw && (ext == ".img" || ext == ".img.gz")) {
+    const fs::path hdr = niftiHeaderPath(path);
+    if (!hdr.empty() && hdr != path && (sniff(hdr) == "nifti" || fullExtension(hdr) == ".hdr.gz")) return "nifti";
+  }
   if (ext == ".nrrd" || ext == ".nhdr") return "nrrd";
   if (ext == ".mha" || ext == ".mhd") return "metaimage";
   if (ext == ".inv3") return "inv3";
@@ -86,6 +91,9 @@ Volume readVolume(const fs::path& path, const ReadOptions& options) {
     throw InputError(file, "format",
                      "expected .nii/.nii.gz, .nrrd/.nhdr, .mha/.mhd, .inv3, .raw (+ .json sidecar or --raw-* "
                      "geometry), a DICOM file or a DICOM folder");
+  // Readers of formats without a frame axis leave meta "frames" unset: they hold one frame.
+  if (options.frame != 0 && v.meta().count("frames") == 0)
+    throw InputError(file, "--frame", "expected frame 0 (the input holds one 3-D volume), got " + std::to_string(options.frame));
   v.meta()["path"] = file;
   return v;
 }
