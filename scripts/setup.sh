@@ -14,6 +14,7 @@ PKGS=(
   libinsighttoolkit5-dev
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libpng-dev zlib1g-dev libarchive-dev
+  libnifti2-dev python3-nibabel
   libtbb-dev libxsimd-dev
   libboost-dev
   libglfw3-dev libimgui-dev libepoxy-dev

@@ -178,6 +178,14 @@ void checkVolumeSize(Dims d, VoxelType type, std::uint64_t cap, const std::strin
   Volume::checkedByteSize(d, type, cap, file);
 }
 
+void checkFrame(std::int64_t frame, std::int64_t frames, const std::string& file) {
+  if (frame >= 0 && frame < frames) return;
+  std::ostringstream os;
+  os << "expected a frame in 0.." << frames - 1 << " (the file holds " << frames << (frames == 1 ? " 3-D volume" : " 3-D volumes")
+     << "), got " << frame;
+  throw InputError(file, "--frame", os.str());
+}
+
 void checkSpacing(const Vec3& s, const std::string& file, const std::string& field) {
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(s[i]) || !(s[i] > 0)) {

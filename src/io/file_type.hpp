@@ -37,6 +37,10 @@ void bakeIntegerRescale(Volume& v);
 // the memory cap. Called before anything allocates.
 void checkVolumeSize(Dims dims, VoxelType type, std::uint64_t memoryCap, const std::string& file);
 
+// Rejects a frame outside 0..frames-1 of a file holding `frames` 3-D volumes (InputError on
+// "--frame" naming the count and the valid range).
+void checkFrame(std::int64_t frame, std::int64_t frames, const std::string& file);
+
 // Rejects spacing that is zero, negative, NaN or infinite (InputError naming file and field).
 void checkSpacing(const Vec3& spacing, const std::string& file, const std::string& field);
 // Rejects a worldFromVoxel with NaN/inf entries or a singular 3x3 part.

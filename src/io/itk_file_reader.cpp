@@ -76,8 +76,12 @@ void checkMetaImageSize(const std::filesystem::path& path) {
 Volume readItkFile(const std::filesystem::path& path, const std::string& format, const ReadOptions& opt) {
   const std::string file = path.string();
   if (format != "nrrd") checkMetaImageSize(path);
-  ItkRead r = readWithItk(path, format == "nrrd" ? ItkFormat::Nrrd : ItkFormat::Meta, opt.memoryCap);
+  ItkRead r = readWithItk(path, format == "nrrd" ? ItkFormat::Nrrd : ItkFormat::Meta, opt.memoryCap, opt.frame);
   Volume& v = r.volume;
+  if (r.frames > 0) {
+    v.meta()["frames"] = std::to_string(r.frames);
+    v.meta()["frame"] = std::to_string(opt.frame);
+  }
   checkAffine(v.worldFromVoxel(), file, format == "nrrd" ? "space directions" : "ElementSpacing/TransformMatrix");
   v.meta()["format"] = format;
   v.meta()["stored_as"] = r.fileType;

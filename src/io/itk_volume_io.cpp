@@ -77,7 +77,7 @@ static itk::ImageIOBase::Pointer makeIo(ItkFormat f) {
   return nullptr;
 }
 
-ItkRead readWithItk(const fs::path& path, ItkFormat format, std::uint64_t memoryCap) {
+ItkRead readWithItk(const fs::path& path, ItkFormat format, std::uint64_t memoryCap, int frame) {
   quietItkOutput();
   const std::string file = path.string();
   itk::ImageIOBase::Pointer io = makeIo(format);
@@ -91,9 +91,9 @@ ItkRead readWithItk(const fs::path& path, ItkFormat format, std::uint64_t memory
   }
   const unsigned nd = io->GetNumberOfDimensions();
   if (nd < 2 || nd > 4)
-    throw InputError(file, "dimensions", "expected a 2-D or 3-D image, got " + std::to_string(nd) + "-D");
-  if (nd == 4 && io->GetDimensions(3) != 1)
-    throw InputError(file, "dimensions", "expected a single 3-D volume, got " + std::to_string(io->GetDimensions(3)) + " volumes");
+    throw InputError(file, "dimensions", "expected a 2-D, 3-D or 4-D image, got " + std::to_string(nd) + "-D");
+  const std::int64_t frames = nd == 4 ? std::int64_t(io->GetDimensions(3)) : 1;
+  checkFrame(frame, frames, file);
   if (io->GetNumberOfComponents() != 1)
     throw InputError(file, "components", "expected scalar voxels (1 component), got " + std::to_string(io->GetNumberOfComponents()));
   FileType ft;
@@ -106,13 +106,19 @@ ItkRead readWithItk(const fs::path& path, ItkFormat format, std::uint64_t memory
   VoxelType native;
   const bool isNat = isNative(ft, &native);
   checkVolumeSize(dims, isNat ? native : VoxelType::Float32, memoryCap, file);
-  const std::uint64_t fileBytes = std::uint64_t(dims.count()) * fileTypeSize(ft);
-  if (!isNat && fileBytes > memoryCap)
+  const std::uint64_t frameBytes = std::uint64_t(dims.count()) * fileTypeSize(ft);
+  // ITK reads a 4-D image whole (its NRRD reader cannot stream a region), so all frames count.
+  const bool whole = nd == 4 || !isNat;
+  const std::uint64_t fileBytes = frameBytes * std::uint64_t(frames);
+  if (whole && (frameBytes != 0 && std::uint64_t(frames) > std::numeric_limits<std::uint64_t>::max() / frameBytes))
+    throw InputError(file, "dims", "expected dims x frames x type to fit in 64 bits");
+  if (whole && fileBytes > memoryCap)
     throw InputError(file, "dims", "the file's " + fileTypeName(ft) + " buffer of " + std::to_string(fileBytes) +
                                        " bytes is over the memory cap of " + std::to_string(memoryCap) + " bytes");
   Mat4 wfv = rasFromItk(*io, nd);
   ItkRead out;
   out.fileType = fileTypeName(ft);
+  out.frames = nd == 4 ? frames : 0;
   try {
     itk::ImageIORegion region(nd);
     for (unsigned i = 0; i < nd; ++i) {
@@ -120,15 +126,16 @@ ItkRead readWithItk(const fs::path& path, ItkFormat format, std::uint64_t memory
       region.SetSize(i, io->GetDimensions(i));
     }
     io->SetIORegion(region);
-    if (isNat) {
+    if (!whole) {
       out.volume = Volume(dims, native, wfv, memoryCap);
       io->Read(out.volume.data());
     } else {
       std::vector<unsigned char> buf(fileBytes);
       io->Read(buf.data());
-      const VoxelType vt = chooseVolumeType(ft, buf.data(), std::size_t(dims.count()));
+      const unsigned char* f = buf.data() + std::uint64_t(frame) * frameBytes;
+      const VoxelType vt = isNat ? native : chooseVolumeType(ft, f, std::size_t(dims.count()));
       out.volume = Volume(dims, vt, wfv, memoryCap);
-      convertBuffer(buf.data(), ft, out.volume.data(), vt, std::size_t(dims.count()), false);
+      convertBuffer(f, ft, out.volume.data(), vt, std::size_t(dims.count()), false);
     }
   } catch (const itk::ExceptionObject& e) {
     throw InputError(file, "voxel data", std::string("ITK could not read it: ") + oneLine(e.GetDescription()));

@@ -235,6 +235,16 @@ Mat4 niftiSform(const NiftiHeader& h) {
   return m;
 }
 
+bool isSheared(const Mat4& m) {
+  double maxCos = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = a + 1; b < 3; ++b) {
+      const double la = length(m.column(a)), lb = length(m.column(b));
+      if (la > 0 && lb > 0) maxCos = std::max(maxCos, std::fabs(dot(m.column(a), m.column(b))) / (la * lb));
+    }
+  return maxCos > 1e-3;
+}
+
 Mat4 niftiBaseAffine(const NiftiHeader& h) {
   // nibabel's shape_zoom_affine(shape, zooms, x_flip=True): diag(-dx, dy, dz), centre at 0.
   Mat4 m = Mat4::identity();
@@ -260,15 +270,9 @@ Mat4 niftiWorldFromVoxel(const NiftiHeader& h, const std::string& file, std::str
     // acquisition's shear in the sform although the voxels were de-sheared; its qform matches our
     // own reconstruction from the DICOM slices to 0.2 mm, the sform misses by 19 mm. A qform can
     // not shear, so when the sform does and qform_code > 0 the qform is used (source says so).
-    double maxCos = 0;
-    for (int a = 0; a < 3; ++a)
-      for (int b = a + 1; b < 3; ++b) {
-        const double la = length(s.column(a)), lb = length(s.column(b));
-        if (la > 0 && lb > 0) maxCos = std::max(maxCos, std::fabs(dot(s.column(a), s.column(b))) / (la * lb));
-      }
     bool qOk = h.qformCode > 0;
     for (int i = 1; i <= 3; ++i) qOk = qOk && std::isfinite(h.pixdim[i]) && h.pixdim[i] > 0;
-    if (maxCos > 1e-3 && qOk) {
+    if (isSheared(s) && qOk) {
       if (source) *source = "qform (sform is sheared)";
       return niftiQform(h);
     }
@@ -403,7 +407,9 @@ void writeNifti1(const Volume& v, const fs::path& path, bool gzip, int xformCode
   std::string desc = "layerlens";
   if (auto it = v.meta().find("description"); it != v.meta().end() && !it->second.empty()) desc = it->second;
   std::memcpy(h + 148, desc.data(), std::min<std::size_t>(desc.size(), 79));
-  put16(h, 252, std::int16_t(xformCode));
+  // A sheared affine has no qform (a rotation + scales): its qform_code is 0, so every reader,
+  // ours included (niftiWorldFromVoxel prefers a valid qform over a sheared sform), takes the sform.
+  put16(h, 252, std::int16_t(isSheared(m) ? 0 : xformCode));
   put16(h, 254, std::int16_t(xformCode));
   for (int i = 0; i < 3; ++i) putf(h, 256 + 4 * i, float(q[i]));
   for (int i = 0; i < 3; ++i) putf(h, 268 + 4 * i, float(m.m[i][3]));

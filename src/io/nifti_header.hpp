@@ -51,6 +51,8 @@ std::filesystem::path niftiHeaderPath(const std::filesystem::path& path);
 // The qform / sform matrices as the NIfTI-1 standard defines them (RAS+ mm).
 Mat4 niftiQform(const NiftiHeader& h);
 Mat4 niftiSform(const NiftiHeader& h);
+// Whether the affine's columns are not orthogonal (any pair's |cos| > 1e-3).
+bool isSheared(const Mat4& worldFromVoxel);
 // nibabel's affine for a header with neither form (AnalyzeHeader.get_base_affine): pixdim
 // scaling, x flipped (radiological), the centre of the voxel grid at the origin.
 Mat4 niftiBaseAffine(const NiftiHeader& h);

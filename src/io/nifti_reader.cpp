@@ -54,12 +54,7 @@ Volume readNifti(const fs::path& path, const ReadOptions& opt) {
 
   // Frame first: a bad --frame is the user's to fix, whatever else the file holds.
   const std::int64_t frames = h.frames();
-  if (opt.frame < 0 || opt.frame >= frames) {
-    std::ostringstream os;
-    os << "expected a frame in 0.." << frames - 1 << " (the file holds " << frames << (frames == 1 ? " 3-D volume" : " 3-D volumes")
-       << "), got " << opt.frame;
-    throw InputError(file, "--frame", os.str());
-  }
+  checkFrame(opt.frame, frames, file);
 
   std::string source;
   const Mat4 worldFromVoxel = niftiWorldFromVoxel(h, file, &source);

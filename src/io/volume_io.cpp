@@ -92,8 +92,7 @@ Volume readVolume(const fs::path& path, const ReadOptions& options) {
                      "expected .nii/.nii.gz, .nrrd/.nhdr, .mha/.mhd, .inv3, .raw (+ .json sidecar or --raw-* "
                      "geometry), a DICOM file or a DICOM folder");
   // Readers of formats without a frame axis leave meta "frames" unset: they hold one frame.
-  if (options.frame != 0 && v.meta().count("frames") == 0)
-    throw InputError(file, "--frame", "expected frame 0 (the input holds one 3-D volume), got " + std::to_string(options.frame));
+  if (options.frame != 0 && v.meta().count("frames") == 0) checkFrame(options.frame, 1, file);
   v.meta()["path"] = file;
   return v;
 }

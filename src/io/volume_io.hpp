@@ -1,7 +1,8 @@
 #pragma once
 // Reading and writing volumes in the formats people use. (Owned by the io module; issue 2.)
 //
-//   readVolume("x.nii.gz")            NIfTI-1/2 (sform/qform per the standard), via ITK
+//   readVolume("x.nii.gz")            NIfTI-1/2, .nii/.nii.gz/.hdr+.img, 3-D or one frame of 4-D,
+//                                     via nifti_clib, geometry and values as nibabel reads them
 //   readVolume("x.nrrd" | ".nhdr")    NRRD, attached/detached, gzip, via ITK
 //   readVolume("x.mha" | ".mhd")      MetaImage, via ITK
 //   readVolume("dicom_folder/")       DICOM series via GDCM (sorted, rescaled to HU, tilt handled)

@@ -1,4 +1,5 @@
 // NIfTI: write/read round trips with analytic geometry, sform/qform choice, scl_* handling.
+// (nibabel-written files: test_nifti_battery.cpp; 4-D, pairs and refusals: test_nifti_frames.cpp.)
 #include <gtest/gtest.h>
 #include <zlib.h>
 
@@ -55,8 +56,7 @@ TEST(NiftiIo, RoundTripKeepsValuesAndObliqueGeometry) {
     EXPECT_EQ(r.dims(), v.dims());
     EXPECT_LT(test::maxAffineDiff(r.worldFromVoxel(), v.worldFromVoxel()), 1e-5);
     EXPECT_EQ(r.meta().at("geometry_source"), "sform");
-    // qform written too: ITK (which reads the qform) agreed, so no geometry note.
-    EXPECT_EQ(r.meta().count("geometry_note"), 0u);
+    EXPECT_EQ(r.meta().at("nifti_qform_code"), "1");  // not sheared: the qform is written too
     for (std::int64_t i = 0; i < v.voxelCount(); ++i) ASSERT_EQ(r.storedAt(i), v.storedAt(i)) << i;
   }
 }
@@ -84,19 +84,23 @@ TEST(NiftiIo, SformWinsWhenItsCodeIsPositiveElseQform) {
   Volume a = io::readVolume(p);
   EXPECT_NEAR(a.worldFromVoxel().m[0][3], v.worldFromVoxel().m[0][3] + 10.0, 1e-4);
   EXPECT_EQ(a.meta().at("geometry_source"), "sform");
-  EXPECT_EQ(a.meta().count("geometry_note"), 0u) << "ITK 5.2 also takes the sform here";
   // sform_code 0: the qform is used.
   patch<std::int16_t>(p, 254, 0);
   Volume b = io::readVolume(p);
   EXPECT_NEAR(b.worldFromVoxel().m[0][3], v.worldFromVoxel().m[0][3], 1e-4);
   EXPECT_EQ(b.meta().at("geometry_source"), "qform");
-  // both 0: pixdim scaling only.
+  // both 0: nibabel's pixdim affine, x flipped, the grid's centre (1.5, 1.5, 1.5) at the origin.
   patch<std::int16_t>(p, 252, 0);
   Volume c = io::readVolume(p);
   EXPECT_EQ(c.meta().at("geometry_source"), "pixdim");
-  EXPECT_NEAR(c.worldFromVoxel().m[0][0], 0.8, 1e-6);
+  EXPECT_NEAR(c.worldFromVoxel().m[0][0], -0.8, 1e-6);
+  EXPECT_NEAR(c.worldFromVoxel().m[1][1], 1.2, 1e-6);
   EXPECT_NEAR(c.worldFromVoxel().m[2][2], 2.5, 1e-6);
-  EXPECT_EQ(c.worldFromVoxel().m[0][3], 0.0);
+  EXPECT_NEAR(c.worldFromVoxel().m[0][3], 1.2, 1e-6);
+  EXPECT_NEAR(c.worldFromVoxel().m[1][3], -1.8, 1e-6);
+  EXPECT_NEAR(c.worldFromVoxel().m[2][3], -3.75, 1e-6);
+  const Vec3 centre = c.worldFromVoxel().transformPoint({1.5, 1.5, 1.5});
+  EXPECT_NEAR(length(centre), 0.0, 1e-9);
 }
 
 TEST(NiftiIo, SlopeAndInterceptGiveRealValues) {
