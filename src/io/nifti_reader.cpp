@@ -58,7 +58,8 @@ Volume readNifti(const fs::path& path, const ReadOptions& opt) {
 
   std::string source;
   const Mat4 worldFromVoxel = niftiWorldFromVoxel(h, file, &source);
-  checkAffine(worldFromVoxel, file, source == "sform" ? "srow_x/y/z" : (source == "pixdim" ? "pixdim" : "quatern/pixdim"));
+  checkAffine(worldFromVoxel, file,
+              source == "sform" ? "srow_x/y/z" : (source == "pixdim" ? "pixdim" : "quatern/pixdim"));
   const Dims dims{h.dim[1], h.dim[2], h.dim[3]};
   VoxelType native;
   const bool isNat = isNative(h.fileType, &native);
@@ -66,15 +67,20 @@ Volume readNifti(const fs::path& path, const ReadOptions& opt) {
   checkVolumeSize(dims, isNat ? native : VoxelType::Float32, opt.memoryCap, file);
   const std::uint64_t frameBytes = niftiFrameBytes(h);
   if (!isNat && frameBytes > opt.memoryCap)
-    throw InputError(file, "dims", "expected at most the memory cap of " + std::to_string(opt.memoryCap) + " bytes, the file's " +
-                                       fileTypeName(h.fileType) + " frame needs " + std::to_string(frameBytes));
+    throw InputError(file, "dims",
+                     "expected at most the memory cap of " + std::to_string(opt.memoryCap) +
+                         " bytes, the file's " + fileTypeName(h.fileType) + " frame needs " +
+                         std::to_string(frameBytes));
 
   // nifti_clib validates the header its own way and names the data file (.img beside a .hdr, the
   // .nii itself) and where the voxels start.
   std::unique_ptr<nifti_image, NimFree> nim(nifti_image_read(hdrPath.string().c_str(), 0));
   if (!nim || !nim->iname)
-    throw InputError(file, "header", "expected a header the NIfTI reference library (nifti_clib) accepts, it refused this one");
-  if (nim->nbyper != int(fileTypeSize(h.fileType)) || nim->nx != h.dim[1] || nim->ny != h.dim[2] || nim->nz != h.dim[3])
+    throw InputError(
+        file, "header",
+        "expected a header the NIfTI reference library (nifti_clib) accepts, it refused this one");
+  if (nim->nbyper != int(fileTypeSize(h.fileType)) || nim->nx != h.dim[1] || nim->ny != h.dim[2] ||
+      nim->nz != h.dim[3])
     throw InputError(file, "header", "expected nifti_clib and our header read to agree on dims and type");
   const fs::path dataPath = nim->iname;
   const auto offset = std::uint64_t(nim->iname_offset);
@@ -83,17 +89,19 @@ Volume readNifti(const fs::path& path, const ReadOptions& opt) {
   // The voxels of frame opt.frame, read through nifti_clib's znz stream (plain or gzip) from the
   // offset the header gives. Not nifti_read_collapsed_image: its nifti_read_buffer replaces NaN and
   // infinity by 0 in float data (checked with nifti_clib 3.0.1), which nibabel and we keep.
-  std::unique_ptr<znzptr, ZnzClose> fp(znzopen(dataPath.string().c_str(), "rb", nifti_is_gzfile(dataPath.string().c_str())));
+  std::unique_ptr<znzptr, ZnzClose> fp(
+      znzopen(dataPath.string().c_str(), "rb", nifti_is_gzfile(dataPath.string().c_str())));
   if (!fp) throw InputError(dataPath.string(), "path", "expected a readable data file, cannot open it");
   const std::uint64_t start = offset + std::uint64_t(opt.frame) * frameBytes;
   if (znzseek(fp.get(), znz_off_t(start), SEEK_SET) < 0)
-    throw InputError(dataPath.string(), "data size", "expected voxel data from byte " + std::to_string(start) + ", cannot seek there");
+    throw InputError(dataPath.string(), "data size",
+                     "expected voxel data from byte " + std::to_string(start) + ", cannot seek there");
   const bool swap = nim->byteorder != nifti_short_order();
   const auto count = std::size_t(dims.count());
   auto shortRead = [&](std::uint64_t got) {
     std::ostringstream os;
-    os << "expected " << frameBytes << " bytes of frame " << opt.frame << " from byte " << start << ", read " << got
-       << " (truncated?)";
+    os << "expected " << frameBytes << " bytes of frame " << opt.frame << " from byte " << start << ", read "
+       << got << " (truncated?)";
     return InputError(dataPath.string(), "data size", os.str());
   };
   Volume v;
@@ -119,8 +127,9 @@ Volume readNifti(const fs::path& path, const ReadOptions& opt) {
     slope = 1.0;
     inter = 0.0;
   } else if (!std::isfinite(inter)) {
-    throw InputError(file, "scl_inter", "expected a finite intercept next to scl_slope " + std::to_string(slope) + ", got " +
-                                            std::to_string(inter));
+    throw InputError(file, "scl_inter",
+                     "expected a finite intercept next to scl_slope " + std::to_string(slope) + ", got " +
+                         std::to_string(inter));
   }
   v.setRescale(slope, inter);
 
@@ -129,7 +138,8 @@ Volume readNifti(const fs::path& path, const ReadOptions& opt) {
   v.meta()["geometry_source"] = source;
   v.meta()["nifti_qform_code"] = std::to_string(h.qformCode);
   v.meta()["nifti_sform_code"] = std::to_string(h.sformCode);
-  v.meta()["xform_code"] = std::to_string(source == "sform" ? h.sformCode : (source == "pixdim" ? 0 : h.qformCode));
+  v.meta()["xform_code"] =
+      std::to_string(source == "sform" ? h.sformCode : (source == "pixdim" ? 0 : h.qformCode));
   if (h.dim[0] >= 4) {
     v.meta()["frames"] = std::to_string(frames);
     v.meta()["frame"] = std::to_string(opt.frame);

@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <initializer_list>
+#include <nlohmann/json.hpp>
 #include <string_view>
 #include <vector>
 
@@ -109,8 +109,9 @@ std::size_t checkCase(const json& c, const fs::path& dir) {
   } else {
     EXPECT_EQ(v.meta().count("frames"), 0u);
   }
-  const std::vector<double> want = readF64(c["values"].get<std::string>().front() == '/' ? fs::path(c["values"].get<std::string>())
-                                                                                         : dir / c["values"].get<std::string>());
+  const std::vector<double> want =
+      readF64(c["values"].get<std::string>().front() == '/' ? fs::path(c["values"].get<std::string>())
+                                                            : dir / c["values"].get<std::string>());
   EXPECT_EQ(want.size(), std::size_t(v.voxelCount()));
   if (want.size() != std::size_t(v.voxelCount())) return 0;
   const bool lossy = c["lossy"];
@@ -157,13 +158,20 @@ TEST_F(NibabelBattery, NibabelReadsWhatWeWrite) {
   std::vector<fs::path> written;
   std::vector<Mat4> affines;
   int n = 0;
-  for (VoxelType t : {VoxelType::UInt8, VoxelType::Int16, VoxelType::UInt16, VoxelType::Int32, VoxelType::Float32}) {
+  for (VoxelType t :
+       {VoxelType::UInt8, VoxelType::Int16, VoxelType::UInt16, VoxelType::Int32, VoxelType::Float32}) {
     Mat4 a = Mat4::identity();
     const double c = std::cos(0.4), s = std::sin(0.4);
-    a.m[0][0] = -0.9 * c; a.m[0][1] = -1.1 * s; a.m[0][2] = 0.3;  // shear in the third column
-    a.m[1][0] = 0.9 * s;  a.m[1][1] = 1.1 * c;  a.m[1][2] = 0.2;
+    a.m[0][0] = -0.9 * c;
+    a.m[0][1] = -1.1 * s;
+    a.m[0][2] = 0.3;  // shear in the third column
+    a.m[1][0] = 0.9 * s;
+    a.m[1][1] = 1.1 * c;
+    a.m[1][2] = 0.2;
     a.m[2][2] = 2.5;
-    a.m[0][3] = 12.5; a.m[1][3] = -40.25; a.m[2][3] = 7.0 + n;
+    a.m[0][3] = 12.5;
+    a.m[1][3] = -40.25;
+    a.m[2][3] = 7.0 + n;
     Volume v(Dims{6, 5, 4}, t, a);
     dispatchVoxelType(t, [&](auto tag) {
       using T = decltype(tag);

@@ -153,7 +153,8 @@ TEST(NiftiFrames, HdrImgPairsPlainAndGzipReadByEitherName) {
 TEST(NiftiFrames, FloatNanAndInfinityAreKept) {
   const auto dir = test::scratchDir();
   Volume v(Dims{4, 1, 1}, VoxelType::Float32);
-  const float vals[4] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), -2.5f, 7.0f};
+  const float vals[4] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                         -2.5f, 7.0f};
   std::memcpy(v.data(), vals, sizeof vals);
   io::writeVolume(v, dir / "nan.nii");
   Volume r = io::readVolume(dir / "nan.nii");
@@ -204,9 +205,10 @@ TEST(ItkFrames, FourDMetaImageAndNrrdReadOneFrame) {
       raw.append(reinterpret_cast<const char*>(&x), 2);
     }
   test::writeText(dir / "f.raw", raw);
-  test::writeText(dir / "f.mhd",
-                  "ObjectType = Image\nNDims = 4\nDimSize = 4 3 2 3\nElementSpacing = 1 1 2 1\nElementType = MET_SHORT\n"
-                  "ElementDataFile = f.raw\n");
+  test::writeText(
+      dir / "f.mhd",
+      "ObjectType = Image\nNDims = 4\nDimSize = 4 3 2 3\nElementSpacing = 1 1 2 1\nElementType = MET_SHORT\n"
+      "ElementDataFile = f.raw\n");
   test::writeText(dir / "f.nhdr",
                   "NRRD0004\ntype: short\ndimension: 4\nsizes: 4 3 2 3\nkinds: domain domain domain domain\n"
                   "endian: little\nencoding: raw\ndata file: f.raw\n");
