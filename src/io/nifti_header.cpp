@@ -200,7 +200,9 @@ NiftiHeader readNiftiHeader(const fs::path& given) {
     throw InputError(given.string(), "path", "expected a readable file, it does not exist or is not a file");
   const fs::path path = niftiHeaderPath(given);
   if (path.empty())
-    throw InputError(given.string(), "header", "expected the .hdr (or .hdr.gz) of this .img beside it, found none");
+    throw InputError(given.string(), "header",
+                     "expected a NIfTI name ending in .nii, .nii.gz, .hdr, .hdr.gz, or a .img / .img.gz with its .hdr / "
+                     ".hdr.gz beside it (nifti_clib finds the files by name)");
   const std::string file = path.string();
   GzPtr gz(gzopen(file.c_str(), "rb"));
   if (!gz) throw InputError(file, "path", "expected a readable file, cannot open it");
