@@ -107,7 +107,8 @@ ItkRead readWithItk(const fs::path& path, ItkFormat format, std::uint64_t memory
   const bool isNat = isNative(ft, &native);
   checkVolumeSize(dims, isNat ? native : VoxelType::Float32, memoryCap, file);
   const std::uint64_t frameBytes = std::uint64_t(dims.count()) * fileTypeSize(ft);
-  // ITK reads a 4-D image whole (its NRRD reader cannot stream a region), so all frames count.
+  // A 4-D image is read whole and the frame copied out (ImageIO regions are not streamed for
+  // every format), so all frames count against the cap.
   const bool whole = nd == 4 || !isNat;
   const std::uint64_t fileBytes = frameBytes * std::uint64_t(frames);
   if (whole && (frameBytes != 0 && std::uint64_t(frames) > std::numeric_limits<std::uint64_t>::max() / frameBytes))
