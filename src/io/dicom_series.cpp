@@ -1,8 +1,9 @@
-// DICOM through GDCM (ITK's GDCMSeriesFileNames to group a folder into series, GDCMImageIO per
-// file). We read slice by slice rather than with ImageSeriesReader because that one assumes
-// parallel, evenly spaced slices: with gantry tilt or uneven spacing it would silently skew.
-// Such series are resampled here onto an orthogonal grid (as dcm2niix does), or refused.
-#include <itkGDCMImageIO.h>
+// DICOM through GDCM (ITK's GDCMSeriesFileNames to group a folder into series; dicom_frames.cpp
+// reads each file, one slice per frame). We stack slice by slice rather than with ITK's
+// ImageSeriesReader because that one assumes parallel, evenly spaced slices: with gantry tilt or
+// uneven spacing it would silently skew. Such series, and multi-frame objects whose frames are
+// tilted or unevenly spaced, are resampled here onto an orthogonal grid (as dcm2niix does), or
+// refused.
 #include <itkGDCMSeriesFileNames.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "io/dicom_frames.hpp"
 #include "io/file_type.hpp"
 #include "io/formats.hpp"
 #include "io/itk_support.hpp"
@@ -21,73 +23,6 @@ namespace ll::io::detail {
 namespace fs = std::filesystem;
 
 namespace {
-
-struct Slice {
-  std::string file;
-  Vec3 ipp;               // LPS mm, centre of the first pixel
-  Vec3 row, col;          // LPS direction cosines (+i, +j)
-  double dx = 1, dy = 1;  // pixel spacing along row / column
-  double thickness = 1;   // ITK's z spacing for a single file
-  std::int64_t nx = 0, ny = 0;
-  std::vector<float> pixels;  // rescaled (HU for CT)
-  std::string modality, description, seriesUid;
-};
-
-std::string tagValue(itk::GDCMImageIO& io, const char* tag) {
-  std::string v;
-  if (!io.GetValueFromTag(tag, v)) return {};
-  while (!v.empty() && (v.back() == ' ' || v.back() == '\0')) v.pop_back();
-  return v;
-}
-
-Slice readSlice(const std::string& file, std::uint64_t memoryCap, bool wantPixels) {
-  quietItkOutput();
-  auto io = itk::GDCMImageIO::New();
-  Slice s;
-  s.file = file;
-  try {
-    io->SetFileName(file);
-    if (!io->CanReadFile(file.c_str())) throw InputError(file, "format", "expected a DICOM file GDCM can read");
-    io->ReadImageInformation();
-  } catch (const itk::ExceptionObject& e) {
-    throw InputError(file, "DICOM header", "GDCM could not read it: " + oneLine(e.GetDescription()));
-  }
-  if (io->GetNumberOfComponents() != 1)
-    throw InputError(file, "SamplesPerPixel", "expected 1 (greyscale), got " + std::to_string(io->GetNumberOfComponents()));
-  const unsigned nd = io->GetNumberOfDimensions();
-  s.nx = std::int64_t(io->GetDimensions(0));
-  s.ny = nd > 1 ? std::int64_t(io->GetDimensions(1)) : 1;
-  const std::int64_t nz = nd > 2 ? std::int64_t(io->GetDimensions(2)) : 1;
-  if (nz != 1) throw InputError(file, "NumberOfFrames", "expected single-frame slices, got " + std::to_string(nz) + " frames");
-  FileType ft;
-  if (!itkComponentToFileType(io->GetComponentType(), ft))
-    throw InputError(file, "BitsAllocated", "expected 8/16/32-bit integer or float pixels");
-  s.dx = io->GetSpacing(0);
-  s.dy = nd > 1 ? io->GetSpacing(1) : 1.0;
-  s.thickness = nd > 2 ? io->GetSpacing(2) : 1.0;
-  checkSpacing({s.dx, s.dy, s.thickness > 0 ? s.thickness : 1.0}, file, "PixelSpacing");
-  const auto d0 = io->GetDirection(0), d1 = io->GetDirection(1);
-  s.row = {d0[0], d0.size() > 1 ? d0[1] : 0, d0.size() > 2 ? d0[2] : 0};
-  s.col = {d1[0], d1.size() > 1 ? d1[1] : 0, d1.size() > 2 ? d1[2] : 0};
-  s.ipp = {io->GetOrigin(0), nd > 1 ? io->GetOrigin(1) : 0, nd > 2 ? io->GetOrigin(2) : 0};
-  s.modality = tagValue(*io, "0008|0060");
-  s.description = tagValue(*io, "0008|103e");
-  s.seriesUid = tagValue(*io, "0020|000e");
-  if (!wantPixels) return s;
-  const std::uint64_t n = std::uint64_t(s.nx) * std::uint64_t(s.ny);
-  if (n * (fileTypeSize(ft) + 4) > memoryCap) throw InputError(file, "Rows/Columns", "expected a slice under the memory cap");
-  std::vector<unsigned char> buf(n * fileTypeSize(ft));
-  try {
-    io->Read(buf.data());  // GDCMImageIO applies RescaleSlope/Intercept here (HU for CT)
-  } catch (const itk::ExceptionObject& e) {
-    throw InputError(file, "PixelData", "GDCM could not decode it: " + oneLine(e.GetDescription()));
-  }
-  s.pixels.resize(n);
-  Volume tmp(Dims{s.nx, s.ny, 1}, VoxelType::Float32);
-  convertBuffer(buf.data(), ft, tmp.data(), VoxelType::Float32, n, false);
-  std::memcpy(s.pixels.data(), tmp.data(), n * sizeof(float));
-  return s;
-}
 
 Mat4 rasFromLps(const Vec3& e1, const Vec3& e2, const Vec3& e3, const Vec3& origin) {
   Mat4 m = Mat4::identity();
@@ -117,9 +52,9 @@ Volume makeVolume(Dims dims, const Mat4& wfv, const std::vector<float>& vals, st
   return v;
 }
 
-Volume stackSeries(std::vector<Slice>& slices, const std::string& folder, const ReadOptions& opt) {
-  const Slice& s0 = slices.front();
-  for (const Slice& s : slices) {
+Volume stackSeries(std::vector<DicomSlice>& slices, const std::string& folder, const ReadOptions& opt) {
+  const DicomSlice& s0 = slices.front();
+  for (const DicomSlice& s : slices) {
     if (s.nx != s0.nx || s.ny != s0.ny)
       throw InputError(s.file, "Rows/Columns", "expected every slice of the series to be " + std::to_string(s0.nx) + "x" +
                                                    std::to_string(s0.ny));
@@ -129,7 +64,7 @@ Volume stackSeries(std::vector<Slice>& slices, const std::string& folder, const 
       throw InputError(s.file, "PixelSpacing", "expected the same pixel spacing in every slice of the series");
   }
   const Vec3 n = normalize(cross(s0.row, s0.col));
-  std::sort(slices.begin(), slices.end(), [&](const Slice& a, const Slice& b) { return dot(a.ipp, n) < dot(b.ipp, n); });
+  std::sort(slices.begin(), slices.end(), [&](const DicomSlice& a, const DicomSlice& b) { return dot(a.ipp, n) < dot(b.ipp, n); });
   const std::size_t nz = slices.size();
   std::vector<double> pos(nz);
   for (std::size_t k = 0; k < nz; ++k) pos[k] = dot(slices[k].ipp, n);
@@ -196,7 +131,7 @@ Volume stackSeries(std::vector<Slice>& slices, const std::string& folder, const 
   const double dx = s0.dx, dy = s0.dy;
   // Extent of every slice's corners in (e1, e2, e3).
   Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  for (const Slice& s : slices)
+  for (const DicomSlice& s : slices)
     for (int c = 0; c < 4; ++c) {
       const Vec3 p = s.ipp + s.row * (s.dx * double((c & 1) ? s.nx - 1 : 0)) + s.col * (s.dy * double((c & 2) ? s.ny - 1 : 0));
       const Vec3 q{dot(p, e1), dot(p, e2), dot(p, e3)};
@@ -207,11 +142,11 @@ Volume stackSeries(std::vector<Slice>& slices, const std::string& folder, const 
                  std::int64_t(std::floor((hi.z - lo.z) / dz + 1e-6)) + 1};
   checkVolumeSize(out, VoxelType::Float32, opt.memoryCap, folder);
   float fill = s0.pixels.empty() ? 0.f : s0.pixels[0];
-  for (const Slice& s : slices)
+  for (const DicomSlice& s : slices)
     for (float v : s.pixels) fill = std::min(fill, v);
   vals.assign(std::size_t(out.count()), fill);
   const Vec3 origin = e1 * lo.x + e2 * lo.y + e3 * lo.z;
-  auto bilinear = [&](const Slice& s, const Vec3& p, float& v) {
+  auto bilinear = [&](const DicomSlice& s, const Vec3& p, float& v) {
     const Vec3 d = p - s.ipp;
     const double u = dot(d, s.row) / s.dx, w = dot(d, s.col) / s.dy;
     if (u < -0.5 || w < -0.5 || u > double(s.nx) - 0.5 || w > double(s.ny) - 0.5) return false;
@@ -242,7 +177,7 @@ Volume stackSeries(std::vector<Slice>& slices, const std::string& folder, const 
       }
   // Round to whole HU when the input was whole (CT), so the volume stays int16.
   bool whole = true;
-  for (const Slice& s : slices)
+  for (const DicomSlice& s : slices)
     for (float v : s.pixels)
       if (v != std::nearbyint(v)) { whole = false; break; }
   if (whole)
@@ -261,11 +196,22 @@ Volume stackSeries(std::vector<Slice>& slices, const std::string& folder, const 
 
 Volume readDicom(const fs::path& path, const ReadOptions& opt) {
   const std::string where = path.string();
-  std::vector<Slice> slices;
+  std::vector<DicomSlice> slices;
   std::string seriesId;
+  DicomFileInfo multiFrame;  // the multi-frame object's details (frames > 1 or functional groups)
+  bool isMultiFrame = false;
+  auto addFile = [&](const std::string& file) {
+    DicomFileInfo info;
+    std::vector<DicomSlice> s = readDicomFile(file, opt.memoryCap, true, &info);
+    if (info.frames > 1 || !info.geometrySource.empty()) {
+      isMultiFrame = true;
+      multiFrame = info;
+    }
+    for (DicomSlice& x : s) slices.push_back(std::move(x));
+  };
   std::error_code ec;
   if (!fs::is_directory(path, ec)) {
-    slices.push_back(readSlice(where, opt.memoryCap, true));
+    addFile(where);
   } else {
     quietItkOutput();
     auto names = itk::GDCMSeriesFileNames::New();
@@ -289,7 +235,7 @@ Volume readDicom(const fs::path& path, const ReadOptions& opt) {
         for (std::size_t i = 0; i < uids.size(); ++i) {
           const auto files = names->GetFileNames(uids[i]);
           std::string desc;
-          try { desc = files.empty() ? "" : readSlice(files.front(), opt.memoryCap, false).description; } catch (const Error&) {}
+          try { desc = files.empty() ? "" : readDicomFile(files.front(), opt.memoryCap, false).front().description; } catch (const Error&) {}
           os << " [" << i << "] " << uids[i] << " (" << files.size() << " files" << (desc.empty() ? "" : ", \"" + desc + "\"") << ")";
           if (i + 1 < uids.size()) os << ";";
         }
@@ -312,13 +258,32 @@ Volume readDicom(const fs::path& path, const ReadOptions& opt) {
                                                       " or a series UID in the folder, got \"" + opt.dicomSeries + "\"");
     }
     seriesId = uids[chosen];
-    for (const std::string& f : names->GetFileNames(seriesId)) slices.push_back(readSlice(f, opt.memoryCap, true));
+    for (const std::string& f : names->GetFileNames(seriesId)) addFile(f);
     if (slices.empty()) throw InputError(where, "DICOM series", "expected files in the series, found none");
   }
+  int stacks = 1;
+  if (isMultiFrame)
+    stacks = selectDicomStack(slices, where, opt.frame);
+  else if (opt.frame != 0)
+    throw InputError(where, "--frame",
+                     "expected frame 0 (a series of single-frame slices is one volume), got " + std::to_string(opt.frame));
   Volume v = stackSeries(slices, where, opt);
   v.meta()["format"] = "dicom";
   v.meta()["stored_as"] = "rescaled " + std::string(voxelTypeName(v.type()));
   v.meta()["geometry_source"] = "ImagePositionPatient/ImageOrientationPatient/PixelSpacing";
+  if (isMultiFrame) {
+    v.meta()["dicom_frames"] = std::to_string(multiFrame.frames);
+    v.meta()["geometry_source"] = multiFrame.geometrySource.empty() ? "ImagePositionPatient/ImageOrientationPatient/PixelSpacing"
+                                                                    : multiFrame.geometrySource;
+    v.meta()["rescale_source"] = multiFrame.rescaleSource;
+    v.meta()["frames"] = std::to_string(stacks);
+    if (stacks > 1) {
+      v.meta()["frame"] = std::to_string(opt.frame);
+      v.meta()["dicom_stacks"] = std::to_string(stacks) + " frames share each slice position; volume " + std::to_string(opt.frame) +
+                                 " of " + std::to_string(stacks) +
+                                 " read (ordered by TemporalPositionIndex, else by frame number; choose with --frame)";
+    }
+  }
   if (!slices.front().modality.empty()) v.meta()["modality"] = slices.front().modality;
   if (!slices.front().description.empty()) v.meta()["description"] = slices.front().description;
   if (!seriesId.empty()) v.meta()["dicom_series"] = slices.front().seriesUid.empty() ? seriesId : slices.front().seriesUid;
