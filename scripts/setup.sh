@@ -20,6 +20,7 @@ PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri mesa-utils
   mricron-data invesalius-examples
+  python3-pydicom python3-numpy python3-pil
 )
 missing=()
 for p in "${PKGS[@]}"; do

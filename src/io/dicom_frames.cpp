@@ -387,6 +387,29 @@ std::vector<DicomSlice> readDicomFile(const std::string& file, std::uint64_t mem
       std::swap(buf[n], buf[n + 2]);
       std::swap(buf[n + 1], buf[n + 3]);
     }
+  // A JPEG 2000 stream may call itself unsigned where the header says signed with fewer bits
+  // stored than allocated (pydicom's J2K_pixelrep_mismatch.dcm: a 13-bit signed CT); GDCM then
+  // returns the 13-bit pattern unextended (air at 6192 instead of -2000). The header rules
+  // (PS3.5 A.4.4; pydicom corrects the same way): sign-extend from BitsStored.
+  const std::string tsUid = f.GetHeader().GetDataSetTransferSyntax().GetString();
+  const unsigned bitsStored = pf.GetBitsStored();
+  if ((tsUid == "1.2.840.10008.1.2.4.90" || tsUid == "1.2.840.10008.1.2.4.91") && pf.GetPixelRepresentation() == 1 &&
+      bitsStored > 0 && bitsStored < pf.GetBitsAllocated() && (ft == FileType::Int16 || ft == FileType::Int32)) {
+    const auto extend = [&](auto zero) {
+      using T = decltype(zero);
+      const std::int64_t mask = (std::int64_t(1) << bitsStored) - 1, sign = std::int64_t(1) << (bitsStored - 1);
+      for (std::size_t n = 0; n + sizeof(T) <= buf.size(); n += sizeof(T)) {
+        T t;
+        std::memcpy(&t, buf.data() + n, sizeof(T));
+        std::int64_t v = std::int64_t(t) & mask;
+        if (v & sign) v -= mask + 1;
+        t = T(v);
+        std::memcpy(buf.data() + n, &t, sizeof(T));
+      }
+    };
+    if (ft == FileType::Int16) extend(std::int16_t(0));
+    else extend(std::int32_t(0));
+  }
   const std::size_t bytesPerFrame = std::size_t(perFrame * fileTypeSize(ft));
   for (std::int64_t k = 0; k < frames; ++k) {
     DicomSlice& s = slices[std::size_t(k)];

@@ -38,9 +38,11 @@ const std::vector<std::pair<std::string, std::string>> kCompared = {
     {"rtdose_expb_1frame.dcm", "explicit VR big endian, 1 frame"},
     {"rtdose_rle.dcm", "RLE lossless, 15 frames"},
     {"rtdose_rle_1frame.dcm", "RLE lossless, 1 frame"},
-    {"MR_small_jp2klossless.dcm", "JPEG 2000 lossless (pydicom: Pillow/OpenJPEG)"},
-    {"693_J2KI.dcm", "JPEG 2000 (pydicom: Pillow/OpenJPEG)"},
-    {"JPEG2000.dcm", "JPEG 2000 (pydicom: Pillow/OpenJPEG)"},
+    // pydicom decodes JPEG 2000 through Pillow (Debian python3-pil, with OpenJPEG).
+    {"MR_small_jp2klossless.dcm", "JPEG 2000 lossless"},
+    {"693_J2KI.dcm", "JPEG 2000"},
+    {"JPEG2000.dcm", "JPEG 2000"},
+    {"J2K_pixelrep_mismatch.dcm", "JPEG 2000 lossless, stream unsigned, header signed 13-bit"},
 };
 // No pydicom decoder here; the reference is the same image stored uncompressed.
 const std::vector<std::pair<std::string, std::string>> kLosslessTwins = {
@@ -117,7 +119,11 @@ TEST(DicomPydicom, ValuesAndGeometryMatchPydicomInEveryTransferSyntax) {
   std::vector<std::string> skipped;
   for (const auto& [name, ts] : kCompared) {
     const Reference& ref = refs.at(name);
-    if (ref.entry.at("status") != "ok") {  // e.g. pydicom without Pillow for JPEG 2000
+    if (ref.entry.at("status") != "ok") {
+      // Only JPEG 2000 may lack a decoder (pydicom without Pillow); numpy and pydicom's RLE
+      // handler decode the rest, so a skip there is a failure.
+      const bool j2k = ts.rfind("JPEG 2000", 0) == 0;
+      if (!j2k) ADD_FAILURE() << name << " (" << ts << "): pydicom could not decode it: " << ref.entry.value("reason", "");
       skipped.push_back(name + " (" + ts + "): pydicom cannot decode it here: " + ref.entry.value("reason", ""));
       continue;
     }
@@ -132,8 +138,7 @@ TEST(DicomPydicom, ValuesAndGeometryMatchPydicomInEveryTransferSyntax) {
   }
   std::cout << "compared with pydicom: " << compared << " files\n";
   for (const auto& s : skipped) std::cout << "  skipped " << s << "\n";
-  // Explicit/implicit LE, big endian, deflate, RLE and JPEG-LS need only numpy in pydicom.
-  EXPECT_GE(compared, int(kCompared.size() + kLosslessTwins.size()) - 3);
+  EXPECT_EQ(compared + int(skipped.size()), int(kCompared.size() + kLosslessTwins.size()));
 }
 
 // The greyscale 12-bit JPEG Extended files: pydicom has no decoder for them here (Pillow reads
