@@ -242,6 +242,14 @@ std::vector<DicomSlice> readDicomFile(const std::string& file, std::uint64_t mem
   const std::int64_t nx = d[0], ny = img.GetNumberOfDimensions() > 1 ? d[1] : 1;
   const std::int64_t frames = img.GetNumberOfDimensions() > 2 ? d[2] : 1;
   if (nx < 1 || ny < 1 || frames < 1) throw InputError(file, "Rows/Columns", "expected at least one pixel");
+  // Before anything allocates: the decoded frames, their float copies and one slice record each
+  // must fit the memory cap, and uncompressed pixel data must be all there.
+  const std::uint64_t perFrameBytes = std::uint64_t(nx) * std::uint64_t(ny) * (fileTypeSize(ft) + sizeof(float)) + sizeof(DicomSlice);
+  if (std::uint64_t(frames) > memoryCap / perFrameBytes)
+    throw InputError(file, "Rows/Columns/NumberOfFrames",
+                     "expected pixel data under the memory cap (" + std::to_string(memoryCap) + " bytes), got " +
+                         std::to_string(frames) + " frames of " + std::to_string(nx) + " x " + std::to_string(ny));
+  checkPixelDataLength(f, img, head, file, nx, ny, frames);
 
   DicomSlice base;
   base.file = file;
@@ -364,7 +372,6 @@ std::vector<DicomSlice> readDicomFile(const std::string& file, std::uint64_t mem
   if (info) *info = fi;
   if (!wantPixels) return slices;
 
-  checkPixelDataLength(f, img, head, file, nx, ny, frames);
   const std::uint64_t perFrame = std::uint64_t(nx) * std::uint64_t(ny);
   const std::uint64_t bufLen = img.GetBufferLength();
   if (bufLen != perFrame * std::uint64_t(frames) * fileTypeSize(ft))
