@@ -22,6 +22,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <numeric>
 #include <set>
 #include <sstream>
@@ -98,36 +99,101 @@ gdcm::SmartPointer<gdcm::SequenceOfItems> sequenceOf(const gdcm::DataSet& ds, co
 }
 
 // The Shared and Per-frame Functional Groups of an enhanced object: each macro is looked up in
-// the frame's item first, then in the shared item, as PS3.3 C.7.6.16 says.
+// the frame's item first, then in the shared item, as PS3.3 C.7.6.16 says. An empty sequence is
+// refused here: GDCM's own geometry code asserts (aborts the process) on one.
 class FunctionalGroups {
  public:
-  FunctionalGroups(const gdcm::DataSet& ds, std::int64_t frames, const std::string& file) {
+  FunctionalGroups(const gdcm::DataSet& ds, std::int64_t frames, const std::string& file) : file_(file) {
     shared_ = sequenceOf(ds, kShared);
     perFrame_ = sequenceOf(ds, kPerFrame);
+    if (ds.FindDataElement(kShared) && (!shared_ || shared_->GetNumberOfItems() < 1))
+      throw InputError(file, "SharedFunctionalGroupsSequence", "expected one item, got an empty sequence");
     if (!perFrame_ || std::int64_t(perFrame_->GetNumberOfItems()) != frames)
       throw InputError(file, "PerFrameFunctionalGroupsSequence",
                        "expected one item per frame (" + std::to_string(frames) + "), got " +
                            std::to_string(perFrame_ ? std::uint64_t(perFrame_->GetNumberOfItems()) : std::uint64_t(0)));
   }
   // The first item of macro sequence `macro` for frame f (0-based), or null when neither group has it.
-  const gdcm::DataSet* find(std::int64_t f, const gdcm::Tag& macro) {
+  const gdcm::DataSet* find(std::int64_t f, const gdcm::Tag& macro, const char* name) {
     const gdcm::DataSet* groups[2] = {&perFrame_->GetItem(gdcm::SequenceOfItems::SizeType(f + 1)).GetNestedDataSet(),
-                                      shared_ && shared_->GetNumberOfItems() >= 1 ? &shared_->GetItem(1).GetNestedDataSet() : nullptr};
-    for (const gdcm::DataSet* g : groups) {
-      if (!g) continue;
-      auto sq = sequenceOf(*g, macro);
-      if (sq && sq->GetNumberOfItems() >= 1) {
-        keep_.push_back(sq);  // GetValueAsSQ may return a sequence parsed on demand: keep it alive
-        return &sq->GetItem(1).GetNestedDataSet();
-      }
+                                      shared_ ? &shared_->GetItem(1).GetNestedDataSet() : nullptr};
+    for (int g = 0; g < 2; ++g) {
+      if (!groups[g] || !groups[g]->FindDataElement(macro)) continue;
+      auto sq = sequenceOf(*groups[g], macro);
+      if (!sq || sq->GetNumberOfItems() < 1)
+        throw InputError(file_, name,
+                         "expected one item, got an empty sequence (" + (g == 0 ? "frame " + std::to_string(f) : std::string("shared")) + ")");
+      keep_.push_back(sq);  // GetValueAsSQ may return a sequence parsed on demand: keep it alive
+      return &sq->GetItem(1).GetNestedDataSet();
     }
     return nullptr;
   }
 
  private:
+  std::string file_;
   gdcm::SmartPointer<gdcm::SequenceOfItems> shared_, perFrame_;
   std::vector<gdcm::SmartPointer<gdcm::SequenceOfItems>> keep_;
 };
+
+// Per-frame geometry, rescale and stack key of an enhanced object into slices (sized to the
+// frame count); returns whether any frame had a PixelValueTransformationSequence. Runs on the
+// header pass, before GDCM's image reader, which aborts on some broken functional groups.
+bool parseEnhancedFrames(const gdcm::DataSet& ds, const std::string& file, bool bigEndian, std::vector<DicomSlice>& slices,
+                         std::vector<double>& slope, std::vector<double>& intercept) {
+  const std::int64_t frames = std::int64_t(slices.size());
+  FunctionalGroups fg(ds, frames, file);
+  bool anyRescale = false;
+  for (std::int64_t k = 0; k < frames; ++k) {
+    DicomSlice& s = slices[std::size_t(k)];
+    const std::string at = " (frame " + std::to_string(k) + ")";
+    const gdcm::DataSet* pos = fg.find(k, kPlanePosition, "PlanePositionSequence");
+    const std::vector<double> ipp = pos ? numbersOf(*pos, kIpp, file, "ImagePositionPatient", 3) : std::vector<double>{};
+    if (ipp.empty())
+      throw InputError(file, "PlanePositionSequence", "expected ImagePositionPatient in the per-frame or shared functional groups" + at);
+    s.ipp = {ipp[0], ipp[1], ipp[2]};
+    const gdcm::DataSet* ori = fg.find(k, kPlaneOrientation, "PlaneOrientationSequence");
+    const std::vector<double> iop = ori ? numbersOf(*ori, kIop, file, "ImageOrientationPatient", 6) : std::vector<double>{};
+    if (iop.empty())
+      throw InputError(file, "PlaneOrientationSequence",
+                       "expected ImageOrientationPatient in the per-frame or shared functional groups" + at);
+    s.row = normalize(Vec3{iop[0], iop[1], iop[2]});
+    s.col = normalize(Vec3{iop[3], iop[4], iop[5]});
+    if (!(length(cross(s.row, s.col)) > 0.5))
+      throw InputError(file, "ImageOrientationPatient", "expected two perpendicular unit vectors" + at);
+    s.dx = s.dy = s.thickness = 1.0;
+    if (const gdcm::DataSet* meas = fg.find(k, kPixelMeasures, "PixelMeasuresSequence")) {
+      const std::vector<double> ps = numbersOf(*meas, kPixelSpacing, file, "PixelSpacing", 2);
+      if (!ps.empty()) {
+        s.dy = ps[0];  // PixelSpacing is (between rows, between columns)
+        s.dx = ps[1];
+      }
+      const std::vector<double> th = numbersOf(*meas, kSliceThickness, file, "SliceThickness", 1);
+      if (!th.empty() && th[0] > 0) s.thickness = th[0];
+    }
+    checkSpacing({s.dx, s.dy, 1.0}, file, "PixelSpacing");
+    if (const gdcm::DataSet* pvt = fg.find(k, kPixelValueTransformation, "PixelValueTransformationSequence")) {
+      const std::vector<double> rs = numbersOf(*pvt, kRescaleSlope, file, "RescaleSlope", 1);
+      const std::vector<double> ri = numbersOf(*pvt, kRescaleIntercept, file, "RescaleIntercept", 1);
+      if (!rs.empty()) slope[std::size_t(k)] = rs[0];
+      if (!ri.empty()) intercept[std::size_t(k)] = ri[0];
+      anyRescale = anyRescale || !rs.empty() || !ri.empty();
+    }
+    s.frameIndex = k;
+    s.stackKey = double(k);
+    if (const gdcm::DataSet* fc = fg.find(k, kFrameContent, "FrameContentSequence")) {
+      // TemporalPositionIndex is UL (binary); read it only from a little-endian value.
+      if (fc->FindDataElement(kTemporalPositionIndex)) {
+        const gdcm::ByteValue* bv = fc->GetDataElement(kTemporalPositionIndex).GetByteValue();
+        if (bv && bv->GetLength() == 4 && !bigEndian) {
+          std::uint32_t t = 0;
+          std::memcpy(&t, bv->GetPointer(), 4);
+          s.stackKey = double(t) * 1e9 + double(k);
+        }
+      }
+    }
+  }
+  return anyRescale;
+}
 
 bool gdcmToFileType(const gdcm::PixelFormat& pf, FileType& out) {
   switch (pf.GetScalarType()) {
@@ -147,6 +213,7 @@ bool gdcmToFileType(const gdcm::PixelFormat& pf, FileType& out) {
 
 // What a header-only pass over the file (everything up to PixelData's value) tells.
 struct HeaderPass {
+  std::unique_ptr<gdcm::Reader> reader;  // its File holds every element before PixelData
   bool ok = false;
   std::uint64_t pixelValueOffset = 0;  // file offset of PixelData's value (not for deflated files)
   std::uint64_t fileSize = 0;
@@ -155,10 +222,14 @@ struct HeaderPass {
 
 HeaderPass readHeader(const std::string& file) {
   HeaderPass h;
-  gdcm::Reader r;
+  h.reader = std::make_unique<gdcm::Reader>();
+  gdcm::Reader& r = *h.reader;
   r.SetFileName(file.c_str());
   // With PixelData both the stop tag and a skipped tag, GDCM stops right after its header.
-  if (!r.ReadUpToTag(kPixelData, std::set<gdcm::Tag>{kPixelData})) return h;
+  if (!r.ReadUpToTag(kPixelData, std::set<gdcm::Tag>{kPixelData})) {
+    h.reader.reset();
+    return h;
+  }
   std::error_code ec;
   h.fileSize = std::filesystem::file_size(file, ec);
   h.pixelValueOffset = r.GetStreamCurrentPosition();
@@ -201,6 +272,30 @@ Vec3 vec3(const double* p) { return {p[0], p[1], p[2]}; }
 std::vector<DicomSlice> readDicomFile(const std::string& file, std::uint64_t memoryCap, bool wantPixels, DicomFileInfo* info) {
   quietGdcm();
   const HeaderPass head = readHeader(file);
+  // Enhanced objects: per-frame geometry from the header pass, before GDCM's image reader sees
+  // (and possibly aborts on) broken functional groups.
+  std::vector<DicomSlice> enhancedFrames;
+  std::vector<double> enhancedSlope, enhancedIntercept;
+  bool enhancedRescale = false;
+  if (head.reader && head.reader->GetFile().GetDataSet().FindDataElement(kPerFrame)) {
+    const gdcm::File& hf = head.reader->GetFile();
+    const std::vector<double> nf = numbersOf(hf.GetDataSet(), kNumberOfFrames, file, "NumberOfFrames", 1);
+    const double n = nf.empty() ? 1.0 : nf[0];
+    if (!(n >= 1 && n <= 1e7 && n == std::floor(n)))
+      throw InputError(file, "NumberOfFrames", "expected a whole number 1..10000000, got " + std::to_string(n));
+    // The items are in memory already, so their count bounds what the frame records take.
+    const auto items = sequenceOf(hf.GetDataSet(), kPerFrame);
+    if (!items || double(items->GetNumberOfItems()) != n)
+      throw InputError(file, "PerFrameFunctionalGroupsSequence",
+                       "expected one item per frame (" + std::to_string(std::int64_t(n)) + "), got " +
+                           std::to_string(items ? std::uint64_t(items->GetNumberOfItems()) : std::uint64_t(0)));
+    enhancedFrames.resize(std::size_t(n));
+    enhancedSlope.assign(std::size_t(n), 1.0);
+    enhancedIntercept.assign(std::size_t(n), 0.0);
+    enhancedRescale = parseEnhancedFrames(hf.GetDataSet(), file,
+                                          hf.GetHeader().GetDataSetTransferSyntax() == gdcm::TransferSyntax::ExplicitVRBigEndian,
+                                          enhancedFrames, enhancedSlope, enhancedIntercept);
+  }
   gdcm::ImageReader reader;
   std::stringstream patched;
   if (head.rtDoseWithoutFrameCount) {
@@ -271,7 +366,7 @@ std::vector<DicomSlice> readDicomFile(const std::string& file, std::uint64_t mem
   std::vector<double> slope(std::size_t(frames), 1.0), intercept(std::size_t(frames), 0.0);
   DicomFileInfo fi;
   fi.frames = frames;
-  const bool enhanced = ds.FindDataElement(kPerFrame);
+  const bool enhanced = !enhancedFrames.empty();
   const std::vector<double> legacySlope = numbersOf(ds, kRescaleSlope, file, "RescaleSlope", 1);
   const std::vector<double> legacyIntercept = numbersOf(ds, kRescaleIntercept, file, "RescaleIntercept", 1);
   const std::vector<double> doseScaling = numbersOf(ds, kDoseGridScaling, file, "DoseGridScaling", 1);
@@ -285,57 +380,24 @@ std::vector<DicomSlice> readDicomFile(const std::string& file, std::uint64_t mem
                                                                      : "none";
 
   if (enhanced) {
-    FunctionalGroups fg(ds, frames, file);
-    bool anyRescale = false;
+    if (std::int64_t(enhancedFrames.size()) != frames)
+      throw InputError(file, "NumberOfFrames", "expected " + std::to_string(enhancedFrames.size()) + " frames as the header says, GDCM finds " +
+                                                   std::to_string(frames));
     for (std::int64_t k = 0; k < frames; ++k) {
       DicomSlice& s = slices[std::size_t(k)];
-      const std::string at = " (frame " + std::to_string(k) + ")";
-      const gdcm::DataSet* pos = fg.find(k, kPlanePosition);
-      const std::vector<double> ipp = pos ? numbersOf(*pos, kIpp, file, "ImagePositionPatient", 3) : std::vector<double>{};
-      if (ipp.empty())
-        throw InputError(file, "PlanePositionSequence",
-                         "expected ImagePositionPatient in the per-frame or shared functional groups" + at);
-      s.ipp = {ipp[0], ipp[1], ipp[2]};
-      const gdcm::DataSet* ori = fg.find(k, kPlaneOrientation);
-      const std::vector<double> iop = ori ? numbersOf(*ori, kIop, file, "ImageOrientationPatient", 6) : std::vector<double>{};
-      if (iop.empty())
-        throw InputError(file, "PlaneOrientationSequence",
-                         "expected ImageOrientationPatient in the per-frame or shared functional groups" + at);
-      s.row = normalize(Vec3{iop[0], iop[1], iop[2]});
-      s.col = normalize(Vec3{iop[3], iop[4], iop[5]});
-      if (!(length(cross(s.row, s.col)) > 0.5))
-        throw InputError(file, "ImageOrientationPatient", "expected two perpendicular unit vectors" + at);
-      if (const gdcm::DataSet* meas = fg.find(k, kPixelMeasures)) {
-        const std::vector<double> ps = numbersOf(*meas, kPixelSpacing, file, "PixelSpacing", 2);
-        if (!ps.empty()) {
-          s.dy = ps[0];  // PixelSpacing is (between rows, between columns)
-          s.dx = ps[1];
-        }
-        const std::vector<double> th = numbersOf(*meas, kSliceThickness, file, "SliceThickness", 1);
-        if (!th.empty() && th[0] > 0) s.thickness = th[0];
-      }
-      if (const gdcm::DataSet* pvt = fg.find(k, kPixelValueTransformation)) {
-        const std::vector<double> rs = numbersOf(*pvt, kRescaleSlope, file, "RescaleSlope", 1);
-        const std::vector<double> ri = numbersOf(*pvt, kRescaleIntercept, file, "RescaleIntercept", 1);
-        if (!rs.empty()) slope[std::size_t(k)] = rs[0];
-        if (!ri.empty()) intercept[std::size_t(k)] = ri[0];
-        anyRescale = anyRescale || !rs.empty() || !ri.empty();
-      }
-      s.frameIndex = k;
-      s.stackKey = double(k);
-      if (const gdcm::DataSet* fc = fg.find(k, kFrameContent)) {
-        // TemporalPositionIndex is UL (binary); read it only from a little-endian value.
-        if (fc->FindDataElement(kTemporalPositionIndex)) {
-          const gdcm::ByteValue* bv = fc->GetDataElement(kTemporalPositionIndex).GetByteValue();
-          if (bv && bv->GetLength() == 4 && f.GetHeader().GetDataSetTransferSyntax() != gdcm::TransferSyntax::ExplicitVRBigEndian) {
-            std::uint32_t t = 0;
-            std::memcpy(&t, bv->GetPointer(), 4);
-            s.stackKey = double(t) * 1e9 + double(k);
-          }
-        }
-      }
-      checkSpacing({s.dx, s.dy, 1.0}, file, "PixelSpacing");
+      const DicomSlice& e = enhancedFrames[std::size_t(k)];
+      s.ipp = e.ipp;
+      s.row = e.row;
+      s.col = e.col;
+      s.dx = e.dx;
+      s.dy = e.dy;
+      s.thickness = e.thickness;
+      s.frameIndex = e.frameIndex;
+      s.stackKey = e.stackKey;
     }
+    slope = enhancedSlope;
+    intercept = enhancedIntercept;
+    const bool anyRescale = enhancedRescale;
     fi.geometrySource = "functional groups (PlanePositionSequence, PlaneOrientationSequence, PixelMeasuresSequence per frame)";
     if (anyRescale) fi.rescaleSource = "PixelValueTransformationSequence per frame";
   } else {

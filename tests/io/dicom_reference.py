@@ -167,7 +167,8 @@ def write_phantoms(outdir):
     position t is 1000 t + 100 k + 10 j + i.
     enhanced_ct_uneven.dcm: Enhanced CT, 6 x 4, axial, slices at z = 0, 2, 4, 7, 9, 11 mm (uneven),
     shared geometry macros; real value 10 z + i (HU).
-    enhanced_ct_no_position.dcm: the CT without PlanePositionSequence in frame 2."""
+    enhanced_ct_no_position.dcm: the CT without PlanePositionSequence in frame 2.
+    enhanced_ct_empty_orientation.dcm: the CT with an empty shared PlaneOrientationSequence."""
     os.makedirs(outdir, exist_ok=True)
     c, s = np.cos(np.radians(30)), np.sin(np.radians(30))
     row, col = np.array([c, s, 0.0]), np.array([-s, c, 0.0])
@@ -217,7 +218,8 @@ def write_phantoms(outdir):
             pos.ImagePositionPatient = [-10.0, -20.0, zs[f]]
             item.PlanePositionSequence = Sequence([pos])
 
-    for name, missing in (("enhanced_ct_uneven.dcm", None), ("enhanced_ct_no_position.dcm", 2)):
+    for name, missing in (("enhanced_ct_uneven.dcm", None), ("enhanced_ct_no_position.dcm", 2),
+                          ("enhanced_ct_empty_orientation.dcm", None)):
         ds = enhanced("1.2.840.10008.5.1.4.1.1.2.1", len(zs), cy, cx, lambda item, f: ct_frame(item, f, f != missing))
         shared = Dataset()
         ori = Dataset()
@@ -227,6 +229,8 @@ def write_phantoms(outdir):
         pvt = Dataset()
         pvt.RescaleSlope, pvt.RescaleIntercept, pvt.RescaleType = 1.0, -1024.0, "HU"
         shared.PlaneOrientationSequence, shared.PixelMeasuresSequence = Sequence([ori]), Sequence([meas])
+        if "empty_orientation" in name:
+            shared.PlaneOrientationSequence = Sequence()
         shared.PixelValueTransformationSequence = Sequence([pvt])
         ds.SharedFunctionalGroupsSequence = Sequence([shared])
         ds.PixelData = ct.tobytes()

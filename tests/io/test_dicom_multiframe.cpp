@@ -116,6 +116,15 @@ TEST(DicomMultiFrame, FrameWithoutPlanePositionIsAnInputError) {
   EXPECT_NE(w.find("frame 2"), std::string::npos) << w;
 }
 
+// GDCM 3.0's own geometry code asserts (aborts the process) on an empty functional-group macro;
+// we check the groups first.
+TEST(DicomMultiFrame, EmptyFunctionalGroupMacroIsAnInputErrorNotAnAbort) {
+  LL_REQUIRE_PHANTOMS(dir);
+  const std::string w =
+      test::inputErrorOf([&] { io::readVolume(dir / "enhanced_ct_empty_orientation.dcm"); }, "PlaneOrientationSequence");
+  EXPECT_NE(w.find("empty sequence (shared)"), std::string::npos) << w;
+}
+
 TEST(DicomMultiFrame, RtDoseIsAVolumeOnItsGridFrameOffsets) {
   LL_REQUIRE_PYDICOM(files);
   for (const char* name : {"rtdose.dcm", "rtdose_expb.dcm", "rtdose_rle.dcm"}) {

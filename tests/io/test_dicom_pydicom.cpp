@@ -164,10 +164,13 @@ TEST(DicomPydicom, JpegExtended12BitDecodes) {
 }
 
 // What we do not read, refused with the field named: colour (every JPEG baseline and JPEG
-// lossless sample pydicom ships is RGB/YBR) and 1-bit segmentations.
-TEST(DicomPydicom, ColourAndOneBitImagesAreRefused) {
+// lossless sample pydicom ships is RGB/YBR) and a broken segmentation.
+TEST(DicomPydicom, ColourAndBrokenSegmentationAreRefused) {
   LL_REQUIRE_PYDICOM(files);
   for (const char* f : {"SC_rgb_jpeg_dcmtk.dcm", "SC_rgb_jpeg_gdcm.dcm", "SC_rgb_rle.dcm", "SC_rgb_small_odd.dcm"})
     test::inputErrorOf([&] { io::readVolume(files / f); }, "SamplesPerPixel");
-  test::inputErrorOf([&] { io::readVolume(files / "liver_1frame.dcm"); }, "BitsAllocated");
+  // The 1-bit segmentation is also inconsistent (NumberOfFrames 1, 3 per-frame items: cut from a
+  // multi-frame file), which is found first.
+  const std::string w = test::inputErrorOf([&] { io::readVolume(files / "liver_1frame.dcm"); }, "PerFrameFunctionalGroupsSequence");
+  EXPECT_NE(w.find("expected one item per frame (1), got 3"), std::string::npos) << w;
 }
