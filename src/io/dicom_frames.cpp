@@ -240,6 +240,35 @@ HeaderPass readHeader(const std::string& file) {
   return h;
 }
 
+// The frames of an enhanced object as the header pass gives them (none for other objects).
+struct EnhancedFrames {
+  std::vector<DicomSlice> slices;
+  std::vector<double> slope, intercept;
+  bool anyRescale = false;
+};
+
+EnhancedFrames enhancedFromHeader(const gdcm::File& hf, const std::string& file) {
+  EnhancedFrames e;
+  const gdcm::DataSet& ds = hf.GetDataSet();
+  if (!ds.FindDataElement(kPerFrame)) return e;
+  const std::vector<double> nf = numbersOf(ds, kNumberOfFrames, file, "NumberOfFrames", 1);
+  const double n = nf.empty() ? 1.0 : nf[0];
+  if (!(n >= 1 && n <= 1e7 && n == std::floor(n)))
+    throw InputError(file, "NumberOfFrames", "expected a whole number 1..10000000, got " + std::to_string(n));
+  // The items are in memory already, so their count bounds what the frame records take.
+  const auto items = sequenceOf(ds, kPerFrame);
+  if (!items || double(items->GetNumberOfItems()) != n)
+    throw InputError(file, "PerFrameFunctionalGroupsSequence",
+                     "expected one item per frame (" + std::to_string(std::int64_t(n)) + "), got " +
+                         std::to_string(items ? std::uint64_t(items->GetNumberOfItems()) : std::uint64_t(0)));
+  e.slices.resize(std::size_t(n));
+  e.slope.assign(std::size_t(n), 1.0);
+  e.intercept.assign(std::size_t(n), 0.0);
+  e.anyRescale = parseEnhancedFrames(ds, file, hf.GetHeader().GetDataSetTransferSyntax() == gdcm::TransferSyntax::ExplicitVRBigEndian,
+                                     e.slices, e.slope, e.intercept);
+  return e;
+}
+
 // GDCM pads a PixelData value cut short by the end of the file up to its stated length (with a
 // warning only), so the bytes the file really holds come from the header pass: file size minus
 // the value's offset (deflated files: the inflated length GDCM read).
@@ -274,28 +303,7 @@ std::vector<DicomSlice> readDicomFile(const std::string& file, std::uint64_t mem
   const HeaderPass head = readHeader(file);
   // Enhanced objects: per-frame geometry from the header pass, before GDCM's image reader sees
   // (and possibly aborts on) broken functional groups.
-  std::vector<DicomSlice> enhancedFrames;
-  std::vector<double> enhancedSlope, enhancedIntercept;
-  bool enhancedRescale = false;
-  if (head.reader && head.reader->GetFile().GetDataSet().FindDataElement(kPerFrame)) {
-    const gdcm::File& hf = head.reader->GetFile();
-    const std::vector<double> nf = numbersOf(hf.GetDataSet(), kNumberOfFrames, file, "NumberOfFrames", 1);
-    const double n = nf.empty() ? 1.0 : nf[0];
-    if (!(n >= 1 && n <= 1e7 && n == std::floor(n)))
-      throw InputError(file, "NumberOfFrames", "expected a whole number 1..10000000, got " + std::to_string(n));
-    // The items are in memory already, so their count bounds what the frame records take.
-    const auto items = sequenceOf(hf.GetDataSet(), kPerFrame);
-    if (!items || double(items->GetNumberOfItems()) != n)
-      throw InputError(file, "PerFrameFunctionalGroupsSequence",
-                       "expected one item per frame (" + std::to_string(std::int64_t(n)) + "), got " +
-                           std::to_string(items ? std::uint64_t(items->GetNumberOfItems()) : std::uint64_t(0)));
-    enhancedFrames.resize(std::size_t(n));
-    enhancedSlope.assign(std::size_t(n), 1.0);
-    enhancedIntercept.assign(std::size_t(n), 0.0);
-    enhancedRescale = parseEnhancedFrames(hf.GetDataSet(), file,
-                                          hf.GetHeader().GetDataSetTransferSyntax() == gdcm::TransferSyntax::ExplicitVRBigEndian,
-                                          enhancedFrames, enhancedSlope, enhancedIntercept);
-  }
+  const EnhancedFrames enh = head.reader ? enhancedFromHeader(head.reader->GetFile(), file) : EnhancedFrames{};
   gdcm::ImageReader reader;
   std::stringstream patched;
   if (head.rtDoseWithoutFrameCount) {
@@ -366,7 +374,7 @@ std::vector<DicomSlice> readDicomFile(const std::string& file, std::uint64_t mem
   std::vector<double> slope(std::size_t(frames), 1.0), intercept(std::size_t(frames), 0.0);
   DicomFileInfo fi;
   fi.frames = frames;
-  const bool enhanced = !enhancedFrames.empty();
+  const bool enhanced = !enh.slices.empty();
   const std::vector<double> legacySlope = numbersOf(ds, kRescaleSlope, file, "RescaleSlope", 1);
   const std::vector<double> legacyIntercept = numbersOf(ds, kRescaleIntercept, file, "RescaleIntercept", 1);
   const std::vector<double> doseScaling = numbersOf(ds, kDoseGridScaling, file, "DoseGridScaling", 1);
@@ -380,12 +388,12 @@ std::vector<DicomSlice> readDicomFile(const std::string& file, std::uint64_t mem
                                                                      : "none";
 
   if (enhanced) {
-    if (std::int64_t(enhancedFrames.size()) != frames)
-      throw InputError(file, "NumberOfFrames", "expected " + std::to_string(enhancedFrames.size()) + " frames as the header says, GDCM finds " +
-                                                   std::to_string(frames));
+    if (std::int64_t(enh.slices.size()) != frames)
+      throw InputError(file, "NumberOfFrames",
+                       "expected " + std::to_string(enh.slices.size()) + " frames as the header says, GDCM finds " + std::to_string(frames));
     for (std::int64_t k = 0; k < frames; ++k) {
       DicomSlice& s = slices[std::size_t(k)];
-      const DicomSlice& e = enhancedFrames[std::size_t(k)];
+      const DicomSlice& e = enh.slices[std::size_t(k)];
       s.ipp = e.ipp;
       s.row = e.row;
       s.col = e.col;
@@ -395,11 +403,10 @@ std::vector<DicomSlice> readDicomFile(const std::string& file, std::uint64_t mem
       s.frameIndex = e.frameIndex;
       s.stackKey = e.stackKey;
     }
-    slope = enhancedSlope;
-    intercept = enhancedIntercept;
-    const bool anyRescale = enhancedRescale;
+    slope = enh.slope;
+    intercept = enh.intercept;
     fi.geometrySource = "functional groups (PlanePositionSequence, PlaneOrientationSequence, PixelMeasuresSequence per frame)";
-    if (anyRescale) fi.rescaleSource = "PixelValueTransformationSequence per frame";
+    if (enh.anyRescale) fi.rescaleSource = "PixelValueTransformationSequence per frame";
   } else {
     checkSpacing({base.dx, base.dy, base.thickness > 0 ? base.thickness : 1.0}, file, "PixelSpacing");
     if (frames > 1) {
