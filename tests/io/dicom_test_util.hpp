@@ -31,7 +31,8 @@ inline HelperResult runDicomHelper(const std::string& args) {
     r.out = std::string(kDebianPython) + " not found";
     return r;
   }
-  const std::string cmd = std::string(kDebianPython) + " '" + dicomReferenceScript().string() + "' " + args + " 2>&1";
+  const std::string cmd =
+      std::string(kDebianPython) + " '" + dicomReferenceScript().string() + "' " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
   std::array<char, 4096> buf{};
@@ -60,7 +61,7 @@ inline std::filesystem::path pydicomTestFiles(std::string& why) {
 }  // namespace ll::test
 
 // Declares `dir` as pydicom's test-file folder, or skips the test with the reason.
-#define LL_REQUIRE_PYDICOM(dir)                                    \
-  std::string dir##_why;                                           \
+#define LL_REQUIRE_PYDICOM(dir)                                            \
+  std::string dir##_why;                                                   \
   const std::filesystem::path dir = ll::test::pydicomTestFiles(dir##_why); \
   if (dir.empty()) GTEST_SKIP() << dir##_why

@@ -30,9 +30,9 @@ fs::path phantoms(std::string& why) {
   return dir;
 }
 
-#define LL_REQUIRE_PHANTOMS(dir)               \
-  std::string dir##_why;                       \
-  const fs::path dir = phantoms(dir##_why);    \
+#define LL_REQUIRE_PHANTOMS(dir)            \
+  std::string dir##_why;                    \
+  const fs::path dir = phantoms(dir##_why); \
   if (dir.empty()) GTEST_SKIP() << dir##_why
 
 void expectEnhancedMr(const Volume& v, int t, const char* what) {
@@ -47,7 +47,8 @@ void expectEnhancedMr(const Volume& v, int t, const char* what) {
   // Geometry: rows along (cos 30, sin 30, 0) LPS, 0.8 mm columns, 0.9 mm rows, 2.5 mm slices.
   const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
   const Mat4& m = v.worldFromVoxel();
-  const Vec3 e1 = rasFromLps(Vec3{c, s, 0} * 0.8), e2 = rasFromLps(Vec3{-s, c, 0} * 0.9), e3 = Vec3{0, 0, 2.5};
+  const Vec3 e1 = rasFromLps(Vec3{c, s, 0} * 0.8), e2 = rasFromLps(Vec3{-s, c, 0} * 0.9),
+             e3 = Vec3{0, 0, 2.5};
   for (int r = 0; r < 3; ++r) {
     EXPECT_NEAR(m.m[r][0], e1[r], 1e-6) << what;
     EXPECT_NEAR(m.m[r][1], e2[r], 1e-6) << what;
@@ -89,7 +90,8 @@ TEST(DicomMultiFrame, UnevenEnhancedCtIsResampledOrRefused) {
   const fs::path file = dir / "enhanced_ct_uneven.dcm";
   Volume v = io::readVolume(file);
   ASSERT_TRUE(v.meta().count("dicom_tilt"));
-  EXPECT_NE(v.meta().at("dicom_tilt").find("uneven slice spacing 2..3"), std::string::npos) << v.meta().at("dicom_tilt");
+  EXPECT_NE(v.meta().at("dicom_tilt").find("uneven slice spacing 2..3"), std::string::npos)
+      << v.meta().at("dicom_tilt");
   EXPECT_EQ(v.meta().at("frames"), "1");
   EXPECT_EQ(v.type(), VoxelType::Int16);
   // Frames at z = 0, 2, 4, 7, 9, 11 mm onto 2 mm slices at z = 0..10; HU = 10 z + i is linear, so
@@ -111,8 +113,8 @@ TEST(DicomMultiFrame, UnevenEnhancedCtIsResampledOrRefused) {
 
 TEST(DicomMultiFrame, FrameWithoutPlanePositionIsAnInputError) {
   LL_REQUIRE_PHANTOMS(dir);
-  const std::string w =
-      test::inputErrorOf([&] { io::readVolume(dir / "enhanced_ct_no_position.dcm"); }, "PlanePositionSequence");
+  const std::string w = test::inputErrorOf([&] { io::readVolume(dir / "enhanced_ct_no_position.dcm"); },
+                                           "PlanePositionSequence");
   EXPECT_NE(w.find("frame 2"), std::string::npos) << w;
 }
 
@@ -120,8 +122,8 @@ TEST(DicomMultiFrame, FrameWithoutPlanePositionIsAnInputError) {
 // we check the groups first.
 TEST(DicomMultiFrame, EmptyFunctionalGroupMacroIsAnInputErrorNotAnAbort) {
   LL_REQUIRE_PHANTOMS(dir);
-  const std::string w =
-      test::inputErrorOf([&] { io::readVolume(dir / "enhanced_ct_empty_orientation.dcm"); }, "PlaneOrientationSequence");
+  const std::string w = test::inputErrorOf([&] { io::readVolume(dir / "enhanced_ct_empty_orientation.dcm"); },
+                                           "PlaneOrientationSequence");
   EXPECT_NE(w.find("empty sequence (shared)"), std::string::npos) << w;
 }
 
@@ -173,7 +175,8 @@ TEST(DicomTruncated, ShortPixelDataLengthIsRefused) {
   const fs::path dst = test::scratchDir() / "short.dcm";
   test::writeBytes(dst, bytes.data(), bytes.size());
   const std::string w = test::inputErrorOf([&] { io::readVolume(dst); }, "PixelData");
-  EXPECT_NE(w.find("expected 8192 bytes (Rows 64 x Columns 64 x NumberOfFrames 1 x SamplesPerPixel 1 x BitsAllocated 16 / 8), got 8000"),
+  EXPECT_NE(w.find("expected 8192 bytes (Rows 64 x Columns 64 x NumberOfFrames 1 x SamplesPerPixel 1 x "
+                   "BitsAllocated 16 / 8), got 8000"),
             std::string::npos)
       << w;
   // Cut mid-value, with the length field intact: GDCM would pad it; we measure the file.
@@ -187,8 +190,8 @@ TEST(DicomTruncated, ShortPixelDataLengthIsRefused) {
 // Compressed syntaxes: a decoder failure is an InputError too, never a half-filled image.
 TEST(DicomTruncated, UndecodableCompressedPixelDataIsAnInputError) {
   LL_REQUIRE_PYDICOM(files);
-  const std::string w =
-      test::inputErrorOf([&] { io::readVolume(files / "JPEG2000-embedded-sequence-delimiter.dcm"); }, "PixelData");
+  const std::string w = test::inputErrorOf(
+      [&] { io::readVolume(files / "JPEG2000-embedded-sequence-delimiter.dcm"); }, "PixelData");
   EXPECT_NE(w.find("1.2.840.10008.1.2.4.91"), std::string::npos) << w;
   // A multi-frame RLE dose grid cut in its last frames.
   std::string bytes = test::readAll(files / "rtdose_rle.dcm");

@@ -74,7 +74,8 @@ std::map<std::string, Reference> loadReferences(const fs::path& out) {
 // Values and geometry of `ours` against pydicom's reading `ref`; returns the number of voxels off.
 std::int64_t compare(const Volume& ours, const Reference& ref, const std::string& what) {
   const auto& e = ref.entry;
-  const Dims want{e.at("cols").get<std::int64_t>(), e.at("rows").get<std::int64_t>(), e.at("frames").get<std::int64_t>()};
+  const Dims want{e.at("cols").get<std::int64_t>(), e.at("rows").get<std::int64_t>(),
+                  e.at("frames").get<std::int64_t>()};
   EXPECT_EQ(ours.dims(), want) << what;
   if (ours.dims() != want || std::int64_t(ref.values.size()) != want.count()) return want.count();
   std::int64_t bad = 0;
@@ -85,12 +86,16 @@ std::int64_t compare(const Volume& ours, const Reference& ref, const std::string
     worst = std::max(worst, d);
     if (d > 1e-6 * std::max(1.0, std::fabs(b))) ++bad;
   }
-  EXPECT_EQ(bad, 0) << what << ": " << bad << " of " << want.count() << " voxels differ from pydicom, worst by " << worst;
+  EXPECT_EQ(bad, 0) << what << ": " << bad << " of " << want.count()
+                    << " voxels differ from pydicom, worst by " << worst;
   if (e.contains("ipp")) {
     const Mat4& m = ours.worldFromVoxel();
-    const auto v3 = [&](const char* k) { return Vec3{e.at(k)[0].get<double>(), e.at(k)[1].get<double>(), e.at(k)[2].get<double>()}; };
+    const auto v3 = [&](const char* k) {
+      return Vec3{e.at(k)[0].get<double>(), e.at(k)[1].get<double>(), e.at(k)[2].get<double>()};
+    };
     const auto ras = [](Vec3 p) { return Vec3{-p.x, -p.y, p.z}; };
-    const Vec3 o = ras(v3("ipp")), c0 = ras(v3("row")) * e.at("dx").get<double>(), c1 = ras(v3("col")) * e.at("dy").get<double>();
+    const Vec3 o = ras(v3("ipp")), c0 = ras(v3("row")) * e.at("dx").get<double>(),
+               c1 = ras(v3("col")) * e.at("dy").get<double>();
     for (int r = 0; r < 3; ++r) {
       EXPECT_NEAR(m.m[r][3], o[r], 1e-4) << what << " origin";
       EXPECT_NEAR(m.m[r][0], c0[r], 1e-6) << what << " column axis";
@@ -123,8 +128,11 @@ TEST(DicomPydicom, ValuesAndGeometryMatchPydicomInEveryTransferSyntax) {
       // Only JPEG 2000 may lack a decoder (pydicom without Pillow); numpy and pydicom's RLE
       // handler decode the rest, so a skip there is a failure.
       const bool j2k = ts.rfind("JPEG 2000", 0) == 0;
-      if (!j2k) ADD_FAILURE() << name << " (" << ts << "): pydicom could not decode it: " << ref.entry.value("reason", "");
-      skipped.push_back(name + " (" + ts + "): pydicom cannot decode it here: " + ref.entry.value("reason", ""));
+      if (!j2k)
+        ADD_FAILURE() << name << " (" << ts
+                      << "): pydicom could not decode it: " << ref.entry.value("reason", "");
+      skipped.push_back(name + " (" + ts +
+                        "): pydicom cannot decode it here: " + ref.entry.value("reason", ""));
       continue;
     }
     Volume v = io::readVolume(files / name);
@@ -167,10 +175,12 @@ TEST(DicomPydicom, JpegExtended12BitDecodes) {
 // lossless sample pydicom ships is RGB/YBR) and a broken segmentation.
 TEST(DicomPydicom, ColourAndBrokenSegmentationAreRefused) {
   LL_REQUIRE_PYDICOM(files);
-  for (const char* f : {"SC_rgb_jpeg_dcmtk.dcm", "SC_rgb_jpeg_gdcm.dcm", "SC_rgb_rle.dcm", "SC_rgb_small_odd.dcm"})
+  for (const char* f :
+       {"SC_rgb_jpeg_dcmtk.dcm", "SC_rgb_jpeg_gdcm.dcm", "SC_rgb_rle.dcm", "SC_rgb_small_odd.dcm"})
     test::inputErrorOf([&] { io::readVolume(files / f); }, "SamplesPerPixel");
   // The 1-bit segmentation is also inconsistent (NumberOfFrames 1, 3 per-frame items: cut from a
   // multi-frame file), which is found first.
-  const std::string w = test::inputErrorOf([&] { io::readVolume(files / "liver_1frame.dcm"); }, "PerFrameFunctionalGroupsSequence");
+  const std::string w = test::inputErrorOf([&] { io::readVolume(files / "liver_1frame.dcm"); },
+                                           "PerFrameFunctionalGroupsSequence");
   EXPECT_NE(w.find("expected one item per frame (1), got 3"), std::string::npos) << w;
 }
