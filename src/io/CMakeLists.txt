@@ -1,7 +1,7 @@
 # ll::io: readers and writers. Public dependency: ll::core only. ITK (NRRD/MetaImage via
 # ImageIOBase, DICOM via GDCM), nifti_clib (NIfTI), zlib, libarchive and nlohmann-json stay
 # private. ITK headers are slow to compile, so they are confined to itk_volume_io.cpp and
-# dicom_series.cpp.
+# dicom_series.cpp (GDCM's to dicom_frames.cpp).
 #
 # ITK's own NIfTI module (ITKIONIFTI / ITKniftiio) must not be linked into anything that links
 # ll::io: it exports nifti_clib's C symbols (nifti_image_read, znzopen, ...) for the NIfTI-1 API with
@@ -22,3 +22,7 @@ target_link_libraries(ll_io PUBLIC ll::core
 # ITK's headers are system headers for us: their warnings are not ours to fix under -Werror.
 # nifti_clib first: ITK ships its own (older) znzlib.h and nifti1.h in its include folder.
 target_include_directories(ll_io SYSTEM PRIVATE ${NIFTI2_INCLUDE_DIR} ${ITK_INCLUDE_DIRS})
+# dicom_frames.cpp uses GDCM itself (per-frame geometry of multi-frame objects): the GDCM that
+# ITK's GDCM module was built with (Debian: the system libgdcm), by plain library names.
+target_include_directories(ll_io SYSTEM PRIVATE ${ITKGDCM_INCLUDE_DIRS})
+target_link_libraries(ll_io PRIVATE ${ITKGDCM_LIBRARIES})
