@@ -36,3 +36,4 @@ endif()
 add_subdirectory(examples)
 
 install(DIRECTORY presets/ DESTINATION share/layerlens/presets)
+install(DIRECTORY eval/ DESTINATION share/layerlens/eval)

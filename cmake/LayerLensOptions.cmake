@@ -20,11 +20,15 @@ configure_file(${PROJECT_SOURCE_DIR}/src/core/version.hpp.in ${PROJECT_BINARY_DI
 target_include_directories(ll_options INTERFACE ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/generated)
 # No absolute path of the source or install tree is compiled into a binary: executables find
 # their presets relative to themselves (bin/../share/layerlens/presets), in the build tree as
-# installed. The build tree mirrors the install layout: bin/ and share/layerlens/presets.
+# installed. The build tree mirrors the install layout: bin/ and share/layerlens/{presets,eval}.
 set(LAYERLENS_BUILD_BIN ${PROJECT_BINARY_DIR}/bin)
 add_custom_target(ll_presets ALL
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/presets ${PROJECT_BINARY_DIR}/share/layerlens/presets
   COMMENT "presets -> share/layerlens/presets")
+# The evaluation's datasets and targets (`layerlens eval`), found the same way.
+add_custom_target(ll_eval_data ALL
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/eval ${PROJECT_BINARY_DIR}/share/layerlens/eval
+  COMMENT "eval -> share/layerlens/eval")
 
 find_package(Threads REQUIRED)
 find_package(nlohmann_json REQUIRED)

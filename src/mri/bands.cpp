@@ -61,4 +61,33 @@ std::pair<std::uint16_t, std::uint16_t> parseBandLimits(const std::string& text,
   return {std::uint16_t(lo), std::uint16_t(hi)};
 }
 
+Volume layerByLabels(const Volume& intensity, const Volume& labels, const BandSet& bands) {
+  std::uint8_t maxLabel = 0;
+  for (const Band& b : bands.bands) maxLabel = std::max(maxLabel, b.label);
+  const LayeredVolume lv = remapBands(toFloatGrid(intensity), labelsOnGrid(labels, intensity, maxLabel), bands);
+  return toVolume(lv.layers, intensity, VoxelType::UInt16);
+}
+
+bool looksLayered(const Volume& v, const BandSet& bands) {
+  const ValueRange r = v.valueRange();
+  if (r.min < 0 || r.max > 4095 || v.type() == VoxelType::Float32) return false;
+  std::vector<std::int64_t> perBand(bands.bands.size(), 0);
+  std::int64_t outside = 0, nonzero = 0;
+  for (std::int64_t i = 0; i < v.voxelCount(); ++i) {
+    const double x = v.valueAt(i);
+    if (x == 0) continue;
+    ++nonzero;
+    bool in = false;
+    for (std::size_t b = 0; b < bands.bands.size(); ++b)
+      if (x >= bands.bands[b].lo && x <= bands.bands[b].hi) {
+        ++perBand[b];
+        in = true;
+        break;
+      }
+    outside += !in;
+  }
+  const auto used = std::count_if(perBand.begin(), perBand.end(), [](std::int64_t n) { return n > 0; });
+  return nonzero > 0 && outside == 0 && used >= 2;
+}
+
 }  // namespace ll::mri

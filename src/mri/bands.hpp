@@ -39,6 +39,16 @@ struct LayeredVolume {
 // intensity: (bias-corrected) image; labels: 0 background, else the band labels.
 LayeredVolume remapBands(const FloatGrid& intensity, const MaskGrid& labels, const BandSet& bands);
 
+// The layered volume of an intensity image with an existing label map (e.g. FAST's seg: 1 CSF,
+// 2 GM, 3 WM), no segmentation run: the labels are resampled onto the intensity's grid
+// (labelsOnGrid) and the intensities band-remapped; uint16 on the intensity's grid.
+Volume layerByLabels(const Volume& intensity, const Volume& labels, const BandSet& bands);
+
+// A guess from the values alone, for a volume that comes without its layers.json: every voxel is
+// 0 or inside one of the bands, at least two bands are used, and the type is an integer type.
+// A layered volume with its layers.json (mri/outputs.hpp) needs no guess.
+bool looksLayered(const Volume& volume, const BandSet& bands);
+
 // Parses "lo,hi" limits (e.g. "1,1892") as given on the command line.
 std::pair<std::uint16_t, std::uint16_t> parseBandLimits(const std::string& text, const std::string& field);
 

@@ -53,6 +53,36 @@ Volume toVolume(const Grid<T>& g, const Volume& like, VoxelType type) {
   return out;
 }
 
+MaskGrid maskAbove(const Volume& vol, double threshold) {
+  const FloatGrid g = toFloatGrid(vol);
+  MaskGrid m = MaskGrid::like(g);
+  for (std::int64_t n = 0; n < g.size(); ++n) m[n] = g[n] > threshold ? 1 : 0;
+  return m;
+}
+
+MaskGrid labelMapOf(const Volume& vol) {
+  const FloatGrid g = toFloatGrid(vol);
+  MaskGrid m = MaskGrid::like(g);
+  for (std::int64_t n = 0; n < g.size(); ++n) m[n] = std::uint8_t(std::lround(std::clamp(g[n], 0.f, 255.f)));
+  return m;
+}
+
+MaskGrid labelsOnGrid(const Volume& labels, const Volume& like, std::uint8_t maxLabel) {
+  MaskGrid g(like.dims(), like.spacing(), 0);
+  const Mat4 labelFromLike = labels.voxelFromWorld() * like.worldFromVoxel();
+  const Dims d = like.dims(), ld = labels.dims();
+  for (std::int64_t k = 0; k < d.z; ++k)
+    for (std::int64_t j = 0; j < d.y; ++j)
+      for (std::int64_t i = 0; i < d.x; ++i) {
+        const Vec3 p = labelFromLike.transformPoint(Vec3{double(i), double(j), double(k)});
+        const long a = std::lround(p.x), b = std::lround(p.y), c = std::lround(p.z);
+        if (a < 0 || b < 0 || c < 0 || a >= ld.x || b >= ld.y || c >= ld.z) continue;
+        const double l = labels.valueAt(a, b, c);
+        g(i, j, k) = std::uint8_t(l >= 1 && l <= double(maxLabel) ? l : 0);
+      }
+  return g;
+}
+
 template Volume toVolume(const Grid<float>&, const Volume&, VoxelType);
 template Volume toVolume(const Grid<std::uint8_t>&, const Volume&, VoxelType);
 template Volume toVolume(const Grid<std::uint16_t>&, const Volume&, VoxelType);

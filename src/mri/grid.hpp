@@ -51,4 +51,15 @@ FloatGrid toFloatGrid(const Volume& vol);
 template <class T>
 Volume toVolume(const Grid<T>& g, const Volume& like, VoxelType type);
 
+// 1 where the real value is > threshold, else 0 (a brain mask or a thresholded prior).
+MaskGrid maskAbove(const Volume& vol, double threshold);
+// Integer labels (FAST: 0 background, 1 CSF, 2 GM, 3 WM) stored in any voxel type: values
+// rounded and clamped to 0..255.
+MaskGrid labelMapOf(const Volume& vol);
+// A label map resampled onto `like`'s grid: each voxel of `like` takes the label of the nearest
+// label voxel at the same world position (FAST's labels and FSL's brain are stored with
+// different axis orders). Positions outside the label volume and labels outside
+// [1, maxLabel] are 0.
+MaskGrid labelsOnGrid(const Volume& labels, const Volume& like, std::uint8_t maxLabel = 3);
+
 }  // namespace ll::mri

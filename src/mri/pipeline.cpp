@@ -97,4 +97,9 @@ PipelineResult runPipeline(const FloatGrid& input, const Mat4& worldFromVoxel, c
   return r;
 }
 
+Volume layerT1(const Volume& t1, const PipelineOptions& options, const Sinks& sinks) {
+  const PipelineResult r = runPipeline(toFloatGrid(t1), t1.worldFromVoxel(), options, sinks);
+  return toVolume(r.layered.layers, t1, VoxelType::UInt16);
+}
+
 }  // namespace ll::mri

@@ -55,6 +55,10 @@ struct PipelineResult {
 PipelineResult runPipeline(const FloatGrid& image, const Mat4& worldFromVoxel, const PipelineOptions& options,
                            const Sinks& sinks = {});
 
+// The whole pipeline on a T1 Volume, giving its layered volume (uint16, on the T1's grid and
+// geometry): what a viewer needs when it is handed a T1 instead of a layered volume.
+Volume layerT1(const Volume& t1, const PipelineOptions& options, const Sinks& sinks = {});
+
 // Maps an n-class label map onto the three T1 tissues for the band remap: class 1 -> CSF,
 // class n -> WM, the classes in between -> GM. Identity for n = 3.
 MaskGrid tissueLabels(const MaskGrid& labels, int classes);

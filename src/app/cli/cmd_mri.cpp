@@ -2,21 +2,17 @@
 // corrected image, layered 12-bit volume + layers.json and a QC picture (docs/mri.md).
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
-#include <sstream>
 
 #include "app/cli/commands.hpp"
-#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "io/png.hpp"
 #include "io/volume_io.hpp"
 #include "mri/input_check.hpp"
 #include "mri/outputs.hpp"
 #include "mri/pipeline.hpp"
-#include "mri/qc_image.hpp"
 
 namespace ll::cli {
 namespace {
@@ -100,42 +96,13 @@ int runMri(const MriArgs& a, const Context& ctx) {
     Volume m = io::readVolume(a.mask);
     if (!(m.dims() == input.dims()))
       throw InputError(a.mask, "dims", "expected the mask on the input's grid");
-    mri::FloatGrid mg = mri::toFloatGrid(m);
-    mri::MaskGrid mk = mri::MaskGrid::like(mg);
-    for (std::int64_t n = 0; n < mg.size(); ++n) mk[n] = mg[n] > 0.5f ? 1 : 0;
-    o.mask = std::move(mk);
+    o.mask = mri::maskAbove(m, 0.5);
   }
-  mri::FloatGrid image = mri::toFloatGrid(input);
-  mri::PipelineResult r = mri::runPipeline(image, input.worldFromVoxel(), o, sinks);
-
-  const std::filesystem::path out = a.outDir;
-  std::filesystem::create_directories(out);
-  sinks.report("write", 0.0);
-  auto vols = mri::pipelineVolumes(r, input, o.segmentation.classes);
-  for (std::size_t i = 0; i < vols.size(); ++i) {
-    io::writeVolume(vols[i].volume, out / vols[i].file);
-    sinks.report("write", double(i + 1) / double(vols.size() + 2));
-  }
-  const std::string json = mri::layersJson(r, o, a.input);
-  writeAtomically(out / "layers.json", [&](const std::filesystem::path& tmp) {
-    std::ofstream f(tmp);
-    f << json;
-    if (!f) throw Error(ErrorKind::Io, "cannot write " + tmp.string());
-  });
-  if (!a.noQc) {
-    Image qc = mri::makeQcImage(r.biasCorrected, r.mask, r.segmentation.labels, input.worldFromVoxel());
-    io::writePng(qc, out / "qc.png");
-  }
-  sinks.report("write", 1.0);
-  double total = 0;
-  std::ostringstream times;
-  for (const auto& s : r.times) {
-    total += s.seconds;
-    times << " " << s.stage << " " << std::fixed;
-    times.precision(2);
-    times << s.seconds << " s;";
-  }
-  sinks.info("done in " + std::to_string(total).substr(0, 5) + " s:" + times.str() + " outputs in " + out.string());
+  mri::PipelineResult r = mri::runPipeline(mri::toFloatGrid(input), input.worldFromVoxel(), o, sinks);
+  const mri::OutputWriters writers{[](const Volume& v, const std::filesystem::path& p) { io::writeVolume(v, p); },
+                                   [](const Image& i, const std::filesystem::path& p) { io::writePng(i, p); }};
+  mri::writePipelineOutputs(a.outDir, r, input, o, a.input, !a.noQc, writers, sinks);
+  sinks.info(mri::timingSummary(r) + " outputs in " + a.outDir);
   return 0;
 }
 
