@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "io/png.hpp"
+#include "io/volume_io.hpp"
+#include "mri/bands.hpp"
 #include "support/run_cli.hpp"
 
 using namespace ll;
@@ -68,4 +70,42 @@ TEST(FiguresCli, BadInputExitsTwo) {
   r = test::runCli("figures --ct " + ct.string() + " --mri " + ct.string() + " --lens-at 0.5,0.5,2 -o " + out.string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--lens-at"), std::string::npos) << r.out;
+}
+
+// A `layerlens mri`-style folder whose bands are not the defaults: layers.json says which they
+// are. The values alone would not pass for layered (GM reaches into the default CSF|GM gap), so
+// the figures must take the bands from layers.json, not guess (and not run the pipeline).
+TEST(FiguresCli, LayeredFolderHonoursLayersJson) {
+  const fs::path ct = test::dataPath("ct/invesalius_cranium0051_head_ct_hu.nii.gz");
+  const fs::path t1 = test::dataPath("groundtruth/tissue/mni152_2mm_fast/MNI152_T1_2mm_Brain.nii.gz");
+  const fs::path seg = test::dataPath("groundtruth/tissue/mni152_2mm_fast/MNI152_T1_2mm_Brain_FAST_seg.nii.gz");
+  LL_REQUIRE_DATA(ct);
+  LL_REQUIRE_DATA(t1);
+  LL_REQUIRE_DATA(seg);
+  const fs::path dir = test::scratchDir(), layers = dir / "mri_out";
+  fs::create_directories(layers);
+  mri::BandSet bands;
+  bands.bands = {{"csf", 1, 1, 1000}, {"gm", 2, 1100, 2000}, {"wm", 3, 2100, 4095}};
+  const Volume lv = mri::layerByLabels(io::readVolume(t1), io::readVolume(seg), bands);
+  ASSERT_FALSE(mri::looksLayered(lv, mri::BandSet{}));
+  io::writeVolume(lv, layers / "layers.nii.gz");
+  std::ofstream(layers / "layers.json") << R"({"format": "layerlens-layers/1", "volume": "layers.nii.gz", "labels": "seg.nii.gz",
+    "tf_preset": "mri-layers", "bands": [{"name": "csf", "label": 1, "range": [1, 1000]},
+    {"name": "gm", "label": 2, "range": [1100, 2000]}, {"name": "wm", "label": 3, "range": [2100, 4095]}]})";
+  const fs::path out = dir / "figs";
+  auto r = test::runCli("--threads 2 figures --ct " + ct.string() + " --mri " + layers.string() + " --size 64 -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.find("running the MRI pipeline"), std::string::npos) << r.out;
+  std::ifstream page(out / "index.html");
+  std::stringstream ss;
+  ss << page.rdbuf();
+  EXPECT_NE(ss.str().find("layered volume layers.nii.gz (bands from layers.json)"), std::string::npos) << ss.str();
+  const Image full7 = io::readPng(out / "fig7_d_all.png");
+  for (const char* f : {"fig7_a_csf.png", "fig7_b_gm.png", "fig7_c_wm.png"})
+    EXPECT_GT(changedShare(io::readPng(out / f), full7), 0.02) << f;
+  // The same layers file given directly finds its layers.json beside it.
+  r = test::runCli("--threads 2 figures --ct " + ct.string() + " --mri " + (layers / "layers.nii.gz").string() +
+                   " --size 64 -o " + (dir / "figs2").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("bands from layers.json"), std::string::npos) << r.out;
 }

@@ -12,6 +12,7 @@
 #include "io/volume_io.hpp"
 #include "mri/grid.hpp"
 #include "mri/input_check.hpp"
+#include "mri/outputs.hpp"
 #include "phantom.hpp"
 #include "support/run_cli.hpp"
 
@@ -93,4 +94,13 @@ TEST(MriCli, PhantomWritesEveryOutput) {
   EXPECT_EQ(j["bands"][1]["range"][0], 1900);
   EXPECT_EQ(j["bands"][2]["range"][1], 4095);
   EXPECT_EQ(j["tf_preset"], "mri-layers");
+  // What mri::layersJson writes, mri::findLayersJson reads back (the folder and the file).
+  const auto info = mri::findLayersJson(dir / "out");
+  ASSERT_TRUE(info.has_value());
+  EXPECT_EQ(info->volume, dir / "out" / "layers.nii.gz");
+  EXPECT_EQ(info->labels, dir / "out" / "seg.nii.gz");
+  ASSERT_EQ(info->bands.bands.size(), 3u);
+  EXPECT_EQ(info->bands.bands[1].lo, 1900);
+  EXPECT_EQ(info->bands.bands[2].hi, 4095);
+  EXPECT_TRUE(mri::findLayersJson(dir / "out" / "layers.nii.gz").has_value());
 }
