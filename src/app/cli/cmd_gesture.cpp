@@ -3,21 +3,16 @@
 //   gesture record [--url URL] -o FILE [--seconds S] a live stream -> LayerLens JSON lines
 //   gesture eval [--data DIR] [--json] [--circles] [--slack S]   the measured table of docs/gesture.md
 #include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <mutex>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "app/cli/commands.hpp"
-#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "gesture/evaluation.hpp"
-#include "gesture/leap_client.hpp"
+#include "gesture/event_json.hpp"
+#include "gesture/live_recording.hpp"
 #include "gesture/recording.hpp"
 
 namespace ll::cli {
@@ -25,50 +20,6 @@ namespace {
 
 using json = nlohmann::ordered_json;
 using namespace ll::gesture;
-
-double round6(double v) { return std::round(v * 1e6) / 1e6; }
-json v3(const Vec3& v) { return json::array({round6(v.x), round6(v.y), round6(v.z)}); }
-
-json eventToJson(const GestureEvent& e) {
-  json j = {{"t", round6(e.t)}, {"type", eventTypeName(e.type)}, {"side", sideName(e.side)}, {"hand", e.handId}};
-  switch (e.type) {
-    case EventType::Pose: j["pose"] = poseName(e.pose); break;
-    case EventType::Clutch: j["engaged"] = e.engaged; break;
-    case EventType::Model:
-      j["rotation"] = {round6(e.rotation.w), round6(e.rotation.x), round6(e.rotation.y), round6(e.rotation.z)};
-      j["angle_deg"] = round6(e.rotation.angle() * 180 / M_PI);
-      j["translation_mm"] = v3(e.translation);
-      break;
-    case EventType::Lens:
-      j["x"] = round6(e.lensX);
-      j["y"] = round6(e.lensY);
-      j["radius"] = round6(e.lensRadius);
-      break;
-    case EventType::Layer:
-      j["step"] = e.layerStep;
-      j["direction"] = e.layerStep > 0 ? "clockwise" : "counterclockwise";
-      j["radius_mm"] = round6(e.circle.radius);
-      j["turns"] = round6(e.circle.turns);
-      j["duration_s"] = round6(e.circle.t1 - e.circle.t0);
-      break;
-  }
-  return j;
-}
-
-json summaryJson(const Recording& rec, const RecordingEval& ev) {
-  json s = {{"type", "summary"},
-            {"file", rec.source},
-            {"format", rec.format},
-            {"frames", ev.frames},
-            {"seconds", round6(ev.seconds)},
-            {"malformed", ev.malformed},
-            {"hands_seen", ev.handIds},
-            {"two_hand_frames", ev.twoHandFrames},
-            {"poses_found", ev.posesFound},
-            {"events_by_type", ev.eventsByType}};
-  if (!rec.firstMalformed.empty()) s["first_malformed"] = rec.firstMalformed;
-  return s;
-}
 
 struct ReplayArgs {
   std::string file;
@@ -94,37 +45,16 @@ int runReplay(const ReplayArgs& a) {
   if (a.events)
     for (const auto& e : replayEvents(rec, p)) std::printf("%s\n", eventToJson(e).dump().c_str());
   RecordingEval ev = evaluateRecording(rec, p);
-  std::printf("%s\n", summaryJson(rec, ev).dump().c_str());
+  std::printf("%s\n", summaryToJson(rec, ev).dump().c_str());
   return 0;
 }
 
 int runRecord(const RecordArgs& a, bool quiet) {
   if (a.out.empty()) throw InputError("", "-o", "an output file is required");
-  if (!(a.seconds > 0)) throw InputError("", "--seconds", "expected a positive duration");
-  LeapClientStats st;
-  long written = 0;
-  writeAtomically(a.out, [&](const std::filesystem::path& tmp) {
-    std::ofstream os(tmp, std::ios::binary);
-    if (!os) throw Error(ErrorKind::Io, tmp.string() + ": cannot open for writing");
-    writeJsonLinesHeader(os, a.url);
-    std::mutex mu;
-    LeapClientOptions o;
-    o.url = a.url;
-    LeapClient client(o, [&](const HandFrame& f) {
-      std::lock_guard<std::mutex> lk(mu);
-      writeJsonLinesFrame(os, f);
-      ++written;
-    });
-    client.start();
-    auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(a.seconds);
-    while (std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    client.stop();
-    st = client.stats();
-    os.flush();
-    if (!os) throw Error(ErrorKind::Io, tmp.string() + ": write failed");
-  });
+  const LiveRecordingResult r = recordLiveSession(a.url, a.out, a.seconds);
+  const LeapClientStats& st = r.stats;
   if (!quiet)
-    std::fprintf(stderr, "recorded %ld frames from %s in %.1f s (connects %d, failures %d, malformed %ld%s%s)\n", written,
+    std::fprintf(stderr, "recorded %ld frames from %s in %.1f s (connects %d, failures %d, malformed %ld%s%s)\n", r.frames,
                  a.url.c_str(), a.seconds, st.connects, st.failures, st.malformed, st.lastError.empty() ? "" : ", last: ",
                  st.lastError.c_str());
   return st.connects > 0 ? 0 : 1;
