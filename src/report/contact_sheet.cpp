@@ -19,6 +19,7 @@ Image contactSheet(const std::vector<std::vector<Image>>& rows, const SheetStyle
   for (std::size_t r = 0; r < rows.size(); ++r)
     for (std::size_t c = 0; c < rows[r].size(); ++c) {
       const Image& i = rows[r][c];
+      if (i.width() == 0) continue;
       const int ox = gap + int(c) * (w + gap), oy = gap + int(r) * (h + gap);
       for (int y = 0; y < i.height(); ++y) std::copy_n(&i.at(0, y), i.width(), &sheet.at(ox, oy + y));
     }
