@@ -11,7 +11,8 @@
 
 namespace ll::gesture {
 
-LiveRecordingResult recordLiveSession(const std::string& url, const std::filesystem::path& path, double seconds) {
+LiveRecordingResult recordLiveSession(const std::string& url, const std::filesystem::path& path,
+                                      double seconds) {
   if (!(seconds > 0)) throw InputError("", "--seconds", "expected a positive duration");
   LiveRecordingResult r;
   writeAtomically(path, [&](const std::filesystem::path& tmp) {

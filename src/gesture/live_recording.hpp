@@ -16,6 +16,7 @@ struct LiveRecordingResult {
 // LayerLens JSON lines (writeJsonLinesHeader / writeJsonLinesFrame) into `path`, atomically
 // (the file appears complete or not at all). Throws InputError for seconds <= 0, Error(Io) when
 // the file cannot be written.
-LiveRecordingResult recordLiveSession(const std::string& url, const std::filesystem::path& path, double seconds);
+LiveRecordingResult recordLiveSession(const std::string& url, const std::filesystem::path& path,
+                                      double seconds);
 
 }  // namespace ll::gesture

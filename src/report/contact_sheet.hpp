@@ -8,7 +8,7 @@
 namespace ll::report {
 
 struct SheetStyle {
-  int gap = 8;                          // pixels between cells and around the sheet
+  int gap = 8;  // pixels between cells and around the sheet
   Rgba8 background{255, 255, 255, 255};
 };
 

@@ -22,24 +22,39 @@ namespace {
 struct KindInfo {
   const char* name;
   std::vector<std::string> requiredFiles, optionalFiles;
-  std::vector<std::pair<std::string, double>> params;  // name, default
-  std::vector<std::string> numbers, texts;              // metrics
+  std::vector<std::pair<std::string, double>> params;      // name, default
+  std::vector<std::string> numbers, texts;                 // metrics
   std::vector<std::pair<std::string, std::string>> needs;  // metric, the optional file it needs
 };
 
 const std::vector<KindInfo>& kinds() {
   static const std::vector<KindInfo> k = {
-      {"skullstrip", {"head"}, {"reference"}, {{"reference_threshold", 0.5}, {"fill_holes", 0}},
-       {"dice", "dice_raw", "p95_surface_voxels", "mean_surface_voxels", "p95_surface_mm", "mean_surface_mm", "seconds"},
+      {"skullstrip",
+       {"head"},
+       {"reference"},
+       {{"reference_threshold", 0.5}, {"fill_holes", 0}},
+       {"dice", "dice_raw", "p95_surface_voxels", "mean_surface_voxels", "p95_surface_mm", "mean_surface_mm",
+        "seconds"},
        {"brain_volume_ml"},
-       {{"dice", "reference"}, {"dice_raw", "reference"}, {"p95_surface_voxels", "reference"},
-        {"mean_surface_voxels", "reference"}, {"p95_surface_mm", "reference"}, {"mean_surface_mm", "reference"}}},
-      {"segmentation", {"brain", "mask", "seg"}, {"pveseg"}, {{"mask_threshold", 0.5}},
+       {{"dice", "reference"},
+        {"dice_raw", "reference"},
+        {"p95_surface_voxels", "reference"},
+        {"mean_surface_voxels", "reference"},
+        {"p95_surface_mm", "reference"},
+        {"mean_surface_mm", "reference"}}},
+      {"segmentation",
+       {"brain", "mask", "seg"},
+       {"pveseg"},
+       {{"mask_threshold", 0.5}},
        {"dice_seg_csf", "dice_seg_gm", "dice_seg_wm", "dice_pveseg_csf", "dice_pveseg_gm", "dice_pveseg_wm",
         "seg_vs_pveseg_csf", "seg_vs_pveseg_gm", "seg_vs_pveseg_wm", "seconds"},
        {"pve_volumes_ml"},
-       {{"dice_pveseg_csf", "pveseg"}, {"dice_pveseg_gm", "pveseg"}, {"dice_pveseg_wm", "pveseg"},
-        {"seg_vs_pveseg_csf", "pveseg"}, {"seg_vs_pveseg_gm", "pveseg"}, {"seg_vs_pveseg_wm", "pveseg"}}},
+       {{"dice_pveseg_csf", "pveseg"},
+        {"dice_pveseg_gm", "pveseg"},
+        {"dice_pveseg_wm", "pveseg"},
+        {"seg_vs_pveseg_csf", "pveseg"},
+        {"seg_vs_pveseg_gm", "pveseg"},
+        {"seg_vs_pveseg_wm", "pveseg"}}},
       {"priors", {"t1", "gm", "wm"}, {}, {{"prior_threshold", 127.5}}, {"dice_gm", "dice_wm"}, {}, {}},
       {"pipeline", {"head"}, {}, {}, {"stage_seconds", "wall_seconds", "cpu_seconds"}, {"load_average"}, {}},
   };
@@ -58,17 +73,22 @@ std::string joined(const std::vector<std::string>& v) {
   return s;
 }
 
-bool contains(const std::vector<std::string>& v, const std::string& x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+bool contains(const std::vector<std::string>& v, const std::string& x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
 
 struct Reader {
   std::string file;
 
-  [[noreturn]] void fail(const std::string& field, const std::string& what) const { throw InputError(file, field, what); }
+  [[noreturn]] void fail(const std::string& field, const std::string& what) const {
+    throw InputError(file, field, what);
+  }
   void keys(const json& j, const std::string& field, const std::vector<std::string>& allowed) const {
     if (!j.is_object()) fail(field, std::string("expected an object, got ") + j.type_name());
     for (auto it = j.begin(); it != j.end(); ++it)
       if (!contains(allowed, it.key()))
-        fail(field.empty() ? it.key() : field + "." + it.key(), "unknown key (expected one of: " + joined(allowed) + ")");
+        fail(field.empty() ? it.key() : field + "." + it.key(),
+             "unknown key (expected one of: " + joined(allowed) + ")");
   }
   std::string str(const json& j, const std::string& field) const {
     if (!j.is_string()) fail(field, std::string("expected a string, got ") + j.type_name());
@@ -106,11 +126,13 @@ EvalCase parseCase(const Reader& rd, const json& j, const std::string& f) {
   for (auto it = j["files"].begin(); it != j["files"].end(); ++it) {
     const std::string field = f + ".files." + it.key();
     std::string p = rd.str(it.value(), field);
-    if (p.empty() || fs::path(p).is_absolute()) rd.fail(field, "expected a path relative to the data folder, got \"" + p + "\"");
+    if (p.empty() || fs::path(p).is_absolute())
+      rd.fail(field, "expected a path relative to the data folder, got \"" + p + "\"");
     c.files[it.key()] = std::move(p);
   }
   for (const auto& r : k->requiredFiles)
-    if (!c.files.count(r)) rd.fail(f + ".files." + r, "missing (a " + c.kind + " case needs " + joined(k->requiredFiles) + ")");
+    if (!c.files.count(r))
+      rd.fail(f + ".files." + r, "missing (a " + c.kind + " case needs " + joined(k->requiredFiles) + ")");
   // params
   std::vector<std::string> pnames;
   for (const auto& [n, d] : k->params) {
@@ -121,13 +143,18 @@ EvalCase parseCase(const Reader& rd, const json& j, const std::string& f) {
     rd.keys(j["params"], f + ".params", pnames);
     for (auto it = j["params"].begin(); it != j["params"].end(); ++it) {
       const json& v = it.value();
-      if (v.is_boolean()) c.params[it.key()] = v.get<bool>() ? 1.0 : 0.0;
-      else if (v.is_number()) c.params[it.key()] = v.get<double>();
-      else rd.fail(f + ".params." + it.key(), std::string("expected a number or true/false, got ") + v.type_name());
+      if (v.is_boolean())
+        c.params[it.key()] = v.get<bool>() ? 1.0 : 0.0;
+      else if (v.is_number())
+        c.params[it.key()] = v.get<double>();
+      else
+        rd.fail(f + ".params." + it.key(),
+                std::string("expected a number or true/false, got ") + v.type_name());
     }
   }
   // rows
-  if (!j.contains("rows")) rd.fail(f + ".rows", "missing (expected an array of {metric, label, target, digits})");
+  if (!j.contains("rows"))
+    rd.fail(f + ".rows", "missing (expected an array of {metric, label, target, digits})");
   const json& rows = rd.arr(j["rows"], f + ".rows");
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const std::string rf = f + ".rows[" + std::to_string(i) + "]";
@@ -139,17 +166,19 @@ EvalCase parseCase(const Reader& rd, const json& j, const std::string& f) {
     r.label = rd.str(rows[i]["label"], rf + ".label");
     const bool number = contains(k->numbers, r.metric), text = contains(k->texts, r.metric);
     if (!number && !text)
-      rd.fail(rf + ".metric", "expected a metric of a " + c.kind + " case (" + joined(evalKindMetrics(c.kind)) + "), got \"" +
-                                  r.metric + "\"");
+      rd.fail(rf + ".metric", "expected a metric of a " + c.kind + " case (" +
+                                  joined(evalKindMetrics(c.kind)) + "), got \"" + r.metric + "\"");
     for (const auto& [metric, role] : k->needs)
-      if (metric == r.metric && !c.files.count(role)) rd.fail(rf + ".metric", "\"" + r.metric + "\" needs files." + role);
+      if (metric == r.metric && !c.files.count(role))
+        rd.fail(rf + ".metric", "\"" + r.metric + "\" needs files." + role);
     if (rows[i].contains("target")) {
       if (text) rd.fail(rf + ".target", "\"" + r.metric + "\" is a text, it takes no target");
       r.target = parseTarget(rd.str(rows[i]["target"], rf + ".target"), rd.file, rf + ".target");
     }
     if (rows[i].contains("digits")) {
       const json& d = rows[i]["digits"];
-      if (!d.is_number_integer() || d.get<int>() < 0 || d.get<int>() > 9) rd.fail(rf + ".digits", "expected an integer 0..9");
+      if (!d.is_number_integer() || d.get<int>() < 0 || d.get<int>() > 9)
+        rd.fail(rf + ".digits", "expected an integer 0..9");
       r.digits = d.get<int>();
     }
     c.rows.push_back(std::move(r));
@@ -191,7 +220,8 @@ EvalSpec parseEvalSpec(const std::string& text, const fs::path& path) {
   rd.keys(root, "", {"format", "description", "suites", "all"});
   if (!root.contains("format")) rd.fail("format", "missing (expected \"layerlens-eval/1\")");
   const std::string format = rd.str(root["format"], "format");
-  if (format != "layerlens-eval/1") rd.fail("format", "expected \"layerlens-eval/1\", got \"" + format + "\"");
+  if (format != "layerlens-eval/1")
+    rd.fail("format", "expected \"layerlens-eval/1\", got \"" + format + "\"");
   EvalSpec spec;
   spec.file = path;
   if (root.contains("description")) spec.description = rd.str(root["description"], "description");
@@ -204,7 +234,8 @@ EvalSpec parseEvalSpec(const std::string& text, const fs::path& path) {
     rd.keys(it.value(), f, {"description", "bias_methods", "cases"});
     EvalSuite s;
     s.name = it.key();
-    if (it.value().contains("description")) s.description = rd.str(it.value()["description"], f + ".description");
+    if (it.value().contains("description"))
+      s.description = rd.str(it.value()["description"], f + ".description");
     if (it.value().contains("bias_methods")) {
       const json& m = rd.arr(it.value()["bias_methods"], f + ".bias_methods");
       for (std::size_t i = 0; i < m.size(); ++i) {
@@ -216,7 +247,8 @@ EvalSpec parseEvalSpec(const std::string& text, const fs::path& path) {
     if (!it.value().contains("cases")) rd.fail(f + ".cases", "missing");
     const json& cases = rd.arr(it.value()["cases"], f + ".cases");
     if (cases.empty()) rd.fail(f + ".cases", "expected at least one case");
-    for (std::size_t i = 0; i < cases.size(); ++i) s.cases.push_back(parseCase(rd, cases[i], f + ".cases[" + std::to_string(i) + "]"));
+    for (std::size_t i = 0; i < cases.size(); ++i)
+      s.cases.push_back(parseCase(rd, cases[i], f + ".cases[" + std::to_string(i) + "]"));
     spec.suites.push_back(std::move(s));
   }
   if (root.contains("all")) {

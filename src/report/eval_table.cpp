@@ -40,7 +40,8 @@ Target parseTarget(const std::string& text, const std::string& file, const std::
   t.value = std::strtod(start, &end);
   const bool rest = end && std::string(end).find_first_not_of(' ') == std::string::npos;
   if (t.op.empty() || end == start || !rest || !std::isfinite(t.value))
-    throw InputError(file, field, "expected a target \"OP NUMBER\" with OP one of >=, <=, >, <; got \"" + text + "\"");
+    throw InputError(file, field,
+                     "expected a target \"OP NUMBER\" with OP one of >=, <=, >, <; got \"" + text + "\"");
   t.written = text.substr(text.find_first_not_of(' '));
   t.written.erase(t.written.find_last_not_of(' ') + 1);
   return t;

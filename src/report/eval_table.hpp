@@ -7,7 +7,7 @@ namespace ll::report {
 
 // A target on a measured number: "<op> <value>" with op one of >=, <=, >, <.
 struct Target {
-  std::string op;   // empty: no target (a reported number)
+  std::string op;  // empty: no target (a reported number)
   double value = 0;
   std::string written;  // as the data file writes it (">= 0.80"), shown in the table
   bool met(double x) const;

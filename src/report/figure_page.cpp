@@ -12,12 +12,23 @@ std::string htmlEscape(const std::string& s) {
   std::string o;
   o.reserve(s.size());
   for (char c : s) switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&#39;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      case '\'':
+        o += "&#39;";
+        break;
+      default:
+        o += c;
     }
   return o;
 }
@@ -25,7 +36,9 @@ std::string htmlEscape(const std::string& s) {
 std::string figurePageHtml(const FigurePage& p) {
   std::ostringstream html;
   html << "<!doctype html><html><head><meta charset=\"utf-8\"><title>" << htmlEscape(p.title)
-       << "</title><style>body{font-family:sans-serif;background:#222;color:#eee}figure{display:inline-block;margin:8px}"
+       << "</"
+          "title><style>body{font-family:sans-serif;background:#222;color:#eee}figure{display:inline-block;"
+          "margin:8px}"
           "img{width:320px}figcaption{width:320px;font-size:13px}</style></head><body>"
        << "<h1>" << htmlEscape(p.heading) << "</h1>";
   if (!p.lines.empty()) {
@@ -34,10 +47,11 @@ std::string figurePageHtml(const FigurePage& p) {
     html << "</p>";
   }
   for (const auto& f : p.figures)
-    html << "<figure><a href=\"" << htmlEscape(f.file) << "\"><img src=\"" << htmlEscape(f.file) << "\"></a><figcaption>"
-         << htmlEscape(f.caption) << "</figcaption></figure>\n";
+    html << "<figure><a href=\"" << htmlEscape(f.file) << "\"><img src=\"" << htmlEscape(f.file)
+         << "\"></a><figcaption>" << htmlEscape(f.caption) << "</figcaption></figure>\n";
   if (!p.sheet.empty())
-    html << "<p>Contact sheet: <a href=\"" << htmlEscape(p.sheet) << "\">" << htmlEscape(p.sheet) << "</a></p>";
+    html << "<p>Contact sheet: <a href=\"" << htmlEscape(p.sheet) << "\">" << htmlEscape(p.sheet)
+         << "</a></p>";
   html << "</body></html>\n";
   return html.str();
 }

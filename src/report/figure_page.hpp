@@ -9,16 +9,16 @@
 namespace ll::report {
 
 struct PageFigure {
-  std::string file;     // image file, relative to the page
+  std::string file;  // image file, relative to the page
   std::string caption;
 };
 
 struct FigurePage {
-  std::string title;                 // the <title>
-  std::string heading;               // the <h1>
-  std::vector<std::string> lines;    // one paragraph, a line each
+  std::string title;               // the <title>
+  std::string heading;             // the <h1>
+  std::vector<std::string> lines;  // one paragraph, a line each
   std::vector<PageFigure> figures;
-  std::string sheet;                 // contact sheet file ("" : no link)
+  std::string sheet;  // contact sheet file ("" : no link)
 };
 
 // "&", "<", ">", '"' and "'" as entities.

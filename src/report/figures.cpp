@@ -28,8 +28,8 @@ struct Album {
   std::vector<PageFigure> figs;
   std::vector<std::vector<Image>> rows;
 
-  void shoot(const Scene& sc, const LensSet& lenses, bool outline, const std::string& file, const std::string& caption,
-             std::vector<Image>& row) {
+  void shoot(const Scene& sc, const LensSet& lenses, bool outline, const std::string& file,
+             const std::string& caption, std::vector<Image>& row) {
     sc.renderer->setLenses(lenses);
     const render::Camera cam = render::makeViewCamera(sc.view, sc.renderer->geometry());
     Image img;
@@ -66,8 +66,8 @@ TransferFunction layeredTransferFunction(const TransferFunction& preset, const m
   return tf;
 }
 
-FiguresResult writeFigures(const FigureScan& ct, const LayeredScan& mri, const FiguresOptions& o, const fs::path& outDir,
-                           const Sinks& sinks) {
+FiguresResult writeFigures(const FigureScan& ct, const LayeredScan& mri, const FiguresOptions& o,
+                           const fs::path& outDir, const Sinks& sinks) {
   LL_CHECK(ct.volume && mri.volume);
   LL_CHECK(o.size > 0 && o.lensR > 0);
   fs::create_directories(outDir);
@@ -100,7 +100,8 @@ FiguresResult writeFigures(const FigureScan& ct, const LayeredScan& mri, const F
       album.shoot(sc, s, o.outline, std::string("fig6_") + letters[i] + "_" + names[i] + ".png",
                   std::string("Fig. 6(") + letters[i] + "): CT, the lens shows " + names[i] + " only", row);
     }
-    album.shoot(sc, {}, false, "fig6_d_full.png", "Fig. 6(d): CT, the full head (ct-head: skin, muscle, bone)", row);
+    album.shoot(sc, {}, false, "fig6_d_full.png",
+                "Fig. 6(d): CT, the full head (ct-head: skin, muscle, bone)", row);
     album.rows.push_back(std::move(row));
   }
 
@@ -122,12 +123,13 @@ FiguresResult writeFigures(const FigureScan& ct, const LayeredScan& mri, const F
       s.add(l);
       const std::string& band = mri.tf.bands[std::size_t(i)].name;
       album.shoot(sc, s, o.outline, std::string("fig7_") + letters[i] + "_" + band + ".png",
-                  std::string("Fig. 7(") + letters[i] + "): MRI, the lens shows " + (mri.layered ? captions[i] : band.c_str()) +
-                      " only",
+                  std::string("Fig. 7(") + letters[i] + "): MRI, the lens shows " +
+                      (mri.layered ? captions[i] : band.c_str()) + " only",
                   row);
     }
     album.shoot(sc, {}, false, "fig7_d_all.png",
-                mri.layered ? "Fig. 7(d): MRI, all three tissues (mri-layers)" : "Fig. 7(d): the T1 (mri-t1)", row);
+                mri.layered ? "Fig. 7(d): MRI, all three tissues (mri-layers)" : "Fig. 7(d): the T1 (mri-t1)",
+                row);
     album.rows.push_back(std::move(row));
 
     // Sampling comparison: only GM, inside a slab through the middle of the brain (context
@@ -157,7 +159,8 @@ FiguresResult writeFigures(const FigureScan& ct, const LayeredScan& mri, const F
         r.setLabelBands(labels ? mri.labelBands : render::LabelBandsView{});
         album.shoot(cut, s, false, labels ? "sampling_labels_gm.png" : "sampling_trilinear_gm.png",
                     labels ? "Label-aware sampling, GM only, cut 12 mm above the centre: no false GM"
-                           : "Plain trilinear sampling, GM only, same cut: a false GM shell lines every CSF|WM and WM|background border",
+                           : "Plain trilinear sampling, GM only, same cut: a false GM shell lines every "
+                             "CSF|WM and WM|background border",
                     cmp);
       }
       album.rows.push_back(std::move(cmp));

@@ -23,31 +23,31 @@ namespace ll::report {
 
 struct FigureScan {
   std::shared_ptr<const Volume> volume;
-  TransferFunction tf;       // in data units (resolveUnits applied)
-  std::string source;        // what the page names as the input (a path)
+  TransferFunction tf;  // in data units (resolveUnits applied)
+  std::string source;   // what the page names as the input (a path)
 };
 
 struct LayeredScan : FigureScan {
   // A layered volume (bands csf, gm, wm as TF bands 0, 1, 2). false: a plain T1 shown with its
   // own TF, the page says so and the sampling comparison is left out.
   bool layered = false;
-  std::string how;                      // one line for the page: where the layers came from
-  render::LabelBandsView labelBands;    // label-aware sampling of the layered volume
+  std::string how;                    // one line for the page: where the layers came from
+  render::LabelBandsView labelBands;  // label-aware sampling of the layered volume
 };
 
 struct FiguresOptions {
-  int size = 512;                       // square images, pixels
+  int size = 512;  // square images, pixels
   // View of each scan (view, azimuth, elevation); width and height come from `size`.
   render::ViewSpec ctView{render::NamedView::Anterior, -25, 10};
   render::ViewSpec mriView{render::NamedView::Left, -20, 20};
   double lensX = 0.5, lensY = 0.42, lensR = 0.22;  // lens centre and radius, fractions of `size`
-  bool outline = true;                  // draw the lens ring (lens_outline.hpp)
-  int threads = 0;                      // renderer threads (0: all cores)
+  bool outline = true;                             // draw the lens ring (lens_outline.hpp)
+  int threads = 0;                                 // renderer threads (0: all cores)
 };
 
 struct FiguresResult {
-  std::vector<PageFigure> figures;      // every picture written, in order
-  std::filesystem::path sheet, page;    // figures.png, index.html
+  std::vector<PageFigure> figures;    // every picture written, in order
+  std::filesystem::path sheet, page;  // figures.png, index.html
 };
 
 // The preset's bands moved onto a layered volume's bands (layers.json), matched by name: each

@@ -25,7 +25,8 @@ namespace {
 double processCpuSeconds() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 // The first three fields of /proc/loadavg ("?" where there is none).
@@ -46,7 +47,8 @@ double seconds(std::chrono::steady_clock::time_point t0) {
 }
 
 std::string replaced(std::string s, const std::string& key, const std::string& value) {
-  for (std::size_t p = s.find(key); p != std::string::npos; p = s.find(key, p + value.size())) s.replace(p, key.size(), value);
+  for (std::size_t p = s.find(key); p != std::string::npos; p = s.find(key, p + value.size()))
+    s.replace(p, key.size(), value);
   return s;
 }
 
@@ -72,15 +74,21 @@ class Runner {
   void run(const EvalCase& c, mri::BiasMethod bias, const std::string& tag) {
     if (!c.title.empty()) sinks_.info(c.title + tag);
     Measured m;
-    if (c.kind == "skullstrip") skullstrip(c, m);
-    else if (c.kind == "segmentation") segmentation(c, bias, m);
-    else if (c.kind == "priors") priors(c, bias, m);
-    else if (c.kind == "pipeline") pipeline(c, bias, m);
-    else LL_CHECK(!"unknown case kind");
+    if (c.kind == "skullstrip")
+      skullstrip(c, m);
+    else if (c.kind == "segmentation")
+      segmentation(c, bias, m);
+    else if (c.kind == "priors")
+      priors(c, bias, m);
+    else if (c.kind == "pipeline")
+      pipeline(c, bias, m);
+    else
+      LL_CHECK(!"unknown case kind");
     for (const EvalRowSpec& r : c.rows) {
       const std::string label = replaced(r.label, "{threads}", std::to_string(o_.threads)) + tag;
       if (r.metric == "stage_seconds") {
-        for (const auto& s : m.stages) emit(table_.add(replaced(label, "{stage}", s.stage), r.target, s.seconds, r.digits));
+        for (const auto& s : m.stages)
+          emit(table_.add(replaced(label, "{stage}", s.stage), r.target, s.seconds, r.digits));
       } else if (auto t = m.text.find(r.metric); t != m.text.end()) {
         table_.info(label, t->second);
       } else {
@@ -94,13 +102,16 @@ class Runner {
 
   Volume read(const EvalCase& c, const std::string& role) const {
     const fs::path p = o_.data / c.files.at(role);
-    if (!fs::exists(p)) throw InputError(p.string(), "", "missing evaluation file (is --data the shared data folder?)");
+    if (!fs::exists(p))
+      throw InputError(p.string(), "", "missing evaluation file (is --data the shared data folder?)");
     return io::readVolume(p);
   }
-  std::string fileName(const EvalCase& c, const std::string& role) const { return fs::path(c.files.at(role)).filename().string(); }
+  std::string fileName(const EvalCase& c, const std::string& role) const {
+    return fs::path(c.files.at(role)).filename().string();
+  }
 
-  fs::path qc(const EvalCase& c, const mri::FloatGrid& img, const mri::MaskGrid& mask, const mri::MaskGrid& labels,
-              const Volume& like) const {
+  fs::path qc(const EvalCase& c, const mri::FloatGrid& img, const mri::MaskGrid& mask,
+              const mri::MaskGrid& labels, const Volume& like) const {
     if (c.qc.empty()) return {};
     fs::create_directories(o_.out);
     const fs::path p = o_.out / c.qc;
@@ -145,7 +156,8 @@ class Runner {
     char b[64];
     std::snprintf(b, sizeof b, "%.0f mL", double(n) * r.mask.voxelVolumeMm3() / 1000.0);
     const fs::path q = c.qc.empty() ? fs::path() : o_.out / c.qc;
-    m.text["brain_volume_ml"] = b + (q.empty() ? std::string() : ", QC: " + q.string()) + (c.note.empty() ? "" : " " + c.note);
+    m.text["brain_volume_ml"] =
+        b + (q.empty() ? std::string() : ", QC: " + q.string()) + (c.note.empty() ? "" : " " + c.note);
     qc(c, mri::toFloatGrid(head), r.mask, {}, head);
   }
 
@@ -167,7 +179,8 @@ class Runner {
     const mri::MaskGrid ref = mri::labelMapOf(seg);
     const char* names[] = {"", "csf", "gm", "wm"};
     for (int l = 1; l <= 3; ++l)
-      m.number[std::string("dice_seg_") + names[l]] = mri::diceLabel(r.segmentation.labels, ref, std::uint8_t(l));
+      m.number[std::string("dice_seg_") + names[l]] =
+          mri::diceLabel(r.segmentation.labels, ref, std::uint8_t(l));
     // FAST writes two hard label maps: seg (its MRF posterior) and pveseg (the argmax of its
     // partial volumes). Ours are a PVE argmax, so pveseg is the like-for-like comparison; FAST's
     // own seg vs pveseg is the agreement ceiling.
@@ -176,7 +189,8 @@ class Runner {
       sameGrid(brain, pveseg, fileName(c, "pveseg"));
       const mri::MaskGrid pref = mri::labelMapOf(pveseg);
       for (int l = 1; l <= 3; ++l) {
-        m.number[std::string("dice_pveseg_") + names[l]] = mri::diceLabel(r.segmentation.labels, pref, std::uint8_t(l));
+        m.number[std::string("dice_pveseg_") + names[l]] =
+            mri::diceLabel(r.segmentation.labels, pref, std::uint8_t(l));
         m.number[std::string("seg_vs_pveseg_") + names[l]] = mri::diceLabel(ref, pref, std::uint8_t(l));
       }
     }
@@ -230,7 +244,8 @@ class Runner {
 
 }  // namespace
 
-void runEval(const EvalSpec& spec, const std::string& suite, const EvalOptions& o, EvalTable& table, const Sinks& sinks) {
+void runEval(const EvalSpec& spec, const std::string& suite, const EvalOptions& o, EvalTable& table,
+             const Sinks& sinks) {
   std::vector<const EvalSuite*> run;
   if (suite == "all") {
     for (const auto& n : spec.all) run.push_back(spec.find(n));
@@ -239,7 +254,8 @@ void runEval(const EvalSpec& spec, const std::string& suite, const EvalOptions& 
   } else {
     std::string names;
     for (const auto& n : spec.names()) names += (names.empty() ? "" : ", ") + n;
-    throw InputError("", "suite", "expected one of " + names + " (from " + spec.file.string() + "), got '" + suite + "'");
+    throw InputError("", "suite",
+                     "expected one of " + names + " (from " + spec.file.string() + "), got '" + suite + "'");
   }
   const mri::BiasMethod base = o.bias.value_or(mri::PipelineOptions{}.bias);
   Runner runner(o, table, sinks);

@@ -14,10 +14,10 @@
 namespace ll::report {
 
 struct EvalOptions {
-  std::filesystem::path data;                 // the data folder the spec's file paths are relative to
-  std::filesystem::path out = "eval-mri";     // QC pictures
-  int threads = 0;                            // 0: all cores
-  std::optional<mri::BiasMethod> bias;        // for suites without bias_methods (default: the pipeline's)
+  std::filesystem::path data;              // the data folder the spec's file paths are relative to
+  std::filesystem::path out = "eval-mri";  // QC pictures
+  int threads = 0;                         // 0: all cores
+  std::optional<mri::BiasMethod> bias;     // for suites without bias_methods (default: the pipeline's)
 };
 
 // Runs one suite, or "all" (spec.all in order), appending rows to `table`. Throws InputError for

@@ -42,9 +42,9 @@ TEST(LensOutline, ClippedAtTheBorderAndOnePerLens) {
   LensOutlineStyle st;
   st.colour = Rgba8{9, 9, 9, 9};
   drawLensOutline(img, s, st);
-  EXPECT_EQ(img.at(6, 0), st.colour);   // 6.5 px from the first centre: 1.5 outside
-  EXPECT_EQ(img.at(2, 2), (Rgba8{0, 0, 0, 255}));  // inside the first window
-  EXPECT_EQ(img.at(17, 15), st.colour);  // 2.5 px from the square's centre: 0.5 outside its edge
+  EXPECT_EQ(img.at(6, 0), st.colour);                // 6.5 px from the first centre: 1.5 outside
+  EXPECT_EQ(img.at(2, 2), (Rgba8{0, 0, 0, 255}));    // inside the first window
+  EXPECT_EQ(img.at(17, 15), st.colour);              // 2.5 px from the square's centre: 0.5 outside its edge
   EXPECT_EQ(img.at(16, 15), (Rgba8{0, 0, 0, 255}));  // inside the square
   EXPECT_EQ(img.at(19, 19), (Rgba8{0, 0, 0, 255}));  // beyond 2.5 px
 }

@@ -21,13 +21,14 @@ Volume labelVolume() {
   Volume v({4, 3, 2}, VoxelType::UInt8, Mat4::translation({10, 20, 30}) * Mat4::scale({2, 2, 2}));
   for (std::int64_t k = 0; k < 2; ++k)
     for (std::int64_t j = 0; j < 3; ++j)
-      for (std::int64_t i = 0; i < 4; ++i) v.dataAs<std::uint8_t>()[v.index(i, j, k)] = std::uint8_t(1 + (i + 2 * j + k) % 3);
+      for (std::int64_t i = 0; i < 4; ++i)
+        v.dataAs<std::uint8_t>()[v.index(i, j, k)] = std::uint8_t(1 + (i + 2 * j + k) % 3);
   return v;
 }
 
 std::string layersJsonText(const std::string& volume, const std::string& bands) {
-  return R"({"format": "layerlens-layers/1", "volume": ")" + volume + R"(", "labels": "seg.nii.gz", "tf_preset": "mri-layers", "bands": )" +
-         bands + "}";
+  return R"({"format": "layerlens-layers/1", "volume": ")" + volume +
+         R"(", "labels": "seg.nii.gz", "tf_preset": "mri-layers", "bands": )" + bands + "}";
 }
 
 const char* kDefaultBands =
@@ -51,7 +52,8 @@ TEST(LabelsOnGrid, SameWorldPositionAcrossAxisOrders) {
   ASSERT_EQ(g.dims, like.dims());
   for (std::int64_t k = 0; k < 2; ++k)
     for (std::int64_t j = 0; j < 4; ++j)
-      for (std::int64_t i = 0; i < 3; ++i) EXPECT_EQ(int(g(i, j, k)), 1 + (j + 2 * i + k) % 3) << i << "," << j << "," << k;
+      for (std::int64_t i = 0; i < 3; ++i)
+        EXPECT_EQ(int(g(i, j, k)), 1 + (j + 2 * i + k) % 3) << i << "," << j << "," << k;
 }
 
 TEST(LabelsOnGrid, OutsideAndOutOfRangeLabelsAreZero) {
@@ -101,7 +103,9 @@ TEST(LooksLayered, GuessesFromValues) {
 
 TEST(LayersJson, ParsesBandsAndPaths) {
   const auto info = mri::parseLayersJson(
-      layersJsonText("layers.nii.gz", R"([{"name": "csf", "label": 1, "range": [1, 999]}, {"name": "gm", "label": 2, "range": [1000, 2999]}])"),
+      layersJsonText(
+          "layers.nii.gz",
+          R"([{"name": "csf", "label": 1, "range": [1, 999]}, {"name": "gm", "label": 2, "range": [1000, 2999]}])"),
       "/x/out/layers.json");
   EXPECT_EQ(info.volume, fs::path("/x/out/layers.nii.gz"));
   EXPECT_EQ(info.labels, fs::path("/x/out/seg.nii.gz"));
@@ -127,9 +131,13 @@ TEST(LayersJson, MalformedIsAnInputErrorNamingTheField) {
   EXPECT_EQ(fieldOf(R"({"format": "other", "volume": "a", "bands": []})"), "format");
   EXPECT_EQ(fieldOf(layersJsonText("a", "[]")), "bands");
   EXPECT_EQ(fieldOf(layersJsonText("a", R"([{"name": "csf", "label": 1, "range": [1]}])")), "bands[0].range");
-  EXPECT_EQ(fieldOf(layersJsonText("a", R"([{"name": "csf", "label": "one", "range": [1, 2]}])")), "bands[0].label");
-  EXPECT_EQ(fieldOf(layersJsonText("a", R"([{"name": "a", "label": 1, "range": [1, 500]}, {"name": "b", "label": 2, "range": [400, 900]}])")),
-            "bands");  // overlapping bands
+  EXPECT_EQ(fieldOf(layersJsonText("a", R"([{"name": "csf", "label": "one", "range": [1, 2]}])")),
+            "bands[0].label");
+  EXPECT_EQ(
+      fieldOf(layersJsonText(
+          "a",
+          R"([{"name": "a", "label": 1, "range": [1, 500]}, {"name": "b", "label": 2, "range": [400, 900]}])")),
+      "bands");  // overlapping bands
 }
 
 TEST(LayersJson, FoundInAFolderAndBesideTheFileItNames) {

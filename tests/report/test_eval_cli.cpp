@@ -7,9 +7,9 @@
 #include <fstream>
 #include <regex>
 
+#include "../mri/phantom.hpp"
 #include "io/volume_io.hpp"
 #include "mri/grid.hpp"
-#include "../mri/phantom.hpp"
 #include "support/run_cli.hpp"
 
 using namespace ll;
@@ -57,7 +57,8 @@ fs::path writeSpec(const fs::path& dir, const std::string& name, const std::stri
 // The measured column of the table row whose metric is `metric` (NaN when absent).
 double measured(const std::string& out, const std::string& metric) {
   std::smatch m;
-  if (!std::regex_search(out, m, std::regex("\\| " + metric + " \\| [^|]* \\| ([0-9.]+) \\|"))) return std::nan("");
+  if (!std::regex_search(out, m, std::regex("\\| " + metric + " \\| [^|]* \\| ([0-9.]+) \\|")))
+    return std::nan("");
   return std::stod(m[1]);
 }
 
@@ -67,7 +68,8 @@ TEST(EvalCli, PhantomMeetsTargetsExit0AndMissesExit3) {
   const fs::path dir = test::scratchDir();
   const fs::path data = writePhantomData(dir);
   const fs::path ok = writeSpec(dir, "ok.json", ">= 0.95");
-  auto r = test::runCli("eval all --threads 2 --data " + data.string() + " --spec " + ok.string() + " -o " + (dir / "qc").string());
+  auto r = test::runCli("eval all --threads 2 --data " + data.string() + " --spec " + ok.string() + " -o " +
+                        (dir / "qc").string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_GE(measured(r.out, "phantom: Dice"), 0.95) << r.out;
   EXPECT_LE(measured(r.out, "phantom: p95 \\(voxels\\)"), 2.0) << r.out;
@@ -78,7 +80,8 @@ TEST(EvalCli, PhantomMeetsTargetsExit0AndMissesExit3) {
   EXPECT_TRUE(fs::exists(dir / "qc" / "qc_phantom.png"));
   // A target no extraction can meet: the command still runs and prints, but exits 3.
   const fs::path miss = writeSpec(dir, "miss.json", "> 1");
-  r = test::runCli("eval strip --threads 2 --data " + data.string() + " --spec " + miss.string() + " -o " + (dir / "qc").string());
+  r = test::runCli("eval strip --threads 2 --data " + data.string() + " --spec " + miss.string() + " -o " +
+                   (dir / "qc").string());
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_NE(r.out.find("| phantom: Dice | > 1 |"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("**no**"), std::string::npos) << r.out;
@@ -88,7 +91,8 @@ TEST(EvalCli, PhantomMeetsTargetsExit0AndMissesExit3) {
 TEST(EvalCli, BadInputExits2) {
   const fs::path dir = test::scratchDir();
   {
-    std::ofstream(dir / "broken.json") << R"({"format": "layerlens-eval/1", "suites": {"s": {"cases": [{"kind": "x"}]}}})";
+    std::ofstream(dir / "broken.json")
+        << R"({"format": "layerlens-eval/1", "suites": {"s": {"cases": [{"kind": "x"}]}}})";
   }
   auto r = test::runCli("eval s --data " + dir.string() + " --spec " + (dir / "broken.json").string());
   EXPECT_EQ(r.code, 2) << r.out;

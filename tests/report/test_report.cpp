@@ -27,14 +27,14 @@ TEST(ContactSheet, CellsOfTheLargestImageWithGaps) {
   EXPECT_EQ(s.width(), 2 * 4 + 3 * 2);
   EXPECT_EQ(s.height(), 2 * 5 + 3 * 2);
   EXPECT_EQ(s.at(0, 0), white);
-  EXPECT_EQ(s.at(2, 2), red);      // row 0, cell 0 starts at (gap, gap)
-  EXPECT_EQ(s.at(5, 4), red);      // its last pixel
-  EXPECT_EQ(s.at(5, 5), white);    // below a short image: background
-  EXPECT_EQ(s.at(8, 2), blue);     // cell 1 at gap + 4 + gap
+  EXPECT_EQ(s.at(2, 2), red);    // row 0, cell 0 starts at (gap, gap)
+  EXPECT_EQ(s.at(5, 4), red);    // its last pixel
+  EXPECT_EQ(s.at(5, 5), white);  // below a short image: background
+  EXPECT_EQ(s.at(8, 2), blue);   // cell 1 at gap + 4 + gap
   EXPECT_EQ(s.at(9, 6), blue);
-  EXPECT_EQ(s.at(10, 2), white);   // beyond the narrow image
-  EXPECT_EQ(s.at(2, 9), blue);     // row 1 at gap + 5 + gap
-  EXPECT_EQ(s.at(8, 9), white);    // row 1 has one cell
+  EXPECT_EQ(s.at(10, 2), white);  // beyond the narrow image
+  EXPECT_EQ(s.at(2, 9), blue);    // row 1 at gap + 5 + gap
+  EXPECT_EQ(s.at(8, 9), white);   // row 1 has one cell
   EXPECT_EQ(contactSheet({}).width(), 0);
 }
 
@@ -50,7 +50,8 @@ TEST(FigurePage, EscapesTextAndLinksEveryFigure) {
   EXPECT_NE(h.find("<title>T</title>"), std::string::npos);
   EXPECT_NE(h.find("<h1>H &amp; co</h1>"), std::string::npos);
   EXPECT_NE(h.find("<p>CT: /data/&lt;ct&gt;.nii<br>MRI: m</p>"), std::string::npos);
-  EXPECT_NE(h.find(R"(<a href="a.png"><img src="a.png"></a><figcaption>Fig. a</figcaption>)"), std::string::npos);
+  EXPECT_NE(h.find(R"(<a href="a.png"><img src="a.png"></a><figcaption>Fig. a</figcaption>)"),
+            std::string::npos);
   EXPECT_NE(h.find(R"(<a href="b&amp;c.png">)"), std::string::npos);
   EXPECT_NE(h.find("<figcaption>Fig. &lt;b&gt;</figcaption>"), std::string::npos);
   EXPECT_NE(h.find(R"(<a href="sheet.png">sheet.png</a>)"), std::string::npos);
@@ -127,39 +128,63 @@ TEST(EvalSpec, ParsesCasesRowsAndDefaults) {
 }
 
 TEST(EvalSpec, MalformedFilesNameTheField) {
-  const std::string ok = R"({"kind": "priors", "files": {"t1": "a", "gm": "b", "wm": "c"}, "rows": [{"metric": "dice_gm", "label": "x"}]})";
+  const std::string ok =
+      R"({"kind": "priors", "files": {"t1": "a", "gm": "b", "wm": "c"}, "rows": [{"metric": "dice_gm", "label": "x"}]})";
   EXPECT_EQ(errorField(specWith(ok)), "(no error)");
   EXPECT_EQ(errorField("{"), "");
   EXPECT_EQ(errorField(R"({"format": "layerlens-eval/2", "suites": {}})"), "format");
   EXPECT_EQ(errorField(R"({"format": "layerlens-eval/1", "suites": {}})"), "suites");
-  EXPECT_EQ(errorField(R"({"format": "layerlens-eval/1", "suites": {"s": {"cases": []}}})"), "suites.s.cases");
+  EXPECT_EQ(errorField(R"({"format": "layerlens-eval/1", "suites": {"s": {"cases": []}}})"),
+            "suites.s.cases");
   EXPECT_EQ(errorField(R"({"format": "layerlens-eval/1", "sweets": 1, "suites": {}})"), "sweets");
   EXPECT_EQ(errorField(specWith(R"({"kind": "magic", "files": {}, "rows": []})")), "suites.s.cases[0].kind");
   EXPECT_EQ(errorField(specWith(R"({"kind": "priors", "files": {"t1": "a", "gm": "b"}, "rows": []})")),
             "suites.s.cases[0].files.wm");
-  EXPECT_EQ(errorField(specWith(R"({"kind": "priors", "files": {"t1": "/abs", "gm": "b", "wm": "c"}, "rows": []})")),
+  EXPECT_EQ(errorField(
+                specWith(R"({"kind": "priors", "files": {"t1": "/abs", "gm": "b", "wm": "c"}, "rows": []})")),
             "suites.s.cases[0].files.t1");
-  EXPECT_EQ(errorField(specWith(R"({"kind": "priors", "files": {"t1": "a", "gm": "b", "wm": "c", "csf": "d"}, "rows": []})")),
+  EXPECT_EQ(errorField(specWith(
+                R"({"kind": "priors", "files": {"t1": "a", "gm": "b", "wm": "c", "csf": "d"}, "rows": []})")),
             "suites.s.cases[0].files.csf");
-  EXPECT_EQ(errorField(specWith(R"({"kind": "priors", "files": {"t1": "a", "gm": "b", "wm": "c"}, "params": {"prior_threshold": "x"}, "rows": []})")),
-            "suites.s.cases[0].params.prior_threshold");
-  EXPECT_EQ(errorField(specWith(R"({"kind": "priors", "files": {"t1": "a", "gm": "b", "wm": "c"}, "rows": [{"metric": "dice_csf", "label": "x"}]})")),
-            "suites.s.cases[0].rows[0].metric");
-  EXPECT_EQ(errorField(specWith(R"({"kind": "priors", "files": {"t1": "a", "gm": "b", "wm": "c"}, "rows": [{"metric": "dice_gm", "label": "x", "target": "big"}]})")),
-            "suites.s.cases[0].rows[0].target");
-  EXPECT_EQ(errorField(specWith(R"({"kind": "priors", "files": {"t1": "a", "gm": "b", "wm": "c"}, "rows": [{"metric": "dice_gm", "label": "x", "digits": 2.5}]})")),
-            "suites.s.cases[0].rows[0].digits");
-  EXPECT_EQ(errorField(specWith(R"({"kind": "pipeline", "files": {"head": "a"}, "rows": [{"metric": "load_average", "label": "x", "target": ">= 1"}]})")),
-            "suites.s.cases[0].rows[0].target");  // a text takes no target
-  EXPECT_EQ(errorField(specWith(R"({"kind": "skullstrip", "files": {"head": "a"}, "rows": [{"metric": "dice", "label": "x"}]})")),
-            "suites.s.cases[0].rows[0].metric");  // needs files.reference
-  EXPECT_EQ(errorField(specWith(R"({"kind": "segmentation", "files": {"brain": "a", "mask": "b", "seg": "c"}, "rows": [{"metric": "dice_pveseg_gm", "label": "x"}]})")),
-            "suites.s.cases[0].rows[0].metric");  // needs files.pveseg
-  EXPECT_EQ(errorField(specWith(R"({"kind": "priors", "files": {"t1": "a", "gm": "b", "wm": "c"}, "qc": "../q.png", "rows": []})")),
-            "suites.s.cases[0].qc");
-  EXPECT_EQ(errorField(R"({"format": "layerlens-eval/1", "suites": {"s": {"bias_methods": ["n5"], "cases": [)" + ok + "]}}}"),
-            "suites.s.bias_methods[0]");
-  EXPECT_EQ(errorField(R"({"format": "layerlens-eval/1", "all": ["t"], "suites": {"s": {"cases": [)" + ok + "]}}}"), "all[0]");
+  EXPECT_EQ(
+      errorField(specWith(
+          R"({"kind": "priors", "files": {"t1": "a", "gm": "b", "wm": "c"}, "params": {"prior_threshold": "x"}, "rows": []})")),
+      "suites.s.cases[0].params.prior_threshold");
+  EXPECT_EQ(
+      errorField(specWith(
+          R"({"kind": "priors", "files": {"t1": "a", "gm": "b", "wm": "c"}, "rows": [{"metric": "dice_csf", "label": "x"}]})")),
+      "suites.s.cases[0].rows[0].metric");
+  EXPECT_EQ(
+      errorField(specWith(
+          R"({"kind": "priors", "files": {"t1": "a", "gm": "b", "wm": "c"}, "rows": [{"metric": "dice_gm", "label": "x", "target": "big"}]})")),
+      "suites.s.cases[0].rows[0].target");
+  EXPECT_EQ(
+      errorField(specWith(
+          R"({"kind": "priors", "files": {"t1": "a", "gm": "b", "wm": "c"}, "rows": [{"metric": "dice_gm", "label": "x", "digits": 2.5}]})")),
+      "suites.s.cases[0].rows[0].digits");
+  EXPECT_EQ(
+      errorField(specWith(
+          R"({"kind": "pipeline", "files": {"head": "a"}, "rows": [{"metric": "load_average", "label": "x", "target": ">= 1"}]})")),
+      "suites.s.cases[0].rows[0].target");  // a text takes no target
+  EXPECT_EQ(
+      errorField(specWith(
+          R"({"kind": "skullstrip", "files": {"head": "a"}, "rows": [{"metric": "dice", "label": "x"}]})")),
+      "suites.s.cases[0].rows[0].metric");  // needs files.reference
+  EXPECT_EQ(
+      errorField(specWith(
+          R"({"kind": "segmentation", "files": {"brain": "a", "mask": "b", "seg": "c"}, "rows": [{"metric": "dice_pveseg_gm", "label": "x"}]})")),
+      "suites.s.cases[0].rows[0].metric");  // needs files.pveseg
+  EXPECT_EQ(
+      errorField(specWith(
+          R"({"kind": "priors", "files": {"t1": "a", "gm": "b", "wm": "c"}, "qc": "../q.png", "rows": []})")),
+      "suites.s.cases[0].qc");
+  EXPECT_EQ(
+      errorField(R"({"format": "layerlens-eval/1", "suites": {"s": {"bias_methods": ["n5"], "cases": [)" +
+                 ok + "]}}}"),
+      "suites.s.bias_methods[0]");
+  EXPECT_EQ(
+      errorField(R"({"format": "layerlens-eval/1", "all": ["t"], "suites": {"s": {"cases": [)" + ok + "]}}}"),
+      "all[0]");
 }
 
 // The data file the build tree carries (share/layerlens/eval/mri.json, as installed) parses, has
@@ -179,13 +204,15 @@ TEST(EvalSpec, TheShippedFileParsesAndNamesExistingData) {
   LL_REQUIRE_DATA(probe);
   for (const auto& suite : s.suites)
     for (const auto& c : suite.cases)
-      for (const auto& [role, file] : c.files) EXPECT_TRUE(fs::exists(test::dataPath(file))) << suite.name << " " << role << " " << file;
+      for (const auto& [role, file] : c.files)
+        EXPECT_TRUE(fs::exists(test::dataPath(file))) << suite.name << " " << role << " " << file;
 }
 
 TEST(LayeredTf, FollowsTheBandsOfTheVolume) {
   TransferFunction preset;
   preset.name = "p";
-  preset.bands = {{"csf", Trapezoid{1, 41, 1852, 1892, 0, 0, 1, 0.1f}}, {"gm", Trapezoid{1900, 1940, 2973, 3013, 1, 0, 0, 0.3f}}};
+  preset.bands = {{"csf", Trapezoid{1, 41, 1852, 1892, 0, 0, 1, 0.1f}},
+                  {"gm", Trapezoid{1900, 1940, 2973, 3013, 1, 0, 0, 0.3f}}};
   mri::BandSet same;
   const TransferFunction a = layeredTransferFunction(preset, same);
   EXPECT_EQ(a.bands[0].shape.b1, 41.f);

@@ -34,10 +34,12 @@ int runEval(const EvalArgs& a, const Context& ctx) {
     o.bias = mri::parseBiasMethod(a.bias);
     if (!o.bias) throw InputError("", "--bias", "expected inloop, n4, both or none");
   }
-  const report::EvalSpec spec = report::readEvalSpec(a.spec.empty() ? report::defaultEvalSpecPath() : std::filesystem::path(a.spec));
+  const report::EvalSpec spec =
+      report::readEvalSpec(a.spec.empty() ? report::defaultEvalSpecPath() : std::filesystem::path(a.spec));
   Sinks sinks;
   // The measured numbers and case titles as they come (the table is printed at the end).
-  if (!ctx.quiet) sinks.log = [](LogLevel, std::string_view s) { std::fprintf(stderr, "%.*s\n", int(s.size()), s.data()); };
+  if (!ctx.quiet)
+    sinks.log = [](LogLevel, std::string_view s) { std::fprintf(stderr, "%.*s\n", int(s.size()), s.data()); };
   report::EvalTable table;
   report::runEval(spec, a.what, o, table, sinks);
   std::fputs(table.markdown().c_str(), stdout);
@@ -48,13 +50,17 @@ int runEval(const EvalArgs& a, const Context& ctx) {
 
 void addEvalCommand(CLI::App& app, Context& ctx) {
   auto a = std::make_shared<EvalArgs>();
-  auto* sub = app.add_subcommand("eval", "Score the MRI pipeline on the shared reference scans (metric / target / measured); "
-                                         "exit 0 all targets met, 3 a target not met");
-  sub->add_option("what", a->what,
-                  "Suite of the data file: skullstrip, tissue, bias (compare bias-field methods), speed, or all")
+  auto* sub =
+      app.add_subcommand("eval",
+                         "Score the MRI pipeline on the shared reference scans (metric / target / measured); "
+                         "exit 0 all targets met, 3 a target not met");
+  sub->add_option(
+         "what", a->what,
+         "Suite of the data file: skullstrip, tissue, bias (compare bias-field methods), speed, or all")
       ->capture_default_str();
   sub->add_option("--data", a->data, "The shared data folder (holds groundtruth/ and mri/)")->required();
-  sub->add_option("--spec", a->spec, "Evaluation data file: datasets and targets (default: share/layerlens/eval/mri.json)");
+  sub->add_option("--spec", a->spec,
+                  "Evaluation data file: datasets and targets (default: share/layerlens/eval/mri.json)");
   sub->add_option("-o,--out", a->out, "Folder for the QC pictures")->capture_default_str();
   sub->add_option("--bias", a->bias, "Bias method for skullstrip/tissue/speed (default: the pipeline's)");
   sub->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);

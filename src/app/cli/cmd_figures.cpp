@@ -51,7 +51,8 @@ render::NamedView viewOf(const std::string& s, const char* field) {
 // The two inputs: --ct with ct-head; --mri (+ --labels) as a layered volume with its TF, made
 // by the MRI pipeline from a T1 when it is not layered. The one place that turns the figure
 // inputs' paths into volumes and TFs.
-std::pair<report::FigureScan, report::LayeredScan> readInputs(const FiguresArgs& a, const Context& ctx, const Sinks& sinks) {
+std::pair<report::FigureScan, report::LayeredScan> readInputs(const FiguresArgs& a, const Context& ctx,
+                                                              const Sinks& sinks) {
   report::FigureScan ct;
   sinks.info("reading " + a.ct);
   ct.source = a.ct;
@@ -65,7 +66,8 @@ std::pair<report::FigureScan, report::LayeredScan> readInputs(const FiguresArgs&
   const std::optional<mri::LayersInfo> layers = a.labels.empty() ? mri::findLayersJson(p) : std::nullopt;
   if (fs::is_directory(p)) {
     p = layers ? layers->volume : p / "layers.nii.gz";
-    if (!fs::exists(p)) throw InputError(a.mri, "--mri", "expected a `layerlens mri` output folder with layers.nii.gz");
+    if (!fs::exists(p))
+      throw InputError(a.mri, "--mri", "expected a `layerlens mri` output folder with layers.nii.gz");
   }
   Volume v = io::readVolume(p);
   const mri::BandSet bands;
@@ -73,36 +75,42 @@ std::pair<report::FigureScan, report::LayeredScan> readInputs(const FiguresArgs&
   m.layered = true;
   if (!a.labels.empty()) {
     m.volume = std::make_shared<const Volume>(mri::layerByLabels(v, io::readVolume(a.labels), bands));
-    m.how = "layered volume: the intensities of " + p.filename().string() + " band-remapped by the labels of " +
-            fs::path(a.labels).filename().string() + " (no segmentation run)";
+    m.how = "layered volume: the intensities of " + p.filename().string() +
+            " band-remapped by the labels of " + fs::path(a.labels).filename().string() +
+            " (no segmentation run)";
   } else if (layers) {
     m.tf = report::layeredTransferFunction(loadTransferFunction(layers->tfPreset), layers->bands);
     m.volume = std::make_shared<const Volume>(std::move(v));
-    m.how = "layered volume " + p.filename().string() + " (bands from " + layers->json.filename().string() + ")";
+    m.how =
+        "layered volume " + p.filename().string() + " (bands from " + layers->json.filename().string() + ")";
   } else if (mri::looksLayered(v, bands)) {
     m.volume = std::make_shared<const Volume>(std::move(v));
     m.how = "layered volume " + p.filename().string();
   } else {
-    sinks.info("the MRI is not layered: running the MRI pipeline (brain extraction, bias, segmentation, bands)");
+    sinks.info(
+        "the MRI is not layered: running the MRI pipeline (brain extraction, bias, segmentation, bands)");
     try {
       const auto t0 = std::chrono::steady_clock::now();
       mri::PipelineOptions po;
       po.threads = ctx.threads;
       Sinks stages;
-      if (!ctx.quiet) stages.progress = [](std::string_view stage, double f) {
-        if (f >= 1.0) std::fprintf(stderr, "figures: mri: %.*s done\n", int(stage.size()), stage.data());
-      };
+      if (!ctx.quiet)
+        stages.progress = [](std::string_view stage, double f) {
+          if (f >= 1.0) std::fprintf(stderr, "figures: mri: %.*s done\n", int(stage.size()), stage.data());
+        };
       m.volume = std::make_shared<const Volume>(mri::layerT1(v, po, stages));
       char buf[64];
-      std::snprintf(buf, sizeof buf, "%.1f s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      std::snprintf(buf, sizeof buf, "%.1f s",
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       m.how = "T1 " + p.filename().string() + " layered by the MRI pipeline (" + buf + ")";
     } catch (const std::exception& e) {
-      sinks.warn(std::string("the MRI pipeline failed (") + e.what() + "); showing the T1 with mri-t1 instead");
+      sinks.warn(std::string("the MRI pipeline failed (") + e.what() +
+                 "); showing the T1 with mri-t1 instead");
       m.volume = std::make_shared<const Volume>(std::move(v));
       m.tf = resolveUnits(loadTransferFunction("mri-t1"), *m.volume);
       m.layered = false;
-      m.how = std::string("WARNING: the MRI pipeline failed (") + e.what() + "); the raw T1 is shown with mri-t1, " +
-              "so Fig. 7 shows its bands, not CSF/GM/WM";
+      m.how = std::string("WARNING: the MRI pipeline failed (") + e.what() +
+              "); the raw T1 is shown with mri-t1, " + "so Fig. 7 shows its bands, not CSF/GM/WM";
     }
   }
   if (m.layered) m.labelBands = labelBandsFor("labels", m.tf);
@@ -119,7 +127,8 @@ int runFigures(const FiguresArgs& a, const Context& ctx) {
     std::string item;
     while (std::getline(ss, item, ',')) lf.push_back(std::atof(item.c_str()));
     if (lf.size() != 3 || !(lf[2] > 0 && lf[2] < 1))
-      throw InputError("", "--lens-at", "expected X,Y,R as fractions of the image size, got '" + a.lensFrac + "'");
+      throw InputError("", "--lens-at",
+                       "expected X,Y,R as fractions of the image size, got '" + a.lensFrac + "'");
     o.lensX = lf[0], o.lensY = lf[1], o.lensR = lf[2];
   }
   o.ctView = {viewOf(a.ctView, "--ct-view"), a.ctAzimuth, a.ctElevation};
@@ -128,12 +137,14 @@ int runFigures(const FiguresArgs& a, const Context& ctx) {
   o.threads = ctx.threads;
   // Every input is checked before the first figure is written, so a wrong path does not leave
   // half a page behind.
-  for (auto [path, field] : {std::pair{&a.ct, "--ct"}, std::pair{&a.mri, "--mri"}, std::pair{&a.labels, "--labels"}})
+  for (auto [path, field] :
+       {std::pair{&a.ct, "--ct"}, std::pair{&a.mri, "--mri"}, std::pair{&a.labels, "--labels"}})
     if (!path->empty() && !fs::exists(*path)) throw InputError(*path, field, "no such file or folder");
   Sinks sinks;
   sinks.log = [quiet = ctx.quiet](LogLevel l, std::string_view s) {
     if (quiet && l < LogLevel::Warn) return;
-    std::fprintf(stderr, "figures: %s%.*s\n", l >= LogLevel::Warn ? "WARNING: " : "", int(s.size()), s.data());
+    std::fprintf(stderr, "figures: %s%.*s\n", l >= LogLevel::Warn ? "WARNING: " : "", int(s.size()),
+                 s.data());
   };
   auto [ct, mri] = readInputs(a, ctx, sinks);
   sinks.info(mri.how);
@@ -145,10 +156,13 @@ int runFigures(const FiguresArgs& a, const Context& ctx) {
 
 void addFiguresCommand(CLI::App& app, Context& ctx) {
   auto a = std::make_shared<FiguresArgs>();
-  auto* sub = app.add_subcommand("figures", "The paper's Fig. 6 (CT) and Fig. 7 (MRI) lens figures, PNGs + contact sheet");
+  auto* sub = app.add_subcommand(
+      "figures", "The paper's Fig. 6 (CT) and Fig. 7 (MRI) lens figures, PNGs + contact sheet");
   sub->add_option("--ct", a->ct, "Head CT (HU)")->required();
-  sub->add_option("--mri", a->mri, "Layered MRI (layerlens mri folder, layers file + layers.json) or a T1")->required();
-  sub->add_option("--labels", a->labels, "Label map for --mri (1 CSF, 2 GM, 3 WM): band-remap instead of segmenting");
+  sub->add_option("--mri", a->mri, "Layered MRI (layerlens mri folder, layers file + layers.json) or a T1")
+      ->required();
+  sub->add_option("--labels", a->labels,
+                  "Label map for --mri (1 CSF, 2 GM, 3 WM): band-remap instead of segmenting");
   sub->add_option("-o,--output", a->out, "Output folder")->required();
   sub->add_option("--size", a->size, "Image size in pixels (square)")->capture_default_str();
   sub->add_option("--ct-view", a->ctView, "View of the CT")->capture_default_str();
@@ -157,7 +171,8 @@ void addFiguresCommand(CLI::App& app, Context& ctx) {
   sub->add_option("--mri-azimuth", a->mriAzimuth, "Degrees")->capture_default_str();
   sub->add_option("--ct-elevation", a->ctElevation, "Degrees")->capture_default_str();
   sub->add_option("--mri-elevation", a->mriElevation, "Degrees")->capture_default_str();
-  sub->add_option("--lens-at", a->lensFrac, "Lens X,Y,R as fractions of the image size")->capture_default_str();
+  sub->add_option("--lens-at", a->lensFrac, "Lens X,Y,R as fractions of the image size")
+      ->capture_default_str();
   sub->add_flag("--no-outline", a->noOutline, "Do not draw the lens outline");
   sub->callback([a, &ctx] { ctx.run = [a, &ctx] { return runFigures(*a, ctx); }; });
 }
