@@ -309,4 +309,23 @@ RecordingEval evaluateRecording(const Recording& rec, const RecognizerParams& p,
   return ev;
 }
 
+EvaluationSummary summarizeEvaluations(const std::vector<RecordingEval>& evals, const CircleMatchParams& m) {
+  EvaluationSummary s;
+  std::vector<const RecordingEval*> labelled;
+  for (const RecordingEval& ev : evals) {
+    if (ev.labelled) {
+      s.total.add(ev.circles);
+      s.hand.add(ev.handCircles);
+      labelled.push_back(&ev);
+    } else {
+      s.unlabelledDetections += int(ev.detections.size());
+    }
+  }
+  // How the pointing/palm thresholds generalize: chosen without the held-out session.
+  s.sessions = leaveOneSessionOut(evals, m);
+  for (const auto& h : s.sessions) s.loso.add(h.test);
+  s.selectedOnAll = selectCircleThresholds(labelled, m);
+  return s;
+}
+
 }  // namespace ll::gesture

@@ -119,4 +119,16 @@ struct HeldOutSession {
 };
 std::vector<HeldOutSession> leaveOneSessionOut(const std::vector<RecordingEval>& evals, const CircleMatchParams& m = {});
 
+// The totals over a folder of recordings (`layerlens gesture eval`): circle scores summed over
+// the labelled recordings (per finger and per hand), the detections in recordings without labels
+// (precision needs labels: recordings made with the service's gestures off have none), leave one
+// session out, and the thresholds selected on all labelled recordings.
+struct EvaluationSummary {
+  CircleScore total, hand, loso;
+  int unlabelledDetections = 0;
+  std::vector<HeldOutSession> sessions;
+  CircleThresholds selectedOnAll;
+};
+EvaluationSummary summarizeEvaluations(const std::vector<RecordingEval>& evals, const CircleMatchParams& m = {});
+
 }  // namespace ll::gesture

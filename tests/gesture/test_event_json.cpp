@@ -57,3 +57,26 @@ TEST(EventJson, LiveRecordingRejectsANonPositiveDuration) {
   EXPECT_THROW(recordLiveSession("ws://127.0.0.1:1/v6.json", path, 0.0), InputError);
   EXPECT_FALSE(std::filesystem::exists(path));
 }
+
+TEST(EvaluationSummary, SumsLabelledAndCountsUnlabelledDetections) {
+  RecordingEval a, b, c;
+  a.name = "a", b.name = "b", c.name = "c";
+  a.labelled = c.labelled = true;
+  a.circles.truePositives = 2, a.circles.falsePositives = 1, a.circles.referenceTurns = 3,
+  a.circles.foundTurns = 2;
+  c.circles.truePositives = 1, c.circles.referenceTurns = 1, c.circles.foundTurns = 1;
+  a.handCircles.truePositives = 1, a.handCircles.referenceTurns = 2, a.handCircles.foundTurns = 1;
+  b.detections.resize(2);       // no labels: its detections are only counted
+  b.circles.truePositives = 5;  // ignored: not labelled
+  const EvaluationSummary s = summarizeEvaluations({a, b, c});
+  EXPECT_EQ(s.total.truePositives, 3);
+  EXPECT_EQ(s.total.falsePositives, 1);
+  EXPECT_EQ(s.total.referenceTurns, 4);
+  EXPECT_DOUBLE_EQ(s.total.precision(), 0.75);
+  EXPECT_DOUBLE_EQ(s.total.recall(), 0.75);
+  EXPECT_EQ(s.hand.truePositives, 1);
+  EXPECT_EQ(s.unlabelledDetections, 2);
+  int turns = 0;
+  for (const auto& h : s.sessions) turns += h.test.referenceTurns;
+  EXPECT_EQ(s.loso.referenceTurns, turns);
+}

@@ -128,17 +128,12 @@ int runEval(const EvalArgs& a) {
                 "circles TP/FP/FN (ignored) | precision | recall | lens jitter px (raw) | model+lens frames |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   }
-  // Precision needs labels: recordings made with the service's gestures off have none at all.
-  CircleScore total, hand;
-  int unlabelledDetections = 0;
+  const EvaluationSummary sum = summarizeEvaluations(evals, m);
+  const CircleScore &total = sum.total, &hand = sum.hand, &loso = sum.loso;
+  const int unlabelledDetections = sum.unlabelledDetections;
+  const CircleThresholds& all = sum.selectedOnAll;
   for (const RecordingEval& ev : evals) {
     const CircleScore& c = ev.circles;
-    if (ev.labelled) {
-      total.add(c);
-      hand.add(ev.handCircles);
-    } else {
-      unlabelledDetections += int(ev.detections.size());
-    }
     auto count = [&](const char* k) { auto it = ev.eventsByType.find(k); return it == ev.eventsByType.end() ? 0 : it->second; };
     if (a.json) {
       json j = {{"file", ev.name}, {"frames", ev.frames}, {"two_hand_frames", ev.twoHandFrames},
@@ -164,19 +159,12 @@ int runEval(const EvalArgs& a) {
                 ev.labelled ? c.truePositives : 0, ev.labelled ? c.falsePositives : int(ev.detections.size()),
                 c.referenceTurns - c.foundTurns, c.ignored, pr, rc, jit, ev.modelAndLensFrames);
   }
-  // How the pointing/palm thresholds generalize: chosen without the held-out session.
-  CircleScore loso;
   json sessions = json::array();
-  for (const auto& h : leaveOneSessionOut(evals, m)) {
-    loso.add(h.test);
+  for (const auto& h : sum.sessions) {
     sessions.push_back({{"held_out", h.recordings}, {"min_alignment", round6(h.chosen.minAlignment)},
                         {"max_palm_swing_deg", h.chosen.maxPalmSwingDeg}, {"tp", h.test.truePositives},
                         {"fp", h.test.falsePositives}, {"found", h.test.foundTurns}, {"turns", h.test.referenceTurns}});
   }
-  std::vector<const RecordingEval*> labelled;
-  for (const auto& ev : evals)
-    if (ev.labelled) labelled.push_back(&ev);
-  CircleThresholds all = selectCircleThresholds(labelled, m);
   json totalJson = {{"type", "total"}, {"recordings", evals.size()}, {"reference_turns", total.referenceTurns},
                     {"found_turns", total.foundTurns}, {"true_positives", total.truePositives},
                     {"false_positives", total.falsePositives}, {"ignored", total.ignored},
