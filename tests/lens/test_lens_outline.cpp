@@ -48,3 +48,18 @@ TEST(LensOutline, ClippedAtTheBorderAndOnePerLens) {
   EXPECT_EQ(img.at(16, 15), (Rgba8{0, 0, 0, 255}));  // inside the square
   EXPECT_EQ(img.at(19, 19), (Rgba8{0, 0, 0, 255}));  // beyond 2.5 px
 }
+
+TEST(LensOutline, LensesFarOffTheImageOrNotFiniteDrawNothing) {
+  const Rgba8 bg{5, 5, 5, 255};
+  Image img(16, 16, bg);
+  LensSet s;
+  Lens far;
+  far.cx = 1e30f, far.cy = -1e30f, far.radius = 3.f;
+  Lens nan = far;
+  nan.cx = std::nanf("");
+  s.add(far);
+  s.add(nan);
+  drawLensOutline(img, s);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) EXPECT_EQ(img.at(x, y), bg);
+}
