@@ -65,3 +65,4 @@ ll_package_finish()
 add_subdirectory(examples)
 
 install(DIRECTORY presets/ DESTINATION share/layerlens/presets)
+install(DIRECTORY eval/ DESTINATION share/layerlens/eval)
