@@ -50,6 +50,7 @@ ll_export_library(ll_render_cpu render_cpu HEADERS render render/cpu
                   EXCLUDE render/cpu/tiles_impl.hpp render/cpu/packet_march.hpp render/cpu/tile_job.hpp)
 ll_export_library(ll_mri mri HEADERS mri)
 ll_export_library(ll_gesture gesture HEADERS gesture)
+ll_export_library(ll_report report HEADERS report)
 ll_export_dependency(Threads)
 ll_export_dependency(TBB)
 ll_export_dependency(nlohmann_json)
