@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
 
 #include "core/error.hpp"
 #include "mri/morphology.hpp"
@@ -105,8 +106,17 @@ void computeNormals(const SurfaceMesh& m, std::vector<Vec3>& normals) {
   }
 }
 
+// The share of "brain extraction" progress of surface run k (0-based) when `expected` runs are
+// typical (one, plus the re-centring runs): equal parts of the first 90 %; runs beyond those
+// (stiffer retries, the fallback threshold, refinement) halve what is left, so the percent
+// keeps moving and never goes back.
+std::pair<double, double> runSpan(int k, int expected) {
+  auto at = [expected](int i) { return i <= expected ? 0.9 * double(i) / double(expected) : 1.0 - 0.1 * std::pow(0.5, i - expected); };
+  return {at(k), at(k + 1)};
+}
+
 void deform(const FloatGrid& img, const HeadStats& h, Vec3 sup, const SurfaceParams& sp, SurfaceMesh& mesh,
-            int threads, const Sinks& sinks, const std::string& stage) {
+            int threads, const Sinks& sinks, std::pair<double, double> span) {
   const double d1 = 20.0, d2 = d1 / 2.0, step = std::min(1.0, std::min({img.spacing.x, img.spacing.y, img.spacing.z}));
   const int n1 = int(d1 / step), n2 = int(d2 / step);
   std::vector<Vec3> normals, next(mesh.vertices.size());
@@ -158,7 +168,8 @@ void deform(const FloatGrid& img, const HeadStats& h, Vec3 sup, const SurfacePar
       }
     });
     mesh.vertices.swap(next);
-    if (it % 50 == 0) sinks.report(stage, double(it) / double(sp.iterations));
+    if (it % 50 == 0)
+      sinks.report("brain extraction", span.first + (span.second - span.first) * double(it) / double(sp.iterations));
   }
 }
 
@@ -227,7 +238,7 @@ void runSurface(const FloatGrid& img, HeadStats h, Vec3 sup, const SurfaceParams
       SurfaceParams p = sp;
       // Retry with a stiffer surface: larger radii of curvature count as "too curved".
       p.stiffness = 1.0 + double(stiff);
-      deform(img, h, sup, p, mesh, threads, sinks, "brain extraction");
+      deform(img, h, sup, p, mesh, threads, sinks, runSpan(r.passes, 1 + recentre));
       ++r.passes;
       crossed = selfIntersects(mesh);
       sinks.info("brain extraction: pass " + std::to_string(pass) + " stiffness " + std::to_string(stiff) +
@@ -321,7 +332,7 @@ BrainExtractionResult extractBrain(const FloatGrid& img, Vec3 sup, const BrainEx
       p.edge = true;
       p.iterations = o.refineIterations;
       p.stiffness = 1.0 + 2.0 * double(stiff);
-      deform(img, h, sup, p, mesh, o.threads, sinks, "brain extraction");
+      deform(img, h, sup, p, mesh, o.threads, sinks, runSpan(r.passes, 1 + recentre));
       ++r.passes;
       const bool crossed = selfIntersects(mesh);
       sinks.info(std::string("brain extraction: edge refinement") + (crossed ? ": self-intersecting" : ": ok"));

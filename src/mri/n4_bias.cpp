@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include <itkBSplineControlPointImageFilter.h>
+#include <itkEventObject.h>
 #include <itkImage.h>
 #include <itkN4BiasFieldCorrectionImageFilter.h>
 #include <itkShrinkImageFilter.h>
@@ -80,6 +82,15 @@ N4Result n4BiasCorrection(const FloatGrid& image, const MaskGrid& mask, const N4
   }
   n4->SetNumberOfControlPoints(cps);
   n4->SetNumberOfWorkUnits(unsigned(work));
+  // Progress: ITK signals each N4 iteration; the fit is the first 80 % of the stage, the levels
+  // equal parts of it (a level that converges early jumps to the next).
+  const std::vector<unsigned> maxIters(o.iterations.begin(), o.iterations.end());
+  n4->AddObserver(itk::IterationEvent(), [&sinks, &maxIters, f = n4.GetPointer()](const itk::EventObject&) {
+    const unsigned level = f->GetCurrentLevel();
+    if (level >= maxIters.size() || maxIters[level] == 0) return;
+    const double inLevel = std::min(1.0, double(f->GetElapsedIterations()) / double(maxIters[level]));
+    sinks.report("bias field (N4)", 0.8 * (double(level) + inLevel) / double(maxIters.size()));
+  });
   n4->Update();
   sinks.report("bias field (N4)", 0.8);
 

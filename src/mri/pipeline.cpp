@@ -35,6 +35,19 @@ MaskGrid tissueLabels(const MaskGrid& labels, int classes) {
   return t;
 }
 
+std::vector<ProgressStage> pipelineStages(const PipelineOptions& o, bool withFiles) {
+  std::vector<ProgressStage> s;
+  if (withFiles) s.push_back({"read", 0.5});
+  s.push_back({"brain extraction", o.mask || o.skipExtraction ? 0.1 : 5.5});
+  if (o.bias == BiasMethod::N4 || o.bias == BiasMethod::Both) s.push_back({"bias field (N4)", 11.7});
+  // The in-loop field adds about 40 % to the segmentation (eval: 8.1 s vs 5.7 s).
+  const bool inLoop = o.bias == BiasMethod::InLoop || o.bias == BiasMethod::Both;
+  s.push_back({"segmentation", inLoop ? 8.1 : 5.7});
+  s.push_back({"band remap", 0.1});
+  if (withFiles) s.push_back({"write", 2.0});
+  return s;
+}
+
 PipelineResult runPipeline(const FloatGrid& input, const Mat4& worldFromVoxel, const PipelineOptions& o,
                            const Sinks& sinks) {
   using Clock = std::chrono::steady_clock;
@@ -43,6 +56,7 @@ PipelineResult runPipeline(const FloatGrid& input, const Mat4& worldFromVoxel, c
     auto t0 = Clock::now();
     sinks.report(stage, 0.0);
     f();
+    sinks.report(stage, 1.0);
     const double s = std::chrono::duration<double>(Clock::now() - t0).count();
     r.times.push_back({stage, s});
     sinks.info(std::string(stage) + ": " + std::to_string(s).substr(0, 5) + " s");

@@ -55,6 +55,12 @@ struct PipelineResult {
 PipelineResult runPipeline(const FloatGrid& image, const Mat4& worldFromVoxel, const PipelineOptions& options,
                            const Sinks& sinks = {});
 
+// The stages runPipeline reports, weighted by their share of the time on Colin27 1 mm
+// (docs/mri.md: extraction 5.5 s, N4 11.7 s, segmentation 5.7 s, band remap 0.06 s), so a
+// reporter gives one percent and one ETA for the whole run (ll::ProgressReporter::setPlan).
+// withFiles: also `layerlens mri`'s "read" (0.5 s) and "write" (2 s: eight gzipped volumes).
+std::vector<ProgressStage> pipelineStages(const PipelineOptions& options, bool withFiles = false);
+
 // Maps an n-class label map onto the three T1 tissues for the band remap: class 1 -> CSF,
 // class n -> WM, the classes in between -> GM. Identity for n = 3.
 MaskGrid tissueLabels(const MaskGrid& labels, int classes);

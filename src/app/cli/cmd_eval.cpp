@@ -117,6 +117,7 @@ struct Evaluator {
   int threads = 0;
   mri::PipelineOptions base;
   Table table;
+  Sinks sinks;  // progress of the long stages (the command's reporter)
 
   Volume read(const std::string& rel) {
     fs::path p = data / rel;
@@ -134,7 +135,7 @@ struct Evaluator {
     o.threads = threads;
     mri::FloatGrid g = mri::toFloatGrid(head);
     for (auto& x : g.v) if (!(x > 0)) x = 0;
-    return mri::extractBrain(g, mri::superiorInGridMm(head.worldFromVoxel()), o);
+    return mri::extractBrain(g, mri::superiorInGridMm(head.worldFromVoxel()), o, sinks);
   }
 
   void skullstrip() {
@@ -192,7 +193,7 @@ struct Evaluator {
     o.threads = threads;
     o.mask = mask;
     o.bias = bias;
-    return mri::runPipeline(mri::toFloatGrid(brain), brain.worldFromVoxel(), o);
+    return mri::runPipeline(mri::toFloatGrid(brain), brain.worldFromVoxel(), o, sinks);
   }
 
   void tissueFast(mri::BiasMethod bias, const std::string& tag, bool withTargets) {
@@ -265,7 +266,7 @@ struct Evaluator {
     const std::string load0 = loadAverage();
     const double cpu0 = processCpuSeconds();
     auto t0 = std::chrono::steady_clock::now();
-    auto r = mri::runPipeline(mri::toFloatGrid(head), head.worldFromVoxel(), o);
+    auto r = mri::runPipeline(mri::toFloatGrid(head), head.worldFromVoxel(), o, sinks);
     const double total = seconds(t0), cpu = processCpuSeconds() - cpu0;
     for (const auto& s : r.times) table.report("Colin27 pipeline: " + s.stage + " (s)", s.seconds, 2);
     table.add("Colin27 pipeline: total wall (s), threads=" + std::to_string(threads), "<= 60", total, 2, total <= 60.0);
@@ -280,6 +281,7 @@ int runEval(const EvalArgs& a, const Context& ctx) {
   e.data = a.data;
   e.out = a.out;
   e.threads = a.threads >= 0 ? a.threads : ctx.threads;
+  e.sinks = ctx.sinks();
   if (!a.bias.empty()) {
     auto b = mri::parseBiasMethod(a.bias);
     if (!b) throw InputError("", "--bias", "expected inloop, n4, both or none");

@@ -58,7 +58,7 @@ struct MriInput {
 };
 
 void say(const Context& ctx, const std::string& s) {
-  if (!ctx.quiet) std::fprintf(stderr, "figures: %s\n", s.c_str());
+  ctx.sinks().info(s);  // "layerlens figures: ...", above the progress bar
 }
 
 render::NamedView viewOf(const std::string& s, const char* field) {
@@ -151,10 +151,7 @@ MriInput loadMri(const FiguresArgs& a, const Context& ctx) {
     auto t0 = std::chrono::steady_clock::now();
     mri::PipelineOptions po;
     po.threads = ctx.threads;
-    Sinks sinks;
-    if (!ctx.quiet) sinks.progress = [](std::string_view stage, double f) {
-      if (f >= 1.0) std::fprintf(stderr, "figures: mri: %.*s done\n", int(stage.size()), stage.data());
-    };
+    const Sinks sinks = ctx.sinks();
     mri::PipelineResult r = mri::runPipeline(mri::toFloatGrid(v), v.worldFromVoxel(), po, sinks);
     m.volume = layeredVolume(r.layered, v);
     m.layered = true;
@@ -213,6 +210,7 @@ struct Album {
     Image img = renderScene(sc, lenses, outline);
     io::writePng(img, out / file);
     figs.push_back({file, caption});
+    ctx.sinks().report("figures", std::min(1.0, double(figs.size()) / 10.0));  // 10 pictures (8 without a layered MRI)
     row.push_back(std::move(img));
     say(ctx, "wrote " + file);
   }
@@ -271,6 +269,7 @@ int runFigures(const FiguresArgs& a, const Context& ctx) {
     auto vol = std::make_shared<const Volume>(io::readVolume(a.ct));
     TransferFunction tf = resolveUnits(loadTransferFunction("ct-head"), *vol);
     render::CpuRenderer r(vol, ro);
+    r.setProgress(ctx.sinks().progress);
     r.setTransferFunction(tf);
     Scene sc{&r, {}, {}};
     sc.view.view = viewOf(a.ctView, "--ct-view");
@@ -303,6 +302,7 @@ int runFigures(const FiguresArgs& a, const Context& ctx) {
     mriHow = m.how;
     say(ctx, m.how);
     render::CpuRenderer r(m.volume, ro);
+    r.setProgress(ctx.sinks().progress);
     r.setTransferFunction(m.tf);
     if (m.layered) r.setLabelBands(labelBandsFor("labels", m.tf));
     Scene sc{&r, {}, {}};
@@ -381,6 +381,7 @@ int runFigures(const FiguresArgs& a, const Context& ctx) {
     f << page;
     if (!f) throw InputError(tmp.string(), "index.html", "could not write the page");
   });
+  ctx.sinks().report("figures", 1.0);
   say(ctx, "wrote " + (out / "figures.png").string() + " and " + (out / "index.html").string());
   return 0;
 }

@@ -3,9 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <sstream>
 
 #include "app/cli/commands.hpp"
@@ -29,28 +27,6 @@ struct MriArgs {
   int classes = 3, threads = -1, iterations = 15;
 };
 
-// Stage progress on stderr: one line when a stage starts and at every quarter.
-Sinks stderrSinks(bool quiet, const char* prefix) {
-  Sinks s;
-  struct State { std::mutex m; std::map<std::string, int> last; };
-  auto st = std::make_shared<State>();
-  std::string pre = prefix;
-  if (!quiet)
-    s.progress = [st, pre](std::string_view stage, double f) {
-      std::lock_guard<std::mutex> lock(st->m);
-      int q = int(f * 4.0 + 1e-9);
-      auto [it, fresh] = st->last.try_emplace(std::string(stage), -1);
-      if (!fresh && q <= it->second) return;
-      it->second = q;
-      std::fprintf(stderr, "%s: %.*s %3d%%\n", pre.c_str(), int(stage.size()), stage.data(), q * 25);
-    };
-  s.log = [quiet, pre](LogLevel l, std::string_view m) {
-    if (quiet && l < LogLevel::Warn) return;
-    std::fprintf(stderr, "%s: %s%.*s\n", pre.c_str(), l >= LogLevel::Warn ? "warning: " : "", int(m.size()), m.data());
-  };
-  return s;
-}
-
 Vec3 parseCentre(const std::string& text) {
   double x = 0, y = 0, z = 0;
   char c1 = 0, c2 = 0, tail = 0;
@@ -68,7 +44,7 @@ std::pair<double, double> parsePercentiles(const std::string& text) {
 }
 
 int runMri(const MriArgs& a, const Context& ctx) {
-  const Sinks sinks = stderrSinks(ctx.quiet, "layerlens mri");
+  const Sinks sinks = ctx.sinks();
   mri::PipelineOptions o;
   o.threads = a.threads >= 0 ? a.threads : ctx.threads;
   o.extraction.fractionalThreshold = a.f;
@@ -90,8 +66,10 @@ int runMri(const MriArgs& a, const Context& ctx) {
   std::tie(o.bands.lowPercentile, o.bands.highPercentile) = parsePercentiles(a.percentiles);
   o.bands.validate();
 
+  if (ctx.progress) ctx.progress->setPlan(mri::pipelineStages(o, true));
   sinks.report("read", 0.0);
   Volume input = io::readVolume(a.input);
+  sinks.report("read", 1.0);
   mri::checkMriInput(input, a.input, sinks);
   sinks.info(a.input + ": " + std::to_string(input.dims().x) + "x" + std::to_string(input.dims().y) + "x" +
              std::to_string(input.dims().z) + " " + std::string(voxelTypeName(input.type())) + ", " +

@@ -40,9 +40,13 @@ std::filesystem::path framePath(const std::filesystem::path& out, int i) {
 
 void report(const Context& ctx, const RenderArgs& a, const std::filesystem::path& p, const Image& img,
             const render::FrameStats& st, const RenderSetup& s) {
-  if (!ctx.quiet || a.stats)
-    std::fprintf(stderr, "%s: %dx%d %.1f ms, %.2f M samples, %.1f%% skipped (%s)\n", p.string().c_str(), img.width(),
-                 img.height(), st.ms, double(st.samples) * 1e-6, 100.0 * st.skippedShare(), backendLabel(s).c_str());
+  char line[1024];
+  std::snprintf(line, sizeof line, "%s: %dx%d %.1f ms, %.2f M samples, %.1f%% skipped (%s)", p.string().c_str(), img.width(),
+                img.height(), st.ms, double(st.samples) * 1e-6, 100.0 * st.skippedShare(), backendLabel(s).c_str());
+  if (ctx.quiet && a.stats)
+    std::fprintf(stderr, "%s\n", line);  // --stats: even with --quiet (which drops info lines)
+  else
+    ctx.sinks().info(line);  // above the progress bar
 }
 
 // The view states of the recorded session at N evenly spaced times, mapped to camera, model
@@ -71,6 +75,7 @@ int runReplay(const RenderArgs& a, const Context& ctx, RenderSetup& s, const std
     std::filesystem::path p = framePath(out, int(i));
     io::writePng(img, p);
     report(ctx, a, p, img, st, s);
+    ctx.sinks().report("replay", double(i + 1) / double(states.size()));
   }
   return 0;
 }
@@ -81,6 +86,7 @@ int runRender(const RenderArgs& a, const Context& ctx) {
   if (out.extension() != ".png" && out.extension() != ".PNG")
     throw InputError(a.output, "-o", "expected a .png output file");
   RenderSetup s = makeRenderSetup(a.r, ctx.threads);
+  s.renderer->setProgress(ctx.sinks().progress);  // the gradient grid of a big volume
   applyLensOptions(a.lens, s);
   Image img;
   if (!a.replay.empty()) return runReplay(a, ctx, s, out);
@@ -92,6 +98,7 @@ int runRender(const RenderArgs& a, const Context& ctx) {
     std::filesystem::path p = a.frames == 1 ? out : framePath(out, i);
     io::writePng(img, p);
     report(ctx, a, p, img, st, s);
+    if (a.frames > 1) ctx.sinks().report("turntable", double(i + 1) / double(a.frames));
   }
   return 0;
 }

@@ -1,9 +1,11 @@
 // layerlens: the command-line front end. Exit codes: 0 ok, 1 internal error, 2 bad input/usage.
 #include <cstdio>
 #include <exception>
+#include <map>
 
 #include "app/cli/commands.hpp"
 #include "core/error.hpp"
+#include "core/progress_terminal.hpp"
 #include "core/version.hpp"
 
 int main(int argc, char** argv) {
@@ -13,7 +15,17 @@ int main(int argc, char** argv) {
   ll::cli::Context ctx;
   ctx.argv0 = argc > 0 ? argv[0] : "layerlens";
   app.add_option("--threads", ctx.threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
-  app.add_flag("-q,--quiet", ctx.quiet, "No progress messages on stderr");
+  app.add_flag("-q,--quiet", ctx.quiet, "No progress or messages on stderr (warnings and errors only)");
+  std::map<std::string, ll::ProgressMode> progressModes;
+  for (const auto& m : ll::kProgressModeNames) progressModes.emplace(m.name, m.mode);
+  app.add_option("--progress", ctx.progressMode,
+                 "Progress on stderr: auto (a bar on a terminal, else plain lines), bar, plain, json (one object a "
+                 "line, for tools) or none")
+      ->transform(CLI::CheckedTransformer(progressModes))
+      ->default_str("auto");
+  ctx.makeProgress = [&ctx](std::string prefix) {
+    return ll::makeStderrProgress(ll::resolveProgressStyle(ctx.progressMode, ctx.quiet), std::move(prefix), ctx.quiet);
+  };
 
   ll::cli::addInfoCommand(app, ctx);
   ll::cli::addConvertCommand(app, ctx);
@@ -39,15 +51,24 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!ctx.run) return 0;
+  const auto commands = app.get_subcommands();
+  ctx.progress = ctx.makeProgress("layerlens" + (commands.empty() ? std::string() : " " + commands[0]->get_name()));
+  // The bar ends (and JSON says "aborted") before the error line.
+  auto aborted = [&ctx] { ctx.progress->finish(false); };
   try {
-    return ctx.run();
+    const int code = ctx.run();
+    ctx.progress->finish(true);
+    return code;
   } catch (const ll::Error& e) {
+    aborted();
     std::fprintf(stderr, "layerlens: error: %s\n", e.what());
     return e.kind() == ll::ErrorKind::Internal ? 1 : 2;
   } catch (const CLI::ParseError& e) {
+    aborted();
     app.exit(e);
     return 2;
   } catch (const std::exception& e) {
+    aborted();
     std::fprintf(stderr, "layerlens: error: %s\n", e.what());
     return 1;
   }

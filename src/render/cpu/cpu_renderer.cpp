@@ -231,6 +231,14 @@ void CpuRenderer::buildGradients() {
   const int valueOffset = int(gradientValueOffset_);
   std::vector<double> maxPerSlice(std::size_t(nz), 0.0);
   gradients_.assign(std::size_t(volume_->voxelCount()) * 4, 0);
+  // Progress per slice of the two passes, for volumes big enough to take a noticeable time
+  // (about 0.1 s per 8 M voxels on two cores); smaller ones would only flash a bar.
+  const bool reportProgress = progress_ && volume_->voxelCount() >= (std::int64_t(1) << 23);
+  std::atomic<int> slicesDone{0};
+  auto sliceDone = [&] {
+    if (reportProgress) progress_("gradients", double(slicesDone.fetch_add(1) + 1) / double(2 * nz));
+  };
+  if (reportProgress) progress_("gradients", 0.0);
   dispatchVoxelType(volume_->type(), [&](auto tag) {
     using T = decltype(tag);
     const T* data = static_cast<const T*>(volume_->data());
@@ -244,6 +252,7 @@ void CpuRenderer::buildGradients() {
           m = std::max({m, std::fabs(g[0]), std::fabs(g[1]), std::fabs(g[2])});
         }
       maxPerSlice[std::size_t(z)] = m;
+      sliceDone();
     });
     double m = *std::max_element(maxPerSlice.begin(), maxPerSlice.end());
     if (!(m > 0.0)) m = 1.0;
@@ -259,6 +268,7 @@ void CpuRenderer::buildGradients() {
           if (gradientHasValue_)
             o[3] = std::int16_t(int(data[(std::int64_t(z) * ny + y) * std::int64_t(nx) + x]) - valueOffset);
         }
+      sliceDone();
     });
   });
   gradientMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -23,6 +23,7 @@
 
 #include "core/image.hpp"
 #include "core/math.hpp"
+#include "core/progress.hpp"
 #include "core/volume.hpp"
 #include "lens/lens.hpp"
 #include "render/cpu/lens_tables.hpp"
@@ -91,6 +92,9 @@ class CpuRenderer {
   double visibleBrickShare() const;
   // Time spent building the gradient grid (0 until a shaded frame needed it), ms.
   double gradientBuildMs() const { return gradientMs_; }
+  // Progress of the slow one-off work of big volumes (the gradient grid, stage "gradients", from
+  // the worker threads); empty (the default): none.
+  void setProgress(ProgressFn progress) { progress_ = std::move(progress); }
   // The step-corrected tables of the last frame (the lens builds its classifier from these).
   const StepTables& stepTables(float opacityExponent);
   // The same with the pre-integrated table (baked on first use after a TF change: ~0.1-1 s).
@@ -133,6 +137,7 @@ class CpuRenderer {
   bool gradientHasValue_ = false;  // records carry the value too (PackedSampler)
   float gradientValueOffset_ = 0.f;
   double gradientMs_ = 0.0;
+  ProgressFn progress_;
   std::vector<Rgba8> lowRes_;
   LensSet lensSet_;
   LensTables lensTables_;
