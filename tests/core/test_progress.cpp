@@ -356,7 +356,8 @@ TEST(Progress, ManyThreadsReportAtOnce) {
       }
       EXPECT_EQ(nlohmann::json::parse(lines(text).back())["stage"], "done");
     }
-    if (style == ProgressStyle::Bar)
+    if (style == ProgressStyle::Bar) {
       for (const auto& l : redraws(text)) EXPECT_LT(l.size(), 80u) << l;
+    }
   }
 }

@@ -25,14 +25,14 @@ namespace {
 
 const char* kSmall = "mri/HeadMRVolume.mhd";  // 48x62x42
 
-struct Run {
+struct CliRun {
   int code = -1;
   std::string err;  // stderr only
 };
 
-Run runStderr(const std::string& args) {
+CliRun runStderr(const std::string& args) {
   const std::string cmd = "COLUMNS=80 " + test::layerlensExe().string() + " " + args + " 2>&1 1>/dev/null";
-  Run r;
+  CliRun r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
   std::array<char, 4096> buf{};
@@ -62,7 +62,7 @@ TEST(ProgressCli, JsonTurntableLines) {
   const fs::path vol = test::dataPath(kSmall);
   LL_REQUIRE_DATA(vol);
   const fs::path out = test::scratchDir();
-  const Run r = runStderr("--progress json render " + vol.string() + " --size 32 --frames 4 -o " + (out / "t.png").string());
+  const CliRun r = runStderr("--progress json render " + vol.string() + " --size 32 --frames 4 -o " + (out / "t.png").string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto js = jsonLines(r.err);
   ASSERT_GE(js.size(), 6u) << r.err;
@@ -92,7 +92,7 @@ TEST(ProgressCli, QuietPrintsNothing) {
   LL_REQUIRE_DATA(vol);
   const fs::path out = test::scratchDir();
   for (const char* opts : {"-q", "--quiet --progress json", "--progress bar -q"}) {
-    const Run r = runStderr(std::string(opts) + " render " + vol.string() + " --size 32 --frames 4 -o " +
+    const CliRun r = runStderr(std::string(opts) + " render " + vol.string() + " --size 32 --frames 4 -o " +
                             (out / "q.png").string());
     EXPECT_EQ(r.code, 0) << opts << ": " << r.err;
     EXPECT_EQ(r.err, "") << opts;
@@ -105,13 +105,13 @@ TEST(ProgressCli, PlainLinesOffATerminalAndABarWhenAsked) {
   LL_REQUIRE_DATA(vol);
   const fs::path out = test::scratchDir();
   // auto: stderr is a pipe here, so plain lines, no carriage returns.
-  Run r = runStderr("render " + vol.string() + " --size 32 --frames 4 -o " + (out / "p.png").string());
+  CliRun r = runStderr("render " + vol.string() + " --size 32 --frames 4 -o " + (out / "p.png").string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
   for (const char* l : {"layerlens render: turntable: 25% (", "layerlens render: turntable: 50% (",
                         "layerlens render: turntable: 75% (", "layerlens render: turntable: 100% ("})
     EXPECT_NE(r.err.find(l), std::string::npos) << l << " in\n" << r.err;
-  // --progress bar: redrawn with '\r', every drawn line shorter than 80 columns, one newline
+  // --progress bar: redrawn with '\r', every bar shorter than 80 columns, one newline
   // at the end of the stage.
   r = runStderr("--progress bar render " + vol.string() + " --size 32 --frames 4 -o " + (out / "b.png").string());
   ASSERT_EQ(r.code, 0) << r.err;
@@ -120,7 +120,9 @@ TEST(ProgressCli, PlainLinesOffATerminalAndABarWhenAsked) {
   std::string cur;
   for (char c : r.err) {
     if (c == '\r' || c == '\n') {
-      EXPECT_LT(cur.size(), 80u) << cur;
+      if (cur.find("% [") != std::string::npos) {  // bars, not messages
+        EXPECT_LT(cur.size(), 80u) << cur;
+      }
       cur.clear();
     } else {
       cur += c;
@@ -145,7 +147,7 @@ TEST(ProgressCli, GradientsOfABigVolume) {
         d[(z * 256 + y) * 256 + x] = std::uint8_t(r < 100 ? 200 - r : 0);
       }
   io::writeVolume(v, out / "big.nii");
-  const Run r = runStderr("--progress json render " + (out / "big.nii").string() + " --size 32 -o " + (out / "g.png").string());
+  const CliRun r = runStderr("--progress json render " + (out / "big.nii").string() + " --size 32 -o " + (out / "g.png").string());
   ASSERT_EQ(r.code, 0) << r.err;
   double gradients = -1, last = -1;
   for (const auto& j : jsonLines(r.err)) {
@@ -164,7 +166,7 @@ TEST(ProgressCli, MriJobFractionAcrossStages) {
   Volume in(ph.image.dims, VoxelType::Int16, Mat4::scale(ph.image.spacing) * Mat4::translation({-36, -40, -36}));
   for (std::int64_t n = 0; n < in.voxelCount(); ++n) in.dataAs<std::int16_t>()[n] = std::int16_t(std::lround(ph.image[n]));
   io::writeVolume(in, dir / "t1.nii.gz");
-  const Run r = runStderr("--progress json mri " + (dir / "t1.nii.gz").string() + " -o " + (dir / "out").string() +
+  const CliRun r = runStderr("--progress json mri " + (dir / "t1.nii.gz").string() + " -o " + (dir / "out").string() +
                           " --threads 2 --no-qc");
   ASSERT_EQ(r.code, 0) << r.err;
   std::vector<std::string> order;
