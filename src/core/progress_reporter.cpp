@@ -78,6 +78,7 @@ struct ProgressReporter::State {
   std::size_t barLen = 0;  // width of the bar line on screen (0: none)
   std::string barText;
   double lastDraw = -1e300, lastJson = -1e300;
+  double lastReport = 0;   // time of the latest report: a new stage started then at the latest
   // Bar ticker
   std::thread ticker;
   std::condition_variable cv;
@@ -141,15 +142,16 @@ struct ProgressReporter::State {
     barLen = 0;
     barText.clear();
   }
-  static double round(double v, double q) { return std::round(v / q) * q; }
+  // Decimal rounding that prints short (0.3333, not 0.33330000000000004).
+  static double round(double v, double perUnit) { return std::round(v * perUnit) / perUnit; }
   void jsonLine(std::string_view stage, std::optional<double> stageFraction, double fraction, double t, double eta) {
-    nlohmann::json j;
+    nlohmann::ordered_json j;  // keys in this order, for people reading along
     j["stage"] = stage;
-    if (stageFraction) j["stage_fraction"] = round(*stageFraction, 1e-4);
-    j["fraction"] = round(fraction, 1e-4);
-    j["elapsed_s"] = round(t - start, 1e-3);
+    if (stageFraction) j["stage_fraction"] = round(*stageFraction, 1e4);
+    j["fraction"] = round(fraction, 1e4);
+    j["elapsed_s"] = round(t - start, 1e3);
     if (eta >= 0)
-      j["eta_s"] = round(eta, 1e-3);
+      j["eta_s"] = round(eta, 1e3);
     else
       j["eta_s"] = nullptr;
     out(j.dump() + "\n");
@@ -184,7 +186,7 @@ ProgressReporter::ProgressReporter(ProgressOptions options) : state_(std::make_s
       std::fflush(stderr);
     };
   if (s.o.plainStepPercent < 1) s.o.plainStepPercent = 10;
-  s.start = s.now();
+  s.start = s.lastReport = s.now();
 }
 
 ProgressReporter::~ProgressReporter() {
@@ -218,14 +220,17 @@ void ProgressReporter::reportTo(State& s, std::string_view stage, double f) {
   const double t = s.now();
   auto it = s.stages.find(stage);
   bool fresh = it == s.stages.end();
-  if (fresh) it = s.stages.emplace(std::string(stage), State::Stage{f, t, -1, -1}).first;
+  // A stage's clock starts at the previous report (or the job's start): its first report may
+  // come only after its first step (a turntable's first frame).
+  if (fresh) it = s.stages.emplace(std::string(stage), State::Stage{f, s.lastReport, -1, -1}).first;
   auto& st = it->second;
   // A finished stage that starts again after another one (the same pipeline run on the next
   // data set) is a new run of it.
   if (!fresh && s.current != stage && st.max >= 1.0 && f < 1.0) {
-    st = State::Stage{f, t, -1, -1};
+    st = State::Stage{f, s.lastReport, -1, -1};
     fresh = true;
   }
+  s.lastReport = t;
   const bool reachedEnd = f >= 1.0 && (fresh || st.max < 1.0);
   st.max = std::max(st.max, f);
   const bool changed = s.current != stage;
@@ -283,7 +288,7 @@ void ProgressReporter::logTo(State& s, LogLevel level, std::string_view message)
   std::lock_guard<std::mutex> lock(s.m);
   if (s.o.style == ProgressStyle::Json) {
     static constexpr const char* names[] = {"debug", "info", "warning", "error"};
-    nlohmann::json j;
+    nlohmann::ordered_json j;
     j["level"] = names[int(level)];
     j["message"] = message;
     s.out(j.dump() + "\n");

@@ -101,9 +101,12 @@ TEST(Progress, PlainLinesAtTenPercentStepsAndStageStarts) {
   const char* expect[] = {"job: a: 0% (", "job: a: 10% (", "job: a: 25% (", "job: a: 50% (", "job: a: 99% (",
                           "job: a: 100% (", "job: b: 0% (", "job: b: 100% ("};
   for (int i = 0; i < 8; ++i) EXPECT_EQ(ls[std::size_t(i)].rfind(expect[i], 0), 0u) << ls[std::size_t(i)];
-  // a: 25 % at t = 5 s since its start at t = 1: elapsed 0:04, ETA 4 * 0.75 / 0.25 = 12 s.
-  EXPECT_EQ(ls[2], "job: a: 25% (0:04, ETA 0:12)");
-  EXPECT_EQ(ls[5], "job: a: 100% (0:08, ETA 0:00)");
+  // a: 25 % at t = 5 s; its clock started with the job at t = 0 (its first report came at
+  // t = 1): elapsed 0:05, ETA 5 * 0.75 / 0.25 = 15 s.
+  EXPECT_EQ(ls[2], "job: a: 25% (0:05, ETA 0:15)");
+  EXPECT_EQ(ls[5], "job: a: 100% (0:09, ETA 0:00)");
+  // b started at a's last report (t = 10), its first report at t = 11.
+  EXPECT_EQ(ls[6], "job: b: 0% (0:01)");
 }
 
 TEST(Progress, JsonLinesParseAndEndWithDone) {
@@ -138,6 +141,8 @@ TEST(Progress, JsonLinesParseAndEndWithDone) {
   }
   // stage one: its start, at most one line per 0.1 s of its 2 s, its end; stage two; done.
   EXPECT_LE(progressLines, 1 + 20 + 1 + 1 + 1);
+  // Keys in a fixed order, numbers short.
+  EXPECT_EQ(ls.front(), R"({"stage":"stage one","stage_fraction":0.0,"fraction":0.0,"elapsed_s":0.0,"eta_s":null})");
   const auto first = nlohmann::json::parse(ls.front());
   EXPECT_EQ(first["stage"], "stage one");
   EXPECT_TRUE(first["eta_s"].is_null());  // 0 % done: unknown
