@@ -220,14 +220,15 @@ void ProgressReporter::reportTo(State& s, std::string_view stage, double f) {
   const double t = s.now();
   auto it = s.stages.find(stage);
   bool fresh = it == s.stages.end();
-  // A stage's clock starts at the previous report (or the job's start): its first report may
-  // come only after its first step (a turntable's first frame).
-  if (fresh) it = s.stages.emplace(std::string(stage), State::Stage{f, s.lastReport, -1, -1}).first;
+  // A stage's clock starts with its first report when that says 0 (it starts now), else at
+  // the previous report (or the job's start): its first report came after its first step.
+  const double begun = f <= 0.0 ? t : s.lastReport;
+  if (fresh) it = s.stages.emplace(std::string(stage), State::Stage{f, begun, -1, -1}).first;
   auto& st = it->second;
   // A finished stage that starts again after another one (the same pipeline run on the next
   // data set) is a new run of it.
   if (!fresh && s.current != stage && st.max >= 1.0 && f < 1.0) {
-    st = State::Stage{f, s.lastReport, -1, -1};
+    st = State::Stage{f, begun, -1, -1};
     fresh = true;
   }
   s.lastReport = t;

@@ -16,7 +16,8 @@
 //   (sum of the weights of the plan's stages before this one + weight * stage fraction) / total
 // and never goes down; stages outside the plan are shown by name but do not move it. Without a
 // plan every stage is its own job. ETA = elapsed * (1 - F) / F, with F and the elapsed time of
-// the job (plan) or of the stage (no plan); unknown below 0.5 %.
+// the job (plan) or of the stage (no plan); unknown below 0.5 %. A stage's clock starts at its
+// first report if that is 0, else at the report before it (or the job's start).
 //
 // Percent never goes down within a stage (reports from worker threads may arrive out of
 // order: the largest fraction seen counts); a stage that finished and starts again after

@@ -101,12 +101,17 @@ TEST(Progress, PlainLinesAtTenPercentStepsAndStageStarts) {
   const char* expect[] = {"job: a: 0% (", "job: a: 10% (", "job: a: 25% (", "job: a: 50% (", "job: a: 99% (",
                           "job: a: 100% (", "job: b: 0% (", "job: b: 100% ("};
   for (int i = 0; i < 8; ++i) EXPECT_EQ(ls[std::size_t(i)].rfind(expect[i], 0), 0u) << ls[std::size_t(i)];
-  // a: 25 % at t = 5 s; its clock started with the job at t = 0 (its first report came at
-  // t = 1): elapsed 0:05, ETA 5 * 0.75 / 0.25 = 15 s.
-  EXPECT_EQ(ls[2], "job: a: 25% (0:05, ETA 0:15)");
-  EXPECT_EQ(ls[5], "job: a: 100% (0:09, ETA 0:00)");
-  // b started at a's last report (t = 10), its first report at t = 11.
-  EXPECT_EQ(ls[6], "job: b: 0% (0:01)");
+  // a: 25 % at t = 5 s, 4 s after its first report (0 %, so it started then):
+  // elapsed 0:04, ETA 4 * 0.75 / 0.25 = 12 s.
+  EXPECT_EQ(ls[2], "job: a: 25% (0:04, ETA 0:12)");
+  EXPECT_EQ(ls[5], "job: a: 100% (0:08, ETA 0:00)");
+  EXPECT_EQ(ls[6], "job: b: 0% (0:00)");
+  // A stage whose first report is past 0 started at the report before it (b's last, t = 11).
+  h.t = 15;
+  ProgressReporter r2(h.options(ProgressStyle::Plain, "two"));  // job starts at t = 15
+  h.t = 20;
+  r2.report("frames", 0.25);
+  EXPECT_NE(h.text.find("two: frames: 25% (0:05, ETA 0:15)"), std::string::npos) << h.text;
 }
 
 TEST(Progress, JsonLinesParseAndEndWithDone) {

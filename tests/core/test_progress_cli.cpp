@@ -77,10 +77,10 @@ TEST(ProgressCli, JsonTurntableLines) {
     if (j["stage"] == "turntable") fractions.push_back(j["fraction"].get<double>());
   }
   EXPECT_EQ(frameNotes, 4);  // the per-frame lines are JSON too
-  // Each frame is a quarter: 0.25, 0.5, 0.75, 1 (JSON lines are throttled to 10 a second,
-  // but the first and the last of a stage always come).
+  // 0 at the start, then a quarter per frame (JSON lines are throttled to 10 a second, but
+  // the first and the last of a stage always come).
   ASSERT_GE(fractions.size(), 2u) << r.err;
-  EXPECT_DOUBLE_EQ(fractions.front(), 0.25);
+  EXPECT_DOUBLE_EQ(fractions.front(), 0.0);
   EXPECT_DOUBLE_EQ(fractions.back(), 1.0);
   for (std::size_t i = 1; i < fractions.size(); ++i) EXPECT_GT(fractions[i], fractions[i - 1]);
   EXPECT_EQ(js.back()["stage"], "done");
@@ -135,7 +135,8 @@ TEST(ProgressCli, PlainLinesOffATerminalAndABarWhenAsked) {
   EXPECT_FALSE(fs::exists(out / "never.png"));
 }
 
-// A volume of 2^23 voxels: the gradient grid reports its progress (stage "gradients").
+// A volume of 2^23 voxels (the threshold is 2^22): the gradient grid reports its progress
+// (stage "gradients").
 TEST(ProgressCli, GradientsOfABigVolume) {
   const fs::path out = test::scratchDir();
   Volume v(Dims{256, 256, 128}, VoxelType::UInt8, Mat4::identity());

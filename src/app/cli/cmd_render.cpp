@@ -68,6 +68,7 @@ int runReplay(const RenderArgs& a, const Context& ctx, RenderSetup& s, const std
   const int w = s.view.width, h = s.view.height;
   const render::Projection proj = s.view.projection;
   Image img;
+  ctx.sinks().report("replay", 0.0);
   for (std::size_t i = 0; i < states.size(); ++i) {
     app::RenderView rv = app::renderViewFor(states[i], bounds, w, h, proj, int(s.tf.bands.size()));
     s.renderer->setLenses(rv.lenses);
@@ -90,6 +91,7 @@ int runRender(const RenderArgs& a, const Context& ctx) {
   applyLensOptions(a.lens, s);
   Image img;
   if (!a.replay.empty()) return runReplay(a, ctx, s, out);
+  if (a.frames > 1) ctx.sinks().report("turntable", 0.0);
   for (int i = 0; i < a.frames; ++i) {
     render::ViewSpec v = s.view;
     v.azimuthDeg += 360.0 * double(i) / double(a.frames);

@@ -232,8 +232,9 @@ void CpuRenderer::buildGradients() {
   std::vector<double> maxPerSlice(std::size_t(nz), 0.0);
   gradients_.assign(std::size_t(volume_->voxelCount()) * 4, 0);
   // Progress per slice of the two passes, for volumes big enough to take a noticeable time
-  // (about 0.1 s per 8 M voxels on two cores); smaller ones would only flash a bar.
-  const bool reportProgress = progress_ && volume_->voxelCount() >= (std::int64_t(1) << 23);
+  // (0.86 s for a 256x256x108 CT on two threads of a busy machine); smaller ones would only
+  // flash a bar.
+  const bool reportProgress = progress_ && volume_->voxelCount() >= (std::int64_t(1) << 22);
   std::atomic<int> slicesDone{0};
   auto sliceDone = [&] {
     if (reportProgress) progress_("gradients", double(slicesDone.fetch_add(1) + 1) / double(2 * nz));
