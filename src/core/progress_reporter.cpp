@@ -74,7 +74,6 @@ struct ProgressReporter::State {
   std::map<std::string, Stage, std::less<>> stages;
   std::string current;
   double job = 0;          // job fraction (plan), monotonic
-  bool any = false;        // something was reported
   std::size_t barLen = 0;  // width of the bar line on screen (0: none)
   std::string barText;
   double lastDraw = -1e300, lastJson = -1e300;
@@ -236,7 +235,6 @@ void ProgressReporter::reportTo(State& s, std::string_view stage, double f) {
   st.max = std::max(st.max, f);
   const bool changed = s.current != stage;
   if (changed) s.current = std::string(stage);
-  s.any = true;
   const int pi = s.planIndex(stage);
   if (pi >= 0) s.job = std::max(s.job, (s.before[std::size_t(pi)] + s.plan[std::size_t(pi)].weight * st.max) / s.total);
 
