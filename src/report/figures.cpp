@@ -39,6 +39,7 @@ struct Album {
     figs.push_back({file, caption});
     row.push_back(std::move(img));
     sinks.info("wrote " + file);
+    sinks.report("figures", std::min(1.0, double(figs.size()) / 10.0));  // 10 pictures (8 without a layered MRI)
   }
 };
 
@@ -180,6 +181,7 @@ FiguresResult writeFigures(const FigureScan& ct, const LayeredScan& mri, const F
   writeFigurePage(page, res.page);
   res.figures = std::move(album.figs);
   sinks.info("wrote " + res.sheet.string() + " and " + res.page.string());
+  sinks.report("figures", 1.0);
   return res;
 }
 

@@ -36,10 +36,9 @@ int runEval(const EvalArgs& a, const Context& ctx) {
   }
   const report::EvalSpec spec =
       report::readEvalSpec(a.spec.empty() ? report::defaultEvalSpecPath() : std::filesystem::path(a.spec));
-  Sinks sinks;
-  // The measured numbers and case titles as they come (the table is printed at the end).
-  if (!ctx.quiet)
-    sinks.log = [](LogLevel, std::string_view s) { std::fprintf(stderr, "%.*s\n", int(s.size()), s.data()); };
+  // Progress of the long stages and the measured numbers and case titles as they come, through
+  // the run's reporter (quiet under --quiet); the table is printed at the end.
+  const Sinks sinks = ctx.sinks();
   report::EvalTable table;
   report::runEval(spec, a.what, o, table, sinks);
   std::fputs(table.markdown().c_str(), stdout);

@@ -93,12 +93,7 @@ std::pair<report::FigureScan, report::LayeredScan> readInputs(const FiguresArgs&
       const auto t0 = std::chrono::steady_clock::now();
       mri::PipelineOptions po;
       po.threads = ctx.threads;
-      Sinks stages;
-      if (!ctx.quiet)
-        stages.progress = [](std::string_view stage, double f) {
-          if (f >= 1.0) std::fprintf(stderr, "figures: mri: %.*s done\n", int(stage.size()), stage.data());
-        };
-      m.volume = std::make_shared<const Volume>(mri::layerT1(v, po, stages));
+      m.volume = std::make_shared<const Volume>(mri::layerT1(v, po, ctx.sinks()));
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.1f s",
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -140,12 +135,8 @@ int runFigures(const FiguresArgs& a, const Context& ctx) {
   for (auto [path, field] :
        {std::pair{&a.ct, "--ct"}, std::pair{&a.mri, "--mri"}, std::pair{&a.labels, "--labels"}})
     if (!path->empty() && !fs::exists(*path)) throw InputError(*path, field, "no such file or folder");
-  Sinks sinks;
-  sinks.log = [quiet = ctx.quiet](LogLevel l, std::string_view s) {
-    if (quiet && l < LogLevel::Warn) return;
-    std::fprintf(stderr, "figures: %s%.*s\n", l >= LogLevel::Warn ? "WARNING: " : "", int(s.size()),
-                 s.data());
-  };
+  // "layerlens figures: ..." lines and the progress bar through the run's reporter.
+  const Sinks sinks = ctx.sinks();
   auto [ct, mri] = readInputs(a, ctx, sinks);
   sinks.info(mri.how);
   report::writeFigures(ct, mri, o, a.out, sinks);
