@@ -67,7 +67,18 @@ Volume::Volume(Dims dims, VoxelType type, const Mat4& wfv, std::uint64_t cap)
   void* p = std::aligned_alloc(64, alloc);
   if (!p) throw Error(ErrorKind::Io, "out of memory allocating " + std::to_string(alloc) + " bytes");
   std::memset(p, 0, alloc);
-  data_.reset(p);
+  data_ = std::shared_ptr<void>(p, FreeAligned{});
+}
+
+Volume Volume::borrow(Dims dims, VoxelType type, const Mat4& wfv, void* data, std::shared_ptr<void> owner) {
+  checkedByteSize(dims, type, std::numeric_limits<std::uint64_t>::max());
+  if (!data) throw Error(ErrorKind::Internal, "Volume::borrow: null data");
+  Volume v;
+  v.dims_ = dims;
+  v.type_ = type;
+  v.worldFromVoxel_ = wfv;
+  v.data_ = std::shared_ptr<void>(std::move(owner), data);
+  return v;
 }
 
 Volume Volume::clone() const {

@@ -50,6 +50,11 @@ class Volume {
   Volume(Volume&&) noexcept = default;
   Volume& operator=(Volume&&) noexcept = default;
   Volume clone() const;
+  // A Volume over voxel memory it does not own (a numpy array, a memory map): nothing is copied;
+  // `owner` keeps `data` alive as long as this Volume (or the one it is moved into). `data` holds
+  // dims.count() voxels of `type`, x fastest, and need not be 64-byte aligned. Throws InputError
+  // like the allocating constructor.
+  static Volume borrow(Dims dims, VoxelType type, const Mat4& worldFromVoxel, void* data, std::shared_ptr<void> owner);
 
   // Throws InputError(context, "dims", ...) if dims*type is invalid or over the cap.
   static std::uint64_t checkedByteSize(Dims dims, VoxelType type, std::uint64_t memoryCap,
@@ -104,11 +109,12 @@ class Volume {
  private:
   template <class T> void LL_CHECK_TYPE() const;
   struct FreeAligned { void operator()(void* p) const noexcept; };
+  // Owned (aligned_alloc) or borrowed (aliasing the owner's shared_ptr: see borrow()).
   Dims dims_{};
   VoxelType type_ = VoxelType::UInt8;
   Mat4 worldFromVoxel_ = Mat4::identity();
   double slope_ = 1.0, intercept_ = 0.0;
-  std::unique_ptr<void, FreeAligned> data_;
+  std::shared_ptr<void> data_;
   std::map<std::string, std::string> meta_;
 };
 
