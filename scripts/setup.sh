@@ -19,6 +19,7 @@ PKGS=(
   libglfw3-dev libimgui-dev libepoxy-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri mesa-utils
+  pybind11-dev python3-dev python3-numpy python3-nibabel python3-pytest python3-setuptools python3-wheel python3-pip
   mricron-data invesalius-examples
 )
 missing=()
