@@ -26,7 +26,7 @@ message(STATUS "LayerLens: Python package ON (${Python3_EXECUTABLE}, Python ${Py
 set(LAYERLENS_HAVE_PYTHON ON CACHE INTERNAL "The Python package is built")
 
 set(_ll_pkg ${PROJECT_BINARY_DIR}/python/layerlens)
-pybind11_add_module(ll_python MODULE
+pybind11_add_module(ll_python MODULE NO_EXTRAS
   src/module.cpp src/volume_py.cpp src/transfer_py.cpp src/render_py.cpp src/mri_py.cpp src/gesture_py.cpp)
 set_target_properties(ll_python PROPERTIES OUTPUT_NAME _layerlens LIBRARY_OUTPUT_DIRECTORY ${_ll_pkg})
 target_link_libraries(ll_python PRIVATE ll::io ll::transfer ll::lens ll::render_cpu ll::mri ll::gesture

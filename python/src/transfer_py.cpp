@@ -87,7 +87,7 @@ The weight ramps up on [b0, b1] (smoothstep, or linear), is 1 on [b1, b2], ramps
            py::arg("opacity") = 1.f, py::arg("ramp") = "smooth")
       .def_readwrite("name", &Band::name)
       .def_property(
-          "points", [](const Band& b) { return std::array<float, 4>{b.shape.b0, b.shape.b1, b.shape.b2, b.shape.b3}; },
+          "points", [](const Band& b) { return py::make_tuple(b.shape.b0, b.shape.b1, b.shape.b2, b.shape.b3); },
           [](Band& b, std::array<float, 4> p) {
             b.shape.b0 = p[0];
             b.shape.b1 = p[1];
@@ -96,7 +96,7 @@ The weight ramps up on [b0, b1] (smoothstep, or linear), is 1 on [b1, b2], ramps
           },
           "(b0, b1, b2, b3), b0 <= b1 <= b2 <= b3.")
       .def_property(
-          "color", [](const Band& b) { return std::array<float, 3>{b.shape.r, b.shape.g, b.shape.b}; },
+          "color", [](const Band& b) { return py::make_tuple(b.shape.r, b.shape.g, b.shape.b); },
           [](Band& b, std::array<float, 3> c) {
             b.shape.r = c[0];
             b.shape.g = c[1];
@@ -114,24 +114,25 @@ The weight ramps up on [b0, b1] (smoothstep, or linear), is 1 on [b1, b2], ramps
       .def("__repr__", &bandRepr);
 
   py::bind_vector<std::vector<Band>>(m, "BandList", "The bands of a TransferFunction (edits change the TF).");
+  py::implicitly_convertible<py::list, std::vector<Band>>();  // tf.bands = [Band(...), ...]
 
   py::class_<TransferFunction>(m, "TransferFunction", R"doc(Named trapezoid bands plus how they combine.
 
 mode: 'overlapping' (CT: opacities add), 'disjoint' (layered MRI: one band per value) or 'max'.
 units: 'data' (e.g. HU), 'fraction' (of the value range) or 'percentile'; resolve(vol) turns
 them into data units. Bands are objects you edit in place: tf.bands[0].opacity = 0.3.)doc")
-      .def(py::init([](std::string name, std::vector<Band> bands, std::string mode, std::string units,
+      .def(py::init([](std::string name, py::iterable bands, std::string mode, std::string units,
                        float opacityUnit, std::string description) {
              TransferFunction tf;
              tf.name = std::move(name);
-             tf.bands = std::move(bands);
+             for (py::handle b : bands) tf.bands.push_back(b.cast<Band>());
              tf.mode = parseMode(mode);
              tf.units = parseUnits(units);
              tf.opacityUnitVoxels = opacityUnit;
              tf.description = std::move(description);
              return tf;
            }),
-           py::arg("name") = "", py::arg("bands") = std::vector<Band>{}, py::arg("mode") = "overlapping",
+           py::arg("name") = "", py::arg("bands") = py::tuple(), py::arg("mode") = "overlapping",
            py::arg("units") = "data", py::arg("opacity_unit") = 1.f, py::arg("description") = "")
       .def_readwrite("name", &TransferFunction::name)
       .def_readwrite("description", &TransferFunction::description)

@@ -77,7 +77,7 @@ VolumePtr fromNumpy(py::object obj, py::object affine, py::object copy) {
   const py::dtype dt = arr.dtype();
   std::optional<VoxelType> type = voxelTypeOf(dt);
   if (!type)
-    throw py::type_error("from_numpy: unsupported dtype " + std::string(py::str(dt)) +
+    throw py::type_error("from_numpy: unsupported dtype " + dt.attr("name").cast<std::string>() +
                          "; expected uint8, int16, uint16, int32 or float32 (e.g. array.astype(numpy.float32))");
   if (arr.ndim() != 3)
     throw py::value_error("from_numpy: expected a 3-D array indexed [i, j, k], got " + std::to_string(arr.ndim()) +
