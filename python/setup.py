@@ -2,7 +2,8 @@
 build (the same static libraries as the `layerlens` command), the pure-Python modules from
 python/layerlens, the presets from presets/. Environment:
 
-  LAYERLENS_PIP_BUILD  CMake build folder to use (default: python/build-pip), kept between runs
+  LAYERLENS_PIP_BUILD  CMake build folder (default: python/build-pip), kept between runs; one that
+                       is already configured (e.g. the project's build/) is built as it is
   LAYERLENS_JOBS       parallel compile jobs (default: all cores)
 """
 import os
@@ -34,7 +35,8 @@ class CMakeBuild(build_ext):
             cfg += ["-G", "Ninja"]
         if shutil.which("ccache"):
             cfg += ["-DCMAKE_CXX_COMPILER_LAUNCHER=ccache", "-DCMAKE_C_COMPILER_LAUNCHER=ccache"]
-        subprocess.check_call(cfg)
+        if not (build / "CMakeCache.txt").exists():
+            subprocess.check_call(cfg)
         jobs = os.environ.get("LAYERLENS_JOBS", str(os.cpu_count() or 1))
         subprocess.check_call(["cmake", "--build", str(build), "--target", "ll_python", "-j", jobs])
         built = build / "python" / "layerlens"
