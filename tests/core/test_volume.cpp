@@ -3,6 +3,9 @@
 #include "core/error.hpp"
 #include "core/volume.hpp"
 
+#include <memory>
+#include <vector>
+
 using namespace ll;
 
 TEST(Volume, AllocatesZeroedAndAligned) {
@@ -50,4 +53,25 @@ TEST(Volume, WorldBoundsIncludeHalfVoxel) {
   Box b = v.worldBounds();
   EXPECT_DOUBLE_EQ(b.lo.x, -1.0);
   EXPECT_DOUBLE_EQ(b.hi.x, 19.0);
+}
+
+TEST(Volume, BorrowSharesMemoryAndKeepsTheOwnerAlive) {
+  auto buffer = std::make_shared<std::vector<std::int16_t>>(2 * 3 * 4, std::int16_t(7));
+  std::weak_ptr<std::vector<std::int16_t>> watch = buffer;
+  {
+    ll::Volume v = ll::Volume::borrow({2, 3, 4}, ll::VoxelType::Int16, ll::Mat4::scale({2, 2, 2}), buffer->data(), buffer);
+    buffer.reset();
+    EXPECT_FALSE(watch.expired());  // the Volume holds the owner
+    EXPECT_EQ(v.valueAt(1, 2, 3), 7.0);
+    v.dataAs<std::int16_t>()[v.index(1, 2, 3)] = -3;
+    EXPECT_EQ(watch.lock()->at(std::size_t(v.index(1, 2, 3))), -3);  // no copy: writes reach the owner
+    ll::Volume moved = std::move(v);
+    EXPECT_EQ(moved.valueAt(1, 2, 3), -3.0);
+    EXPECT_EQ(moved.spacing().x, 2.0);
+    ll::Volume copy = moved.clone();  // a clone owns its own memory
+    EXPECT_NE(copy.data(), moved.data());
+  }
+  EXPECT_TRUE(watch.expired());
+  std::int16_t one = 0;
+  EXPECT_THROW(ll::Volume::borrow({0, 1, 1}, ll::VoxelType::Int16, ll::Mat4::identity(), &one, nullptr), ll::InputError);
 }
