@@ -97,25 +97,27 @@ class PyRenderer {
     else if (gradients == "onthefly") o.gradients = render::GradientMode::OnTheFly;
     else throw InputError("", "gradients", "expected precomputed|onthefly, got '" + gradients + "'");
     o.packets = packets;
-    tf_ = preparedTransferFunction(tf, *volume_);
+    const TransferFunction prepared = preparedTransferFunction(tf, *volume_);
     py::gil_scoped_release nogil;
     r_ = std::make_unique<render::CpuRenderer>(volume_, o);
-    r_->setTransferFunction(tf_);
+    r_->setTransferFunction(prepared);
   }
 
   VolumePtr volume() const { return volume_; }
-  TransferFunction tf() const { return tf_; }
+  TransferFunction tf() {
+    std::lock_guard<std::mutex> lock(mu_);  // the frame holding it never waits for the GIL
+    return r_->transferFunction();
+  }
 
   void setTf(const TransferFunction& tf) {
     TransferFunction prepared = preparedTransferFunction(tf, *volume_);
     py::gil_scoped_release nogil;
     std::lock_guard<std::mutex> lock(mu_);
     r_->setTransferFunction(prepared);
-    tf_ = std::move(prepared);
   }
 
   // View depth (mm) of the volume centre: lens depth ranges are given relative to it.
-  double focalDepth(const ViewArgs& a) const {
+  double focalDepth(const ViewArgs& a) const {  // geometry() is fixed at construction
     render::Camera cam = render::makeViewCamera(viewSpecOf(a), r_->geometry());
     Vec3 centre;
     double radius;
@@ -130,28 +132,30 @@ class PyRenderer {
     if (lenses.size() > std::size_t(kMaxLenses))
       throw InputError("", "lenses", "expected at most " + std::to_string(kMaxLenses) + " lenses");
     if (!(contextFade >= 0.f && contextFade <= 1.f)) throw InputError("", "context_fade", "expected a factor in [0, 1]");
-    LensSet set;
-    set.contextFade = contextFade;
-    for (std::size_t i = 0; i < lenses.size(); ++i) {
-      const Lens& l = lenses[i];
-      const std::string at = "lenses[" + std::to_string(i) + "]";
-      if (!(l.radius > 0.f)) throw InputError("", at + ".r", "expected a radius > 0 pixels");
-      if (!(l.soft >= 0.f && l.soft <= l.radius)) throw InputError("", at + ".soft", "expected a soft border in [0, r] pixels");
-      if (l.band < 0 || l.band >= int(tf_.bands.size()))
-        throw InputError("", at + ".layer", "expected a band of '" + tf_.name + "' (0.." +
-                                                std::to_string(int(tf_.bands.size()) - 1) + ")");
-      if (!(l.boost > 0.f && l.boost <= 100.f)) throw InputError("", at + ".boost", "expected a factor in (0, 100]");
-      if (!(l.xray >= 0.f && l.xray <= 1.f)) throw InputError("", at + ".xray", "expected a factor in [0, 1]");
-      set.add(l);
-    }
-    const render::LabelBandsView lb = labelBandsFor(labels, tf_);
     auto img = std::make_unique<Image>();
     render::FrameStats st;
     {
+      // Everything that reads the TF happens under the renderer's lock: a tf assignment from
+      // another thread waits for the frame (and the frame for it).
       py::gil_scoped_release nogil;
       std::lock_guard<std::mutex> lock(mu_);
+      const TransferFunction& tf = r_->transferFunction();
+      LensSet set;
+      set.contextFade = contextFade;
+      for (std::size_t i = 0; i < lenses.size(); ++i) {
+        const Lens& l = lenses[i];
+        const std::string at = "lenses[" + std::to_string(i) + "]";
+        if (!(l.radius > 0.f)) throw InputError("", at + ".r", "expected a radius > 0 pixels");
+        if (!(l.soft >= 0.f && l.soft <= l.radius)) throw InputError("", at + ".soft", "expected a soft border in [0, r] pixels");
+        if (l.band < 0 || l.band >= int(tf.bands.size()))
+          throw InputError("", at + ".layer", "expected a band of '" + tf.name + "' (0.." +
+                                                  std::to_string(int(tf.bands.size()) - 1) + ")");
+        if (!(l.boost > 0.f && l.boost <= 100.f)) throw InputError("", at + ".boost", "expected a factor in (0, 100]");
+        if (!(l.xray >= 0.f && l.xray <= 1.f)) throw InputError("", at + ".xray", "expected a factor in [0, 1]");
+        set.add(l);
+      }
       r_->setLenses(set);
-      r_->setLabelBands(lb);
+      r_->setLabelBands(labelBandsFor(labels, tf));
       render::Camera cam = render::makeViewCamera(spec, r_->geometry());
       st = r_->render(cam, settings, *img);
     }
@@ -178,7 +182,6 @@ class PyRenderer {
 
  private:
   VolumePtr volume_;
-  TransferFunction tf_;
   std::unique_ptr<render::CpuRenderer> r_;
   std::mutex mu_;
 };

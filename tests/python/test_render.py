@@ -123,3 +123,26 @@ def test_two_renderers_in_two_threads_match_sequential(data):
         t.join()
     for i in range(2):
         assert np.array_equal(out[i], seq[i]), views[i]
+
+
+def test_tf_changes_from_another_thread_take_turns_with_frames():
+    r = ll.Renderer(sphere(32), tf=ONE_BAND, threads=1)
+    red = ONE_BAND.copy()
+    red.bands[0].color = (1.0, 0.0, 0.0)
+    frames, errors = [], []
+
+    def draw():
+        try:
+            for _ in range(6):
+                frames.append(r.render("left", (24, 24), shading=False, lenses=[ll.Lens(12, 12, 6, layer="ball")]))
+        except Exception as e:  # pragma: no cover - reported below
+            errors.append(e)
+
+    t = threading.Thread(target=draw)
+    t.start()
+    for i in range(6):
+        r.tf = red if i % 2 == 0 else ONE_BAND
+    t.join()
+    assert not errors and len(frames) == 6
+    centre = {tuple(f[12, 12, :3]) for f in frames}
+    assert centre <= {(255, 255, 255), (255, 0, 0)}  # each frame saw one whole TF
