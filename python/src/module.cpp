@@ -35,10 +35,18 @@ void registerErrors(py::module_&) {
       raiseInputError("UnsupportedError", e.what(), "", "");
     } catch (const Error& e) {
       switch (e.kind()) {
-        case ErrorKind::Input: raiseInputError("InputError", e.what(), "", ""); break;
-        case ErrorKind::Unsupported: raiseInputError("UnsupportedError", e.what(), "", ""); break;
-        case ErrorKind::Io: PyErr_SetString(PyExc_OSError, e.what()); break;
-        case ErrorKind::Internal: PyErr_SetString(PyExc_RuntimeError, e.what()); break;
+        case ErrorKind::Input:
+          raiseInputError("InputError", e.what(), "", "");
+          break;
+        case ErrorKind::Unsupported:
+          raiseInputError("UnsupportedError", e.what(), "", "");
+          break;
+        case ErrorKind::Io:
+          PyErr_SetString(PyExc_OSError, e.what());
+          break;
+        case ErrorKind::Internal:
+          PyErr_SetString(PyExc_RuntimeError, e.what());
+          break;
       }
     }
   });
@@ -60,7 +68,8 @@ PYBIND11_MODULE(_layerlens, m) {
 
   m.def(
       "write_png",
-      [](py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast> rgba, const std::filesystem::path& path) {
+      [](py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast> rgba,
+         const std::filesystem::path& path) {
         if (rgba.ndim() != 3 || rgba.shape(2) != 4)
           throw py::value_error("write_png: expected a uint8 array of shape (H, W, 4)");
         ll::Image img(int(rgba.shape(1)), int(rgba.shape(0)));

@@ -51,7 +51,8 @@ py::dict runMri(const Volume& input, double frac, double g, std::optional<std::a
   o.threads = threads;
   o.bands.validate();
   if (mask) {
-    if (!(mask->dims() == input.dims())) throw InputError(name, "mask", "expected the mask on the input's grid");
+    if (!(mask->dims() == input.dims()))
+      throw InputError(name, "mask", "expected the mask on the input's grid");
     o.mask = maskOf(*mask, 0.5);
   }
 
@@ -70,9 +71,14 @@ py::dict runMri(const Volume& input, double frac, double g, std::optional<std::a
       throw CallbackAborted{};
     }
   };
-  sinks.progress = [st, call](std::string_view stage, double f) { call(st->progress, std::string(stage), f); };
+  sinks.progress = [st, call](std::string_view stage, double f) {
+    call(st->progress, std::string(stage), f);
+  };
   sinks.log = [st, call](LogLevel l, std::string_view msg) {
-    const char* level = l == LogLevel::Debug ? "debug" : l == LogLevel::Info ? "info" : l == LogLevel::Warn ? "warning" : "error";
+    const char* level = l == LogLevel::Debug  ? "debug"
+                        : l == LogLevel::Info ? "info"
+                        : l == LogLevel::Warn ? "warning"
+                                              : "error";
     call(st->log, std::string(level), std::string(msg));
   };
 
@@ -91,7 +97,8 @@ py::dict runMri(const Volume& input, double frac, double g, std::optional<std::a
       times = r.times;
     }
     py::list files;
-    for (auto& nv : vols) files.append(py::make_tuple(nv.file, std::make_shared<Volume>(std::move(nv.volume))));
+    for (auto& nv : vols)
+      files.append(py::make_tuple(nv.file, std::make_shared<Volume>(std::move(nv.volume))));
     py::list t;
     for (const auto& s : times) t.append(py::make_tuple(s.stage, s.seconds));
     out["volumes"] = files;
@@ -108,13 +115,14 @@ py::dict runMri(const Volume& input, double frac, double g, std::optional<std::a
 }  // namespace
 
 void registerMri(py::module_& m) {
-  m.def("mri_run", &runMri, py::arg("t1"), py::arg("frac"), py::arg("g"), py::arg("centre"), py::arg("skip_extraction"),
-        py::arg("mask"), py::arg("bias"), py::arg("classes"), py::arg("beta"), py::arg("iterations"),
-        py::arg("threads"), py::arg("progress"), py::arg("log"), py::arg("name"));
+  m.def("mri_run", &runMri, py::arg("t1"), py::arg("frac"), py::arg("g"), py::arg("centre"),
+        py::arg("skip_extraction"), py::arg("mask"), py::arg("bias"), py::arg("classes"), py::arg("beta"),
+        py::arg("iterations"), py::arg("threads"), py::arg("progress"), py::arg("log"), py::arg("name"));
   m.def(
       "mri_evaluate",
       [](const Volume& a, const Volume& b, double threshold) {
-        if (!(a.dims() == b.dims())) throw InputError("", "truth", "expected the reference on the mask's grid");
+        if (!(a.dims() == b.dims()))
+          throw InputError("", "truth", "expected the reference on the mask's grid");
         py::dict d;
         mri::SurfaceDistance sd;
         double dice;

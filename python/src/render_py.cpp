@@ -39,10 +39,15 @@ render::SimdLevel parseSimd(const std::string& s) {
 render::LabelBandsView labelBandsFor(const std::string& sampling, const TransferFunction& tf) {
   render::LabelBandsView v;
   bool on;
-  if (sampling == "auto") on = tf.mode == TfMode::Disjoint;
-  else if (sampling == "labels") on = true;
-  else if (sampling == "trilinear") on = false;
-  else throw InputError("", "labels", "expected None/'auto', True/'labels' or False/'trilinear', got '" + sampling + "'");
+  if (sampling == "auto")
+    on = tf.mode == TfMode::Disjoint;
+  else if (sampling == "labels")
+    on = true;
+  else if (sampling == "trilinear")
+    on = false;
+  else
+    throw InputError("", "labels",
+                     "expected None/'auto', True/'labels' or False/'trilinear', got '" + sampling + "'");
   if (!on) return v;
   LabelIntervals l = labelIntervalsFrom(tf);
   for (int j = 0; j < l.count && j < render::LabelBandsView::kMax; ++j) {
@@ -76,9 +81,12 @@ render::ViewSpec viewSpecOf(const ViewArgs& a) {
 }
 
 void checkSettings(const render::RenderSettings& s) {
-  if (!(s.stepVoxels > 0.f) || s.stepVoxels > 64.f) throw InputError("", "step", "expected a sample distance in (0, 64] voxels");
-  if (s.opacityUnitVoxels < 0.f) throw InputError("", "opacity_unit", "expected a distance >= 0 voxels (0: the TF's)");
-  if (!(s.earlyTermination > 0.f && s.earlyTermination <= 1.f)) throw InputError("", "ert", "expected an opacity in (0, 1]");
+  if (!(s.stepVoxels > 0.f) || s.stepVoxels > 64.f)
+    throw InputError("", "step", "expected a sample distance in (0, 64] voxels");
+  if (s.opacityUnitVoxels < 0.f)
+    throw InputError("", "opacity_unit", "expected a distance >= 0 voxels (0: the TF's)");
+  if (!(s.earlyTermination > 0.f && s.earlyTermination <= 1.f))
+    throw InputError("", "ert", "expected an opacity in (0, 1]");
   if (s.downsample < 1 || s.downsample > 64) throw InputError("", "downsample", "expected 1..64");
   if (!(s.stepScale > 0.f)) throw InputError("", "step_scale", "expected a positive factor");
 }
@@ -93,9 +101,12 @@ class PyRenderer {
     if (threads < 0) throw InputError("", "threads", "expected >= 0 (0: all cores)");
     o.threads = threads;
     o.simd = parseSimd(simd);
-    if (gradients == "precomputed") o.gradients = render::GradientMode::Precomputed;
-    else if (gradients == "onthefly") o.gradients = render::GradientMode::OnTheFly;
-    else throw InputError("", "gradients", "expected precomputed|onthefly, got '" + gradients + "'");
+    if (gradients == "precomputed")
+      o.gradients = render::GradientMode::Precomputed;
+    else if (gradients == "onthefly")
+      o.gradients = render::GradientMode::OnTheFly;
+    else
+      throw InputError("", "gradients", "expected precomputed|onthefly, got '" + gradients + "'");
     o.packets = packets;
     const TransferFunction prepared = preparedTransferFunction(tf, *volume_);
     py::gil_scoped_release nogil;
@@ -131,7 +142,8 @@ class PyRenderer {
     checkSettings(settings);
     if (lenses.size() > std::size_t(kMaxLenses))
       throw InputError("", "lenses", "expected at most " + std::to_string(kMaxLenses) + " lenses");
-    if (!(contextFade >= 0.f && contextFade <= 1.f)) throw InputError("", "context_fade", "expected a factor in [0, 1]");
+    if (!(contextFade >= 0.f && contextFade <= 1.f))
+      throw InputError("", "context_fade", "expected a factor in [0, 1]");
     auto img = std::make_unique<Image>();
     render::FrameStats st;
     {
@@ -146,12 +158,16 @@ class PyRenderer {
         const Lens& l = lenses[i];
         const std::string at = "lenses[" + std::to_string(i) + "]";
         if (!(l.radius > 0.f)) throw InputError("", at + ".r", "expected a radius > 0 pixels");
-        if (!(l.soft >= 0.f && l.soft <= l.radius)) throw InputError("", at + ".soft", "expected a soft border in [0, r] pixels");
+        if (!(l.soft >= 0.f && l.soft <= l.radius))
+          throw InputError("", at + ".soft", "expected a soft border in [0, r] pixels");
         if (l.band < 0 || l.band >= int(tf.bands.size()))
-          throw InputError("", at + ".layer", "expected a band of '" + tf.name + "' (0.." +
-                                                  std::to_string(int(tf.bands.size()) - 1) + ")");
-        if (!(l.boost > 0.f && l.boost <= 100.f)) throw InputError("", at + ".boost", "expected a factor in (0, 100]");
-        if (!(l.xray >= 0.f && l.xray <= 1.f)) throw InputError("", at + ".xray", "expected a factor in [0, 1]");
+          throw InputError(
+              "", at + ".layer",
+              "expected a band of '" + tf.name + "' (0.." + std::to_string(int(tf.bands.size()) - 1) + ")");
+        if (!(l.boost > 0.f && l.boost <= 100.f))
+          throw InputError("", at + ".boost", "expected a factor in (0, 100]");
+        if (!(l.xray >= 0.f && l.xray <= 1.f))
+          throw InputError("", at + ".xray", "expected a factor in [0, 1]");
         set.add(l);
       }
       r_->setLenses(set);
@@ -195,16 +211,26 @@ void registerRender(py::module_& m) {
       .def_readwrite("opacity_unit", &render::RenderSettings::opacityUnitVoxels)
       .def_readwrite("shading", &render::RenderSettings::shading)
       .def_property(
-          "phong", [](const render::RenderSettings& s) { return std::array<float, 4>{s.phong.ambient, s.phong.diffuse, s.phong.specular, s.phong.power}; },
-          [](render::RenderSettings& s, std::array<float, 4> p) { s.phong = {p[0], p[1], p[2], p[3]}; })
+          "phong",
+          [](const render::RenderSettings& s) {
+            return std::array<float, 4>{s.phong.ambient, s.phong.diffuse, s.phong.specular, s.phong.power};
+          },
+          [](render::RenderSettings& s, std::array<float, 4> p) {
+            s.phong = {p[0], p[1], p[2], p[3]};
+          })
       .def_readwrite("gradient_ref", &render::RenderSettings::gradientRefFraction)
       .def_readwrite("ert", &render::RenderSettings::earlyTermination)
       .def_readwrite("jitter", &render::RenderSettings::jitter)
       .def_readwrite("skip", &render::RenderSettings::emptySpaceSkipping)
       .def_readwrite("preintegrated", &render::RenderSettings::preintegrated)
       .def_property(
-          "background", [](const render::RenderSettings& s) { return std::array<float, 4>{s.background.r, s.background.g, s.background.b, s.background.a}; },
-          [](render::RenderSettings& s, std::array<float, 4> c) { s.background = {c[0], c[1], c[2], c[3]}; })
+          "background",
+          [](const render::RenderSettings& s) {
+            return std::array<float, 4>{s.background.r, s.background.g, s.background.b, s.background.a};
+          },
+          [](render::RenderSettings& s, std::array<float, 4> c) {
+            s.background = {c[0], c[1], c[2], c[3]};
+          })
       .def_readwrite("downsample", &render::RenderSettings::downsample)
       .def_readwrite("step_scale", &render::RenderSettings::stepScale);
 
@@ -217,9 +243,12 @@ void registerRender(py::module_& m) {
       .def_property(
           "shape", [](const Lens& l) { return l.shape == LensShape::Circle ? "circle" : "rect"; },
           [](Lens& l, const std::string& s) {
-            if (s == "circle") l.shape = LensShape::Circle;
-            else if (s == "rect" || s == "rounded-rect") l.shape = LensShape::RoundedRect;
-            else throw InputError("", "shape", "expected circle|rect, got '" + s + "'");
+            if (s == "circle")
+              l.shape = LensShape::Circle;
+            else if (s == "rect" || s == "rounded-rect")
+              l.shape = LensShape::RoundedRect;
+            else
+              throw InputError("", "shape", "expected circle|rect, got '" + s + "'");
           })
       .def_readwrite("aspect", &Lens::aspect)
       .def_readwrite("corner", &Lens::corner)
@@ -229,7 +258,8 @@ void registerRender(py::module_& m) {
       .def_property(
           "mode", [](const Lens& l) { return std::string(lensModeName(l.mode)); },
           [](Lens& l, const std::string& s) {
-            if (!parseLensMode(s, l.mode)) throw InputError("", "mode", "expected select|cutaway|xray, got '" + s + "'");
+            if (!parseLensMode(s, l.mode))
+              throw InputError("", "mode", "expected select|cutaway|xray, got '" + s + "'");
           })
       .def_readwrite("boost", &Lens::boost)
       .def_readwrite("xray", &Lens::xray);
@@ -255,8 +285,10 @@ void registerRender(py::module_& m) {
       .def("focal_depth", &PyRenderer::focalDepth, py::arg("view"))
       .def("render", &PyRenderer::render, py::arg("view"), py::arg("settings"), py::arg("lenses"),
            py::arg("context_fade"), py::arg("labels"));
-  m.def("band_index", [](const TransferFunction& tf, const std::string& s) { return findBand(tf, s); },
-        py::arg("tf"), py::arg("name_or_index"), "Band index from a name (case-insensitive) or an index; -1 if neither.");
+  m.def(
+      "band_index", [](const TransferFunction& tf, const std::string& s) { return findBand(tf, s); },
+      py::arg("tf"), py::arg("name_or_index"),
+      "Band index from a name (case-insensitive) or an index; -1 if neither.");
 }
 
 }  // namespace ll::py_bind

@@ -17,9 +17,12 @@ namespace {
 
 const char* modeName(TfMode m) {
   switch (m) {
-    case TfMode::Overlapping: return "overlapping";
-    case TfMode::Disjoint: return "disjoint";
-    case TfMode::Max: return "max";
+    case TfMode::Overlapping:
+      return "overlapping";
+    case TfMode::Disjoint:
+      return "disjoint";
+    case TfMode::Max:
+      return "max";
   }
   return "overlapping";
 }
@@ -31,9 +34,12 @@ TfMode parseMode(const std::string& s) {
 }
 const char* unitsName(TfUnits u) {
   switch (u) {
-    case TfUnits::Data: return "data";
-    case TfUnits::Fraction: return "fraction";
-    case TfUnits::Percentile: return "percentile";
+    case TfUnits::Data:
+      return "data";
+    case TfUnits::Fraction:
+      return "fraction";
+    case TfUnits::Percentile:
+      return "percentile";
   }
   return "data";
 }
@@ -59,9 +65,9 @@ bool looksLikeCt(const Volume& v) {
 
 std::string bandRepr(const Band& b) {
   std::ostringstream s;
-  s << "<layerlens.Band '" << b.name << "' [" << b.shape.b0 << ", " << b.shape.b1 << ", " << b.shape.b2 << ", "
-    << b.shape.b3 << "] colour (" << b.shape.r << ", " << b.shape.g << ", " << b.shape.b << ") opacity "
-    << b.shape.opacity << (b.shape.ramp == RampShape::Linear ? " linear" : "") << ">";
+  s << "<layerlens.Band '" << b.name << "' [" << b.shape.b0 << ", " << b.shape.b1 << ", " << b.shape.b2
+    << ", " << b.shape.b3 << "] colour (" << b.shape.r << ", " << b.shape.g << ", " << b.shape.b
+    << ") opacity " << b.shape.opacity << (b.shape.ramp == RampShape::Linear ? " linear" : "") << ">";
   return s.str();
 }
 
@@ -74,10 +80,12 @@ TransferFunction preparedTransferFunction(const TransferFunction& tf, const Volu
 }
 
 void registerTransfer(py::module_& m) {
-  py::class_<Band>(m, "Band", R"doc(One trapezoid band: points (b0, b1, b2, b3) in the TF's units, colour, peak opacity.
+  py::class_<Band>(m, "Band",
+                   R"doc(One trapezoid band: points (b0, b1, b2, b3) in the TF's units, colour, peak opacity.
 
 The weight ramps up on [b0, b1] (smoothstep, or linear), is 1 on [b1, b2], ramps down on [b2, b3].)doc")
-      .def(py::init([](std::string name, std::array<float, 4> p, std::array<float, 3> c, float opacity, std::string ramp) {
+      .def(py::init([](std::string name, std::array<float, 4> p, std::array<float, 3> c, float opacity,
+                       std::string ramp) {
              Band b;
              b.name = std::move(name);
              b.shape = Trapezoid{p[0], p[1], p[2], p[3], c[0], c[1], c[2], opacity, parseRamp(ramp)};
@@ -87,7 +95,8 @@ The weight ramps up on [b0, b1] (smoothstep, or linear), is 1 on [b1, b2], ramps
            py::arg("opacity") = 1.f, py::arg("ramp") = "smooth")
       .def_readwrite("name", &Band::name)
       .def_property(
-          "points", [](const Band& b) { return py::make_tuple(b.shape.b0, b.shape.b1, b.shape.b2, b.shape.b3); },
+          "points",
+          [](const Band& b) { return py::make_tuple(b.shape.b0, b.shape.b1, b.shape.b2, b.shape.b3); },
           [](Band& b, std::array<float, 4> p) {
             b.shape.b0 = p[0];
             b.shape.b1 = p[1];
@@ -104,13 +113,15 @@ The weight ramps up on [b0, b1] (smoothstep, or linear), is 1 on [b1, b2], ramps
           },
           "(r, g, b), linear RGB in [0, 1].")
       .def_property(
-          "opacity", [](const Band& b) { return b.shape.opacity; }, [](Band& b, float a) { b.shape.opacity = a; },
-          "Peak opacity in [0, 1].")
+          "opacity", [](const Band& b) { return b.shape.opacity; },
+          [](Band& b, float a) { b.shape.opacity = a; }, "Peak opacity in [0, 1].")
       .def_property(
           "ramp", [](const Band& b) { return b.shape.ramp == RampShape::Linear ? "linear" : "smooth"; },
-          [](Band& b, const std::string& s) { b.shape.ramp = parseRamp(s); }, "'smooth' (smoothstep) or 'linear'.")
-      .def("weight", [](const Band& b, float v) { return trapezoidWeight(b.shape, v); }, py::arg("value"),
-           "The trapezoid's weight in [0, 1] at a value.")
+          [](Band& b, const std::string& s) { b.shape.ramp = parseRamp(s); },
+          "'smooth' (smoothstep) or 'linear'.")
+      .def(
+          "weight", [](const Band& b, float v) { return trapezoidWeight(b.shape, v); }, py::arg("value"),
+          "The trapezoid's weight in [0, 1] at a value.")
       .def("__repr__", &bandRepr);
 
   py::bind_vector<std::vector<Band>>(m, "BandList", "The bands of a TransferFunction (edits change the TF).");
@@ -145,41 +156,54 @@ them into data units. Bands are objects you edit in place: tf.bands[0].opacity =
           [](TransferFunction& t, const std::string& s) { t.units = parseUnits(s); })
       .def_readwrite("opacity_unit", &TransferFunction::opacityUnitVoxels,
                      "Distance (voxels of the smallest spacing) over which a band's opacity applies.")
-      .def_static("load", [](const std::filesystem::path& p) { return loadTransferFunction(p.string()); },
-                  py::arg("path"), "Reads a LayerLens TF JSON file (or the VTK harness's .txt / .json).")
-      .def_static("from_json", [](const std::string& text) { return parseTransferFunction(text, "<string>"); },
-                  py::arg("text"), "Parses the LayerLens TF JSON format.")
-      .def_static("auto", [](const Volume& v) { return autoTransferFunction(v); }, py::arg("volume"),
-                  "The automatic TF from the volume's histogram (what `layerlens render` uses without --tf).")
+      .def_static(
+          "load", [](const std::filesystem::path& p) { return loadTransferFunction(p.string()); },
+          py::arg("path"), "Reads a LayerLens TF JSON file (or the VTK harness's .txt / .json).")
+      .def_static(
+          "from_json", [](const std::string& text) { return parseTransferFunction(text, "<string>"); },
+          py::arg("text"), "Parses the LayerLens TF JSON format.")
+      .def_static(
+          "auto", [](const Volume& v) { return autoTransferFunction(v); }, py::arg("volume"),
+          "The automatic TF from the volume's histogram (what `layerlens render` uses without --tf).")
       .def("to_json", &transferFunctionToJson)
-      .def("save", [](const TransferFunction& t, const std::filesystem::path& p) { saveTransferFunction(t, p); },
-           py::arg("path"), "Writes the LayerLens JSON format, atomically.")
+      .def(
+          "save",
+          [](const TransferFunction& t, const std::filesystem::path& p) { saveTransferFunction(t, p); },
+          py::arg("path"), "Writes the LayerLens JSON format, atomically.")
       .def("resolve", &preparedTransferFunction, py::arg("volume"),
            "A copy in data units for this volume, validated (raises InputError naming the broken rule).")
-      .def("validate", [](const TransferFunction& t) { validateTransferFunction(t, t.name); },
-           "Raises InputError (field e.g. 'bands[2].b1') on the first rule broken.")
-      .def("evaluate", [](const TransferFunction& t, float v) {
+      .def(
+          "validate", [](const TransferFunction& t) { validateTransferFunction(t, t.name); },
+          "Raises InputError (field e.g. 'bands[2].b1') on the first rule broken.")
+      .def(
+          "evaluate",
+          [](const TransferFunction& t, float v) {
             Rgbaf c = t.evaluate(v);
             return py::make_tuple(c.r, c.g, c.b, c.a);
-          }, py::arg("value"), "(r, g, b, alpha) at a value (data units).")
+          },
+          py::arg("value"), "(r, g, b, alpha) at a value (data units).")
       .def("band_index", &TransferFunction::bandIndex, py::arg("name"), "Index of the named band, or -1.")
       .def("copy", [](const TransferFunction& t) { return t; })
       .def("__copy__", [](const TransferFunction& t) { return t; })
-      .def("__deepcopy__", [](const TransferFunction& t, py::dict) { return t; }, py::arg("memo"))
+      .def(
+          "__deepcopy__", [](const TransferFunction& t, py::dict) { return t; }, py::arg("memo"))
       .def("__repr__", [](const TransferFunction& t) {
         std::string names;
         for (const auto& b : t.bands) names += (names.empty() ? "" : ", ") + b.name;
-        return "<layerlens.TransferFunction '" + t.name + "' " + modeName(t.mode) + ", " + unitsName(t.units) +
-               " units, bands [" + names + "]>";
+        return "<layerlens.TransferFunction '" + t.name + "' " + modeName(t.mode) + ", " +
+               unitsName(t.units) + " units, bands [" + names + "]>";
       });
 
   m.def("looks_like_ct", &looksLikeCt, py::arg("volume"),
         "True for a CT in Hounsfield units (modality CT, or air near -1000 and bone above 1000).");
-  m.def("preset_search_path", [] {
-    std::vector<std::string> out;
-    for (const auto& p : presetSearchPath()) out.push_back(p.string());
-    return out;
-  }, "Preset folders of the C++ library ($LAYERLENS_PRESETS, then <exe>/../share/layerlens/presets).");
+  m.def(
+      "preset_search_path",
+      [] {
+        std::vector<std::string> out;
+        for (const auto& p : presetSearchPath()) out.push_back(p.string());
+        return out;
+      },
+      "Preset folders of the C++ library ($LAYERLENS_PRESETS, then <exe>/../share/layerlens/presets).");
 }
 
 }  // namespace ll::py_bind

@@ -14,11 +14,16 @@ namespace {
 
 py::dtype dtypeOf(VoxelType t) {
   switch (t) {
-    case VoxelType::UInt8: return py::dtype::of<std::uint8_t>();
-    case VoxelType::Int16: return py::dtype::of<std::int16_t>();
-    case VoxelType::UInt16: return py::dtype::of<std::uint16_t>();
-    case VoxelType::Int32: return py::dtype::of<std::int32_t>();
-    case VoxelType::Float32: break;
+    case VoxelType::UInt8:
+      return py::dtype::of<std::uint8_t>();
+    case VoxelType::Int16:
+      return py::dtype::of<std::int16_t>();
+    case VoxelType::UInt16:
+      return py::dtype::of<std::uint16_t>();
+    case VoxelType::Int32:
+      return py::dtype::of<std::int32_t>();
+    case VoxelType::Float32:
+      break;
   }
   return py::dtype::of<float>();
 }
@@ -77,10 +82,12 @@ VolumePtr fromNumpy(py::object obj, py::object affine, py::object copy) {
   const py::dtype dt = arr.dtype();
   std::optional<VoxelType> type = voxelTypeOf(dt);
   if (!type)
-    throw py::type_error("from_numpy: unsupported dtype " + dt.attr("name").cast<std::string>() +
-                         "; expected uint8, int16, uint16, int32 or float32 (e.g. array.astype(numpy.float32))");
+    throw py::type_error(
+        "from_numpy: unsupported dtype " + dt.attr("name").cast<std::string>() +
+        "; expected uint8, int16, uint16, int32 or float32 (e.g. array.astype(numpy.float32))");
   if (arr.ndim() != 3)
-    throw py::value_error("from_numpy: expected a 3-D array indexed [i, j, k], got " + std::to_string(arr.ndim()) +
+    throw py::value_error("from_numpy: expected a 3-D array indexed [i, j, k], got " +
+                          std::to_string(arr.ndim()) +
                           " dimensions (take one frame of a 4-D array: array[..., t])");
   const Mat4 wfv = matFromAffine(affine);
   const Dims dims{arr.shape(0), arr.shape(1), arr.shape(2)};
@@ -105,8 +112,8 @@ VolumePtr fromNumpy(py::object obj, py::object affine, py::object copy) {
     return v;
   }
   if (!mayCopy) {
-    std::string why = !xFastest ? "its memory is not x-fastest (Fortran-ordered) contiguous"
-                      : !native ? "its byte order is not the machine's"
+    std::string why = !xFastest  ? "its memory is not x-fastest (Fortran-ordered) contiguous"
+                      : !native  ? "its byte order is not the machine's"
                       : !aligned ? "it is not aligned"
                                  : "it is read-only";
     throw py::value_error("from_numpy(copy=False): the array cannot be shared: " + why +
@@ -125,9 +132,11 @@ std::string reprOf(const Volume& v) {
   std::ostringstream s;
   s.precision(4);
   const Vec3 sp = v.spacing();
-  s << "<layerlens.Volume " << v.dims().x << "x" << v.dims().y << "x" << v.dims().z << " " << voxelTypeName(v.type())
-    << ", spacing (" << sp.x << ", " << sp.y << ", " << sp.z << ") mm, " << v.orientationCode();
-  if (v.slope() != 1.0 || v.intercept() != 0.0) s << ", value = " << v.slope() << " * stored + " << v.intercept();
+  s << "<layerlens.Volume " << v.dims().x << "x" << v.dims().y << "x" << v.dims().z << " "
+    << voxelTypeName(v.type()) << ", spacing (" << sp.x << ", " << sp.y << ", " << sp.z << ") mm, "
+    << v.orientationCode();
+  if (v.slope() != 1.0 || v.intercept() != 0.0)
+    s << ", value = " << v.slope() << " * stored + " << v.intercept();
   auto it = v.meta().find("path");
   if (it != v.meta().end()) s << ", from " << it->second;
   s << ">";
@@ -156,28 +165,40 @@ A shared array stays alive as long as the Volume.)doc")
       .def_property_readonly(
           "array", [](py::object self) { return viewOf(self.cast<Volume&>(), self); },
           "The stored voxels as a writeable numpy view (shape (nx, ny, nz), Fortran order): no copy.")
-      .def_property_readonly("shape", [](const Volume& v) { return py::make_tuple(v.dims().x, v.dims().y, v.dims().z); },
-                             "(nx, ny, nz)")
-      .def_property_readonly("dtype", [](const Volume& v) { return dtypeOf(v.type()); }, "The stored voxel type.")
-      .def_property_readonly("affine", &affineOf, "4x4 voxel-to-world matrix, RAS+ mm (a copy), as nibabel's.")
-      .def_property_readonly("spacing", [](const Volume& v) {
+      .def_property_readonly(
+          "shape", [](const Volume& v) { return py::make_tuple(v.dims().x, v.dims().y, v.dims().z); },
+          "(nx, ny, nz)")
+      .def_property_readonly(
+          "dtype", [](const Volume& v) { return dtypeOf(v.type()); }, "The stored voxel type.")
+      .def_property_readonly("affine", &affineOf,
+                             "4x4 voxel-to-world matrix, RAS+ mm (a copy), as nibabel's.")
+      .def_property_readonly(
+          "spacing",
+          [](const Volume& v) {
             const Vec3 s = v.spacing();
             return py::make_tuple(s.x, s.y, s.z);
-          }, "Voxel size in mm along i, j, k (the affine's column lengths).")
-      .def_property_readonly("orientation", [](const Volume& v) { return v.orientationCode(); },
-                             "Axis codes as nibabel's aff2axcodes, e.g. 'LAS'.")
+          },
+          "Voxel size in mm along i, j, k (the affine's column lengths).")
+      .def_property_readonly(
+          "orientation", [](const Volume& v) { return v.orientationCode(); },
+          "Axis codes as nibabel's aff2axcodes, e.g. 'LAS'.")
       .def_property_readonly("slope", &Volume::slope)
       .def_property_readonly("inter", &Volume::intercept)
       .def("set_rescale", &Volume::setRescale, py::arg("slope"), py::arg("inter"),
            "Real value = slope * stored + inter (NIfTI scl_slope / scl_inter).")
-      .def_property_readonly("meta", [](const Volume& v) { return v.meta(); },
-                             "Facts from the reader (format, path, modality, frames, ...), a copy.")
-      .def("value_range", [](const Volume& v) {
+      .def_property_readonly(
+          "meta", [](const Volume& v) { return v.meta(); },
+          "Facts from the reader (format, path, modality, frames, ...), a copy.")
+      .def(
+          "value_range",
+          [](const Volume& v) {
             auto r = v.valueRange();
             return py::make_tuple(r.min, r.max);
-          }, "(min, max) of the real values, NaNs ignored.")
-      .def("copy", [](const Volume& v) { return std::make_shared<Volume>(v.clone()); },
-           "A deep copy that owns its memory.")
+          },
+          "(min, max) of the real values, NaNs ignored.")
+      .def(
+          "copy", [](const Volume& v) { return std::make_shared<Volume>(v.clone()); },
+          "A deep copy that owns its memory.")
       .def("__repr__", &reprOf);
 
   m.def(

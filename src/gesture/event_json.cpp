@@ -11,12 +11,18 @@ json v3(const Vec3& v) { return json::array({round6(v.x), round6(v.y), round6(v.
 }  // namespace
 
 json eventToJson(const GestureEvent& e) {
-  json j = {{"t", round6(e.t)}, {"type", eventTypeName(e.type)}, {"side", sideName(e.side)}, {"hand", e.handId}};
+  json j = {
+      {"t", round6(e.t)}, {"type", eventTypeName(e.type)}, {"side", sideName(e.side)}, {"hand", e.handId}};
   switch (e.type) {
-    case EventType::Pose: j["pose"] = poseName(e.pose); break;
-    case EventType::Clutch: j["engaged"] = e.engaged; break;
+    case EventType::Pose:
+      j["pose"] = poseName(e.pose);
+      break;
+    case EventType::Clutch:
+      j["engaged"] = e.engaged;
+      break;
     case EventType::Model:
-      j["rotation"] = {round6(e.rotation.w), round6(e.rotation.x), round6(e.rotation.y), round6(e.rotation.z)};
+      j["rotation"] = {round6(e.rotation.w), round6(e.rotation.x), round6(e.rotation.y),
+                       round6(e.rotation.z)};
       j["angle_deg"] = round6(e.rotation.angle() * 180 / M_PI);
       j["translation_mm"] = v3(e.translation);
       break;

@@ -29,6 +29,14 @@ def test_phantom_sphere_is_opaque_inside_and_empty_outside():
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_png_round_trip(tmp_path):
+    img = ll.render(sphere(24), tf=ONE_BAND, size=(20, 16), background="transparent")
+    img.save(tmp_path / "f.png")
+    back = ll.read_png(tmp_path / "f.png")
+    assert isinstance(back, ll.Image) and np.array_equal(back, img)
+    assert (tmp_path / "f.png").read_bytes() == img.to_png()
+
+
 def test_constant_opacity_composites_analytically():
     # A slab of constant opacity a per opacity unit: after d units, alpha = 1 - (1 - a)^d.
     n = 40
