@@ -3,7 +3,7 @@
 if(NOT LAYERLENS_HAVE_PYTHON OR NOT TARGET ll_python)
   return()
 endif()
-set(_ll_py_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python;LAYERLENS_BIN_DIR=${PROJECT_BINARY_DIR};LAYERLENS_PRESETS=${PROJECT_SOURCE_DIR}/presets;LAYERLENS_DEFAULT_DATA=${LAYERLENS_DATA}")
+set(_ll_py_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python;LAYERLENS_BIN_DIR=${PROJECT_BINARY_DIR};LAYERLENS_DEFAULT_DATA=${LAYERLENS_DATA}")
 if(LAYERLENS_SANITIZE)
   # An ASan-built extension must find the ASan runtime loaded first: preload it into the
   # (uninstrumented) interpreter; CPython's own allocations are not ours to leak-check.
