@@ -1,3 +1,3 @@
 add_subdirectory(controller)
-add_subdirectory(cli)
 add_subdirectory(viewer)
+add_subdirectory(cli)

@@ -69,21 +69,8 @@ LabelIntervals labelIntervalsFrom(const TransferFunction& tf) {
   return l;
 }
 
-const char* lensModeName(LensMode m) {
-  switch (m) {
-    case LensMode::Select: return "select";
-    case LensMode::Cutaway: return "cutaway";
-    case LensMode::XRay: return "xray";
-  }
-  return "?";
-}
+const char* lensModeName(LensMode m) { return nameOf(kLensModeNames, m); }
 
-bool parseLensMode(const std::string& s, LensMode& out) {
-  if (s == "select") out = LensMode::Select;
-  else if (s == "cutaway") out = LensMode::Cutaway;
-  else if (s == "xray" || s == "x-ray") out = LensMode::XRay;
-  else return false;
-  return true;
-}
+bool parseLensMode(const std::string& s, LensMode& out) { return lookupName(kLensModeNames, s, out); }
 
 }  // namespace ll

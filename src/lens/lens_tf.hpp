@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/names.hpp"
 #include "lens/lens.hpp"
 #include "transfer/transfer_function.hpp"
 
@@ -34,6 +35,12 @@ struct LabelIntervals {
   int count = 0;
 };
 LabelIntervals labelIntervalsFrom(const TransferFunction& tf);
+
+// LensMode and LensShape (lens.hpp, host-device) spelled for users (--lens-mode, --lens-shape).
+inline constexpr NameEntry<LensMode> kLensModeNames[] = {
+    {"select", LensMode::Select}, {"cutaway", LensMode::Cutaway}, {"xray", LensMode::XRay}, {"x-ray", LensMode::XRay}};
+inline constexpr NameEntry<LensShape> kLensShapeNames[] = {
+    {"circle", LensShape::Circle}, {"rect", LensShape::RoundedRect}, {"rounded-rect", LensShape::RoundedRect}};
 
 const char* lensModeName(LensMode m);
 bool parseLensMode(const std::string& s, LensMode& out);

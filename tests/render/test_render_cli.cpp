@@ -23,11 +23,11 @@ TEST(RenderCli, SquareSizeTurntableAndBenchJson) {
   Image one = io::readPng(out / "one.png");
   EXPECT_EQ(one.width(), 48);
   EXPECT_EQ(one.height(), 48);
-  r = test::runCli("-q render " + ct.string() + " --size 40x32 --frames 3 --preintegrated -o " + (out / "t.png").string());
+  r = test::runCli("-q render " + ct.string() + " --size 40x32 --frames 3 --preintegrated -o " + (out / "t").string());
   ASSERT_EQ(r.code, 0) << r.out;
-  for (const char* f : {"t_0000.png", "t_0001.png", "t_0002.png"}) {
-    ASSERT_TRUE(fs::exists(out / f)) << f;
-    Image i = io::readPng(out / f);
+  for (const char* f : {"frame_0000.png", "frame_0001.png", "frame_0002.png"}) {
+    ASSERT_TRUE(fs::exists(out / "t" / f)) << f;
+    Image i = io::readPng(out / "t" / f);
     EXPECT_EQ(i.width(), 40);
     EXPECT_EQ(i.height(), 32);
   }

@@ -1,4 +1,4 @@
-// `layerlens render VOLUME --replay REC --frames N -o DIR/x.png`: the movie of a hand session.
+// `layerlens render VOLUME --replay REC --frames N -o DIR`: the movie of a hand session (DIR/frame_0000.png, ...).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -28,10 +28,10 @@ TEST(RenderReplay, TwoHandSessionTurnsTheHeadFrameByFrame) {
   LL_REQUIRE_DATA(rec);
   auto dir = test::scratchDir();
   auto r = test::runCli("-q render " + ct.string() + " --tf ct-head --size 96x96 --replay " + rec.string() +
-                        " --frames 3 -o " + (dir / "s.png").string());
+                        " --frames 3 -o " + (dir / "s").string());
   ASSERT_EQ(r.code, 0) << r.out;
-  for (int i = 0; i < 3; ++i) ASSERT_TRUE(std::filesystem::exists(dir / ("s_000" + std::to_string(i) + ".png")));
-  Image a = io::readPng(dir / "s_0000.png"), c = io::readPng(dir / "s_0002.png");
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(std::filesystem::exists(dir / "s" / ("frame_000" + std::to_string(i) + ".png")));
+  Image a = io::readPng(dir / "s" / "frame_0000.png"), c = io::readPng(dir / "s" / "frame_0002.png");
   ASSERT_EQ(a.width(), 96);
   // The left hand turns the head during the session: the last frame differs from the first.
   EXPECT_GT(meanAbsDiff(a, c), 1.0);
@@ -42,7 +42,7 @@ TEST(RenderReplay, NotARecordingIsExit2) {
   LL_REQUIRE_DATA(ct);
   auto dir = test::scratchDir();
   auto r = test::runCli("-q render " + ct.string() + " --size 32x32 --replay " + ct.string() + " --frames 2 -o " +
-                        (dir / "s.png").string());
+                        (dir / "s").string());
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_FALSE(std::filesystem::exists(dir / "s_0000.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "s" / "frame_0000.png"));
 }

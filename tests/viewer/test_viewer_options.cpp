@@ -17,7 +17,8 @@ std::optional<ViewerOptions> parse(std::vector<const char*> args) {
 
 TEST(ViewerOptions, ParsesEverything) {
   auto o = parse({"head.nii.gz", "--size", "640x480", "--exit-after-frames", "12", "--screenshot", "s.png",
-                  "--lens", "0.25,0.75,0.1", "--layer", "bone", "--hide-ui", "--replay-speed", "4"});
+                  "--lens", "160,360,48", "--layer", "bone", "--hide-ui", "--replay-speed", "4", "--frame", "2",
+                  "--leap-url", "off"});
   ASSERT_TRUE(o);
   EXPECT_EQ(o->input, "head.nii.gz");
   EXPECT_EQ(o->width, 640);
@@ -25,8 +26,10 @@ TEST(ViewerOptions, ParsesEverything) {
   EXPECT_EQ(o->exitAfterFrames, 12);
   EXPECT_EQ(o->screenshot, "s.png");
   ASSERT_EQ(o->lens.size(), 3u);
-  EXPECT_DOUBLE_EQ(o->lens[0], 0.25);
-  EXPECT_DOUBLE_EQ(o->lens[2], 0.1);
+  EXPECT_DOUBLE_EQ(o->lens[0], 160);  // pixels, as `layerlens render --lens`
+  EXPECT_DOUBLE_EQ(o->lens[2], 48);
+  EXPECT_EQ(o->read.frame, 2);
+  EXPECT_EQ(o->leapUrl, "off");
   EXPECT_EQ(o->layer, "bone");
   EXPECT_TRUE(o->hideUi);
   EXPECT_DOUBLE_EQ(o->replaySpeed, 4);
@@ -34,12 +37,18 @@ TEST(ViewerOptions, ParsesEverything) {
 
 TEST(ViewerOptions, BadInputIsAnInputError) {
   EXPECT_THROW(parse({}), InputError);                            // PATH missing
-  EXPECT_THROW(parse({"x", "--size", "640"}), InputError);        // not WxH
+  EXPECT_THROW(parse({"x", "--size", "640y"}), InputError);       // not WxH or N
   EXPECT_THROW(parse({"x", "--size", "10x10"}), InputError);      // too small
-  EXPECT_THROW(parse({"x", "--lens", "2,0.5,0.1"}), InputError);  // centre outside [0,1]
+  EXPECT_THROW(parse({"x", "--lens", "-2,5,10"}), InputError);    // centre left of the view
+  EXPECT_THROW(parse({"x", "--lens", "2,5"}), InputError);        // X,Y,R
+  EXPECT_THROW(parse({"x", "--frame", "-1"}), InputError);
+  EXPECT_THROW(parse({"x", "--leap", "ws://x"}), InputError);     // the option is --leap-url
   EXPECT_THROW(parse({"x", "--exit-after-frames", "-1"}), InputError);
   EXPECT_THROW(parse({"x", "--replay", "/no/such/file.json"}), InputError);
   EXPECT_FALSE(parse({"--help"}));  // help printed, nothing to run
+  auto sq = parse({"x", "--size", "640"});                         // N: N x N, as every --size
+  ASSERT_TRUE(sq);
+  EXPECT_EQ(sq->height, 640);
 }
 
 TEST(ViewMapping, LensesInPixelsOfTheRenderView) {

@@ -1,6 +1,7 @@
 #pragma once
-// Lens options of `layerlens render` (and `layerlens figures`): issue 5, docs/lens.md.
-//   --lens X,Y,R[,SOFT]   a circular lens centred at pixel (X, Y), radius R px, soft border px
+// Lens options, part of the render option set (`layerlens render`, `layerlens bench`): issue 5,
+// docs/lens.md. Lens positions and radii are pixels of the output image, everywhere.
+//   --lens X,Y,R[,SOFT]   a lens centred at pixel (X, Y), radius R px, soft border px
 //                         (repeatable, up to 4; --layer alone puts one lens in the centre)
 //   --layer NAME|INDEX    the band each lens shows (repeatable: i-th for the i-th lens, the last
 //                         one for the rest)
@@ -9,16 +10,14 @@
 //   --lens-depth A,B      ROI depth range, mm from the volume centre along the view (- = nearer)
 //   --lens-boost F, --lens-xray F, --context-fade F
 //   --sampling auto|trilinear|labels   label-aware sampling of layered volumes (auto: on for a
-//                         disjoint TF such as mri-layers)
+//                         layered input, whose TF is disjoint)
 #include <CLI/CLI.hpp>
 
 #include <string>
 #include <vector>
 
-#include "app/cli/cli_render_options.hpp"
 #include "lens/lens.hpp"
 #include "render/kernel/labeled_sampler.hpp"
-#include "render/kernel/render_params.hpp"
 #include "transfer/transfer_function.hpp"
 
 namespace ll::cli {
@@ -37,10 +36,8 @@ void addLensOptions(CLI::App& sub, LensCliOptions& o);
 // of the volume centre (--lens-depth is relative to it).
 LensSet makeLensSet(const LensCliOptions& o, const TransferFunction& tf, int width, int height, double focalDepth);
 
-// Label intervals for --sampling (count 0: plain trilinear).
+// Label intervals for --sampling (count 0: plain trilinear). "auto" follows the TF: on for a
+// disjoint TF (a layered volume's bands).
 render::LabelBandsView labelBandsFor(const std::string& sampling, const TransferFunction& tf);
-
-// Parses everything and sets lenses and sampling on s.renderer.
-void applyLensOptions(const LensCliOptions& o, RenderSetup& s);
 
 }  // namespace ll::cli

@@ -1,32 +1,35 @@
 #include "app/cli/cli_render_options.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <vector>
 
 #include "core/error.hpp"
-#include "io/volume_io.hpp"
-#include "transfer/auto_tf.hpp"
-#include "transfer/tf_io.hpp"
+#include "core/names.hpp"
+#include "scene/parse.hpp"
 
 namespace ll::cli {
 
 void addRenderOptions(CLI::App& sub, RenderCliOptions& o) {
-  sub.add_option("volume", o.volume, "Volume file or DICOM folder")->required();
-  sub.add_option("--tf", o.tf, "Transfer function: preset name (ct-head, mri-t1, ...) or file (JSON or the VTK harness .txt); default: automatic from the histogram");
+  sub.add_option("volume", o.volume, "Volume file, DICOM folder, `layerlens mri` output folder, or layers.nii.gz")
+      ->required();
+  scene::addReadOptions(sub, o.read);
+  sub.add_option("--tf", o.tf,
+                 "Transfer function: preset name (ct-head, mri-t1, mri-layers, ...), file (JSON or the VTK harness "
+                 ".txt), or 'auto'; default: the input's (`layerlens info` says which and why)");
   sub.add_option("--size", o.size, "Image size WxH, or N for NxN")->capture_default_str();
-  sub.add_option("--view", o.view, "anterior|posterior|left|right|superior|inferior")->capture_default_str();
+  sub.add_option("--view", o.view, choiceList(render::kNamedViewNames) + " (default: anterior)");
   sub.add_option("--azimuth", o.azimuth, "Degrees about the view-up axis (right-hand rule)")->capture_default_str();
   sub.add_option("--elevation", o.elevation, "Degrees up about the camera's right axis")->capture_default_str();
-  sub.add_option("--zoom", o.zoom, "Zoom factor (> 1 magnifies)")->capture_default_str();
+  sub.add_option("--zoom", o.zoom, "Zoom factor, > 1 magnifies (default 1.25: the head fills the image)");
   sub.add_option("--shading", o.shading, "Phong shading on|off")->capture_default_str();
   sub.add_option("--step", o.step, "Sample distance in voxels of the smallest spacing")->capture_default_str();
   sub.add_option("--opacity-unit", o.opacityUnit, "Opacity unit distance in voxels (0: the TF's, default 1)");
   sub.add_flag("--ortho", o.ortho, "Orthographic projection");
   sub.add_option("--background", o.background, "black|white|gray|transparent|R,G,B (0..255)")->capture_default_str();
-  sub.add_option("--gradients", o.gradients, "precomputed|onthefly")->capture_default_str();
-  sub.add_option("--simd", o.simd, "auto|scalar|avx2|avx512")->capture_default_str();
+  sub.add_option("--gradients", o.gradients, choiceList(render::kGradientModeNames))->capture_default_str();
+  sub.add_option("--simd", o.simd, choiceList(render::kSimdLevelNames))->capture_default_str();
   sub.add_flag("--no-skip", o.noSkip, "Disable empty-space skipping");
   sub.add_flag("--no-packets", o.noPackets, "AVX2/AVX-512: march one ray at a time instead of in ray packets (for comparisons)");
   sub.add_flag("--no-jitter", o.noJitter, "Disable the per-pixel jittered ray start");
@@ -38,75 +41,37 @@ void addRenderOptions(CLI::App& sub, RenderCliOptions& o) {
   sub.add_flag("--coarse", o.coarse, "Progressive mode's interactive quality (half resolution, double step)");
   sub.add_option("--backend", o.backend, "cpu|cuda|auto (cuda and auto fall back to the CPU, with a message, without a GPU)")
       ->capture_default_str();
-  sub.add_option("--cuda-volume", o.cudaVolume, "CUDA volume storage: linear (software trilinear, as the CPU) | texture (hardware filtering)")
+  sub.add_option("--cuda-volume", o.cudaVolume,
+                 choiceList(render::kCudaVolumeStorageNames) +
+                     ": CUDA volume storage (linear: software trilinear, as the CPU; texture: hardware filtering)")
       ->capture_default_str();
+  addLensOptions(sub, o.lens);
 }
 
 namespace {
-
-std::vector<double> numbers(const std::string& s, const std::string& field) {
-  std::vector<double> v;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      std::size_t pos = 0;
-      v.push_back(std::stod(item, &pos));
-      if (pos != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw InputError("", field, "expected comma-separated numbers, got '" + s + "'");
-    }
-  }
-  return v;
-}
 
 Rgbaf parseBackground(const std::string& s) {
   if (s == "black") return {0, 0, 0, 1};
   if (s == "white") return {1, 1, 1, 1};
   if (s == "gray" || s == "grey") return {0.5f, 0.5f, 0.5f, 1};
   if (s == "transparent" || s == "none") return {0, 0, 0, 0};
-  auto v = numbers(s, "--background");
-  if (v.size() != 3) throw InputError("", "--background", "expected black|white|gray|transparent|R,G,B, got '" + s + "'");
+  auto v = scene::parseNumberList(s, "--background", "black|white|gray|transparent|R,G,B", 3, 3);
   for (double c : v)
     if (c < 0 || c > 255) throw InputError("", "--background", "expected components in 0..255, got '" + s + "'");
   return {float(v[0] / 255), float(v[1] / 255), float(v[2] / 255), 1};
 }
 
-render::NamedView parseView(const std::string& s) {
-  using render::NamedView;
-  if (s == "anterior" || s == "front") return NamedView::Anterior;
-  if (s == "posterior" || s == "back") return NamedView::Posterior;
-  if (s == "left") return NamedView::Left;
-  if (s == "right") return NamedView::Right;
-  if (s == "superior" || s == "top") return NamedView::Superior;
-  if (s == "inferior" || s == "bottom") return NamedView::Inferior;
-  throw InputError("", "--view", "expected anterior|posterior|left|right|superior|inferior, got '" + s + "'");
-}
-
 }  // namespace
 
-RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads) {
+RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads, bool quiet) {
   RenderSetup r;
   // Parse everything cheap before reading the volume, so bad options fail fast.
-  int w = 0, h = 0;
-  {
-    // "WxH", or one number for a square image ("512").
-    char x = 0;
-    std::stringstream ss(o.size);
-    bool ok = bool(ss >> w);
-    if (ok && ss.eof()) h = w;
-    else ok = ok && (ss >> x >> h) && (x == 'x' || x == 'X') && ss.eof();
-    if (!ok || w <= 0 || h <= 0 || w > 16384 || h > 16384)
-      throw InputError("", "--size", "expected WxH (or N for NxN) with 1..16384 pixels each, got '" + o.size + "'");
-  }
-  r.view.view = parseView(o.view);
-  r.view.azimuthDeg = o.azimuth;
-  r.view.elevationDeg = o.elevation;
-  if (!(o.zoom > 0)) throw InputError("", "--zoom", "expected a positive number");
-  r.view.zoom = o.zoom;
+  const scene::Size2 size = scene::parseSize(o.size, "--size");
+  if (!o.view.empty()) (void)parseName(render::kNamedViewNames, o.view, "--view");
+  if (o.zoom < 0 || !std::isfinite(o.zoom)) throw InputError("", "--zoom", "expected a positive number");
   r.view.projection = o.ortho ? render::Projection::Orthographic : render::Projection::Perspective;
-  r.view.width = w;
-  r.view.height = h;
+  r.view.width = size.width;
+  r.view.height = size.height;
   auto& s = r.settings;
   if (o.shading == "on") s.shading = true;
   else if (o.shading == "off") s.shading = false;
@@ -122,8 +87,7 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads) {
   if (!(o.ert > 0.f && o.ert <= 1.f)) throw InputError("", "--ert", "expected an opacity in (0, 1]");
   s.earlyTermination = o.ert;
   if (!o.phong.empty()) {
-    auto v = numbers(o.phong, "--phong");
-    if (v.size() != 4) throw InputError("", "--phong", "expected ka,kd,ks,power");
+    auto v = scene::parseNumberList(o.phong, "--phong", "ka,kd,ks,power", 4, 4);
     s.phong = render::PhongParams{float(v[0]), float(v[1]), float(v[2]), float(v[3])};
   }
   s.downsample = o.downsample;
@@ -131,31 +95,37 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads) {
   render::CpuRendererOptions ro;
   ro.threads = threads;
   ro.packets = !o.noPackets;
-  if (o.gradients == "precomputed") ro.gradients = render::GradientMode::Precomputed;
-  else if (o.gradients == "onthefly") ro.gradients = render::GradientMode::OnTheFly;
-  else throw InputError("", "--gradients", "expected precomputed|onthefly, got '" + o.gradients + "'");
-  if (o.simd == "auto") ro.simd = render::SimdLevel::Auto;
-  else if (o.simd == "scalar") ro.simd = render::SimdLevel::Scalar;
-  else if (o.simd == "avx2") ro.simd = render::SimdLevel::Avx2;
-  else if (o.simd == "avx512") ro.simd = render::SimdLevel::Avx512;
-  else throw InputError("", "--simd", "expected auto|scalar|avx2|avx512, got '" + o.simd + "'");
+  ro.gradients = parseName(render::kGradientModeNames, o.gradients, "--gradients");
+  ro.simd = parseName(render::kSimdLevelNames, o.simd, "--simd");
   if (o.backend != "cpu" && o.backend != "cuda" && o.backend != "auto")
     throw InputError("", "--backend", "expected cpu|cuda|auto, got '" + o.backend + "'");
   render::CudaRendererOptions co;
   co.gradients = ro.gradients;
-  if (o.cudaVolume == "linear") co.storage = render::CudaVolumeStorage::Linear;
-  else if (o.cudaVolume == "texture") co.storage = render::CudaVolumeStorage::Texture;
-  else throw InputError("", "--cuda-volume", "expected linear|texture, got '" + o.cudaVolume + "'");
+  co.storage = parseName(render::kCudaVolumeStorageNames, o.cudaVolume, "--cuda-volume");
+  const io::ReadOptions read = scene::toReadOptions(o.read);
 
   auto t0 = std::chrono::steady_clock::now();
-  TransferFunction tf;
-  if (!o.tf.empty()) tf = loadTransferFunction(o.tf);  // before the (slow) volume read
-  r.volume = std::make_shared<const Volume>(io::readVolume(o.volume));
-  if (r.volume->empty()) throw InputError(o.volume, "dims", "expected a non-empty volume");
+  r.input = scene::resolveInput(o.volume, read, o.tf);
+  if (!quiet)
+    if (std::string note = r.input.frameNote(); !note.empty()) std::fprintf(stderr, "layerlens: note: %s\n", note.c_str());
+  r.volume = r.input.volume;
+  r.tf = r.input.tf;
+  r.view.view = o.view.empty() ? r.input.view.view : parseName(render::kNamedViewNames, o.view, "--view");
+  r.view.azimuthDeg = r.input.view.azimuthDeg + o.azimuth;
+  r.view.elevationDeg = r.input.view.elevationDeg + o.elevation;
+  r.view.zoom = o.zoom > 0 ? o.zoom : r.input.view.zoom;
   auto t1 = std::chrono::steady_clock::now();
-  r.tf = o.tf.empty() ? autoTransferFunction(*r.volume) : resolveUnits(tf, *r.volume);
   r.renderer = std::make_unique<render::CpuRenderer>(r.volume, ro);
   r.renderer->setTransferFunction(r.tf);
+  {
+    render::Camera cam = render::makeViewCamera(r.view, r.renderer->geometry());
+    Vec3 centre;
+    double radius;
+    render::volumeSphere(r.renderer->geometry(), centre, radius);
+    const double focal = dot(Vec3f(centre) - cam.position, cam.forward);
+    r.renderer->setLenses(makeLensSet(o.lens, r.tf, r.view.width, r.view.height, focal));
+    r.renderer->setLabelBands(labelBandsFor(o.lens.sampling, r.tf));
+  }
   if (o.backend != "cpu") {
     // No GPU is not an error: say so and render on the CPU.
     std::string why;

@@ -1,25 +1,33 @@
 #pragma once
-// Options shared by `layerlens render` and `layerlens bench` (owned by the renderer module).
+// The render option set, shared by `layerlens render` and `layerlens bench` (so what render can
+// draw bench can time): the input and its read options, TF, image size, view, quality, lenses,
+// sampling, pre-integration, the coarse (progressive) mode and the backend.
 #include <CLI/CLI.hpp>
 
 #include <memory>
 #include <string>
 
+#include "app/cli/cli_lens_options.hpp"
 #include "core/volume.hpp"
 #include "render/cpu/cpu_renderer.hpp"
 #include "render/cuda/cuda_renderer.hpp"
 #include "render/kernel/camera_setup.hpp"
 #include "render/kernel/render_params.hpp"
+#include "scene/input.hpp"
+#include "scene/read_options_cli.hpp"
 #include "transfer/transfer_function.hpp"
 
 namespace ll::cli {
 
 struct RenderCliOptions {
   std::string volume;
-  std::string tf;  // preset name or file; empty: automatic TF from the histogram
+  scene::ReadCliOptions read;
+  LensCliOptions lens;
+  std::string tf;  // preset name, file, or "auto"; empty: the input's default (scene::resolveInput)
   std::string size = "512x512";
-  std::string view = "anterior";
-  double azimuth = 0, elevation = 0, zoom = 1;
+  std::string view;  // empty: the input's default (anterior)
+  double azimuth = 0, elevation = 0;
+  double zoom = 0;  // 0: the input's default (scene::kDefaultZoom)
   std::string shading = "on";
   float step = 0.5f;
   float opacityUnit = 0.f;
@@ -31,18 +39,19 @@ struct RenderCliOptions {
   float ert = 0.99f;
   std::string phong;  // "ka,kd,ks,power"
   int downsample = 1;
-  float stepScale = 1.f;
   bool coarse = false;
   std::string backend = "cpu";         // cpu|cuda|auto (issue 9): cuda/auto fall back to the CPU without a GPU
   std::string cudaVolume = "linear";   // linear (software trilinear, = CPU) | texture (hardware filtering)
 };
 
+// Adds the whole set (input, reading, lens and render options) to `sub`.
 void addRenderOptions(CLI::App& sub, RenderCliOptions& o);
 
 // Everything a command needs to draw frames, built from the options (throws ll::InputError).
 struct RenderSetup {
-  std::shared_ptr<const Volume> volume;
-  TransferFunction tf;
+  scene::ResolvedInput input;  // the volume, its TF and why, band names, frames
+  std::shared_ptr<const Volume> volume;  // = input.volume
+  TransferFunction tf;                   // = input.tf
   std::unique_ptr<render::CpuRenderer> renderer;
   // The CUDA renderer when --backend cuda|auto found a GPU (null: frames come from `renderer`).
   // `renderer` stays the owner of the lens and label state; renderFrame() passes it on.
@@ -52,7 +61,9 @@ struct RenderSetup {
   double loadMs = 0, setupMs = 0;
 };
 
-RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads);
+// Reads the input, sets TF, lenses and sampling. Notes (frames, backend fallback) go to stderr
+// unless quiet.
+RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads, bool quiet = false);
 
 // One frame on the chosen backend (CUDA when s.cuda, else the CPU). FrameStats::ms is the
 // kernel time (CUDA events) on the GPU, the wall time of the frame on the CPU.

@@ -1,6 +1,7 @@
-// `layerlens bench VOLUME [render options] [--frames N] [--warmup K] [--json]`: renders a
+// `layerlens bench INPUT [render options] [--frames N] [--warmup K] [--json]`: renders a
 // turntable after K warm-up frames and reports median / min / max ms per frame, fps, samples per
-// second and the share of samples skipped.
+// second and the share of samples skipped. It takes the whole render option set (lenses,
+// sampling, --preintegrated, --coarse, ...): what `render` can draw, `bench` can time.
 #include <nlohmann/json.hpp>
 
 #include <time.h>
@@ -35,7 +36,7 @@ struct BenchArgs {
 int runBench(const BenchArgs& a, const Context& ctx) {
   if (a.frames < 1 || a.frames > 100000) throw InputError("", "--frames", "expected 1..100000 frames");
   if (a.warmup < 0) throw InputError("", "--warmup", "expected 0 or more frames");
-  RenderSetup s = makeRenderSetup(a.r, ctx.threads);
+  RenderSetup s = makeRenderSetup(a.r, ctx.threads, ctx.quiet || a.json);
   Image img;
   auto cameraFor = [&](int i) {
     render::ViewSpec v = s.view;
@@ -72,7 +73,8 @@ int runBench(const BenchArgs& a, const Context& ctx) {
   if (a.json) {
     nlohmann::json j;
     j["volume"] = a.r.volume;
-    j["tf"] = a.r.tf.empty() ? std::string("auto") : a.r.tf;
+    j["tf"] = a.r.tf.empty() ? s.input.tfOrigin : a.r.tf;
+    j["lenses"] = s.renderer->lenses().count;
     j["size"] = {s.view.width, s.view.height};
     j["render_size"] = {rw, rh};
     j["frames"] = a.frames;

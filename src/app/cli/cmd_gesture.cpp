@@ -1,9 +1,11 @@
 // `layerlens gesture`: replay, record and evaluate hand-tracking sessions.
 //   gesture replay FILE [--events] [--left-handed]   events as JSON lines, then a summary
-//   gesture record [--url URL] -o FILE [--seconds S] a live stream -> LayerLens JSON lines
+//   gesture record [--leap-url URL] -o FILE [--seconds S]   a live stream -> LayerLens JSON lines
 //   gesture eval [--data DIR] [--json] [--circles] [--slack S]   the measured table of docs/gesture.md
+//                                          (--data default: $LAYERLENS_DATA/leap)
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -76,7 +78,7 @@ struct ReplayArgs {
 };
 
 struct RecordArgs {
-  std::string url = "ws://127.0.0.1:6437/v6.json";
+  std::string url = LeapClientOptions{}.url;
   std::string out;
   double seconds = 10;
 };
@@ -177,7 +179,12 @@ void printCircleDiagnostics(const Recording& rec, const RecordingEval& ev, const
 
 int runEval(const EvalArgs& a) {
   std::filesystem::path dir = a.data;
-  if (!std::filesystem::is_directory(dir)) throw InputError(a.data, "--data", "expected a folder of recordings");
+  if (dir.empty()) {
+    const char* root = std::getenv("LAYERLENS_DATA");
+    if (!root || !*root) throw InputError("", "--data", "expected a folder of recordings (or LAYERLENS_DATA set)");
+    dir = std::filesystem::path(root) / "leap";
+  }
+  if (!std::filesystem::is_directory(dir)) throw InputError(dir.string(), "--data", "expected a folder of recordings");
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(dir))
     if (e.path().extension() == ".json" || e.path().extension() == ".jsonl") files.push_back(e.path());
@@ -293,15 +300,15 @@ void addGestureCommand(CLI::App& app, Context& ctx) {
 
   auto record = std::make_shared<RecordArgs>();
   auto* w = sub->add_subcommand("record", "Record a live Leap/Ultraleap WebSocket stream to LayerLens JSON lines");
-  w->add_option("--url", record->url, "WebSocket of the tracking service")->capture_default_str();
+  w->add_option("--leap-url", record->url, "WebSocket URL of the tracking service (Leap Motion / Ultraleap)")
+      ->capture_default_str();
   w->add_option("-o,--output", record->out, "Output file (.jsonl)")->required();
   w->add_option("--seconds", record->seconds, "How long to record")->capture_default_str();
   w->callback([&ctx, record] { ctx.run = [&ctx, record] { return runRecord(*record, ctx.quiet); }; });
 
   auto eval = std::make_shared<EvalArgs>();
-  eval->data = "../shared/data/leap";
   auto* e = sub->add_subcommand("eval", "Measure the recognizer on a folder of recordings (circles, poses, lens jitter)");
-  e->add_option("--data", eval->data, "Folder of recordings")->capture_default_str();
+  e->add_option("--data", eval->data, "Folder of recordings (default: $LAYERLENS_DATA/leap)");
   e->add_flag("--json", eval->json, "JSON lines instead of a Markdown table");
   e->add_option("--slack", eval->slack, "Matching: intervals within this many seconds count as overlapping")->capture_default_str();
   e->add_flag("--circles", eval->circles, "List every circle detection and reference with its verdict instead");

@@ -1,4 +1,5 @@
-// `layerlens info FILE|DIR ... [--json]`: what a volume is and where it lies.
+// `layerlens info INPUT ... [--json]`: what a volume is, where it lies, and the transfer function
+// every other command would show it with (and why: scene::resolveInput).
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -9,7 +10,9 @@
 #include "app/cli/cli_read_options.hpp"
 #include "app/cli/commands.hpp"
 #include "core/error.hpp"
+#include "core/names.hpp"
 #include "io/volume_io.hpp"
+#include "scene/input.hpp"
 
 namespace ll::cli {
 
@@ -18,6 +21,7 @@ namespace {
 struct InfoArgs {
   std::vector<std::string> inputs;
   bool json = false;
+  std::string tf;
   ReadCliOptions read;
 };
 
@@ -29,7 +33,8 @@ double tidy(double v) {
   return std::round(v * s) / s;
 }
 
-nlohmann::json describe(const Volume& v) {
+nlohmann::json describe(const scene::ResolvedInput& in) {
+  const Volume& v = *in.volume;
   nlohmann::json j;
   auto meta = [&](const char* k) -> std::string {
     auto it = v.meta().find(k);
@@ -59,14 +64,22 @@ nlohmann::json describe(const Volume& v) {
   for (const auto& [k, val] : v.meta())
     if (k != "path" && k != "format" && k != "stored_as") extra[k] = val;
   j["meta"] = extra;
+  j["input"] = {{"path", in.source.string()}, {"kind", scene::inputKindName(in.kind)}, {"read", in.volumePath.string()}};
+  j["frames"] = in.frames;
+  j["frame"] = in.frame;
+  j["modality"] = scene::modalityName(in.modality);
+  j["tf"] = {{"name", in.tf.name}, {"origin", in.tfOrigin}, {"why", in.why}, {"bands", in.bandNames}};
+  j["default_view"] = {{"view", nameOf(render::kNamedViewNames, in.view.view)}, {"zoom", in.view.zoom}};
   return j;
 }
 
-void printText(const Volume& v, const nlohmann::json& j) {
+void printText(const scene::ResolvedInput& in, const nlohmann::json& j) {
+  const Volume& v = *in.volume;
   const Vec3 sp = v.spacing();
   const Box b = v.worldBounds();
   const ValueRange r = v.valueRange();
-  std::printf("%s\n", j["path"].get<std::string>().c_str());
+  std::printf("%s\n", in.source.string().c_str());
+  if (in.volumePath != in.source) std::printf("  reads        %s (%s)\n", in.volumePath.string().c_str(), scene::inputKindName(in.kind));
   std::printf("  format       %s\n", j["format"].get<std::string>().c_str());
   std::printf("  dims         %lld x %lld x %lld\n", (long long)v.dims().x, (long long)v.dims().y, (long long)v.dims().z);
   std::printf("  voxel type   %s (stored as %s)\n", std::string(voxelTypeName(v.type())).c_str(),
@@ -78,6 +91,11 @@ void printText(const Volume& v, const nlohmann::json& j) {
   std::printf("  value range  %.6g .. %.6g", r.min, r.max);
   if (v.slope() != 1.0 || v.intercept() != 0.0) std::printf(" (stored * %.6g + %.6g)", v.slope(), v.intercept());
   std::printf("\n");
+  if (in.frames > 1) std::printf("  frames       %d (showing %d; --frame N)\n", in.frames, in.frame);
+  std::printf("  tf           %s: %s\n", in.tfOrigin.c_str(), in.why.c_str());
+  std::string bands;
+  for (const auto& b : in.bandNames) bands += (bands.empty() ? "" : ", ") + b;
+  if (!bands.empty()) std::printf("  bands        %s\n", bands.c_str());
   for (const char* k : {"geometry_source", "geometry_note", "dicom_tilt", "dicom_series", "rescale_baked", "modality"}) {
     auto it = v.meta().find(k);
     if (it != v.meta().end()) std::printf("  %-12s %s\n", k, it->second.c_str());
@@ -89,17 +107,18 @@ void printText(const Volume& v, const nlohmann::json& j) {
 void addInfoCommand(CLI::App& app, Context& ctx) {
   auto args = std::make_shared<InfoArgs>();
   auto* sub = app.add_subcommand("info", "Print format, dims, voxel type, spacing, orientation, world box and value range");
-  sub->add_option("inputs", args->inputs, "Volume files or DICOM folders")->required();
+  sub->add_option("inputs", args->inputs, "Volume files, DICOM folders, `layerlens mri` folders")->required();
   sub->add_flag("--json", args->json, "One JSON object per input, one per line");
+  sub->add_option("--tf", args->tf, "Describe this transfer function instead of the input's default");
   addReadOptions(*sub, args->read);
   sub->callback([&ctx, args] {
     ctx.run = [args]() -> int {
       io::ReadOptions opt = toReadOptions(args->read);
-      for (const auto& in : args->inputs) {
-        Volume v = io::readVolume(in, opt);
-        nlohmann::json j = describe(v);
+      for (const auto& path : args->inputs) {
+        scene::ResolvedInput in = scene::resolveInput(path, opt, args->tf);
+        nlohmann::json j = describe(in);
         if (args->json) std::printf("%s\n", j.dump().c_str());
-        else printText(v, j);
+        else printText(in, j);
         std::fflush(stdout);
       }
       return 0;

@@ -1,12 +1,11 @@
-// `layerlens render VOLUME [options] -o out.png`: one image, or a turntable of N frames
-// (out_0000.png, out_0001.png, ...: the camera turns 360/N degrees about the view-up axis), or
-// with --replay REC the movie of a recorded hand session: N frames of the view state the
-// session drives (left hand turns/moves the head, right index steers the lens and the layer).
+// `layerlens render INPUT [options] -o out.png`: one image; or a turntable of N frames into a
+// folder (-o DIR: DIR/frame_0000.png, ...: the camera turns 360/N degrees about the view-up
+// axis); or with --replay REC the movie of a recorded hand session: N frames of the view state
+// the session drives (left hand turns/moves the head, right index steers the lens and the layer).
 #include <cstdio>
 #include <filesystem>
 #include <string>
 
-#include "app/cli/cli_lens_options.hpp"
 #include "app/cli/cli_render_options.hpp"
 #include "app/cli/commands.hpp"
 #include "app/controller/replay_session.hpp"
@@ -20,8 +19,7 @@ namespace ll::cli {
 namespace {
 
 struct RenderArgs {
-  RenderCliOptions r;
-  LensCliOptions lens;  // issue 5
+  RenderCliOptions r;  // input, reading, TF, view, quality, lenses (issue 5), backend
   std::string output;
   int frames = 1;
   bool stats = false;
@@ -29,14 +27,14 @@ struct RenderArgs {
   bool leftHanded = false;  // with --replay: swap the hands
 };
 
-std::filesystem::path framePath(const std::filesystem::path& out, int i) {
-  char num[16];
-  std::snprintf(num, sizeof num, "_%04d", i);
-  std::filesystem::path p = out;
-  std::string ext = p.extension().string();
-  if (ext.empty()) ext = ".png";
-  return p.parent_path() / (p.stem().string() + num + ext);
+// Frame i of a turntable or replay: DIR/frame_0000.png, ...
+std::filesystem::path framePath(const std::filesystem::path& dir, int i) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%04d.png", i);
+  return dir / name;
 }
+
+bool isPng(const std::filesystem::path& p) { return p.extension() == ".png" || p.extension() == ".PNG"; }
 
 void report(const Context& ctx, const RenderArgs& a, const std::filesystem::path& p, const Image& img,
             const render::FrameStats& st, const RenderSetup& s) {
@@ -77,11 +75,17 @@ int runReplay(const RenderArgs& a, const Context& ctx, RenderSetup& s, const std
 
 int runRender(const RenderArgs& a, const Context& ctx) {
   if (a.frames < 1 || a.frames > 100000) throw InputError("", "--frames", "expected 1..100000 frames");
-  std::filesystem::path out(a.output);
-  if (out.extension() != ".png" && out.extension() != ".PNG")
-    throw InputError(a.output, "-o", "expected a .png output file");
-  RenderSetup s = makeRenderSetup(a.r, ctx.threads);
-  applyLensOptions(a.lens, s);
+  // -o is a file where one file is written, a folder where several are.
+  const std::filesystem::path out(a.output);
+  const bool several = a.frames > 1 || !a.replay.empty();
+  if (!several && !isPng(out)) throw InputError(a.output, "--output", "expected a .png file for one image");
+  if (several && isPng(out))
+    throw InputError(a.output, "--output", "expected a folder for several frames (" + std::string(a.replay.empty() ? "--frames" : "--replay") +
+                                               " writes DIR/frame_0000.png, ...)");
+  if (several && std::filesystem::exists(out) && !std::filesystem::is_directory(out))
+    throw InputError(a.output, "--output", "expected a folder, found a file");
+  RenderSetup s = makeRenderSetup(a.r, ctx.threads, ctx.quiet);
+  if (several) std::filesystem::create_directories(out);
   Image img;
   if (!a.replay.empty()) return runReplay(a, ctx, s, out);
   for (int i = 0; i < a.frames; ++i) {
@@ -102,13 +106,14 @@ void addRenderCommand(CLI::App& app, Context& ctx) {
   auto args = std::make_shared<RenderArgs>();
   auto* sub = app.add_subcommand("render", "Direct volume rendering of a CT or MRI volume to PNG");
   addRenderOptions(*sub, args->r);
-  addLensOptions(*sub, args->lens);
-  sub->add_option("-o,--output", args->output, "Output PNG (a turntable writes OUT_0000.png, ...)")->required();
+  sub->add_option("-o,--output", args->output,
+                  "Output: a .png file for one image; a folder for --frames N > 1 or --replay (frame_0000.png, ...)")
+      ->required();
   sub->add_option("--frames", args->frames, "Turntable frames (360/N degrees apart)")->capture_default_str();
   sub->add_flag("--stats", args->stats, "Print frame statistics even with --quiet");
   sub->add_option("--replay", args->replay,
                   "Hand recording (leapjs-playback JSON or LayerLens JSON lines): render --frames N frames of what "
-                  "the session does to the view (model pose, lens, layer) as OUT_0000.png ...");
+                  "the session does to the view (model pose, lens, layer) into the -o folder");
   sub->add_flag("--left-handed", args->leftHanded, "With --replay: the right hand turns the head, the left steers the lens");
   sub->callback([args, &ctx] { ctx.run = [args, &ctx] { return runRender(*args, ctx); }; });
 }

@@ -2,8 +2,9 @@
 // a plot over a volume's histogram), and the automatic TF of a volume.
 //
 //   layerlens tf list
-//   layerlens tf show PRESET|FILE|auto [--values v ...] [--json] [--volume FILE] [--plot out.png]
-//                                      [--save out.json]
+//   layerlens tf show [PRESET|FILE|auto] [--values v ...] [--json] [--volume INPUT [read options]]
+//                                        [--plot out.png [--size WxH]] [--save out.json]
+// Without a TF name, --volume's default TF (the one `render` and `view` use; scene::resolveInput).
 #include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -15,7 +16,9 @@
 #include "core/error.hpp"
 #include "io/png.hpp"
 #include "io/volume_io.hpp"
-#include "transfer/auto_tf.hpp"
+#include "scene/input.hpp"
+#include "scene/parse.hpp"
+#include "scene/read_options_cli.hpp"
 #include "transfer/tf_io.hpp"
 #include "transfer/tf_plot.hpp"
 
@@ -28,7 +31,8 @@ struct TfShowArgs {
   std::vector<double> values;
   bool json = false;
   std::string volume, plot, save;
-  int width = 960, height = 420;
+  std::string size = "960x420";
+  scene::ReadCliOptions read;
 };
 
 const char* modeText(TfMode m) {
@@ -50,18 +54,26 @@ int runList() {
   return 0;
 }
 
-int runShow(const TfShowArgs& a) {
-  std::optional<Volume> vol;
-  if (!a.volume.empty()) vol = io::readVolume(a.volume);
+int runShow(const TfShowArgs& a, bool quiet) {
+  const scene::Size2 plotSize = scene::parseSize(a.size, "--size", 200, 4000);
+  if (a.volume.empty() && (a.spec.empty() || a.spec == "auto"))
+    throw InputError("", "--volume", a.spec.empty() ? "expected a TF (preset, file or 'auto') or --volume INPUT"
+                                                    : "the automatic TF ('auto') needs --volume INPUT");
+  std::shared_ptr<const Volume> vol;
   TransferFunction tf;
-  if (a.spec == "auto") {
-    if (!vol) throw InputError("", "--volume", "the automatic TF ('auto') needs --volume FILE");
-    tf = autoTransferFunction(*vol);
+  TfUnits fileUnits = TfUnits::Data;
+  std::string why;
+  if (!a.volume.empty()) {
+    scene::ResolvedInput in = scene::resolveInput(a.volume, scene::toReadOptions(a.read), a.spec);
+    if (std::string note = in.frameNote(); !note.empty() && !quiet) std::fprintf(stderr, "layerlens: note: %s\n", note.c_str());
+    vol = in.volume;
+    tf = in.tf;
+    why = in.tfOrigin + ": " + in.why;
+    fileUnits = a.spec.empty() || a.spec == "auto" ? tf.units : loadTransferFunction(a.spec).units;
   } else {
     tf = loadTransferFunction(a.spec);
+    fileUnits = tf.units;
   }
-  const TfUnits fileUnits = tf.units;
-  if (vol) tf = resolveUnits(tf, *vol);
 
   std::vector<double> values = a.values;
   if (values.empty())
@@ -81,6 +93,7 @@ int runShow(const TfShowArgs& a) {
     out["description"] = tf.description;
     out["mode"] = modeText(tf.mode);
     out["units"] = tf.units == TfUnits::Data ? "data" : (tf.units == TfUnits::Fraction ? "fraction" : "percentile");
+    if (!why.empty()) out["chosen"] = why;
     out["bands"] = nlohmann::json::array();
     for (const auto& b : tf.bands)
       out["bands"].push_back({{"name", b.name},
@@ -98,6 +111,7 @@ int runShow(const TfShowArgs& a) {
     std::printf("%s\n", out.dump(2).c_str());
   } else {
     std::printf("%s: %s\n", tf.name.c_str(), tf.description.c_str());
+    if (!why.empty()) std::printf("for %s: %s\n", a.volume.c_str(), why.c_str());
     std::printf("mode %s, %s%s, opacity unit %g voxel(s)\n", modeText(tf.mode), unitsText(tf.units),
                 (fileUnits != tf.units ? " (resolved against the volume)" : ""), double(tf.opacityUnitVoxels));
     std::printf("\n%-10s %10s %10s %10s %10s   %-18s %7s  %s\n", "band", "b0", "b1", "b2", "b3", "colour", "opacity",
@@ -135,8 +149,8 @@ int runShow(const TfShowArgs& a) {
                          hi + (hi - r.min) * 1e-6);
     }
     TfPlotOptions po;
-    po.width = a.width;
-    po.height = a.height;
+    po.width = plotSize.width;
+    po.height = plotSize.height;
     io::writePng(plotTransferFunction(tf, h ? &*h : nullptr, po), a.plot);
     if (!a.json) std::printf("\nplot: %s\n", a.plot.c_str());
   }
@@ -158,15 +172,18 @@ void addTfCommand(CLI::App& app, Context& ctx) {
 
   auto args = std::make_shared<TfShowArgs>();
   auto* show = tf->add_subcommand("show", "Print RGBA at values and optionally plot the TF over a volume's histogram");
-  show->add_option("tf", args->spec, "Preset name, TF file (LayerLens JSON or VTK harness .txt/.json), or 'auto'")
-      ->required();
+  show->add_option("tf", args->spec,
+                   "Preset name, TF file (LayerLens JSON or VTK harness .txt/.json), or 'auto'; default: --volume's own");
   show->add_option("--values", args->values, "Values (data units) to evaluate at; default: each band's corners");
   show->add_flag("--json", args->json, "Print JSON instead of a table");
-  show->add_option("--volume", args->volume, "Volume: histogram for --plot, resolves fraction/percentile presets");
+  show->add_option("--volume", args->volume,
+                   "Input (file, DICOM folder, `layerlens mri` folder): its default TF, the histogram for --plot, "
+                   "resolves fraction/percentile presets");
+  scene::addReadOptions(*show, args->read);
   show->add_option("--plot", args->plot, "Write a PNG of the bands over the volume's log histogram");
-  show->add_option("--size", args->width, "Plot width in pixels")->check(CLI::Range(200, 4000));
+  show->add_option("--size", args->size, "Plot size WxH, or N for NxN (200..4000 each)")->capture_default_str();
   show->add_option("--save", args->save, "Write the (resolved) TF as LayerLens JSON");
-  show->callback([&ctx, args] { ctx.run = [args] { return runShow(*args); }; });
+  show->callback([&ctx, args] { ctx.run = [args, &ctx] { return runShow(*args, ctx.quiet); }; });
 }
 
 }  // namespace ll::cli

@@ -1,7 +1,8 @@
-// `layerlens view PATH [viewer options]`: runs the desktop viewer. The CLI never links GLFW or
-// ImGui; the viewer is its own executable, layerlens-viewer, looked up next to this binary,
-// then in the install bin folder. Every argument after `view` is passed through unchanged
-// (`layerlens view --help` prints the viewer's own help).
+// `layerlens view INPUT [viewer options]`: runs the desktop viewer. The CLI never links GLFW or
+// ImGui; the viewer is its own executable, layerlens-viewer, looked up next to this binary.
+// The options are parsed here first with the viewer's own parser (app/viewer/core, no GLFW), so
+// `layerlens view --help` works and bad options exit 2 even where the viewer was not built;
+// then every argument after `view` is passed through unchanged.
 #include <unistd.h>
 
 #include <cerrno>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "app/cli/commands.hpp"
+#include "app/viewer/core/viewer_options.hpp"
 
 namespace ll::cli {
 namespace {
@@ -49,6 +51,9 @@ void addViewCommand(CLI::App& app, Context& ctx) {
   sub->callback([sub, &ctx] {
     std::vector<std::string> args = sub->remaining();
     ctx.run = [args, &ctx]() -> int {
+      std::vector<const char*> check = {"layerlens view"};
+      for (const auto& a : args) check.push_back(a.c_str());
+      if (!app::parseViewerOptions(int(check.size()), check.data())) return 0;  // --help, --version
       fs::path viewer = findViewer(ctx.argv0);
       if (viewer.empty()) {
         std::fprintf(stderr,

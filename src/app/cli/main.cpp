@@ -1,13 +1,15 @@
-// layerlens: the command-line front end. Exit codes: 0 ok, 1 internal error, 2 bad input/usage.
+// layerlens: the command-line front end. Exit codes (app/cli/exit_codes.hpp, docs/cli.md): 0 done,
+// 1 internal error, 2 bad input or usage, 3 ran but a target was not met (`eval`).
 #include <cstdio>
 #include <exception>
 
 #include "app/cli/commands.hpp"
+#include "app/cli/exit_codes.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"LayerLens: inspect the tissue layers of head CT and brain MRI"};
+  CLI::App app{"LayerLens: inspect the tissue layers of head CT and brain MRI", "layerlens"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("layerlens ") + ll::kVersion);
   ll::cli::Context ctx;
@@ -36,19 +38,19 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
-    return 2;
+    return ll::cli::kExitBadInput;
   }
-  if (!ctx.run) return 0;
+  if (!ctx.run) return ll::cli::kExitOk;
   try {
     return ctx.run();
   } catch (const ll::Error& e) {
     std::fprintf(stderr, "layerlens: error: %s\n", e.what());
-    return e.kind() == ll::ErrorKind::Internal ? 1 : 2;
+    return e.kind() == ll::ErrorKind::Internal ? ll::cli::kExitInternal : ll::cli::kExitBadInput;
   } catch (const CLI::ParseError& e) {
     app.exit(e);
-    return 2;
+    return ll::cli::kExitBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "layerlens: error: %s\n", e.what());
-    return 1;
+    return ll::cli::kExitInternal;
   }
 }

@@ -10,7 +10,7 @@
 file(GLOB ll_viewer_core_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_library(ll_viewer_core STATIC ${ll_viewer_core_src})
 add_library(ll::viewer_core ALIAS ll_viewer_core)
-target_link_libraries(ll_viewer_core PUBLIC ll::io ll::transfer ll::lens ll::render_cpu ll::controller
+target_link_libraries(ll_viewer_core PUBLIC ll::scene ll::io ll::transfer ll::lens ll::render_cpu ll::controller
                                             ll::gesture CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 
 string(TOUPPER "${LAYERLENS_VIEWER}" ll_viewer_mode)

@@ -1,4 +1,4 @@
-// layerlens-viewer: the desktop viewer (`layerlens view PATH` execs this program).
+// layerlens-viewer: the desktop viewer (`layerlens view INPUT` execs this program).
 #include <cstdio>
 #include <exception>
 
@@ -11,7 +11,10 @@ int main(int argc, char** argv) {
   try {
     auto options = ll::app::parseViewerOptions(argc, argv);
     if (!options) return 0;
-    ll::app::Scene scene = ll::app::loadScene(options->input, options->tf);
+    ll::app::Scene scene = ll::app::loadScene(options->input, options->tf, options->read);
+    if (scene.frames > 1)
+      std::fprintf(stderr, "layerlens view: note: %s holds %d frames; showing frame %d (the frame slider picks another)\n",
+                   scene.source.string().c_str(), scene.frames, scene.frame);
     return ll::app::runViewer(*options, std::move(scene));
   } catch (const ll::Error& e) {
     std::fprintf(stderr, "layerlens view: error: %s\n", e.what());

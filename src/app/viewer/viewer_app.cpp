@@ -94,18 +94,22 @@ class Viewer {
   Viewer(const ViewerOptions& o, Scene scene, GLFWwindow* win)
       : opt_(o), scene_(std::move(scene)), win_(win), quad_() {
     bounds_ = scene_.volume->worldBounds();
+    frameSlider_ = scene_.frame;
     gui_.scene = &scene_;
     gui_.edit.tf = scene_.tf;
     gui_.bandVisible.assign(scene_.tf.bands.size(), 1);
     ViewState initial;
     initial.layerCount = std::max(1, int(scene_.tf.bands.size()));
     initial.layer = initialLayer(o.layer);
-    initial.camera.zoom = 1.25;  // the bounding sphere holds the box's corners: closer looks better
+    initial.camera = cameraFor(scene_.view);  // the default view every command starts from
     for (auto& l : initial.lenses) l.layer = initial.layer;
     if (o.lens.size() == 3) {
-      initial.lenses[0].x = o.lens[0];
-      initial.lenses[0].y = o.lens[1];
-      initial.lenses[0].radius = o.lens[2];
+      // --lens is in pixels of the view (right of the panels), as `layerlens render --lens`.
+      const double vw = std::max(1.0, double(o.width) - (o.hideUi ? 0.0 : std::min(double(kPanelWidth), 0.5 * o.width)));
+      const double vh = std::max(1, o.height);
+      initial.lenses[0].x = o.lens[0] / vw;
+      initial.lenses[0].y = o.lens[1] / vh;
+      initial.lenses[0].radius = o.lens[2] / std::min(vw, vh);
     }
     gui_.controller = Controller(ControllerParams{}, initial);
     gui_.showUi = !o.hideUi;
@@ -356,6 +360,12 @@ class Viewer {
                      ImGuiWindowFlags_NoTitleBar);
     ImGui::Text("%s", scene_.source.filename().string().c_str());
     ImGui::TextDisabled("TF: %s", scene_.tfOrigin.c_str());
+    if (ImGui::IsItemHovered() && !scene_.why.empty()) ImGui::SetTooltip("%s", scene_.why.c_str());
+    if (scene_.frames > 1) {
+      // A 4-D input: one 3-D frame at a time; releasing the slider reads the chosen frame.
+      ImGui::SliderInt("frame", &frameSlider_, 0, scene_.frames - 1);
+      if (ImGui::IsItemDeactivatedAfterEdit() && frameSlider_ != scene_.frame) loadFrame(frameSlider_);
+    }
     if (ImGui::CollapsingHeader("Transfer function", ImGuiTreeNodeFlags_DefaultOpen)) drawTransferFunctionPanel(gui_);
     if (ImGui::CollapsingHeader("Layers", ImGuiTreeNodeFlags_DefaultOpen)) drawLayersPanel(gui_);
     if (ImGui::CollapsingHeader("Lenses", ImGuiTreeNodeFlags_DefaultOpen)) drawLensesPanel(gui_);
@@ -371,8 +381,27 @@ class Viewer {
     ImGui::End();
   }
 
+  // Re-reads the input at another frame and restarts the render thread on it; the TF being
+  // edited, the view and the lenses stay.
+  void loadFrame(int frame) {
+    try {
+      Scene next = reloadFrame(scene_, frame);
+      worker_.reset();  // stops the render thread before the old volume goes
+      scene_ = std::move(next);
+      worker_ = std::make_unique<RenderWorker>(
+          std::make_unique<CpuFrameRenderer>(scene_.volume, opt_.threads, scene_.labelSampling));
+      bounds_ = scene_.volume->worldBounds();
+      gui_.touchTf();
+      gui_.message = "frame " + std::to_string(scene_.frame) + " of " + std::to_string(scene_.frames);
+    } catch (const std::exception& e) {
+      gui_.message = e.what();
+    }
+    frameSlider_ = scene_.frame;
+  }
+
   ViewerOptions opt_;
   Scene scene_;
+  int frameSlider_ = 0;
   GLFWwindow* win_;
   GlImageQuad quad_;
   GuiState gui_;

@@ -23,6 +23,7 @@
 
 #include "core/image.hpp"
 #include "core/math.hpp"
+#include "core/names.hpp"
 #include "core/volume.hpp"
 #include "lens/lens.hpp"
 #include "render/cpu/lens_tables.hpp"
@@ -39,6 +40,11 @@ namespace ll::render {
 
 enum class SimdLevel : int { Auto = -1, Scalar = 0, Avx2 = 1, Avx512 = 2 };
 const char* simdLevelName(SimdLevel s);
+inline constexpr NameEntry<SimdLevel> kSimdLevelNames[] = {
+    {"auto", SimdLevel::Auto}, {"scalar", SimdLevel::Scalar}, {"avx2", SimdLevel::Avx2}, {"avx512", SimdLevel::Avx512}};
+// GradientMode (render_params.hpp, host-device) spelled for users.
+inline constexpr NameEntry<GradientMode> kGradientModeNames[] = {{"precomputed", GradientMode::Precomputed},
+                                                                 {"onthefly", GradientMode::OnTheFly}};
 // The best level this build and this CPU support.
 SimdLevel detectSimdLevel();
 

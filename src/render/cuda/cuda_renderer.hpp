@@ -64,6 +64,8 @@ bool cudaDeviceInfo(int device, CudaDeviceInfo& info, std::string* why = nullptr
 
 enum class CudaVolumeStorage : int { Linear = 0, Texture = 1 };
 const char* cudaVolumeStorageName(CudaVolumeStorage s);
+inline constexpr NameEntry<CudaVolumeStorage> kCudaVolumeStorageNames[] = {{"linear", CudaVolumeStorage::Linear},
+                                                                           {"texture", CudaVolumeStorage::Texture}};
 
 struct CudaRendererOptions {
   int device = 0;

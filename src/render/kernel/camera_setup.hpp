@@ -18,12 +18,19 @@
 #include <cmath>
 
 #include "core/math.hpp"
+#include "core/names.hpp"
 #include "render/kernel/frame.hpp"
 #include "render/kernel/render_params.hpp"
 
 namespace ll::render {
 
 enum class NamedView : int { Anterior, Posterior, Left, Right, Superior, Inferior };
+// What users type (--view, the viewer): the anatomical names first, then their aliases.
+inline constexpr NameEntry<NamedView> kNamedViewNames[] = {
+    {"anterior", NamedView::Anterior}, {"posterior", NamedView::Posterior}, {"left", NamedView::Left},
+    {"right", NamedView::Right},       {"superior", NamedView::Superior},   {"inferior", NamedView::Inferior},
+    {"front", NamedView::Anterior},    {"back", NamedView::Posterior},      {"top", NamedView::Superior},
+    {"bottom", NamedView::Inferior}};
 
 struct ViewSpec {
   NamedView view = NamedView::Anterior;

@@ -6,21 +6,25 @@
 #include <string>
 #include <vector>
 
+#include "gesture/leap_client.hpp"
+#include "io/volume_io.hpp"
+
 namespace ll::app {
 
 struct ViewerOptions {
   std::filesystem::path input;        // volume file, DICOM folder or `layerlens mri` output folder
-  std::string tf;                     // preset name or JSON path; empty: the scene's own / automatic
+  io::ReadOptions read;               // --frame, --raw-*, --dicom-*, --mem-cap-gib (as every command)
+  std::string tf;                     // preset name, JSON path or "auto"; empty: the input's default
   std::filesystem::path replay;       // hand-tracking recording played in real time
   double replaySpeed = 1.0;           // playback speed factor
   bool replayLoop = false;            // start the recording again when it ends
-  std::string leapUrl = "ws://127.0.0.1:6437/v6.json";  // live service; "off" disables it
+  std::string leapUrl = gesture::LeapClientOptions{}.url;  // live service (--leap-url); "off" disables it
   std::filesystem::path screenshot;   // written (PNG) when the viewer exits
   std::int64_t exitAfterFrames = 0;   // 0: run until the window is closed
   int width = 1280, height = 800;     // window size in screen coordinates
   int threads = 0;                    // render threads (0 = all cores)
   std::string layer;                  // initial layer (band name or index)
-  std::vector<double> lens;           // initial lens: x,y (normalized 0..1), radius (fraction of height)
+  std::vector<double> lens;           // initial lens X,Y,R in pixels of the view (as `render --lens`)
   bool hideUi = false;                // no panels (a clean image; the lens outline stays)
   bool vsync = true;
 };

@@ -1,0 +1,327 @@
+#include "scene/input.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "transfer/auto_tf.hpp"
+#include "transfer/tf_io.hpp"
+
+namespace ll::scene {
+
+namespace fs = std::filesystem;
+
+const char* inputKindName(InputKind k) {
+  switch (k) {
+    case InputKind::VolumeFile: return "file";
+    case InputKind::DicomFolder: return "dicom-folder";
+    case InputKind::LayersFolder: return "mri-folder";
+    case InputKind::LayersFile: return "layers-file";
+  }
+  return "?";
+}
+
+const char* modalityName(Modality m) {
+  switch (m) {
+    case Modality::Layered: return "layered";
+    case Modality::Ct: return "ct";
+    case Modality::MriT1: return "mri-t1";
+    case Modality::Mri: return "mri";
+    case Modality::Unknown: return "unknown";
+  }
+  return "?";
+}
+
+LayersInfo readLayersJson(const fs::path& file) {
+  LayersInfo info;
+  info.file = file;
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string(), "", "cannot open the layers sidecar");
+  const nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
+  const std::string f = file.string();
+  if (doc.is_discarded() || !doc.is_object())
+    throw InputError(f, "", "expected a JSON object (the layers sidecar of `layerlens mri`)");
+  auto str = [&](const char* key, std::string& out) {
+    if (!doc.contains(key)) return;
+    if (!doc[key].is_string() || doc[key].get<std::string>().empty()) throw InputError(f, key, "expected a non-empty string");
+    out = doc[key].get<std::string>();
+  };
+  if (doc.contains("format")) {
+    std::string fmt;
+    str("format", fmt);
+    if (fmt.rfind("layerlens-layers/", 0) != 0) throw InputError(f, "format", "expected layerlens-layers/1, got '" + fmt + "'");
+  }
+  str("tf_preset", info.preset);
+  str("volume", info.volume);
+  str("labels", info.labels);
+  for (const std::string* name : {&info.volume, &info.labels})
+    if (fs::path(*name).has_parent_path())
+      throw InputError(f, name == &info.volume ? "volume" : "labels", "expected a file name beside layers.json, got '" + *name + "'");
+  if (doc.contains("bands")) {
+    const auto& bands = doc["bands"];
+    if (!bands.is_array()) throw InputError(f, "bands", "expected an array of {name, label, range}");
+    for (std::size_t i = 0; i < bands.size(); ++i) {
+      const auto& b = bands[i];
+      const std::string field = "bands[" + std::to_string(i) + "]";
+      if (!b.is_object() || !b.contains("name") || !b["name"].is_string() || b["name"].get<std::string>().empty())
+        throw InputError(f, field + ".name", "expected a non-empty string");
+      LayersInfo::Band band;
+      band.name = b["name"].get<std::string>();
+      if (b.contains("label")) {
+        if (!b["label"].is_number_integer()) throw InputError(f, field + ".label", "expected an integer");
+        band.label = b["label"].get<int>();
+      }
+      if (!b.contains("range") || !b["range"].is_array() || b["range"].size() != 2 || !b["range"][0].is_number() ||
+          !b["range"][1].is_number())
+        throw InputError(f, field + ".range", "expected [lo, hi]");
+      band.lo = b["range"][0].get<double>();
+      band.hi = b["range"][1].get<double>();
+      if (!(std::isfinite(band.lo) && std::isfinite(band.hi) && band.lo <= band.hi))
+        throw InputError(f, field + ".range", "expected [lo, hi] with lo <= hi");
+      info.bands.push_back(band);
+    }
+  }
+  return info;
+}
+
+bool isLayersFolder(const fs::path& dir) {
+  std::error_code ec;
+  return fs::is_directory(dir, ec) && (fs::exists(dir / "layers.nii.gz", ec) || fs::exists(dir / "layers.json", ec));
+}
+
+std::string InputVolume::frameNote() const {
+  if (frames <= 1) return {};
+  return source.string() + " holds " + std::to_string(frames) + " frames; showing frame " + std::to_string(frame) +
+         " (--frame 0.." + std::to_string(frames - 1) + ")";
+}
+
+InputVolume readInput(const fs::path& path, const io::ReadOptions& options) {
+  InputVolume in;
+  in.source = path;
+  in.volumePath = path;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(path.string(), "", "no such file or folder");
+  if (options.frame < 0) throw InputError(path.string(), "--frame", "expected a frame index >= 0");
+  if (isLayersFolder(path)) {
+    in.kind = InputKind::LayersFolder;
+    if (fs::exists(path / "layers.json")) {
+      in.layers = readLayersJson(path / "layers.json");
+    } else {  // an older folder without the sidecar: the layered volume with the default preset
+      in.layers = LayersInfo{};
+      in.layers->file = path / "layers.nii.gz";
+    }
+    in.volumePath = path / (in.layers ? in.layers->volume : std::string("layers.nii.gz"));
+    if (!fs::exists(in.volumePath))
+      throw InputError(path.string(), in.volumePath.filename().string(),
+                       "expected the layered volume of a `layerlens mri` folder");
+  } else if (fs::is_directory(path, ec)) {
+    in.kind = InputKind::DicomFolder;
+  } else if (const fs::path side = path.parent_path() / "layers.json"; fs::exists(side, ec)) {
+    // layers.nii.gz given directly: its sidecar counts when it names this file.
+    LayersInfo info = readLayersJson(side);
+    if (info.volume == path.filename().string()) {
+      in.kind = InputKind::LayersFile;
+      in.layers = std::move(info);
+    }
+  }
+  if (in.layers) {
+    const fs::path labels = in.volumePath.parent_path() / in.layers->labels;
+    if (fs::exists(labels, ec)) in.labelsPath = labels;
+  }
+  auto vol = std::make_shared<Volume>(io::readVolume(in.volumePath, options));
+  if (vol->empty()) throw InputError(in.volumePath.string(), "dims", "expected a non-empty volume");
+  in.frame = options.frame;
+  if (auto it = vol->meta().find("frames"); it != vol->meta().end()) {
+    try {
+      in.frames = std::max(1, std::stoi(it->second));
+    } catch (const std::exception&) {
+      in.frames = 1;
+    }
+  }
+  // Readers that know frames refuse a frame past the count themselves; a 3-D file has frame 0 only.
+  if (options.frame >= in.frames)
+    throw InputError(in.volumePath.string(), "--frame",
+                     "expected a frame in 0.." + std::to_string(in.frames - 1) + " (the file holds " +
+                         std::to_string(in.frames) + (in.frames == 1 ? " frame" : " frames") + "), got " +
+                         std::to_string(options.frame));
+  in.volume = std::move(vol);
+  return in;
+}
+
+namespace {
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return s;
+}
+
+std::string metaOf(const Volume& v, const char* key) {
+  auto it = v.meta().find(key);
+  return it == v.meta().end() ? std::string() : it->second;
+}
+
+// "t1" as a token (chris_t1_head, sub-01_T1w, T1_MPRAGE; not "t10" or "pt1"), or a T1 sequence name.
+bool saysT1(const std::string& text) {
+  const std::string s = lower(text);
+  for (std::size_t p = s.find("t1"); p != std::string::npos; p = s.find("t1", p + 1)) {
+    const bool before = p == 0 || !std::isalnum(static_cast<unsigned char>(s[p - 1]));
+    const bool after = p + 2 >= s.size() || !std::isdigit(static_cast<unsigned char>(s[p + 2]));
+    if (before && after) return true;
+  }
+  for (const char* seq : {"mprage", "spgr", "bravo", "mp2rage"})
+    if (s.find(seq) != std::string::npos) return true;
+  return false;
+}
+
+std::string formatWord(const Volume& v) {
+  const std::string f = metaOf(v, "format");
+  if (f == "dicom") return "DICOM Modality";
+  if (f == "inv3") return "the InVesalius project's modality";
+  return "the file's modality";
+}
+
+std::string rangeText(const ValueRange& r) {
+  std::ostringstream s;
+  s << r.min << ".." << r.max;
+  return s.str();
+}
+
+// The layered TF: the preset layers.json names, its bands moved onto the ranges the folder
+// records (`layerlens mri --csf/--gm/--wm` may have changed them). Ramps keep the preset's width
+// where the band is wide enough (a quarter of the band at most).
+TransferFunction layeredTf(const LayersInfo& layers) {
+  TransferFunction tf = loadTransferFunction(layers.preset);
+  for (const auto& b : layers.bands) {
+    const int j = tf.bandIndex(b.name);
+    if (j < 0) continue;
+    Trapezoid& t = tf.bands[std::size_t(j)].shape;
+    const float lo = float(b.lo), hi = float(b.hi);
+    const float ramp = std::min(std::max(t.b1 - t.b0, t.b3 - t.b2), 0.25f * (hi - lo));
+    t.b0 = lo;
+    t.b1 = lo + ramp;
+    t.b2 = hi - ramp;
+    t.b3 = hi;
+  }
+  return tf;
+}
+
+}  // namespace
+
+Modality detectModality(const Volume& v, const LayersInfo* layers, const std::string& nameHint, std::string* evidence) {
+  auto say = [&](const std::string& s) {
+    if (evidence) *evidence = s;
+  };
+  if (layers) {
+    say(layers->file.filename().string() + " of a `layerlens mri` output");
+    return Modality::Layered;
+  }
+  const std::string modality = metaOf(v, "modality");
+  const std::string description = metaOf(v, "series_description") + " " + metaOf(v, "description");
+  if (modality == "CT") {
+    say(formatWord(v) + " is CT");
+    return Modality::Ct;
+  }
+  const ValueRange r = v.valueRange();
+  if (modality.empty() && r.min <= -900 && r.min >= -3100 && r.max >= 1000) {
+    say("the values (" + rangeText(r) + ") are Hounsfield units: air near -1000, bone above 1000");
+    return Modality::Ct;
+  }
+  const bool mr = modality == "MR";
+  if (saysT1(description)) {
+    say("the description '" + description.substr(description.find_first_not_of(' ')) + "' names a T1 sequence");
+    return Modality::MriT1;
+  }
+  if ((mr || modality.empty()) && r.min >= 0 && saysT1(nameHint)) {
+    say("the name '" + nameHint + "' says T1");
+    return Modality::MriT1;
+  }
+  if (mr) {
+    say(formatWord(v) + " is MR, but nothing says T1");
+    return Modality::Mri;
+  }
+  say(modality.empty() ? "no modality in the file, the values (" + rangeText(r) + ") are not Hounsfield units, the name does not say T1"
+                       : formatWord(v) + " is " + modality);
+  return Modality::Unknown;
+}
+
+TfChoice chooseTransferFunction(const Volume& volume, const std::string& tfSpec, const LayersInfo* layers,
+                                const std::string& nameHint) {
+  TfChoice c;
+  std::string evidence;
+  c.modality = detectModality(volume, layers, nameHint, &evidence);
+  if (tfSpec == "auto") {
+    c.tf = autoTransferFunction(volume);
+    c.origin = "automatic";
+    c.why = "--tf auto: the automatic TF from the histogram";
+  } else if (!tfSpec.empty()) {
+    c.tf = loadTransferFunction(tfSpec);
+    c.origin = (tfSpec.find('/') != std::string::npos || tfSpec.find('.') != std::string::npos) ? "file " + tfSpec
+                                                                                                  : "preset " + tfSpec;
+    c.why = "--tf " + tfSpec + " (given)";
+  } else {
+    switch (c.modality) {
+      case Modality::Layered: {
+        c.tf = layeredTf(*layers);
+        c.origin = "preset " + layers->preset + " (layers.json)";
+        std::string names;
+        for (const auto& b : layers->bands) names += (names.empty() ? "" : ", ") + b.name;
+        c.why = "a layered volume: " + evidence + " names preset " + layers->preset +
+                (names.empty() ? std::string() : " and the bands " + names);
+        break;
+      }
+      case Modality::Ct:
+        c.tf = loadTransferFunction("ct-head");
+        c.origin = "preset ct-head";
+        c.why = "a CT: " + evidence;
+        break;
+      case Modality::MriT1:
+        c.tf = loadTransferFunction("mri-t1");
+        c.origin = "preset mri-t1";
+        c.why = "a T1-weighted MRI: " + evidence;
+        break;
+      default:
+        c.tf = autoTransferFunction(volume);
+        c.origin = "automatic";
+        c.why = "the automatic TF from the histogram: " + evidence;
+        break;
+    }
+  }
+  c.tf = resolveUnits(c.tf, volume);
+  validateTransferFunction(c.tf, c.origin);
+  return c;
+}
+
+ResolvedInput resolveInput(const fs::path& path, const io::ReadOptions& options, const std::string& tfSpec) {
+  ResolvedInput r;
+  // A bad --tf fails before the (slow) volume read.
+  if (!tfSpec.empty() && tfSpec != "auto") (void)loadTransferFunction(tfSpec);
+  static_cast<InputVolume&>(r) = readInput(path, options);
+  fs::path name = r.kind == InputKind::LayersFolder ? r.source : r.volumePath;
+  if (name.filename().empty()) name = name.parent_path();  // "dir/"
+  TfChoice c = chooseTransferFunction(*r.volume, tfSpec, r.layers ? &*r.layers : nullptr, name.filename().string());
+  r.tf = std::move(c.tf);
+  r.tfOrigin = std::move(c.origin);
+  r.why = std::move(c.why);
+  r.modality = c.modality;
+  r.layered = r.layers.has_value();
+  if (r.layers && !r.layers->bands.empty())
+    for (const auto& b : r.layers->bands) r.bandNames.push_back(b.name);
+  else
+    for (const auto& b : r.tf.bands) r.bandNames.push_back(b.name);
+  r.labelSampling = r.tf.mode == TfMode::Disjoint;
+  r.initialLayer = r.tf.bands.empty() ? 0 : int(r.tf.bands.size()) - 1;
+  return r;
+}
+
+std::shared_ptr<const Volume> readLabels(const InputVolume& input, const io::ReadOptions& options) {
+  if (input.labelsPath.empty()) return nullptr;
+  io::ReadOptions o = options;
+  o.frame = 0;
+  return std::make_shared<const Volume>(io::readVolume(input.labelsPath, o));
+}
+
+}  // namespace ll::scene
