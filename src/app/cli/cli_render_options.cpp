@@ -12,7 +12,7 @@
 namespace ll::cli {
 
 void addRenderOptions(CLI::App& sub, RenderCliOptions& o) {
-  sub.add_option("volume", o.volume, "Volume file, DICOM folder, `layerlens mri` output folder, or layers.nii.gz")
+  sub.add_option("INPUT", o.volume, "Volume file, DICOM folder, `layerlens mri` output folder, or layers.nii.gz")
       ->required();
   scene::addReadOptions(sub, o.read);
   sub.add_option("--tf", o.tf,

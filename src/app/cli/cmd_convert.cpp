@@ -24,9 +24,9 @@ struct ConvertArgs {
 void addConvertCommand(CLI::App& app, Context& ctx) {
   auto args = std::make_shared<ConvertArgs>();
   auto* sub = app.add_subcommand("convert", "Convert a volume to .nii.gz/.nii, .raw (+ .raw.json), .nrrd or .mha");
-  sub->add_option("input", args->in, "Volume file, DICOM folder or `layerlens mri` folder")->required();
+  sub->add_option("INPUT", args->in, "Volume file, DICOM folder or `layerlens mri` folder")->required();
   sub->add_option("-o,--output", args->out, "Output file; the format follows the extension");
-  sub->add_option("output", args->outPositional, "The output file, as a second argument (same as -o)");
+  sub->add_option("OUTPUT", args->outPositional, "The output file, as a second argument (same as -o)");
   addReadOptions(*sub, args->read);
   sub->callback([&ctx, args] {
     ctx.run = [&ctx, args]() -> int {

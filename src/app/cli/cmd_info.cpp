@@ -106,8 +106,8 @@ void printText(const scene::ResolvedInput& in, const nlohmann::json& j) {
 
 void addInfoCommand(CLI::App& app, Context& ctx) {
   auto args = std::make_shared<InfoArgs>();
-  auto* sub = app.add_subcommand("info", "Print format, dims, voxel type, spacing, orientation, world box and value range");
-  sub->add_option("inputs", args->inputs, "Volume files, DICOM folders, `layerlens mri` folders")->required();
+  auto* sub = app.add_subcommand("info", "Print format, dims, voxel type, spacing, orientation, world box, value range and the default TF (and why)");
+  sub->add_option("INPUT", args->inputs, "Volume files, DICOM folders, `layerlens mri` folders")->required();
   sub->add_flag("--json", args->json, "One JSON object per input, one per line");
   sub->add_option("--tf", args->tf, "Describe this transfer function instead of the input's default");
   addReadOptions(*sub, args->read);
