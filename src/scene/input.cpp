@@ -104,7 +104,9 @@ InputVolume readInput(const fs::path& path, const io::ReadOptions& options) {
   in.source = path;
   in.volumePath = path;
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path.string(), "", "no such file or folder");
+  if (!fs::exists(path, ec))
+    throw InputError(path.string(), "path",
+                     "expected an existing volume file, DICOM folder or `layerlens mri` folder; there is none");
   if (options.frame < 0) throw InputError(path.string(), "--frame", "expected a frame index >= 0");
   if (isLayersFolder(path)) {
     in.kind = InputKind::LayersFolder;
