@@ -26,6 +26,6 @@ echo "== 2/4 layerlens mri (Colin27 T1 -> layered brain)" >&2
 echo "== 3/4 layerlens figures (Fig. 6 CT, Fig. 7 MRI)" >&2
 "$ll" figures --ct "$CT" --mri "$out/colin27_mri" -o "$out/figures"
 echo "== 4/4 layerlens render (CT turntable)" >&2
-"$ll" render "$CT" --tf ct-head --view anterior --size 512x512 --frames 8 -o "$out/ct_turntable/ct.png"
+"$ll" render "$CT" --view anterior --size 512x512 --frames 8 -o "$out/ct_turntable"
 echo "demo: done. Open $out/figures/index.html (contact sheet: $out/figures/figures.png)," >&2
 echo "      the MRI QC picture $out/colin27_mri/qc.png and the turntable in $out/ct_turntable/." >&2
