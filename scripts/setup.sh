@@ -10,10 +10,12 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 PKGS=(
   build-essential cmake ninja-build pkg-config git
+  help2man dpkg-dev
   clang clang-format libclang-rt-14-dev
   libinsighttoolkit5-dev
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libpng-dev zlib1g-dev libarchive-dev
+  libnifti2-dev python3-nibabel
   libtbb-dev libxsimd-dev
   libboost-dev
   libglfw3-dev libimgui-dev libepoxy-dev
