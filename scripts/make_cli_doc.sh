@@ -29,7 +29,7 @@ page() {
 This page is generated from the command's own `--help` by `scripts/make_cli_doc.sh` (rerun it
 after changing an option: `scripts/make_cli_doc.sh build/bin/layerlens`); the test
 `cli_doc_up_to_date` fails when it differs from what the binary prints. How the commands fit
-together: [intro.md](intro.md); the viewer's keys and panels: [viewer.md](viewer.md).
+together: the [README](../README.md); the viewer's keys and panels: [viewer.md](viewer.md).
 
 ## One vocabulary
 

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -40,6 +43,39 @@ fs::path fakeMriFolder(const fs::path& root) {
     "bands": [{"name": "csf", "label": 1, "range": [1, 1892]}, {"name": "gm", "label": 2, "range": [1900, 3013]},
               {"name": "wm", "label": 3, "range": [3020, 4095]}]})";
   return d;
+}
+
+// A 4-D NIfTI-1 (.nii, int16, 8x8x8 x 3 frames, 2 mm, sform): frame t is 100 * (t + 1) in the
+// central 4^3 cube, 0 elsewhere. Written byte by byte (the header layout of nifti1.h).
+fs::path fourDNifti(const fs::path& dir) {
+  std::vector<char> h(352, 0);
+  auto put = [&](std::size_t off, auto v) { std::memcpy(h.data() + off, &v, sizeof v); };
+  put(0, std::int32_t(348));
+  const std::int16_t dim[8] = {4, 8, 8, 8, 3, 1, 1, 1};
+  for (int i = 0; i < 8; ++i) put(40 + 2 * i, dim[i]);
+  put(70, std::int16_t(4));   // datatype int16
+  put(72, std::int16_t(16));  // bitpix
+  const float pixdim[8] = {1, 2, 2, 2, 1, 1, 1, 1};
+  for (int i = 0; i < 8; ++i) put(76 + 4 * i, pixdim[i]);
+  put(108, 352.f);  // vox_offset
+  put(112, 1.f);    // scl_slope
+  put(254, std::int16_t(1));  // sform_code
+  const float srow[3][4] = {{2, 0, 0, -8}, {0, 2, 0, -8}, {0, 0, 2, -8}};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) put(280 + 16 * r + 4 * c, srow[r][c]);
+  std::memcpy(h.data() + 344, "n+1", 4);
+  const fs::path p = dir / "four_d.nii";
+  std::ofstream out(p, std::ios::binary);
+  out.write(h.data(), std::streamsize(h.size()));
+  for (int t = 0; t < 3; ++t)
+    for (int k = 0; k < 8; ++k)
+      for (int j = 0; j < 8; ++j)
+        for (int i = 0; i < 8; ++i) {
+          const bool in = i >= 2 && i < 6 && j >= 2 && j < 6 && k >= 2 && k < 6;
+          const std::int16_t v = in ? std::int16_t(100 * (t + 1)) : std::int16_t(0);
+          out.write(reinterpret_cast<const char*>(&v), sizeof v);
+        }
+  return p;
 }
 
 Rgba8 at(const Image& img, int x, int y) { return img.data()[std::size_t(y) * img.width() + x]; }
@@ -109,6 +145,27 @@ TEST(CliVocabulary, FrameOutOfRangeExitsTwoOnEveryReadingCommand) {
   EXPECT_FALSE(fs::exists(dir / "x.nii.gz"));
   auto r = test::runCli("-q render " + in + " --size 32 --frame 0 -o " + (dir / "ok.png").string());
   EXPECT_EQ(r.code, 0) << r.out;
+}
+
+TEST(CliVocabulary, FourDNiftiShowsFrameNWithANote) {
+  const fs::path dir = test::scratchDir();
+  const fs::path nii = fourDNifti(dir);
+  auto r = test::runCli("info --json --frame 2 " + nii.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["frames"], 3);
+  EXPECT_EQ(j["frame"], 2);
+  EXPECT_EQ(j["value_range"][1], 300.0);
+  r = test::runCli("render " + nii.string() + " --size 16 --frame 1 -o " + (dir / "f1.png").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("holds 3 frames; showing frame 1"), std::string::npos) << r.out;
+  r = test::runCli("convert " + nii.string() + " --frame 1 -o " + (dir / "f1.nii.gz").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(io::readVolume(dir / "f1.nii.gz").valueRange().max, 200.0);
+  r = test::runCli("render " + nii.string() + " --size 16 --frame 3 -o " + (dir / "f3.png").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--frame"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "f3.png"));
 }
 
 TEST(CliVocabulary, BenchTakesTheRenderOptionSet) {

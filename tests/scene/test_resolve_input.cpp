@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -18,15 +17,6 @@ using namespace ll;
 namespace fs = std::filesystem;
 
 namespace {
-
-// The presets the build tree holds (bin/../share/layerlens/presets, as installed), unless the
-// environment names others. (tests/CMakeLists.txt's ENVIRONMENT list reaches ctest as one entry,
-// so LAYERLENS_PRESETS from there is not set.)
-[[maybe_unused]] const bool kPresets = [] {
-  if (!std::getenv("LAYERLENS_PRESETS"))
-    setenv("LAYERLENS_PRESETS", (test::binDir() / ".." / "share" / "layerlens" / "presets").c_str(), 1);
-  return true;
-}();
 
 // 16^3, 2 mm voxels: `outside` everywhere, `inner` in a centred ball of radius 5, `shell` between
 // radius 5 and 7.
