@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <fstream>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -36,58 +34,6 @@ const char* modalityName(Modality m) {
   return "?";
 }
 
-LayersInfo readLayersJson(const fs::path& file) {
-  LayersInfo info;
-  info.file = file;
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "", "cannot open the layers sidecar");
-  const nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
-  const std::string f = file.string();
-  if (doc.is_discarded() || !doc.is_object())
-    throw InputError(f, "", "expected a JSON object (the layers sidecar of `layerlens mri`)");
-  auto str = [&](const char* key, std::string& out) {
-    if (!doc.contains(key)) return;
-    if (!doc[key].is_string() || doc[key].get<std::string>().empty()) throw InputError(f, key, "expected a non-empty string");
-    out = doc[key].get<std::string>();
-  };
-  if (doc.contains("format")) {
-    std::string fmt;
-    str("format", fmt);
-    if (fmt.rfind("layerlens-layers/", 0) != 0) throw InputError(f, "format", "expected layerlens-layers/1, got '" + fmt + "'");
-  }
-  str("tf_preset", info.preset);
-  str("volume", info.volume);
-  str("labels", info.labels);
-  for (const std::string* name : {&info.volume, &info.labels})
-    if (fs::path(*name).has_parent_path())
-      throw InputError(f, name == &info.volume ? "volume" : "labels", "expected a file name beside layers.json, got '" + *name + "'");
-  if (doc.contains("bands")) {
-    const auto& bands = doc["bands"];
-    if (!bands.is_array()) throw InputError(f, "bands", "expected an array of {name, label, range}");
-    for (std::size_t i = 0; i < bands.size(); ++i) {
-      const auto& b = bands[i];
-      const std::string field = "bands[" + std::to_string(i) + "]";
-      if (!b.is_object() || !b.contains("name") || !b["name"].is_string() || b["name"].get<std::string>().empty())
-        throw InputError(f, field + ".name", "expected a non-empty string");
-      LayersInfo::Band band;
-      band.name = b["name"].get<std::string>();
-      if (b.contains("label")) {
-        if (!b["label"].is_number_integer()) throw InputError(f, field + ".label", "expected an integer");
-        band.label = b["label"].get<int>();
-      }
-      if (!b.contains("range") || !b["range"].is_array() || b["range"].size() != 2 || !b["range"][0].is_number() ||
-          !b["range"][1].is_number())
-        throw InputError(f, field + ".range", "expected [lo, hi]");
-      band.lo = b["range"][0].get<double>();
-      band.hi = b["range"][1].get<double>();
-      if (!(std::isfinite(band.lo) && std::isfinite(band.hi) && band.lo <= band.hi))
-        throw InputError(f, field + ".range", "expected [lo, hi] with lo <= hi");
-      info.bands.push_back(band);
-    }
-  }
-  return info;
-}
-
 bool isLayersFolder(const fs::path& dir) {
   std::error_code ec;
   return fs::is_directory(dir, ec) && (fs::exists(dir / "layers.nii.gz", ec) || fs::exists(dir / "layers.json", ec));
@@ -110,30 +56,23 @@ InputVolume readInput(const fs::path& path, const io::ReadOptions& options) {
   if (options.frame < 0) throw InputError(path.string(), "--frame", "expected a frame index >= 0");
   if (isLayersFolder(path)) {
     in.kind = InputKind::LayersFolder;
-    if (fs::exists(path / "layers.json")) {
-      in.layers = readLayersJson(path / "layers.json");
-    } else {  // an older folder without the sidecar: the layered volume with the default preset
+    in.layers = mri::findLayersJson(path);
+    if (!in.layers) {  // an older folder without the sidecar: the layered volume, the default bands
       in.layers = LayersInfo{};
-      in.layers->file = path / "layers.nii.gz";
+      in.layers->json = path / "layers.nii.gz";
+      in.layers->volume = path / "layers.nii.gz";
+      in.layers->labels = path / "seg.nii.gz";
     }
-    in.volumePath = path / (in.layers ? in.layers->volume : std::string("layers.nii.gz"));
-    if (!fs::exists(in.volumePath))
+    in.volumePath = in.layers->volume;
+    if (!fs::exists(in.volumePath, ec))
       throw InputError(path.string(), in.volumePath.filename().string(),
                        "expected the layered volume of a `layerlens mri` folder");
   } else if (fs::is_directory(path, ec)) {
     in.kind = InputKind::DicomFolder;
-  } else if (const fs::path side = path.parent_path() / "layers.json"; fs::exists(side, ec)) {
-    // layers.nii.gz given directly: its sidecar counts when it names this file.
-    LayersInfo info = readLayersJson(side);
-    if (info.volume == path.filename().string()) {
-      in.kind = InputKind::LayersFile;
-      in.layers = std::move(info);
-    }
+  } else if ((in.layers = mri::findLayersJson(path))) {
+    in.kind = InputKind::LayersFile;  // layers.nii.gz given directly, its layers.json beside it
   }
-  if (in.layers) {
-    const fs::path labels = in.volumePath.parent_path() / in.layers->labels;
-    if (fs::exists(labels, ec)) in.labelsPath = labels;
-  }
+  if (in.layers && !in.layers->labels.empty() && fs::exists(in.layers->labels, ec)) in.labelsPath = in.layers->labels;
   auto vol = std::make_shared<Volume>(io::readVolume(in.volumePath, options));
   if (vol->empty()) throw InputError(in.volumePath.string(), "dims", "expected a non-empty volume");
   in.frame = options.frame;
@@ -196,8 +135,8 @@ std::string rangeText(const ValueRange& r) {
 // records (`layerlens mri --csf/--gm/--wm` may have changed them). Ramps keep the preset's width
 // where the band is wide enough (a quarter of the band at most).
 TransferFunction layeredTf(const LayersInfo& layers) {
-  TransferFunction tf = loadTransferFunction(layers.preset);
-  for (const auto& b : layers.bands) {
+  TransferFunction tf = loadTransferFunction(layers.tfPreset);
+  for (const auto& b : layers.bands.bands) {
     const int j = tf.bandIndex(b.name);
     if (j < 0) continue;
     Trapezoid& t = tf.bands[std::size_t(j)].shape;
@@ -218,7 +157,7 @@ Modality detectModality(const Volume& v, const LayersInfo* layers, const std::st
     if (evidence) *evidence = s;
   };
   if (layers) {
-    say(layers->file.filename().string() + " of a `layerlens mri` output");
+    say(layers->json.filename().string() + " of a `layerlens mri` output");
     return Modality::Layered;
   }
   const std::string modality = metaOf(v, "modality");
@@ -268,10 +207,10 @@ TfChoice chooseTransferFunction(const Volume& volume, const std::string& tfSpec,
     switch (c.modality) {
       case Modality::Layered: {
         c.tf = layeredTf(*layers);
-        c.origin = "preset " + layers->preset + " (layers.json)";
+        c.origin = "preset " + layers->tfPreset + " (layers.json)";
         std::string names;
-        for (const auto& b : layers->bands) names += (names.empty() ? "" : ", ") + b.name;
-        c.why = "a layered volume: " + evidence + " names preset " + layers->preset +
+        for (const auto& b : layers->bands.bands) names += (names.empty() ? "" : ", ") + b.name;
+        c.why = "a layered volume: " + evidence + " names preset " + layers->tfPreset +
                 (names.empty() ? std::string() : " and the bands " + names);
         break;
       }
@@ -310,8 +249,8 @@ ResolvedInput resolveInput(const fs::path& path, const io::ReadOptions& options,
   r.why = std::move(c.why);
   r.modality = c.modality;
   r.layered = r.layers.has_value();
-  if (r.layers && !r.layers->bands.empty())
-    for (const auto& b : r.layers->bands) r.bandNames.push_back(b.name);
+  if (r.layers && !r.layers->bands.bands.empty())
+    for (const auto& b : r.layers->bands.bands) r.bandNames.push_back(b.name);
   else
     for (const auto& b : r.tf.bands) r.bandNames.push_back(b.name);
   r.labelSampling = r.tf.mode == TfMode::Disjoint;

@@ -22,6 +22,7 @@
 
 #include "core/volume.hpp"
 #include "io/volume_io.hpp"
+#include "mri/outputs.hpp"
 #include "render/kernel/camera_setup.hpp"
 #include "transfer/transfer_function.hpp"
 
@@ -34,21 +35,9 @@ const char* inputKindName(InputKind k);  // "file", "dicom-folder", "mri-folder"
 enum class Modality { Layered, Ct, MriT1, Mri, Unknown };
 const char* modalityName(Modality m);  // "layered", "ct", "mri-t1", "mri", "unknown"
 
-// layers.json, the sidecar `layerlens mri` writes beside layers.nii.gz (mri/outputs.hpp).
-struct LayersInfo {
-  struct Band {
-    std::string name;
-    int label = 0;
-    double lo = 0, hi = 0;  // the band's output range (12-bit values)
-  };
-  std::filesystem::path file;        // the layers.json read
-  std::string preset = "mri-layers"; // "tf_preset"
-  std::string volume = "layers.nii.gz", labels = "seg.nii.gz";
-  std::vector<Band> bands;
-};
-
-// Parses a layers.json (throws ll::InputError naming the file and the field).
-LayersInfo readLayersJson(const std::filesystem::path& file);
+// layers.json, the sidecar `layerlens mri` writes beside layers.nii.gz, is read by
+// mri::findLayersJson (mri/outputs.hpp: its format lives in one file).
+using mri::LayersInfo;
 
 // True when `dir` is a `layerlens mri` output folder (holds layers.nii.gz or layers.json).
 bool isLayersFolder(const std::filesystem::path& dir);

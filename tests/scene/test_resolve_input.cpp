@@ -160,19 +160,20 @@ TEST(SceneResolve, MriFolderWithoutSidecarUsesTheDefaultPreset) {
 TEST(SceneResolve, BadInputsAreInputErrorsNamingFileAndField) {
   const fs::path root = test::scratchDir();
   const fs::path d = fakeMriFolder(root);
-  writeText(d / "layers.json", R"({"bands": [{"name": "gm", "range": [3000, 2000]}]})");
+  const std::string head = R"({"format": "layerlens-layers/1", )";
+  writeText(d / "layers.json", head + R"("volume": "layers.nii.gz", "bands": [{"name": "gm", "label": 2, "range": [3000, 2000]}]})");
   try {
     scene::resolveInput(d);
     ADD_FAILURE();
   } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "bands[0].range");
+    EXPECT_EQ(e.field(), "bands");
     EXPECT_NE(e.file().find("layers.json"), std::string::npos);
   }
   writeText(d / "layers.json", "{not json");
   EXPECT_THROW(scene::resolveInput(d), InputError);
-  writeText(d / "layers.json", R"({"volume": "../elsewhere.nii.gz"})");
+  writeText(d / "layers.json", R"({"format": "other/1"})");
   EXPECT_THROW(scene::resolveInput(d), InputError);
-  writeText(d / "layers.json", R"({"volume": "missing.nii.gz"})");
+  writeText(d / "layers.json", head + R"("volume": "missing.nii.gz", "bands": [{"name": "gm", "label": 2, "range": [1900, 3013]}]})");
   try {
     scene::resolveInput(d);
     ADD_FAILURE();
