@@ -150,7 +150,7 @@ macro(ll_cpack)
   # What find_package(LayerLens) finds again (LayerLensConfig.cmake's find_dependency lines).
   # libnifti2-dev: ll::io's NIfTI reader links nifti_clib (by library path: no CMake package).
   set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
-    "cmake, libinsighttoolkit5-dev, libtbb-dev, nlohmann-json3-dev, libpng-dev, zlib1g-dev, libarchive-dev, libboost-dev, libnifti2-dev")
+    "cmake, libinsighttoolkit5-dev, libtbb-dev, nlohmann-json3-dev, libpng-dev, zlib1g-dev, libarchive-dev, libboost-dev, libnifti2-dev, libcli11-dev")
   string(CONCAT CPACK_COMPONENT_DEV_DESCRIPTION
     "LayerLens libraries: headers, static libraries and the CMake package\n"
     "find_package(LayerLens) gives LayerLens::core, ::io, ::transfer, ::lens,\n"

@@ -15,6 +15,7 @@
 #include "app/cli/cli_lens_options.hpp"
 #include "app/cli/commands.hpp"
 #include "core/error.hpp"
+#include "core/names.hpp"
 #include "io/volume_io.hpp"
 #include "mri/bands.hpp"
 #include "mri/outputs.hpp"
@@ -37,16 +38,8 @@ struct FiguresArgs {
   bool noOutline = false;
 };
 
-render::NamedView viewOf(const std::string& s, const char* field) {
-  using render::NamedView;
-  if (s == "anterior") return NamedView::Anterior;
-  if (s == "posterior") return NamedView::Posterior;
-  if (s == "left") return NamedView::Left;
-  if (s == "right") return NamedView::Right;
-  if (s == "superior") return NamedView::Superior;
-  if (s == "inferior") return NamedView::Inferior;
-  throw InputError("", field, "expected anterior|posterior|left|right|superior|inferior, got '" + s + "'");
-}
+// The view names of every command (the table beside the enum, render/kernel/camera_setup.hpp).
+render::NamedView viewOf(const std::string& s, const char* field) { return parseName(render::kNamedViewNames, s, field); }
 
 // The two inputs: --ct with ct-head; --mri (+ --labels) as a layered volume with its TF, made
 // by the MRI pipeline from a T1 when it is not layered. The one place that turns the figure
