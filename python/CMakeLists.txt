@@ -29,7 +29,7 @@ set(_ll_pkg ${PROJECT_BINARY_DIR}/python/layerlens)
 pybind11_add_module(ll_python MODULE NO_EXTRAS
   src/module.cpp src/volume_py.cpp src/transfer_py.cpp src/render_py.cpp src/mri_py.cpp src/gesture_py.cpp)
 set_target_properties(ll_python PROPERTIES OUTPUT_NAME _layerlens LIBRARY_OUTPUT_DIRECTORY ${_ll_pkg})
-target_link_libraries(ll_python PRIVATE ll::io ll::transfer ll::lens ll::render_cpu ll::mri ll::gesture
+target_link_libraries(ll_python PRIVATE ll::scene ll::io ll::transfer ll::lens ll::render_cpu ll::mri ll::gesture
                                         nlohmann_json::nlohmann_json)
 target_compile_definitions(ll_python PRIVATE LAYERLENS_VERSION_STRING="${PROJECT_VERSION}")
 

@@ -143,7 +143,7 @@ class Renderer:
     @property
     def simd(self) -> str: ...
     def render(self, view: str = "anterior", size: Size = (512, 512), *, azimuth: float = 0.0,
-               elevation: float = 0.0, zoom: float = 1.0, ortho: bool = False, lenses: Sequence[Lens] = (),
+               elevation: float = 0.0, zoom: Optional[float] = None, ortho: bool = False, lenses: Sequence[Lens] = (),
                context_fade: float = 1.0, shading: bool = True, step: float = 0.5, opacity_unit: float = 0.0,
                background: Colour = "black", jitter: bool = True, skip: bool = True, ert: float = 0.99,
                phong: Optional[Sequence[float]] = None, preintegrated: bool = False, downsample: int = 1,

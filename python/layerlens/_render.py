@@ -185,7 +185,7 @@ class Renderer:
         return self._r.simd
 
     def render(self, view: str = "anterior", size=(512, 512), *, azimuth: float = 0.0, elevation: float = 0.0,
-               zoom: float = 1.0, ortho: bool = False, lenses: Sequence[Lens] = (), context_fade: float = 1.0,
+               zoom: Optional[float] = None, ortho: bool = False, lenses: Sequence[Lens] = (), context_fade: float = 1.0,
                shading: bool = True, step: float = 0.5, opacity_unit: float = 0.0, background="black",
                jitter: bool = True, skip: bool = True, ert: float = 0.99, phong=None, preintegrated: bool = False,
                downsample: int = 1, labels=None) -> Image:
@@ -197,6 +197,7 @@ class Renderer:
         jitter=False gives the CLI's --no-jitter frame bit for bit. Returns an Image.
         """
         va = _core._ViewArgs()
+        zoom = _core.DEFAULT_ZOOM if zoom is None else zoom  # the CLI's and the viewer's default framing
         va.view, va.azimuth, va.elevation, va.zoom, va.ortho = view, float(azimuth), float(elevation), float(zoom), bool(ortho)
         va.width, va.height = _size(size)
         s = _core._RenderSettings()

@@ -9,6 +9,14 @@ from ._errors import InputError
 
 _PACKAGE_PRESETS = Path(__file__).resolve().parent / "presets"
 
+# The C++ library (the input resolver's default TF, TF files naming a preset) looks for presets
+# beside the running executable, which here is python: give it the package's folder too, after
+# the user's own ($LAYERLENS_PRESETS keeps its order and comes first).
+if _PACKAGE_PRESETS.is_dir():
+    _user = os.environ.get("LAYERLENS_PRESETS", "")
+    if str(_PACKAGE_PRESETS) not in _user.split(os.pathsep):
+        os.environ["LAYERLENS_PRESETS"] = os.pathsep.join(p for p in (_user, str(_PACKAGE_PRESETS)) if p)
+
 
 def preset_dirs() -> list:
     """Folders searched for presets, in order: $LAYERLENS_PRESETS, the C++ library's own
@@ -43,13 +51,10 @@ def preset(name: str) -> _core.TransferFunction:
 
 
 def default_for(volume: _core.Volume) -> _core.TransferFunction:
-    """The TF render() uses when none is given: the ct-head preset for a CT in Hounsfield units,
-    the automatic TF from the histogram otherwise (the viewer's rule), in data units.
-
-    The one place to swap in the C++ input resolver (src/scene) once it lands.
-    """
-    tf = preset("ct-head") if _core.looks_like_ct(volume) else _core.TransferFunction.auto(volume)
-    return tf.resolve(volume)
+    """The TF render() uses when none is given, chosen by the C++ input resolver exactly as
+    `layerlens render` chooses it without --tf (ct-head for a CT, the automatic TF from the
+    histogram for a volume it cannot name), in data units."""
+    return _core.default_tf(volume)
 
 
 def as_tf(tf, volume: _core.Volume) -> _core.TransferFunction:

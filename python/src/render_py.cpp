@@ -6,6 +6,7 @@
 
 #include "bindings.hpp"
 #include "core/error.hpp"
+#include "scene/input.hpp"
 #include "core/image.hpp"
 #include "lens/lens_tf.hpp"
 #include "render/cpu/cpu_renderer.hpp"
@@ -60,7 +61,7 @@ render::LabelBandsView labelBandsFor(const std::string& sampling, const Transfer
 
 struct ViewArgs {
   std::string view = "anterior";
-  double azimuth = 0, elevation = 0, zoom = 1;
+  double azimuth = 0, elevation = 0, zoom = scene::kDefaultZoom;
   bool ortho = false;
   int width = 512, height = 512;
 };

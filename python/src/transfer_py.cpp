@@ -6,6 +6,7 @@
 
 #include "bindings.hpp"
 #include "core/error.hpp"
+#include "scene/input.hpp"
 #include "transfer/auto_tf.hpp"
 #include "transfer/tf_io.hpp"
 
@@ -55,13 +56,8 @@ RampShape parseRamp(const std::string& s) {
   throw py::value_error("ramp: expected 'smooth' or 'linear', got '" + s + "'");
 }
 
-// Hounsfield units: air near -1000 and bone well above 1000 (the viewer's scene rule).
-bool looksLikeCt(const Volume& v) {
-  auto it = v.meta().find("modality");
-  if (it != v.meta().end() && it->second == "CT") return true;
-  ValueRange r = v.valueRange();
-  return r.min <= -900 && r.min >= -3100 && r.max >= 1000;
-}
+// What the input resolver (src/scene) takes the volume for: the CLI's and the viewer's rule.
+bool looksLikeCt(const Volume& v) { return scene::detectModality(v, nullptr, {}) == scene::Modality::Ct; }
 
 std::string bandRepr(const Band& b) {
   std::ostringstream s;
@@ -195,7 +191,16 @@ them into data units. Bands are objects you edit in place: tf.bands[0].opacity =
       });
 
   m.def("looks_like_ct", &looksLikeCt, py::arg("volume"),
-        "True for a CT in Hounsfield units (modality CT, or air near -1000 and bone above 1000).");
+        "True for a CT (modality CT, or a Hounsfield value range), as the input resolver decides.");
+  m.def(
+      "default_tf",
+      [](const Volume& v, const std::string& nameHint) {
+        return scene::chooseTransferFunction(v, "", nullptr, nameHint).tf;
+      },
+      py::arg("volume"), py::arg("name_hint") = "",
+      "The TF `layerlens render` picks for this volume without --tf (ct-head for a CT, mri-t1 for a "
+      "T1 named so by name_hint, else the automatic TF), in data units.");
+  m.attr("DEFAULT_ZOOM") = scene::kDefaultZoom;
   m.def(
       "preset_search_path",
       [] {

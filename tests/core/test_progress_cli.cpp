@@ -62,7 +62,7 @@ TEST(ProgressCli, JsonTurntableLines) {
   const fs::path vol = test::dataPath(kSmall);
   LL_REQUIRE_DATA(vol);
   const fs::path out = test::scratchDir();
-  const CliRun r = runStderr("--progress json render " + vol.string() + " --size 32 --frames 4 -o " + (out / "t.png").string());
+  const CliRun r = runStderr("--progress json render " + vol.string() + " --size 32 --frames 4 -o " + (out / "t").string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto js = jsonLines(r.err);
   ASSERT_GE(js.size(), 6u) << r.err;
@@ -70,7 +70,7 @@ TEST(ProgressCli, JsonTurntableLines) {
   int frameNotes = 0;
   for (const auto& j : js) {
     if (j.contains("level")) {
-      frameNotes += j["message"].get<std::string>().find("t_000") != std::string::npos;
+      frameNotes += j["message"].get<std::string>().find("frame_000") != std::string::npos;
       continue;
     }
     for (const char* k : {"stage", "fraction", "elapsed_s", "eta_s"}) EXPECT_TRUE(j.contains(k)) << k << ": " << j;
@@ -93,10 +93,10 @@ TEST(ProgressCli, QuietPrintsNothing) {
   const fs::path out = test::scratchDir();
   for (const char* opts : {"-q", "--quiet --progress json", "--progress bar -q"}) {
     const CliRun r = runStderr(std::string(opts) + " render " + vol.string() + " --size 32 --frames 4 -o " +
-                            (out / "q.png").string());
+                            (out / "q").string());
     EXPECT_EQ(r.code, 0) << opts << ": " << r.err;
     EXPECT_EQ(r.err, "") << opts;
-    EXPECT_TRUE(fs::exists(out / "q_0003.png")) << opts;
+    EXPECT_TRUE(fs::exists(out / "q" / "frame_0003.png")) << opts;
   }
 }
 
@@ -105,7 +105,7 @@ TEST(ProgressCli, PlainLinesOffATerminalAndABarWhenAsked) {
   LL_REQUIRE_DATA(vol);
   const fs::path out = test::scratchDir();
   // auto: stderr is a pipe here, so plain lines, no carriage returns.
-  CliRun r = runStderr("render " + vol.string() + " --size 32 --frames 4 -o " + (out / "p.png").string());
+  CliRun r = runStderr("render " + vol.string() + " --size 32 --frames 4 -o " + (out / "p").string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
   for (const char* l : {"layerlens render: turntable: 25% (", "layerlens render: turntable: 50% (",
@@ -113,7 +113,7 @@ TEST(ProgressCli, PlainLinesOffATerminalAndABarWhenAsked) {
     EXPECT_NE(r.err.find(l), std::string::npos) << l << " in\n" << r.err;
   // --progress bar: redrawn with '\r', every bar shorter than 80 columns, one newline
   // at the end of the stage.
-  r = runStderr("--progress bar render " + vol.string() + " --size 32 --frames 4 -o " + (out / "b.png").string());
+  r = runStderr("--progress bar render " + vol.string() + " --size 32 --frames 4 -o " + (out / "b").string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("\rturntable "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("turntable 100% ["), std::string::npos) << r.err;
