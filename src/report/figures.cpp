@@ -50,23 +50,6 @@ render::ViewSpec sized(render::ViewSpec v, int size) {
 
 }  // namespace
 
-TransferFunction layeredTransferFunction(const TransferFunction& preset, const mri::BandSet& bands) {
-  TransferFunction tf = preset;
-  for (Band& b : tf.bands)
-    for (const mri::Band& m : bands.bands) {
-      if (m.name != b.name) continue;
-      Trapezoid& t = b.shape;
-      const float lo = float(m.lo), hi = float(m.hi), b0 = t.b0, w = t.b3 - t.b0;
-      const float scale = w > 0 ? (hi - lo) / w : 0.f;
-      auto move = [&](float x) { return lo + (x - b0) * scale; };
-      t.b1 = move(t.b1);
-      t.b2 = move(t.b2);
-      t.b0 = lo;
-      t.b3 = hi;
-    }
-  return tf;
-}
-
 FiguresResult writeFigures(const FigureScan& ct, const LayeredScan& mri, const FiguresOptions& o,
                            const fs::path& outDir, const Sinks& sinks) {
   LL_CHECK(ct.volume && mri.volume);

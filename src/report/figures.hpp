@@ -50,12 +50,6 @@ struct FiguresResult {
   std::filesystem::path sheet, page;  // figures.png, index.html
 };
 
-// The preset's bands moved onto a layered volume's bands (layers.json), matched by name: each
-// trapezoid is mapped linearly from the preset band's [b0, b3] onto the band's [lo, hi], so a
-// volume layered with other --csf/--gm/--wm limits keeps a matching TF. Bands the BandSet does
-// not name stay as they are; with the default bands the preset comes back unchanged.
-TransferFunction layeredTransferFunction(const TransferFunction& preset, const mri::BandSet& bands);
-
 // Renders and writes everything into outDir (created). Throws InputError when the CT's TF has no
 // band named bone, muscle or skin. Each file is written atomically; sinks.info names each one.
 FiguresResult writeFigures(const FigureScan& ct, const LayeredScan& mri, const FiguresOptions& options,

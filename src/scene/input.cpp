@@ -93,6 +93,23 @@ InputVolume readInput(const fs::path& path, const io::ReadOptions& options) {
   return in;
 }
 
+TransferFunction fitTransferFunctionToBands(const TransferFunction& preset, const mri::BandSet& bands) {
+  TransferFunction tf = preset;
+  for (Band& b : tf.bands)
+    for (const mri::Band& m : bands.bands) {
+      if (m.name != b.name) continue;
+      Trapezoid& t = b.shape;
+      const float lo = float(m.lo), hi = float(m.hi), b0 = t.b0, w = t.b3 - t.b0;
+      const float scale = w > 0 ? (hi - lo) / w : 0.f;
+      auto move = [&](float x) { return lo + (x - b0) * scale; };
+      t.b1 = move(t.b1);
+      t.b2 = move(t.b2);
+      t.b0 = lo;
+      t.b3 = hi;
+    }
+  return tf;
+}
+
 namespace {
 
 std::string lower(std::string s) {
@@ -135,19 +152,7 @@ std::string rangeText(const ValueRange& r) {
 // records (`layerlens mri --csf/--gm/--wm` may have changed them). Ramps keep the preset's width
 // where the band is wide enough (a quarter of the band at most).
 TransferFunction layeredTf(const LayersInfo& layers) {
-  TransferFunction tf = loadTransferFunction(layers.tfPreset);
-  for (const auto& b : layers.bands.bands) {
-    const int j = tf.bandIndex(b.name);
-    if (j < 0) continue;
-    Trapezoid& t = tf.bands[std::size_t(j)].shape;
-    const float lo = float(b.lo), hi = float(b.hi);
-    const float ramp = std::min(std::max(t.b1 - t.b0, t.b3 - t.b2), 0.25f * (hi - lo));
-    t.b0 = lo;
-    t.b1 = lo + ramp;
-    t.b2 = hi - ramp;
-    t.b3 = hi;
-  }
-  return tf;
+  return fitTransferFunctionToBands(loadTransferFunction(layers.tfPreset), layers.bands);
 }
 
 }  // namespace

@@ -60,6 +60,11 @@ struct InputVolume {
 // missing path, an unreadable file, or options.frame past the file's frame count.
 InputVolume readInput(const std::filesystem::path& path, const io::ReadOptions& options = {});
 
+// The preset's bands moved onto the band ranges a layered volume records (layers.json): each
+// trapezoid named like a band is mapped linearly onto [lo, hi], keeping its shape; bands the
+// set does not name are left as they are.
+TransferFunction fitTransferFunctionToBands(const TransferFunction& preset, const mri::BandSet& bands);
+
 struct TfChoice {
   TransferFunction tf;  // in data units (resolved against the volume), validated
   std::string origin;   // short: "preset ct-head", "automatic", "file x.json"

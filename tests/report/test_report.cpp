@@ -208,22 +208,3 @@ TEST(EvalSpec, TheShippedFileParsesAndNamesExistingData) {
         EXPECT_TRUE(fs::exists(test::dataPath(file))) << suite.name << " " << role << " " << file;
 }
 
-TEST(LayeredTf, FollowsTheBandsOfTheVolume) {
-  TransferFunction preset;
-  preset.name = "p";
-  preset.bands = {{"csf", Trapezoid{1, 41, 1852, 1892, 0, 0, 1, 0.1f}},
-                  {"gm", Trapezoid{1900, 1940, 2973, 3013, 1, 0, 0, 0.3f}}};
-  mri::BandSet same;
-  const TransferFunction a = layeredTransferFunction(preset, same);
-  EXPECT_EQ(a.bands[0].shape.b1, 41.f);
-  EXPECT_EQ(a.bands[1].shape.b3, 3013.f);
-  mri::BandSet other;
-  other.bands = {{"csf", 1, 1, 1001}, {"wm", 3, 3000, 4000}};
-  const TransferFunction b = layeredTransferFunction(preset, other);
-  EXPECT_EQ(b.bands[0].shape.b0, 1.f);
-  EXPECT_EQ(b.bands[0].shape.b3, 1001.f);
-  EXPECT_NEAR(b.bands[0].shape.b1, 1 + 40 * (1000.0 / 1891.0), 1e-3);
-  EXPECT_NEAR(b.bands[0].shape.b2, 1 + 1851 * (1000.0 / 1891.0), 1e-2);
-  EXPECT_EQ(b.bands[1].shape.b0, 1900.f);  // gm: not in the BandSet, unchanged
-  EXPECT_EQ(b.bands[0].shape.opacity, 0.1f);
-}

@@ -115,13 +115,14 @@ TEST(SceneResolve, MriFolderGetsItsBandsLabelsAndLabelSampling) {
   EXPECT_NE(in.why.find("csf, gm, wm"), std::string::npos) << in.why;
   EXPECT_EQ(in.bandNames, (std::vector<std::string>{"csf", "gm", "wm"}));
   EXPECT_EQ(in.initialLayer, 2);
-  // The GM band follows layers.json ([2000, 3000]), ramps of the preset's 40 (< a quarter of it).
+  // The GM band follows layers.json ([2000, 3000]): the preset's trapezoid [1900, 1940, 2973,
+  // 3013] mapped linearly onto it (ramps of 40 * 1000 / 1113).
   const int gm = in.tf.bandIndex("gm");
   ASSERT_GE(gm, 0);
   const Trapezoid& t = in.tf.bands[std::size_t(gm)].shape;
   EXPECT_FLOAT_EQ(t.b0, 2000.f);
-  EXPECT_FLOAT_EQ(t.b1, 2040.f);
-  EXPECT_FLOAT_EQ(t.b2, 2960.f);
+  EXPECT_NEAR(t.b1, 2000.0 + 40.0 * 1000.0 / 1113.0, 1e-3);
+  EXPECT_NEAR(t.b2, 3000.0 - 40.0 * 1000.0 / 1113.0, 1e-3);
   EXPECT_FLOAT_EQ(t.b3, 3000.f);
   EXPECT_FLOAT_EQ(in.tf.bands[0].shape.b3, 1892.f);  // CSF as in the preset
   auto labels = scene::readLabels(in);
@@ -210,4 +211,24 @@ TEST(SceneResolve, RealT1GetsMriT1) {
   scene::ResolvedInput in = scene::resolveInput(t1);
   EXPECT_EQ(in.modality, scene::Modality::MriT1);
   EXPECT_EQ(in.tf.name, "mri-t1");
+}
+
+TEST(LayeredTf, FollowsTheBandsOfTheVolume) {
+  TransferFunction preset;
+  preset.name = "p";
+  preset.bands = {{"csf", Trapezoid{1, 41, 1852, 1892, 0, 0, 1, 0.1f}},
+                  {"gm", Trapezoid{1900, 1940, 2973, 3013, 1, 0, 0, 0.3f}}};
+  mri::BandSet same;
+  const TransferFunction a = scene::fitTransferFunctionToBands(preset, same);
+  EXPECT_EQ(a.bands[0].shape.b1, 41.f);
+  EXPECT_EQ(a.bands[1].shape.b3, 3013.f);
+  mri::BandSet other;
+  other.bands = {{"csf", 1, 1, 1001}, {"wm", 3, 3000, 4000}};
+  const TransferFunction b = scene::fitTransferFunctionToBands(preset, other);
+  EXPECT_EQ(b.bands[0].shape.b0, 1.f);
+  EXPECT_EQ(b.bands[0].shape.b3, 1001.f);
+  EXPECT_NEAR(b.bands[0].shape.b1, 1 + 40 * (1000.0 / 1891.0), 1e-3);
+  EXPECT_NEAR(b.bands[0].shape.b2, 1 + 1851 * (1000.0 / 1891.0), 1e-2);
+  EXPECT_EQ(b.bands[1].shape.b0, 1900.f);  // gm: not in the BandSet, unchanged
+  EXPECT_EQ(b.bands[0].shape.opacity, 0.1f);
 }

@@ -15,6 +15,8 @@
 #include "app/cli/cli_lens_options.hpp"
 #include "app/cli/commands.hpp"
 #include "core/error.hpp"
+#include "scene/input.hpp"
+#include "scene/parse.hpp"
 #include "core/names.hpp"
 #include "io/volume_io.hpp"
 #include "mri/bands.hpp"
@@ -31,7 +33,7 @@ namespace {
 
 struct FiguresArgs {
   std::string ct, mri, labels, out;
-  int size = 512;
+  std::string size = "512";
   std::string ctView = "anterior", mriView = "left";
   double ctElevation = 10, mriElevation = 20, ctAzimuth = -25, mriAzimuth = -20;
   std::string lensFrac = "0.5,0.42,0.22";
@@ -49,20 +51,23 @@ std::pair<report::FigureScan, report::LayeredScan> readInputs(const FiguresArgs&
   report::FigureScan ct;
   sinks.info("reading " + a.ct);
   ct.source = a.ct;
-  ct.volume = std::make_shared<const Volume>(io::readVolume(a.ct));
-  ct.tf = resolveUnits(loadTransferFunction("ct-head"), *ct.volume);
+  // Through the input resolver, as every command reads its input (a file or a DICOM folder);
+  // Fig. 6 needs the ct-head bands (bone, muscle, skin) whatever the default would be.
+  const scene::ResolvedInput ctIn = scene::resolveInput(a.ct, {}, "ct-head");
+  if (ctIn.modality != scene::Modality::Ct)
+    sinks.warn(a.ct + " does not look like a CT in Hounsfield units; Fig. 6 uses ct-head anyway");
+  ct.volume = ctIn.volume;
+  ct.tf = ctIn.tf;
 
   report::LayeredScan m;
   sinks.info("reading " + a.mri);
   m.source = a.mri;
-  fs::path p(a.mri);
-  const std::optional<mri::LayersInfo> layers = a.labels.empty() ? mri::findLayersJson(p) : std::nullopt;
-  if (fs::is_directory(p)) {
-    p = layers ? layers->volume : p / "layers.nii.gz";
-    if (!fs::exists(p))
-      throw InputError(a.mri, "--mri", "expected a `layerlens mri` output folder with layers.nii.gz");
-  }
-  Volume v = io::readVolume(p);
+  // The resolver reads a file, a DICOM folder, a `layerlens mri` folder or layers.nii.gz with
+  // the layers.json beside it (its bands).
+  const scene::InputVolume mriIn = scene::readInput(a.mri);
+  const fs::path p = mriIn.volumePath;
+  const std::optional<mri::LayersInfo> layers = a.labels.empty() ? mriIn.layers : std::nullopt;
+  const Volume& v = *mriIn.volume;
   const mri::BandSet bands;
   m.tf = loadTransferFunction("mri-layers");
   m.layered = true;
@@ -72,12 +77,12 @@ std::pair<report::FigureScan, report::LayeredScan> readInputs(const FiguresArgs&
             " band-remapped by the labels of " + fs::path(a.labels).filename().string() +
             " (no segmentation run)";
   } else if (layers) {
-    m.tf = report::layeredTransferFunction(loadTransferFunction(layers->tfPreset), layers->bands);
-    m.volume = std::make_shared<const Volume>(std::move(v));
+    m.tf = scene::fitTransferFunctionToBands(loadTransferFunction(layers->tfPreset), layers->bands);
+    m.volume = mriIn.volume;
     m.how =
         "layered volume " + p.filename().string() + " (bands from " + layers->json.filename().string() + ")";
   } else if (mri::looksLayered(v, bands)) {
-    m.volume = std::make_shared<const Volume>(std::move(v));
+    m.volume = mriIn.volume;
     m.how = "layered volume " + p.filename().string();
   } else {
     sinks.info(
@@ -94,7 +99,7 @@ std::pair<report::FigureScan, report::LayeredScan> readInputs(const FiguresArgs&
     } catch (const std::exception& e) {
       sinks.warn(std::string("the MRI pipeline failed (") + e.what() +
                  "); showing the T1 with mri-t1 instead");
-      m.volume = std::make_shared<const Volume>(std::move(v));
+      m.volume = mriIn.volume;
       m.tf = resolveUnits(loadTransferFunction("mri-t1"), *m.volume);
       m.layered = false;
       m.how = std::string("WARNING: the MRI pipeline failed (") + e.what() +
@@ -107,16 +112,14 @@ std::pair<report::FigureScan, report::LayeredScan> readInputs(const FiguresArgs&
 
 int runFigures(const FiguresArgs& a, const Context& ctx) {
   report::FiguresOptions o;
-  if (a.size < 64 || a.size > 4096) throw InputError("", "--size", "expected 64..4096 pixels");
-  o.size = a.size;
+  const scene::Size2 size = scene::parseSize(a.size, "--size", 64, 4096);
+  if (size.width != size.height) throw InputError("", "--size", "expected a square image (N or NxN) for the contact sheet");
+  o.size = size.width;
   {
-    std::vector<double> lf;
-    std::stringstream ss(a.lensFrac);
-    std::string item;
-    while (std::getline(ss, item, ',')) lf.push_back(std::atof(item.c_str()));
-    if (lf.size() != 3 || !(lf[2] > 0 && lf[2] < 1))
-      throw InputError("", "--lens-at",
-                       "expected X,Y,R as fractions of the image size, got '" + a.lensFrac + "'");
+    const std::vector<double> lf =
+        scene::parseNumberList(a.lensFrac, "--lens-at", "X,Y,R as fractions of the image size", 3, 3);
+    if (!(lf[2] > 0 && lf[2] < 1))
+      throw InputError("", "--lens-at", "expected X,Y,R as fractions of the image size, got '" + a.lensFrac + "'");
     o.lensX = lf[0], o.lensY = lf[1], o.lensR = lf[2];
   }
   o.ctView = {viewOf(a.ctView, "--ct-view"), a.ctAzimuth, a.ctElevation};
@@ -148,7 +151,7 @@ void addFiguresCommand(CLI::App& app, Context& ctx) {
   sub->add_option("--labels", a->labels,
                   "Label map for --mri (1 CSF, 2 GM, 3 WM): band-remap instead of segmenting");
   sub->add_option("-o,--output", a->out, "Output folder")->required();
-  sub->add_option("--size", a->size, "Image size in pixels (square)")->capture_default_str();
+  sub->add_option("--size", a->size, "Image size in pixels: N or NxN (square)")->capture_default_str();
   sub->add_option("--ct-view", a->ctView, "View of the CT")->capture_default_str();
   sub->add_option("--mri-view", a->mriView, "View of the MRI")->capture_default_str();
   sub->add_option("--ct-azimuth", a->ctAzimuth, "Degrees")->capture_default_str();
