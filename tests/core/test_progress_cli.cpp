@@ -135,16 +135,16 @@ TEST(ProgressCli, PlainLinesOffATerminalAndABarWhenAsked) {
   EXPECT_FALSE(fs::exists(out / "never.png"));
 }
 
-// A volume of 2^23 voxels (the threshold is 2^22): the gradient grid reports its progress
+// A volume of 2^24 voxels (256^3, the threshold): the gradient grid reports its progress
 // (stage "gradients").
 TEST(ProgressCli, GradientsOfABigVolume) {
   const fs::path out = test::scratchDir();
-  Volume v(Dims{256, 256, 128}, VoxelType::UInt8, Mat4::identity());
+  Volume v(Dims{256, 256, 256}, VoxelType::UInt8, Mat4::identity());
   auto* d = v.dataAs<std::uint8_t>();
-  for (std::int64_t z = 0; z < 128; ++z)
+  for (std::int64_t z = 0; z < 256; ++z)
     for (std::int64_t y = 0; y < 256; ++y)
       for (std::int64_t x = 0; x < 256; ++x) {
-        const double r = std::sqrt(double((x - 128) * (x - 128) + (y - 128) * (y - 128) + 4 * (z - 64) * (z - 64)));
+        const double r = std::sqrt(double((x - 128) * (x - 128) + (y - 128) * (y - 128) + (z - 128) * (z - 128)));
         d[(z * 256 + y) * 256 + x] = std::uint8_t(r < 100 ? 200 - r : 0);
       }
   io::writeVolume(v, out / "big.nii");

@@ -231,10 +231,10 @@ void CpuRenderer::buildGradients() {
   const int valueOffset = int(gradientValueOffset_);
   std::vector<double> maxPerSlice(std::size_t(nz), 0.0);
   gradients_.assign(std::size_t(volume_->voxelCount()) * 4, 0);
-  // Progress per slice of the two passes, for volumes big enough to take a noticeable time
-  // (0.86 s for a 256x256x108 CT on two threads of a busy machine); smaller ones would only
-  // flash a bar.
-  const bool reportProgress = progress_ && volume_->voxelCount() >= (std::int64_t(1) << 22);
+  // Progress per slice of the two passes, for volumes big enough to take seconds (256^3 and up;
+  // a 256x256x108 CT takes under a second on two threads): smaller ones would only flash a bar
+  // or fill a log with lines.
+  const bool reportProgress = progress_ && volume_->voxelCount() >= (std::int64_t(1) << 24);
   std::atomic<int> slicesDone{0};
   auto sliceDone = [&] {
     if (reportProgress) progress_("gradients", double(slicesDone.fetch_add(1) + 1) / double(2 * nz));
