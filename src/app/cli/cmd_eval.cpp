@@ -60,7 +60,7 @@ void addEvalCommand(CLI::App& app, Context& ctx) {
   sub->add_option("--data", a->data, "The shared data folder (holds groundtruth/ and mri/)")->required();
   sub->add_option("--spec", a->spec,
                   "Evaluation data file: datasets and targets (default: share/layerlens/eval/mri.json)");
-  sub->add_option("-o,--out", a->out, "Folder for the QC pictures")->capture_default_str();
+  sub->add_option("-o,--output,--out", a->out, "Folder for the QC pictures")->capture_default_str();
   sub->add_option("--bias", a->bias, "Bias method for skullstrip/tissue/speed (default: the pipeline's)");
   sub->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   sub->callback([a, &ctx] { ctx.run = [a, &ctx] { return runEval(*a, ctx); }; });

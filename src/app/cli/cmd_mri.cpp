@@ -13,6 +13,9 @@
 #include "io/png.hpp"
 #include "io/volume_io.hpp"
 #include "mri/input_check.hpp"
+#include "scene/input.hpp"
+#include "scene/parse.hpp"
+#include "scene/read_options_cli.hpp"
 #include "mri/outputs.hpp"
 #include "mri/pipeline.hpp"
 
@@ -25,22 +28,20 @@ struct MriArgs {
   double f = 0.5, g = 0.0, beta = 0.1, biasFwhm = 20.0;
   bool skipExtraction = false, noQc = false;
   int classes = 3, threads = -1, iterations = 15;
+  scene::ReadCliOptions read;
 };
 
 Vec3 parseCentre(const std::string& text) {
-  double x = 0, y = 0, z = 0;
-  char c1 = 0, c2 = 0, tail = 0;
-  if (std::sscanf(text.c_str(), "%lf%c%lf%c%lf%c", &x, &c1, &y, &c2, &z, &tail) != 5 || c1 != ',' || c2 != ',')
-    throw InputError("", "-c", "expected the centre as X,Y,Z voxel indices, got '" + text + "'");
-  return {x, y, z};
+  const std::vector<double> c = scene::parseNumberList(text, "-c", "the centre as X,Y,Z voxel indices", 3, 3);
+  return {c[0], c[1], c[2]};
 }
 
 std::pair<double, double> parsePercentiles(const std::string& text) {
-  double a = -1, b = -1;
-  char c = 0, tail = 0;
-  if (std::sscanf(text.c_str(), "%lf%c%lf%c", &a, &c, &b, &tail) != 3 || c != ',' || !(a >= 0 && a < b && b <= 100))
+  const std::vector<double> p =
+      scene::parseNumberList(text, "--robust-range", "LOW,HIGH percentiles with 0 <= LOW < HIGH <= 100", 2, 2);
+  if (!(p[0] >= 0 && p[0] < p[1] && p[1] <= 100))
     throw InputError("", "--robust-range", "expected LOW,HIGH percentiles with 0 <= LOW < HIGH <= 100, got '" + text + "'");
-  return {a, b};
+  return {p[0], p[1]};
 }
 
 int runMri(const MriArgs& a, const Context& ctx) {
@@ -68,14 +69,20 @@ int runMri(const MriArgs& a, const Context& ctx) {
 
   if (ctx.progress) ctx.progress->setPlan(mri::pipelineStages(o, true));
   sinks.report("read", 0.0);
-  Volume input = io::readVolume(a.input);
+  const io::ReadOptions ro = scene::toReadOptions(a.read);
+  // Through the input resolver like every command: a file or a DICOM folder, frame N of a 4-D file.
+  const scene::InputVolume in = scene::readInput(a.input, ro);
+  if (const std::string note = in.frameNote(); !note.empty()) sinks.info(note);
+  const Volume& input = *in.volume;
   sinks.report("read", 1.0);
   mri::checkMriInput(input, a.input, sinks);
   sinks.info(a.input + ": " + std::to_string(input.dims().x) + "x" + std::to_string(input.dims().y) + "x" +
              std::to_string(input.dims().z) + " " + std::string(voxelTypeName(input.type())) + ", " +
              input.orientationCode());
   if (!a.mask.empty()) {
-    Volume m = io::readVolume(a.mask);
+    io::ReadOptions mo = ro;
+    mo.frame = 0;  // the mask is 3-D whatever frame of the T1 is segmented
+    Volume m = io::readVolume(a.mask, mo);
     if (!(m.dims() == input.dims()))
       throw InputError(a.mask, "dims", "expected the mask on the input's grid");
     o.mask = mri::maskAbove(m, 0.5);
@@ -94,7 +101,8 @@ void addMriCommand(CLI::App& app, Context& ctx) {
   auto a = std::make_shared<MriArgs>();
   auto* sub = app.add_subcommand("mri", "T1 head MRI -> brain mask, CSF/GM/WM, partial volumes, layered volume, QC");
   sub->add_option("T1", a->input, "T1-weighted head MRI (NIfTI, NRRD, MetaImage, DICOM folder, ...)")->required();
-  sub->add_option("-o,--out", a->outDir, "Output folder")->required();
+  sub->add_option("-o,--output,--out", a->outDir, "Output folder")->required();
+  scene::addReadOptions(*sub, a->read);
   sub->add_option("-f", a->f, "Fractional intensity threshold (0..1); smaller gives a larger brain")->capture_default_str();
   sub->add_option("-g", a->g, "Vertical gradient in f (-1..1); positive: larger brain at the bottom")->capture_default_str();
   sub->add_option("-c,--centre", a->centre, "Initial brain centre X,Y,Z in voxels");
