@@ -7,6 +7,7 @@
 #include "bindings.hpp"
 #include "core/error.hpp"
 #include "scene/input.hpp"
+#include "scene/sampling.hpp"
 #include "core/image.hpp"
 #include "lens/lens_tf.hpp"
 #include "render/cpu/cpu_renderer.hpp"
@@ -35,29 +36,6 @@ render::SimdLevel parseSimd(const std::string& s) {
   throw InputError("", "simd", "expected auto|scalar|avx2|avx512, got '" + s + "'");
 }
 
-// Label intervals for label-aware sampling: the rule of the CLI's --sampling (auto: on for a
-// disjoint TF such as mri-layers). To move into src/scene with the input resolver.
-render::LabelBandsView labelBandsFor(const std::string& sampling, const TransferFunction& tf) {
-  render::LabelBandsView v;
-  bool on;
-  if (sampling == "auto")
-    on = tf.mode == TfMode::Disjoint;
-  else if (sampling == "labels")
-    on = true;
-  else if (sampling == "trilinear")
-    on = false;
-  else
-    throw InputError("", "labels",
-                     "expected None/'auto', True/'labels' or False/'trilinear', got '" + sampling + "'");
-  if (!on) return v;
-  LabelIntervals l = labelIntervalsFrom(tf);
-  for (int j = 0; j < l.count && j < render::LabelBandsView::kMax; ++j) {
-    v.lo[j] = l.lo[j];
-    v.hi[j] = l.hi[j];
-    v.count = j + 1;
-  }
-  return v;
-}
 
 struct ViewArgs {
   std::string view = "anterior";
@@ -172,7 +150,7 @@ class PyRenderer {
         set.add(l);
       }
       r_->setLenses(set);
-      r_->setLabelBands(labelBandsFor(labels, tf));
+      r_->setLabelBands(scene::labelBandsFor(labels, tf, "labels"));
       render::Camera cam = render::makeViewCamera(spec, r_->geometry());
       st = r_->render(cam, settings, *img);
     }

@@ -4,4 +4,4 @@
 file(GLOB ll_scene_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(ll_scene ${ll_scene_src})
 add_library(ll::scene ALIAS ll_scene)
-target_link_libraries(ll_scene PUBLIC ll::core ll::io ll::transfer ll::mri ll::render_kernel CLI11::CLI11)
+target_link_libraries(ll_scene PUBLIC ll::core ll::io ll::transfer ll::lens ll::mri ll::render_kernel CLI11::CLI11)

@@ -16,6 +16,7 @@
 #include "core/volume.hpp"
 #include "io/volume_io.hpp"
 #include "mri/phantom.hpp"
+#include "support/run_cli.hpp"
 #include "support/test_data.hpp"
 
 using namespace ll;
@@ -32,13 +33,10 @@ struct CliRun {
 
 CliRun runStderr(const std::string& args) {
   const std::string cmd = "COLUMNS=80 " + test::layerlensExe().string() + " " + args + " 2>&1 1>/dev/null";
+  const test::CliResult c = test::runShell(cmd);
   CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), int(buf.size()), p)) r.err += buf.data();
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  r.code = c.code;
+  r.err = c.out;
   return r;
 }
 

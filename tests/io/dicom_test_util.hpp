@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <string>
 
+#include "support/run_cli.hpp"
 #include "support/test_data.hpp"
 
 namespace ll::test {
@@ -33,12 +34,9 @@ inline HelperResult runDicomHelper(const std::string& args) {
   }
   const std::string cmd =
       std::string(kDebianPython) + " '" + dicomReferenceScript().string() + "' " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), int(buf.size()), p)) r.out += buf.data();
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  const test::CliResult c = test::runShell(cmd);
+  r.code = c.code;
+  r.out = c.out;
   return r;
 }
 

@@ -17,6 +17,7 @@
 #include "core/error.hpp"
 #include "io/volume_io.hpp"
 #include "io_test_util.hpp"
+#include "support/run_cli.hpp"
 #include "support/test_data.hpp"
 
 using namespace ll;
@@ -40,12 +41,9 @@ struct CmdResult {
 
 CmdResult runCmd(const std::string& cmd) {
   CmdResult r;
-  FILE* p = popen(cat({cmd, " 2>&1"}).c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), int(buf.size()), p)) r.out += buf.data();
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  const test::CliResult c = test::runShell(cat({cmd, " 2>&1"}));
+  r.code = c.code;
+  r.out = c.out;
   return r;
 }
 

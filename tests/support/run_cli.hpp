@@ -15,8 +15,8 @@ struct CliResult {
   std::string out;  // stdout and stderr together
 };
 
-inline CliResult runCli(const std::string& args) {
-  std::string cmd = layerlensExe().string() + " " + args + " 2>&1";
+// Runs a shell command line; `out` is what it writes to stdout (add "2>&1" for stderr too).
+inline CliResult runShell(const std::string& cmd) {
   CliResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -26,5 +26,7 @@ inline CliResult runCli(const std::string& args) {
   r.code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
   return r;
 }
+
+inline CliResult runCli(const std::string& args) { return runShell(layerlensExe().string() + " " + args + " 2>&1"); }
 
 }  // namespace ll::test

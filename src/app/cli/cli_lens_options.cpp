@@ -93,21 +93,5 @@ LensSet makeLensSet(const LensCliOptions& o, const TransferFunction& tf, int wid
   return set;
 }
 
-render::LabelBandsView labelBandsFor(const std::string& sampling, const TransferFunction& tf) {
-  render::LabelBandsView v;
-  bool on;
-  if (sampling == "auto") on = tf.mode == TfMode::Disjoint;
-  else if (sampling == "labels" || sampling == "label") on = true;
-  else if (sampling == "trilinear") on = false;
-  else throw InputError("", "--sampling", "expected auto|trilinear|labels, got '" + sampling + "'");
-  if (!on) return v;
-  LabelIntervals l = labelIntervalsFrom(tf);
-  for (int j = 0; j < l.count && j < render::LabelBandsView::kMax; ++j) {
-    v.lo[j] = l.lo[j];
-    v.hi[j] = l.hi[j];
-    v.count = j + 1;
-  }
-  return v;
-}
 
 }  // namespace ll::cli

@@ -18,6 +18,7 @@
 
 #include "lens/lens.hpp"
 #include "render/kernel/labeled_sampler.hpp"
+#include "scene/sampling.hpp"
 #include "transfer/transfer_function.hpp"
 
 namespace ll::cli {
@@ -36,8 +37,7 @@ void addLensOptions(CLI::App& sub, LensCliOptions& o);
 // of the volume centre (--lens-depth is relative to it).
 LensSet makeLensSet(const LensCliOptions& o, const TransferFunction& tf, int width, int height, double focalDepth);
 
-// Label intervals for --sampling (count 0: plain trilinear). "auto" follows the TF: on for a
-// disjoint TF (a layered volume's bands).
-render::LabelBandsView labelBandsFor(const std::string& sampling, const TransferFunction& tf);
+// Label intervals for --sampling: scene::labelBandsFor (scene/sampling.hpp).
+using scene::labelBandsFor;
 
 }  // namespace ll::cli
