@@ -15,15 +15,15 @@ PKGS=(
   libinsighttoolkit5-dev
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libpng-dev zlib1g-dev libarchive-dev
-  libnifti2-dev python3-nibabel
+  libnifti2-dev
   libtbb-dev libxsimd-dev
   libboost-dev
   libglfw3-dev libimgui-dev libepoxy-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri mesa-utils
-  pybind11-dev python3-dev python3-numpy python3-nibabel python3-pytest python3-setuptools python3-wheel python3-pip
+  pybind11-dev python3-dev python3-setuptools python3-wheel python3-pip python3-pytest
+  python3-numpy python3-nibabel python3-pydicom python3-pil
   mricron-data invesalius-examples
-  python3-pydicom python3-numpy python3-pil
 )
 missing=()
 for p in "${PKGS[@]}"; do
