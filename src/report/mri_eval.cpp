@@ -135,7 +135,7 @@ class Runner {
     for (auto& x : g.v)
       if (!(x > 0)) x = 0;
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r = mri::extractBrain(g, mri::superiorInGridMm(head.worldFromVoxel()), eo);
+    const auto r = mri::extractBrain(g, mri::superiorInGridMm(head.worldFromVoxel()), eo, sinks_);
     m.number["seconds"] = seconds(t0);
     if (c.files.count("reference")) {
       const Volume ref = read(c, "reference");
@@ -164,7 +164,7 @@ class Runner {
   mri::PipelineResult segmentOn(const Volume& brain, const mri::MaskGrid& mask, mri::BiasMethod bias) const {
     mri::PipelineOptions po = pipelineOptions(bias);
     po.mask = mask;
-    return mri::runPipeline(mri::toFloatGrid(brain), brain.worldFromVoxel(), po);
+    return mri::runPipeline(mri::toFloatGrid(brain), brain.worldFromVoxel(), po, sinks_);
   }
 
   void segmentation(const EvalCase& c, mri::BiasMethod bias, Measured& m) const {
@@ -229,7 +229,7 @@ class Runner {
     const std::string load0 = loadAverage();
     const double cpu0 = processCpuSeconds();
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r = mri::runPipeline(mri::toFloatGrid(head), head.worldFromVoxel(), pipelineOptions(bias));
+    const auto r = mri::runPipeline(mri::toFloatGrid(head), head.worldFromVoxel(), pipelineOptions(bias), sinks_);
     m.number["wall_seconds"] = seconds(t0);
     m.number["cpu_seconds"] = processCpuSeconds() - cpu0;
     m.stages = r.times;
