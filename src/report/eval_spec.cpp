@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/install_paths.hpp"
 #include "mri/pipeline.hpp"
 
 namespace ll::report {
@@ -273,10 +274,8 @@ EvalSpec readEvalSpec(const fs::path& file) {
 }
 
 fs::path defaultEvalSpecPath() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) return "share/layerlens/eval/mri.json";
-  return (exe.parent_path() / ".." / "share" / "layerlens" / "eval" / "mri.json").lexically_normal();
+  const fs::path share = shareDir();
+  return share.empty() ? fs::path("share/layerlens/eval/mri.json") : share / "eval" / "mri.json";
 }
 
 }  // namespace ll::report

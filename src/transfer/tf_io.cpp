@@ -13,6 +13,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/install_paths.hpp"
 
 namespace ll {
 
@@ -221,12 +222,6 @@ TransferFunction fromVtkText(const std::string& text, const std::string& file) {
   return tf;
 }
 
-std::filesystem::path exeDir() {
-  std::error_code ec;
-  auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::filesystem::path() : p.parent_path();
-}
-
 bool looksLikePath(const std::string& s) {
   return s.find('/') != std::string::npos || s.find('.') != std::string::npos || std::filesystem::is_regular_file(s);
 }
@@ -269,7 +264,7 @@ std::vector<std::filesystem::path> presetSearchPath() {
       start = c + 1;
     }
   }
-  if (auto d = exeDir(); !d.empty()) dirs.push_back(d / ".." / "share" / "layerlens" / "presets");
+  if (auto d = shareDir(); !d.empty()) dirs.push_back(d / "presets");
   std::vector<std::filesystem::path> out;
   for (auto& d : dirs) {
     std::error_code ec;

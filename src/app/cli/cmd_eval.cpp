@@ -10,15 +10,13 @@
 #include <string>
 
 #include "app/cli/commands.hpp"
+#include "app/cli/exit_codes.hpp"
 #include "core/error.hpp"
 #include "report/eval_spec.hpp"
 #include "report/mri_eval.hpp"
 
 namespace ll::cli {
 namespace {
-
-// "Ran, but a target was not met": distinct from bad input (2) and internal errors (1).
-constexpr int kExitTargetNotMet = 3;
 
 struct EvalArgs {
   std::string what = "all", data, out = "eval-mri", bias, spec;
@@ -42,7 +40,7 @@ int runEval(const EvalArgs& a, const Context& ctx) {
   report::EvalTable table;
   report::runEval(spec, a.what, o, table, sinks);
   std::fputs(table.markdown().c_str(), stdout);
-  return table.allTargetsMet() ? 0 : kExitTargetNotMet;
+  return table.allTargetsMet() ? 0 : kExitTargetMissed;
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 
 #include "app/cli/commands.hpp"
 #include "app/viewer/core/viewer_options.hpp"
+#include "core/install_paths.hpp"
 
 namespace ll::cli {
 namespace {
@@ -25,10 +26,9 @@ constexpr const char* kViewerName = "layerlens-viewer";
 
 // Where this executable lives: /proc/self/exe (immune to a relative argv[0] or PATH lookup).
 fs::path selfDir(const std::string& argv0) {
+  if (fs::path d = executableDir(); !d.empty()) return d;
   std::error_code ec;
-  fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (ec || self.empty()) self = fs::absolute(argv0, ec);
-  return self.parent_path();
+  return fs::absolute(argv0, ec).parent_path();
 }
 
 bool isExecutable(const fs::path& p) { return !p.empty() && ::access(p.c_str(), X_OK) == 0 && fs::is_regular_file(p); }
