@@ -6,6 +6,7 @@
 
 #include "bindings.hpp"
 #include "core/error.hpp"
+#include "core/names.hpp"
 #include "scene/input.hpp"
 #include "scene/sampling.hpp"
 #include "core/image.hpp"
@@ -17,25 +18,9 @@ namespace ll::py_bind {
 
 namespace {
 
-render::NamedView parseView(const std::string& s) {
-  using render::NamedView;
-  if (s == "anterior" || s == "front") return NamedView::Anterior;
-  if (s == "posterior" || s == "back") return NamedView::Posterior;
-  if (s == "left") return NamedView::Left;
-  if (s == "right") return NamedView::Right;
-  if (s == "superior" || s == "top") return NamedView::Superior;
-  if (s == "inferior" || s == "bottom") return NamedView::Inferior;
-  throw InputError("", "view", "expected anterior|posterior|left|right|superior|inferior, got '" + s + "'");
-}
-
-render::SimdLevel parseSimd(const std::string& s) {
-  if (s == "auto") return render::SimdLevel::Auto;
-  if (s == "scalar") return render::SimdLevel::Scalar;
-  if (s == "avx2") return render::SimdLevel::Avx2;
-  if (s == "avx512") return render::SimdLevel::Avx512;
-  throw InputError("", "simd", "expected auto|scalar|avx2|avx512, got '" + s + "'");
-}
-
+// The CLI's name tables (beside the enums): the same names, aliases and error text.
+render::NamedView parseView(const std::string& s) { return parseName(render::kNamedViewNames, s, "view"); }
+render::SimdLevel parseSimd(const std::string& s) { return parseName(render::kSimdLevelNames, s, "simd"); }
 
 struct ViewArgs {
   std::string view = "anterior";
