@@ -4,5 +4,5 @@
 file(GLOB ll_report_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(ll_report ${ll_report_src})
 add_library(ll::report ALIAS ll_report)
-target_link_libraries(ll_report PUBLIC ll::core ll::io ll::transfer ll::lens ll::render_cpu ll::mri
+target_link_libraries(ll_report PUBLIC ll::core ll::io ll::transfer ll::lens ll::render_cpu ll::mri ll::scene
                                 PRIVATE nlohmann_json::nlohmann_json)
