@@ -24,7 +24,7 @@ from . import gesture, mri  # noqa: E402
 __version__ = _core.__version__
 
 
-def from_numpy(array, affine=None, copy=None) -> Volume:
+def from_numpy(array, affine=None, copy=False) -> Volume:
     """Volume.from_numpy(array, affine, copy)."""
     return Volume.from_numpy(array, affine, copy)
 

@@ -1,5 +1,6 @@
 """Volume <-> nibabel. Voxel (i, j, k) of a Volume is ``img.dataobj[i, j, k]`` and the affine is
-nibabel's (voxel to RAS+ mm), so nothing is reordered or flipped."""
+nibabel's (voxel to RAS+ mm), so nothing is reordered or flipped; arrays are shared, not copied,
+wherever their memory allows it (Fortran order, as nibabel reads files, or C order)."""
 from __future__ import annotations
 
 import numpy as np
@@ -22,9 +23,11 @@ def from_nibabel(img, frame: int = 0) -> _core.Volume:
     """A Volume from a nibabel image (Nifti1Image, Nifti2Image, MGHImage, ...).
 
     The stored (unscaled) voxels are taken with the header's slope and intercept, so an int16
-    CT stays int16; the array is shared when nibabel's memory allows it (see Volume.from_numpy).
-    A 4-D image gives its ``frame``-th volume. uint8, int16, uint16, int32 and float32 are kept;
-    int8 becomes int16, other types float32 (as LayerLens' readers do).
+    CT stays int16. The array is shared (zero-copy) when it is contiguous in Fortran order (what
+    nibabel reads from files) or C order (an in-memory image over a C-ordered array), aligned,
+    writeable and in native byte order; otherwise it is copied once (see Volume.from_numpy with
+    copy=None). A 4-D image gives its ``frame``-th volume. uint8, int16, uint16, int32 and
+    float32 are kept; int8 becomes int16, other types float32 (as LayerLens' readers do; a copy).
     """
     dataobj = img.dataobj
     slope, inter = 1.0, 0.0
@@ -47,18 +50,17 @@ def from_nibabel(img, frame: int = 0) -> _core.Volume:
             data = data[..., None]
     widen = _WIDEN.get(data.dtype.newbyteorder("="))
     if widen is not None:
-        data = np.asfortranarray(data, dtype=widen)
-    if not data.flags.writeable:
-        data = np.array(data, order="F")
-    vol = _core.Volume.from_numpy(data, np.asarray(img.affine, dtype=np.float64))
+        data = data.astype(widen)  # keeps the memory order
+    vol = _core.Volume.from_numpy(data, np.asarray(img.affine, dtype=np.float64), copy=None)
     if slope != 1.0 or inter != 0.0:
         vol.set_rescale(slope, inter)
     return vol
 
 
 def to_nibabel(vol: _core.Volume):
-    """A nibabel Nifti1Image of the Volume: its array is ``vol.array`` (shared, no copy) and its
-    affine ``vol.affine``; a Volume with a slope or intercept gives its real values instead (float32, a copy)."""
+    """A nibabel Nifti1Image of the Volume: its array is ``vol.array`` (shared, no copy; Fortran or
+    C order as ``vol.order``) and its affine ``vol.affine``; a Volume with a slope or intercept
+    gives its real values instead (float32, a copy)."""
     import nibabel as nib
 
     if vol.slope != 1.0 or vol.inter != 0.0:

@@ -31,9 +31,13 @@ mri::MaskGrid maskOf(const Volume& v, double threshold) {
   return m;
 }
 
-py::dict runMri(const Volume& input, double frac, double g, std::optional<std::array<double, 3>> centre,
+py::dict runMri(const Volume& t1, double frac, double g, std::optional<std::array<double, 3>> centre,
                 bool skipExtraction, const Volume* mask, const std::string& bias, int classes, double beta,
                 int iterations, int threads, py::object progress, py::object log, const std::string& name) {
+  // The pipeline works in voxels (the centre is given in voxels, the outputs are grids): it runs
+  // in the user's axis order, so a C-ordered input gives what the same array in F order gives.
+  std::optional<Volume> t1Copy, maskCopy;
+  const Volume& input = inUserOrder(t1, t1Copy);
   mri::PipelineOptions o;
   if (!(frac > 0 && frac < 1)) throw InputError("", "frac", "expected a fractional threshold in (0, 1)");
   if (!(g >= -1 && g <= 1)) throw InputError("", "g", "expected a vertical gradient in [-1, 1]");
@@ -51,9 +55,10 @@ py::dict runMri(const Volume& input, double frac, double g, std::optional<std::a
   o.threads = threads;
   o.bands.validate();
   if (mask) {
-    if (!(mask->dims() == input.dims()))
+    const Volume& m = inUserOrder(*mask, maskCopy);
+    if (!(m.dims() == input.dims()))
       throw InputError(name, "mask", "expected the mask on the input's grid");
-    o.mask = maskOf(*mask, 0.5);
+    o.mask = maskOf(m, 0.5);
   }
 
   auto st = std::make_shared<CallbackState>();
@@ -120,7 +125,10 @@ void registerMri(py::module_& m) {
         py::arg("iterations"), py::arg("threads"), py::arg("progress"), py::arg("log"), py::arg("name"));
   m.def(
       "mri_evaluate",
-      [](const Volume& a, const Volume& b, double threshold) {
+      [](const Volume& mask, const Volume& truth, double threshold) {
+        std::optional<Volume> maskCopy, truthCopy;
+        const Volume& a = inUserOrder(mask, maskCopy);
+        const Volume& b = inUserOrder(truth, truthCopy);
         if (!(a.dims() == b.dims()))
           throw InputError("", "truth", "expected the reference on the mask's grid");
         py::dict d;

@@ -6,6 +6,7 @@
 
 #include "bindings.hpp"
 #include "core/error.hpp"
+#include "core/names.hpp"
 #include "scene/input.hpp"
 #include "transfer/auto_tf.hpp"
 #include "transfer/tf_io.hpp"
@@ -16,45 +17,14 @@ namespace ll::py_bind {
 
 namespace {
 
-const char* modeName(TfMode m) {
-  switch (m) {
-    case TfMode::Overlapping:
-      return "overlapping";
-    case TfMode::Disjoint:
-      return "disjoint";
-    case TfMode::Max:
-      return "max";
-  }
-  return "overlapping";
-}
-TfMode parseMode(const std::string& s) {
-  if (s == "overlapping") return TfMode::Overlapping;
-  if (s == "disjoint") return TfMode::Disjoint;
-  if (s == "max") return TfMode::Max;
-  throw py::value_error("mode: expected 'overlapping', 'disjoint' or 'max', got '" + s + "'");
-}
-const char* unitsName(TfUnits u) {
-  switch (u) {
-    case TfUnits::Data:
-      return "data";
-    case TfUnits::Fraction:
-      return "fraction";
-    case TfUnits::Percentile:
-      return "percentile";
-  }
-  return "data";
-}
-TfUnits parseUnits(const std::string& s) {
-  if (s == "data") return TfUnits::Data;
-  if (s == "fraction") return TfUnits::Fraction;
-  if (s == "percentile") return TfUnits::Percentile;
-  throw py::value_error("units: expected 'data', 'fraction' or 'percentile', got '" + s + "'");
-}
-RampShape parseRamp(const std::string& s) {
-  if (s == "smooth") return RampShape::Smooth;
-  if (s == "linear") return RampShape::Linear;
-  throw py::value_error("ramp: expected 'smooth' or 'linear', got '" + s + "'");
-}
+// The TF file format's name tables (transfer/tf_io.hpp): the same names and aliases as the JSON
+// reader; a wrong name is an InputError (a ValueError) listing the choices.
+const char* modeName(TfMode m) { return nameOf(kTfModeNames, m); }
+TfMode parseMode(const std::string& s) { return parseName(kTfModeNames, s, "mode"); }
+const char* unitsName(TfUnits u) { return nameOf(kTfUnitsNames, u); }
+TfUnits parseUnits(const std::string& s) { return parseName(kTfUnitsNames, s, "units"); }
+const char* rampName(RampShape r) { return nameOf(kRampShapeNames, r); }
+RampShape parseRamp(const std::string& s) { return parseName(kRampShapeNames, s, "ramp"); }
 
 // What the input resolver (src/scene) takes the volume for: the CLI's and the viewer's rule.
 bool looksLikeCt(const Volume& v) { return scene::detectModality(v, nullptr, {}) == scene::Modality::Ct; }
@@ -112,7 +82,7 @@ The weight ramps up on [b0, b1] (smoothstep, or linear), is 1 on [b1, b2], ramps
           "opacity", [](const Band& b) { return b.shape.opacity; },
           [](Band& b, float a) { b.shape.opacity = a; }, "Peak opacity in [0, 1].")
       .def_property(
-          "ramp", [](const Band& b) { return b.shape.ramp == RampShape::Linear ? "linear" : "smooth"; },
+          "ramp", [](const Band& b) { return rampName(b.shape.ramp); },
           [](Band& b, const std::string& s) { b.shape.ramp = parseRamp(s); },
           "'smooth' (smoothstep) or 'linear'.")
       .def(

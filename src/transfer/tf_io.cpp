@@ -21,21 +21,23 @@ using nlohmann::json;
 
 namespace {
 
-const char* modeName(TfMode m) {
-  switch (m) {
-    case TfMode::Disjoint: return "disjoint";
-    case TfMode::Max: return "max";
-    default: return "overlapping";
-  }
+const char* modeName(TfMode m) { return nameOf(kTfModeNames, m); }
+const char* unitsName(TfUnits u) { return nameOf(kTfUnitsNames, u); }
+const char* rampName(RampShape r) { return nameOf(kRampShapeNames, r); }
+
+// The value a table names; InputError `expected "a", "b" or "c", got "s"` otherwise (JSON's quotes).
+template <class E, std::size_t N>
+E parseJsonName(const NameEntry<E> (&table)[N], const std::string& s, const std::string& file, const std::string& field) {
+  E v{};
+  if (lookupName(table, s, v)) return v;
+  const std::string list = choiceList(table);
+  std::string quoted;
+  std::size_t start = 0;
+  for (std::size_t bar; (bar = list.find('|', start)) != std::string::npos; start = bar + 1)
+    quoted += (quoted.empty() ? "\"" : ", \"") + list.substr(start, bar - start) + "\"";
+  quoted += (quoted.empty() ? "\"" : " or \"") + list.substr(start) + "\"";
+  throw InputError(file, field, "expected " + quoted + ", got \"" + s + "\"");
 }
-const char* unitsName(TfUnits u) {
-  switch (u) {
-    case TfUnits::Fraction: return "fraction";
-    case TfUnits::Percentile: return "percentile";
-    default: return "data";
-  }
-}
-const char* rampName(RampShape r) { return r == RampShape::Linear ? "linear" : "smooth"; }
 
 std::string typeName(const json& j) { return j.type_name(); }
 
@@ -73,16 +75,7 @@ std::string getString(const json& j, const std::string& file, const std::string&
 }
 
 RampShape parseRamp(const std::string& s, const std::string& file, const std::string& field) {
-  if (s == "smooth") return RampShape::Smooth;
-  if (s == "linear") return RampShape::Linear;
-  throw InputError(file, field, "expected \"smooth\" or \"linear\", got \"" + s + "\"");
-}
-
-TfMode parseMode(const std::string& s, const std::string& file, const std::string& field) {
-  if (s == "overlapping" || s == "sum") return TfMode::Overlapping;
-  if (s == "disjoint") return TfMode::Disjoint;
-  if (s == "max") return TfMode::Max;
-  throw InputError(file, field, "expected \"overlapping\", \"disjoint\" or \"max\", got \"" + s + "\"");
+  return parseJsonName(kRampShapeNames, s, file, field);
 }
 
 TransferFunction fromLayerLensJson(const json& root, const std::string& file) {
@@ -94,13 +87,9 @@ TransferFunction fromLayerLensJson(const json& root, const std::string& file) {
   }
   if (root.contains("name")) tf.name = getString(root["name"], file, "name");
   if (root.contains("description")) tf.description = getString(root["description"], file, "description");
-  if (root.contains("mode")) tf.mode = parseMode(getString(root["mode"], file, "mode"), file, "mode");
+  if (root.contains("mode")) tf.mode = parseJsonName(kTfModeNames, getString(root["mode"], file, "mode"), file, "mode");
   if (root.contains("units")) {
-    std::string u = getString(root["units"], file, "units");
-    if (u == "data") tf.units = TfUnits::Data;
-    else if (u == "fraction") tf.units = TfUnits::Fraction;
-    else if (u == "percentile") tf.units = TfUnits::Percentile;
-    else throw InputError(file, "units", "expected \"data\", \"fraction\" or \"percentile\", got \"" + u + "\"");
+    tf.units = parseJsonName(kTfUnitsNames, getString(root["units"], file, "units"), file, "units");
   }
   RampShape defaultRamp = RampShape::Smooth;
   if (root.contains("ramp")) defaultRamp = parseRamp(getString(root["ramp"], file, "ramp"), file, "ramp");

@@ -113,6 +113,63 @@ def test_matches_the_cli_pixel_for_pixel(data, cli, nib, tmp_path, jitter):
     assert np.array_equal(np.asarray(got), np.asarray(want)), f"{np.count_nonzero(got != want)} values differ"
 
 
+def asymmetric(n=(40, 32, 24)):
+    """Three blocks of different values at different places along i, j and k, so that any axis
+    mix-up changes the image."""
+    a = np.zeros(n, np.float32)
+    a[4:14, 6:20, 4:12] = 100.0
+    a[22:34, 10:16, 10:20] = 60.0
+    a[10:30, 22:28, 14:20] = 140.0
+    return a
+
+
+STEPS = ll.TransferFunction("steps", [
+    ll.Band("low", (40.0, 50.0, 70.0, 80.0), color=(1.0, 0.2, 0.2), opacity=0.6),
+    ll.Band("mid", (85.0, 95.0, 105.0, 115.0), color=(0.2, 1.0, 0.2), opacity=0.4),
+    ll.Band("high", (120.0, 130.0, 150.0, 160.0), color=(0.2, 0.2, 1.0), opacity=0.9),
+])
+AFF = np.array([[-1.5, 0, 0, 30], [0, 2.0, 0, -32], [0, 0, 2.5, -30], [0, 0, 0, 1]])
+
+
+@pytest.mark.parametrize("view", ["anterior", "left", "superior"])
+def test_c_order_renders_as_fortran_order(view):
+    a = asymmetric()
+    f = ll.Volume.from_numpy(np.asfortranarray(a), AFF)
+    c = ll.Volume.from_numpy(np.ascontiguousarray(a), AFF)
+    assert (f.order, c.order) == ("F", "C")
+    for kw in (dict(shading=False), dict(shading=True, azimuth=30, elevation=20)):
+        want = ll.render(f, tf=STEPS, view=view, size=(64, 48), jitter=False, **kw)
+        got = ll.render(c, tf=STEPS, view=view, size=(64, 48), jitter=False, **kw)
+        assert want[..., 3].max() > 200  # the blocks are in the picture
+        assert np.array_equal(got, want), f"{np.count_nonzero(got != want)} values differ"
+
+
+@pytest.mark.parametrize("order", ["F", "C"])
+def test_writes_through_the_array_reach_the_render(order):
+    a = np.asarray(asymmetric(), order=order)
+    vol = ll.Volume.from_numpy(a, AFF)
+    assert vol.order == order
+    before = ll.render(vol, tf=STEPS, view="left", size=48, jitter=False)
+    a[10:30, 22:28, 14:20] = 0.0  # remove the 'high' block through the caller's array
+    after = ll.render(vol, tf=STEPS, view="left", size=48, jitter=False)
+    a2 = asymmetric()
+    a2[10:30, 22:28, 14:20] = 0.0
+    want = ll.render(ll.Volume.from_numpy(a2, AFF, copy=True), tf=STEPS, view="left", size=48, jitter=False)
+    assert not np.array_equal(before, after) and np.array_equal(after, want)
+
+
+def test_c_order_ct_renders_as_the_file(data, nib):
+    img = nib.load(data(CT))
+    f = np.asanyarray(img.dataobj)
+    assert f.flags.f_contiguous
+    c = np.ascontiguousarray(f)
+    kw = dict(tf="ct-head", view="left", azimuth=20, size=(128, 96), jitter=False,
+              lenses=[ll.Lens(64, 48, 24, layer="bone", soft=4)])
+    want = ll.render(ll.Volume.from_numpy(f, img.affine), **kw)
+    got = ll.render(ll.Volume.from_numpy(c, img.affine), **kw)
+    assert np.array_equal(got, want), f"{np.count_nonzero(got != want)} values differ"
+
+
 def test_two_renderers_in_two_threads_match_sequential(data):
     vol = ll.read(data(CT))
     views = ["anterior", "left"]
