@@ -55,6 +55,13 @@ void checkSettings(const render::RenderSettings& s) {
   if (!(s.stepScale > 0.f)) throw InputError("", "step_scale", "expected a positive factor");
 }
 
+// The one place the bindings name a backend: the frame loop below uses only what every
+// renderer offers (TF, lenses, label bands, geometry, render, threads, SIMD level).
+using Backend = render::CpuRenderer;
+std::unique_ptr<Backend> makeBackend(VolumePtr volume, const render::CpuRendererOptions& o) {
+  return std::make_unique<Backend>(std::move(volume), o);
+}
+
 class PyRenderer {
  public:
   PyRenderer(VolumePtr volume, const TransferFunction& tf, int threads, const std::string& simd,
@@ -74,7 +81,7 @@ class PyRenderer {
     o.packets = packets;
     const TransferFunction prepared = preparedTransferFunction(tf, *volume_);
     py::gil_scoped_release nogil;
-    r_ = std::make_unique<render::CpuRenderer>(volume_, o);
+    r_ = makeBackend(volume_, o);
     r_->setTransferFunction(prepared);
   }
 
@@ -162,7 +169,7 @@ class PyRenderer {
 
  private:
   VolumePtr volume_;
-  std::unique_ptr<render::CpuRenderer> r_;
+  std::unique_ptr<Backend> r_;
   std::mutex mu_;
 };
 

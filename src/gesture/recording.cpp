@@ -110,7 +110,7 @@ Recording parseRecording(const std::string& text, const std::string& source) {
 
 Recording readRecording(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), "", "cannot open file");
+  if (!in) throw InputError(path.string(), "path", "cannot open file");
   std::ostringstream ss;
   ss << in.rdbuf();
   return parseRecording(ss.str(), path.string());

@@ -217,7 +217,7 @@ bool looksLikePath(const std::string& s) {
 
 std::string readFile(const std::filesystem::path& p) {
   std::ifstream f(p, std::ios::binary);
-  if (!f) throw InputError(p.string(), "", "cannot open the transfer-function file");
+  if (!f) throw InputError(p.string(), "path", "cannot open the transfer-function file");
   std::ostringstream ss;
   ss << f.rdbuf();
   return ss.str();

@@ -22,5 +22,6 @@ def test_bad_recording(tmp_path):
     with pytest.raises(ll.InputError) as e:
         ll.gesture.replay(bad)
     assert str(bad) in e.value.file
-    with pytest.raises(ll.InputError):
+    with pytest.raises(ll.InputError) as e:
         ll.gesture.replay(tmp_path / "missing.json")
+    assert e.value.file.endswith("missing.json") and e.value.field == "path"

@@ -43,6 +43,24 @@ def test_phantom_chain_and_progress():
     assert img[16, 16, 3] == 255
 
 
+def test_c_order_input_gives_the_fortran_results():
+    f = brain_phantom()
+    a = np.ascontiguousarray(f.array)
+    a[:, :, :9] = 0  # not symmetric in i, j, k any more: an axis mix-up shows
+    c = ll.Volume.from_numpy(a, f.affine)
+    assert c.order == "C"
+    opts = dict(skip_extraction=True, bias="none", iterations=3)
+    rc = ll.mri.run(c, **opts)
+    rf = ll.mri.run(ll.Volume.from_numpy(np.asfortranarray(a), f.affine), **opts)
+    for name in ("mask", "seg", "layers"):
+        got, want = getattr(rc, name), getattr(rf, name)
+        assert got.shape == want.shape == a.shape, name
+        assert np.array_equal(got.array, want.array) and np.array_equal(got.affine, want.affine), name
+    assert rc.mask.array[:, :, :9].sum() == 0
+    score = ll.mri.evaluate(rc.mask, ll.Volume.from_numpy(np.ascontiguousarray(rf.mask.array), f.affine))
+    assert score["dice"] == 1.0
+
+
 def test_callback_exception_stops_the_run():
     def stop(stage, f):
         raise RuntimeError("stop at " + stage)

@@ -1,4 +1,6 @@
 """TransferFunction and Band: presets, editing in place, JSON, errors."""
+import re
+
 import numpy as np
 import pytest
 
@@ -54,12 +56,22 @@ def test_errors(tmp_path):
     with pytest.raises(ll.InputError) as e:
         ll.TransferFunction.load(bad)
     assert str(bad) in e.value.file
+    with pytest.raises(ll.InputError) as e:
+        ll.TransferFunction.load(tmp_path / "missing.json")
+    assert e.value.file.endswith("missing.json") and e.value.field == "path"
     tf = ll.TransferFunction("broken", [ll.Band("a", (10.0, 5.0, 20.0, 30.0))])
     with pytest.raises(ll.InputError) as e:
         tf.validate()
     assert e.value.field.startswith("bands[0]")
-    with pytest.raises(ValueError):
+    with pytest.raises(ll.InputError, match=re.escape("expected overlapping|disjoint|max, got 'sideways'")) as e:
         tf.mode = "sideways"
+    assert e.value.field == "mode"
+    with pytest.raises(ll.InputError, match=re.escape("expected smooth|linear, got 'cubic'")):
+        ll.Band("b", (0.0, 1.0, 2.0, 3.0), ramp="cubic")
+    with pytest.raises(ll.InputError, match=re.escape("expected data|fraction|percentile, got 'hu'")):
+        tf.units = "hu"
+    tf.mode = "sum"  # the JSON reader's alias
+    assert tf.mode == "overlapping"
 
 
 def test_default_for_volume():

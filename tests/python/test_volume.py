@@ -172,7 +172,7 @@ def test_read_errors(tmp_path):
     missing = tmp_path / "missing.nii.gz"
     with pytest.raises(ll.InputError) as e:
         ll.read(missing)
-    assert str(missing) in e.value.file
+    assert str(missing) in e.value.file and e.value.field == "path"
     bad = tmp_path / "broken.nii"
     bad.write_bytes(b"\x5c\x01\x00\x00" + b"\x00" * 100)
     with pytest.raises(ll.InputError) as e:
