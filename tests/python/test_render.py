@@ -111,6 +111,12 @@ def test_matches_the_cli_pixel_for_pixel(data, cli, nib, tmp_path, jitter):
                     lenses=[ll.Lens(80, 60, 30, layer="bone", soft=4)])
     assert got.shape == want.shape
     assert np.array_equal(np.asarray(got), np.asarray(want)), f"{np.count_nonzero(got != want)} values differ"
+    # The same voxels in C order (shared, axes reversed inside) give the same pixels.
+    c = ll.Volume.from_numpy(np.ascontiguousarray(array), img.affine)
+    assert c.order == "C"
+    got = ll.render(c, tf="ct-head", view="left", azimuth=20, size=(160, 128), jitter=jitter,
+                    lenses=[ll.Lens(80, 60, 30, layer="bone", soft=4)])
+    assert np.array_equal(np.asarray(got), np.asarray(want)), f"C order: {np.count_nonzero(got != want)} values differ"
 
 
 def asymmetric(n=(40, 32, 24)):
@@ -156,18 +162,6 @@ def test_writes_through_the_array_reach_the_render(order):
     a2[10:30, 22:28, 14:20] = 0.0
     want = ll.render(ll.Volume.from_numpy(a2, AFF, copy=True), tf=STEPS, view="left", size=48, jitter=False)
     assert not np.array_equal(before, after) and np.array_equal(after, want)
-
-
-def test_c_order_ct_renders_as_the_file(data, nib):
-    img = nib.load(data(CT))
-    f = np.asanyarray(img.dataobj)
-    assert f.flags.f_contiguous
-    c = np.ascontiguousarray(f)
-    kw = dict(tf="ct-head", view="left", azimuth=20, size=(128, 96), jitter=False,
-              lenses=[ll.Lens(64, 48, 24, layer="bone", soft=4)])
-    want = ll.render(ll.Volume.from_numpy(f, img.affine), **kw)
-    got = ll.render(ll.Volume.from_numpy(c, img.affine), **kw)
-    assert np.array_equal(got, want), f"{np.count_nonzero(got != want)} values differ"
 
 
 def test_two_renderers_in_two_threads_match_sequential(data):
