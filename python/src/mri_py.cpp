@@ -56,8 +56,7 @@ py::dict runMri(const Volume& t1, double frac, double g, std::optional<std::arra
   o.bands.validate();
   if (mask) {
     const Volume& m = inUserOrder(*mask, maskCopy);
-    if (!(m.dims() == input.dims()))
-      throw InputError(name, "mask", "expected the mask on the input's grid");
+    if (!(m.dims() == input.dims())) throw InputError(name, "mask", "expected the mask on the input's grid");
     o.mask = maskOf(m, 0.5);
   }
 

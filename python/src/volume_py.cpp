@@ -67,7 +67,9 @@ Mat4 swapAxes02(Mat4 m) {
 }
 
 // The user's voxel-to-world matrix (indices in the order of vol.array).
-Mat4 userAffine(const Volume& v) { return wrapsCOrder(v) ? swapAxes02(v.worldFromVoxel()) : v.worldFromVoxel(); }
+Mat4 userAffine(const Volume& v) {
+  return wrapsCOrder(v) ? swapAxes02(v.worldFromVoxel()) : v.worldFromVoxel();
+}
 
 py::array affineOf(const Volume& v) {
   const Mat4 m = userAffine(v);
@@ -128,11 +130,13 @@ Volume copyInOrder(const Volume& v, const std::string& order) {
       reverseAxesCopy(static_cast<const std::uint8_t*>(v.data()), static_cast<std::uint8_t*>(out.data()), d);
       break;
     case 2:
-      reverseAxesCopy(static_cast<const std::uint16_t*>(v.data()), static_cast<std::uint16_t*>(out.data()), d);
+      reverseAxesCopy(static_cast<const std::uint16_t*>(v.data()), static_cast<std::uint16_t*>(out.data()),
+                      d);
       break;
     default:
       LL_CHECK_EQ(voxelSize(v.type()), std::size_t(4));
-      reverseAxesCopy(static_cast<const std::uint32_t*>(v.data()), static_cast<std::uint32_t*>(out.data()), d);
+      reverseAxesCopy(static_cast<const std::uint32_t*>(v.data()), static_cast<std::uint32_t*>(out.data()),
+                      d);
       break;
   }
   out.setRescale(v.slope(), v.intercept());
@@ -203,10 +207,11 @@ VolumePtr fromNumpy(py::object obj, py::object affine, py::object copy) {
                           ? "its memory is not contiguous (strides " + stridesOf(arr) +
                                 ": a slice, a step or a transposed view); numpy.ascontiguousarray(a) makes "
                                 "a contiguous copy"
-                      : !native   ? "its byte order (" + name + ") is not the machine's; "
-                                    "a.astype(a.dtype.newbyteorder('=')) converts it"
-                      : !aligned  ? "it is not aligned; numpy.ascontiguousarray(a) makes an aligned copy"
-                                  : "it is read-only; numpy.array(a) makes a writeable copy";
+                      : !native ? "its byte order (" + name +
+                                      ") is not the machine's; "
+                                      "a.astype(a.dtype.newbyteorder('=')) converts it"
+                      : !aligned ? "it is not aligned; numpy.ascontiguousarray(a) makes an aligned copy"
+                                 : "it is read-only; numpy.array(a) makes a writeable copy";
     throw py::value_error("from_numpy: the array cannot be shared without a copy: " + why +
                           ", or pass copy=True to copy it");
   }
@@ -269,8 +274,7 @@ otherwise. A shared array stays alive as long as the Volume.)doc")
           "array", [](py::object self) { return viewOf(self.cast<Volume&>(), self); },
           "The voxels as a writeable numpy view indexed [i, j, k], shape (ni, nj, nk): no copy.")
       .def_property_readonly(
-          "order",
-          [](const Volume& v) { return wrapsCOrder(v) ? "C" : "F"; },
+          "order", [](const Volume& v) { return wrapsCOrder(v) ? "C" : "F"; },
           "'F' when vol.array is Fortran-ordered (i fastest, as files are), 'C' when C-ordered.")
       .def_property_readonly(
           "shape",

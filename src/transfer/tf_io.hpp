@@ -13,11 +13,14 @@ namespace ll {
 
 // The names of the JSON format's "mode", "units" and "ramp" (docs/transfer.md); the Python
 // bindings parse with the same tables. "sum" is the VTK harness's word for overlapping.
-inline constexpr NameEntry<TfMode> kTfModeNames[] = {
-    {"overlapping", TfMode::Overlapping}, {"disjoint", TfMode::Disjoint}, {"max", TfMode::Max}, {"sum", TfMode::Overlapping}};
+inline constexpr NameEntry<TfMode> kTfModeNames[] = {{"overlapping", TfMode::Overlapping},
+                                                     {"disjoint", TfMode::Disjoint},
+                                                     {"max", TfMode::Max},
+                                                     {"sum", TfMode::Overlapping}};
 inline constexpr NameEntry<TfUnits> kTfUnitsNames[] = {
     {"data", TfUnits::Data}, {"fraction", TfUnits::Fraction}, {"percentile", TfUnits::Percentile}};
-inline constexpr NameEntry<RampShape> kRampShapeNames[] = {{"smooth", RampShape::Smooth}, {"linear", RampShape::Linear}};
+inline constexpr NameEntry<RampShape> kRampShapeNames[] = {{"smooth", RampShape::Smooth},
+                                                           {"linear", RampShape::Linear}};
 
 // A preset name ("ct-head") or a file path. Names are looked up, in order, in $LAYERLENS_PRESETS
 // (a ':'-separated list of folders), <exe dir>/../share/layerlens/presets, the install prefix's
