@@ -142,24 +142,38 @@ void bakeIntegerRescale(Volume& v) {
   VoxelType target = v.type();
   if (!fits(target)) target = fits(VoxelType::Int16) ? VoxelType::Int16 : (fits(VoxelType::Int32) ? VoxelType::Int32 : VoxelType::Float32);
   if (target == VoxelType::Float32) return;  // keep the exact integers plus a rescale instead
-  Volume out(v.dims(), target, v.worldFromVoxel(), std::numeric_limits<std::uint64_t>::max());
-  const auto n = std::size_t(v.voxelCount());
+  // In place when the target is as wide as the stored type (uint16 + intercept -> int16, the
+  // common CT case): no second copy of a big volume. The two types are then the same or a
+  // signed/unsigned pair, which may alias.
+  const bool inPlace = voxelSize(target) == voxelSize(v.type());
+  // In place, the new Volume borrows the old one's buffer and keeps the old one as its owner.
+  std::shared_ptr<Volume> old;
+  Volume out;
+  if (inPlace) {
+    old = std::make_shared<Volume>(std::move(v));
+    out = Volume::borrow(old->dims(), target, old->worldFromVoxel(), old->data(), old);
+  } else {
+    out = Volume(v.dims(), target, v.worldFromVoxel(), std::numeric_limits<std::uint64_t>::max());
+  }
+  const Volume& src = inPlace ? *old : v;
+  void* dst = out.data();
+  const auto n = std::size_t(src.voxelCount());
   const auto iv = std::int64_t(inter);
-  dispatchVoxelType(v.type(), [&](auto stag) {
+  dispatchVoxelType(src.type(), [&](auto stag) {
     using S = decltype(stag);
-    const S* s = static_cast<const S*>(v.data());
+    const S* s = static_cast<const S*>(src.data());
     dispatchVoxelType(target, [&](auto ttag) {
       using T = decltype(ttag);
-      T* d = static_cast<T*>(out.data());
+      T* d = static_cast<T*>(dst);
       for (std::size_t i = 0; i < n; ++i) d[i] = static_cast<T>(std::int64_t(s[i]) + iv);
     });
   });
-  out.meta() = v.meta();
+  out.meta() = src.meta();
+  v = std::move(out);
   std::ostringstream os;
   os << "intercept " << iv << " added into " << voxelTypeName(target) << " voxels";
-  out.meta()["rescale_baked"] = os.str();
-  out.setRescale(1.0, 0.0);
-  v = std::move(out);
+  v.meta()["rescale_baked"] = os.str();
+  v.setRescale(1.0, 0.0);
 }
 
 void checkVolumeSize(Dims d, VoxelType type, std::uint64_t cap, const std::string& file) {

@@ -6,3 +6,5 @@ target_compile_definitions(test_render PRIVATE
 # `layerlens render` / `bench` end to end (runs the binary).
 ll_add_test(test_render_cli SOURCES test_render_cli.cpp LIBS ll::io)
 add_dependencies(test_render_cli layerlens)
+# The renderer's memory budget, gradient storage and background gradient build.
+ll_add_test(test_render_memory SOURCES test_render_memory.cpp LIBS ll::render_cpu ll::transfer)

@@ -45,6 +45,7 @@ int runBench(const BenchArgs& a, const Context& ctx) {
   };
   double warmMs = 0;
   for (int i = 0; i < a.warmup; ++i) warmMs += renderFrame(s, cameraFor(0), img).ms;
+  s.renderer->waitForGradients();  // big volumes build it after the first frame: time the frames that use it
   std::vector<double> ms, frameTotalMs;
   std::uint64_t samples = 0, skipped = 0, rays = 0, shaded = 0;
   double totalMs = 0;
@@ -93,6 +94,8 @@ int runBench(const BenchArgs& a, const Context& ctx) {
     j["load_ms"] = s.loadMs;
     j["setup_ms"] = s.setupMs;
     j["gradient_build_ms"] = s.cuda ? s.cuda->gradientBuildMs() : s.renderer->gradientBuildMs();
+    j["renderer_bytes"] = s.renderer->memoryBytes();
+    j["gradient_storage"] = render::gradientStorageName(s.renderer->gradientStorage());
     j["threads"] = s.renderer->threads();
     j["simd"] = render::simdLevelName(s.renderer->simdLevel());
     j["packets"] = s.renderer->options().packets && s.renderer->simdLevel() != render::SimdLevel::Scalar;

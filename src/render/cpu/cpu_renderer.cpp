@@ -86,10 +86,11 @@ CpuRenderer::CpuRenderer(std::shared_ptr<const Volume> volume, const CpuRenderer
   if (options_.brickSize < 2) options_.brickSize = 2;
   if (options_.tileSize < 4) options_.tileSize = 4;
   setSimdLevel(options_.simd);
+  planMemory();  // refuses a budget too small before anything big is allocated
   buildBricks();
 }
 
-CpuRenderer::~CpuRenderer() = default;
+CpuRenderer::~CpuRenderer() { stopGradientBuild(); }
 
 void CpuRenderer::setSimdLevel(SimdLevel s) {
   SimdLevel best = detectSimdLevel();
@@ -123,11 +124,15 @@ void buildRanges(tbb::task_arena& arena, const Volume& v, const VolumeGeometry& 
 // interpolates the voxel beyond it with a weight of that error.
 constexpr int kFineBorder = 0;
 
-void CpuRenderer::buildBricks() {
-  buildRanges(arena_->arena, *volume_, geometry_, options_.brickSize, 1, bx_, by_, bz_, brickRanges_);
+bool CpuRenderer::fineGridEnabled() const {
   auto pow2 = [](int v) { return v > 0 && (v & (v - 1)) == 0; };
   const int F = options_.fineBrickSize, B = options_.brickSize;
-  if (F > 0 && F < B && pow2(F) && pow2(B) && (options_.coarseBricks <= 1 || pow2(options_.coarseBricks)))
+  return F > 0 && F < B && pow2(F) && pow2(B) && (options_.coarseBricks <= 1 || pow2(options_.coarseBricks));
+}
+
+void CpuRenderer::buildBricks() {
+  buildRanges(arena_->arena, *volume_, geometry_, options_.brickSize, 1, bx_, by_, bz_, brickRanges_);
+  if (fineGridEnabled())
     buildRanges(arena_->arena, *volume_, geometry_, options_.fineBrickSize, kFineBorder, fbx_, fby_, fbz_, fineRanges_);
 }
 
@@ -215,66 +220,6 @@ const StepTables& CpuRenderer::preintStepTables(float exponent) {
   return preintSteps_;
 }
 
-void CpuRenderer::buildGradients() {
-  auto t0 = std::chrono::steady_clock::now();
-  const int nx = geometry_.nx, ny = geometry_.ny, nz = geometry_.nz;
-  Mat4 inv;
-  if (!invert(geometry_.worldFromVoxel, inv)) inv = Mat4::identity();
-  double G[3][3];
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) G[i][j] = inv.m[j][i];
-  const double slope = volume_->slope();
-  // The record's 4th int16 holds the stored value where that is exact (PackedSampler).
-  const VoxelType type = volume_->type();
-  gradientHasValue_ = type == VoxelType::UInt8 || type == VoxelType::Int16 || type == VoxelType::UInt16;
-  gradientValueOffset_ = type == VoxelType::UInt16 ? 32768.f : 0.f;
-  const int valueOffset = int(gradientValueOffset_);
-  std::vector<double> maxPerSlice(std::size_t(nz), 0.0);
-  gradients_.assign(std::size_t(volume_->voxelCount()) * 4, 0);
-  // Progress per slice of the two passes, for volumes big enough to take seconds (256^3 and up;
-  // a 256x256x108 CT takes under a second on two threads): smaller ones would only flash a bar
-  // or fill a log with lines.
-  const bool reportProgress = progress_ && volume_->voxelCount() >= (std::int64_t(1) << 24);
-  std::atomic<int> slicesDone{0};
-  auto sliceDone = [&] {
-    if (reportProgress) progress_("gradients", double(slicesDone.fetch_add(1) + 1) / double(2 * nz));
-  };
-  if (reportProgress) progress_("gradients", 0.0);
-  dispatchVoxelType(volume_->type(), [&](auto tag) {
-    using T = decltype(tag);
-    const T* data = static_cast<const T*>(volume_->data());
-    auto grad = [&](int x, int y, int z, double out[3]) { voxelGradient(data, nx, ny, nz, x, y, z, G, slope, out); };
-    // Pass 1: the largest component, for the int16 scale. Pass 2: quantize.
-    forRange(arena_->arena, nz, [&](int z) {
-      double m = 0.0, g[3];
-      for (int y = 0; y < ny; ++y)
-        for (int x = 0; x < nx; ++x) {
-          grad(x, y, z, g);
-          m = std::max({m, std::fabs(g[0]), std::fabs(g[1]), std::fabs(g[2])});
-        }
-      maxPerSlice[std::size_t(z)] = m;
-      sliceDone();
-    });
-    double m = *std::max_element(maxPerSlice.begin(), maxPerSlice.end());
-    if (!(m > 0.0)) m = 1.0;
-    gradientScale_ = float(m / 32767.0);
-    const double q = 32767.0 / m;
-    forRange(arena_->arena, nz, [&](int z) {
-      double g[3];
-      for (int y = 0; y < ny; ++y)
-        for (int x = 0; x < nx; ++x) {
-          grad(x, y, z, g);
-          std::int16_t* o = gradients_.data() + ((std::int64_t(z) * ny + y) * std::int64_t(nx) + x) * 4;
-          for (int i = 0; i < 3; ++i) o[i] = std::int16_t(std::lround(g[i] * q));
-          if (gradientHasValue_)
-            o[3] = std::int16_t(int(data[(std::int64_t(z) * ny + y) * std::int64_t(nx) + x]) - valueOffset);
-        }
-      sliceDone();
-    });
-  });
-  gradientMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
 FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel, const RenderSettings& settings,
                                Image& out, const RenderControl& control) {
   auto t0 = std::chrono::steady_clock::now();
@@ -287,7 +232,6 @@ FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel,
   // post-classified: RenderSettings::preintegrated).
   const bool preint = settings.preintegrated && lensSet_.empty() && labels_.count == 0;
   const StepTables& st = preint ? preintStepTables(job.frame.opacityExponent) : stepTables(job.frame.opacityExponent);
-  if (job.frame.shading && options_.gradients == GradientMode::Precomputed && gradients_.empty()) buildGradients();
   job.volume = volume_->view();
   {
     Mat4 inv;
@@ -295,9 +239,7 @@ FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel,
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) job.modelGradFromVoxelGrad.m[i][j] = float(inv.m[j][i]);
   }
-  job.gradientMode = options_.gradients;
-  job.gradients = GradientGridView{gradients_.empty() ? nullptr : gradients_.data(), gradientScale_, gradientHasValue_,
-                                   gradientValueOffset_};
+  const bool buildGridAfterFrame = fillGradients(job);
   job.grid = SkipGridView{brickRanges_.data(), brickVisible_.data(), bx_, by_, bz_, options_.brickSize,
                           1.f / float(options_.brickSize)};
   if (!coarseFlags_.empty()) {
@@ -357,6 +299,7 @@ FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel,
     });
   });
   if (!direct) upscaleBilinear(lowRes_.data(), rw, rh, out);
+  if (buildGridAfterFrame) startGradientBuild();
   FrameStats s;
   s.rays = rays.load();
   s.samples = samples.load();

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/image.hpp"
@@ -39,6 +40,10 @@
 
 namespace ll::render {
 
+namespace detail {
+struct TileJob;
+}
+
 enum class SimdLevel : int { Auto = -1, Scalar = 0, Avx2 = 1, Avx512 = 2 };
 const char* simdLevelName(SimdLevel s);
 inline constexpr NameEntry<SimdLevel> kSimdLevelNames[] = {
@@ -48,6 +53,24 @@ inline constexpr NameEntry<GradientMode> kGradientModeNames[] = {{"precomputed",
                                                                  {"onthefly", GradientMode::OnTheFly}};
 // The best level this build and this CPU support.
 SimdLevel detectSimdLevel();
+
+// Where the precomputed gradients live (options().gradients == Precomputed; docs/render.md,
+// "Memory and big volumes"). Auto picks the first that fits the memory budget:
+//   Records  int16 x 4 a voxel (8 bytes: the gradient and the value, what the ray packets read),
+//   Compact  int8 x 3 + a shared exponent a voxel (4 bytes: the gradient only, 7 bits relative
+//            to its own length; sampler.hpp CompactGradientSampler),
+//   None     no grid: gradients on the fly (TrilinearSampler) for every frame.
+enum class GradientStorage : int { Auto = -1, Records = 0, Compact = 1, None = 2 };
+const char* gradientStorageName(GradientStorage s);
+
+// The memory budget of the renderer's own data (gradients, skipping grids, tables) when no cap is
+// given: the volume's bytes + 128 MiB, so that the process peaks at about twice the volume, but
+// never less than 768 MiB, so that clinical-size volumes keep the 8-byte records and the packets.
+std::uint64_t defaultRendererBudget(std::uint64_t volumeBytes);
+// What the plan sets aside for the TF tables and the frame buffer (a few MiB in practice).
+inline constexpr std::uint64_t kRendererTableAllowance = std::uint64_t(16) << 20;
+// Bytes a gradient grid of `storage` takes for `voxels` voxels (0 for None and Auto).
+std::uint64_t gradientGridBytes(GradientStorage storage, std::int64_t voxels);
 
 struct RenderControl {
   const std::atomic<bool>* cancel = nullptr;  // set to true to abandon the frame (checked per tile)
@@ -63,6 +86,15 @@ struct CpuRendererOptions {
                                     // powers of two only, else off)
   int tileSize = 16;                // pixels per tile edge
   bool packets = true;              // AVX2 / AVX-512: plain 16-bit frames in ray packets
+  GradientStorage gradientStorage = GradientStorage::Auto;
+  // The most the renderer's own data may take (bytes; 0: defaultRendererBudget). Auto storage
+  // steps down to what fits; a forced storage or the skipping grids over it are refused with an
+  // InputError naming the bytes needed, before anything is allocated.
+  std::uint64_t memoryCap = 0;
+  // Volumes of at least this many voxels build their gradient grid in the background after the
+  // first shaded frame; frames until it is ready use on-the-fly gradients. Smaller ones build it
+  // before their first shaded frame (well under a second).
+  std::int64_t asyncGradientVoxels = std::int64_t(1) << 24;
 };
 
 class CpuRenderer {
@@ -96,8 +128,17 @@ class CpuRenderer {
   const CpuRendererOptions& options() const { return options_; }
   // Share of bricks the current TF classifies as visible (for stats and tests).
   double visibleBrickShare() const;
-  // Time spent building the gradient grid (0 until a shaded frame needed it), ms.
-  double gradientBuildMs() const { return gradientMs_; }
+  // Time spent building the gradient grid (0 until a shaded frame needed it and it was built), ms.
+  double gradientBuildMs() const { return gradientMs_.load(std::memory_order_acquire); }
+  // The storage the gradient grid uses (never Auto: resolved in the constructor).
+  GradientStorage gradientStorage() const { return storage_; }
+  // Is the gradient grid built (frames then use it instead of on-the-fly gradients)?
+  bool gradientsReady() const { return gradientsReady_.load(std::memory_order_acquire); }
+  // Blocks until a background gradient build has finished (returns at once when none runs).
+  void waitForGradients();
+  // Bytes of the renderer's own data now: gradient grid, skipping grids, tables, frame buffers
+  // (not the volume, which the caller shares).
+  std::uint64_t memoryBytes() const;
   // Progress of the slow one-off work of big volumes (the gradient grid, stage "gradients", from
   // the worker threads); empty (the default): none.
   void setProgress(ProgressFn progress) { progress_ = std::move(progress); }
@@ -116,8 +157,15 @@ class CpuRenderer {
 
  private:
   void buildBricks();
+  bool fineGridEnabled() const;
   void classifyBricks();
-  void buildGradients();
+  // Gradient grid (the memory parts of the renderer; cpu_renderer_memory.cpp).
+  void planMemory();
+  void buildGradients(const std::atomic<bool>* cancel);
+  // Sets the job's gradient fields for this frame; true when the grid should be built after it.
+  bool fillGradients(detail::TileJob& job);
+  void startGradientBuild();
+  void stopGradientBuild();
 
   std::shared_ptr<const Volume> volume_;
   CpuRendererOptions options_;
@@ -138,11 +186,19 @@ class CpuRenderer {
   std::vector<BrickRange> fineRanges_;     // options_.fineBrickSize blocks (empty when off)
   std::vector<std::uint8_t> fineFlags_;    // three levels per fine block, + 3 bytes of padding
   int fbx_ = 0, fby_ = 0, fbz_ = 0;
-  std::vector<std::int16_t> gradients_;
+  GradientStorage storage_ = GradientStorage::None;
+  // Written by the build (maybe on buildThread_) before gradientsReady_ is set; read by frames after.
+  std::vector<std::int16_t> gradients_;    // Records
+  std::vector<std::int8_t> compact_;       // Compact
   float gradientScale_ = 1.f;
   bool gradientHasValue_ = false;  // records carry the value too (PackedSampler)
   float gradientValueOffset_ = 0.f;
-  double gradientMs_ = 0.0;
+  std::atomic<double> gradientMs_{0.0};
+  std::atomic<bool> gradientsReady_{false};
+  std::atomic<std::uint64_t> gradientBytes_{0};
+  bool gradientsStarted_ = false;
+  std::atomic<bool> cancelBuild_{false};
+  std::thread buildThread_;
   ProgressFn progress_;
   std::vector<Rgba8> lowRes_;
   LensSet lensSet_;

@@ -25,6 +25,11 @@ class StepTables {
   // The combined table in IEEE binary16, r g b a per entry (the ray packets gather one 8-byte
   // entry per lookup instead of four floats).
   const std::uint16_t* halfEntries() const { return half_.empty() ? nullptr : half_.data(); }
+  // Bytes the tables hold (CpuRenderer::memoryBytes).
+  std::size_t bytes() const {
+    return (entries_.capacity() + bands_.capacity() + preint_.capacity()) * sizeof(Rgbaf) +
+           (prefix_.capacity() + bandPrefix_.capacity()) * sizeof(std::int32_t) + half_.capacity() * sizeof(std::uint16_t);
+  }
 
  private:
   TfTableView src_;

@@ -21,6 +21,7 @@ struct TileJob {
   Mat3f modelGradFromVoxelGrad;
   GradientMode gradientMode = GradientMode::Precomputed;
   GradientGridView gradients;  // used when gradientMode == Precomputed and shading is on
+  CompactGradientView compactGradients;  // instead of `gradients` when set (big volumes: cpu_renderer.hpp)
   SkipGridView grid;
   TfClassifier classifier;
   // Lens (issue 5): used instead of `classifier` when useLens; label-aware sampling when labelAware.

@@ -70,6 +70,9 @@ inline void tilesTyped(const TileJob& job, int tile0, int tile1, TileStats& st) 
   if (job.gradientMode == GradientMode::Precomputed && job.gradients.data && job.gradients.hasValue && job.frame.shading) {
     PackedSampler<T> s{data, shape, job.volume.slope, job.volume.intercept, job.gradients};
     tilesSampled<T>(job, s, tile0, tile1, st);
+  } else if (job.gradientMode == GradientMode::Precomputed && job.compactGradients.data) {
+    CompactGradientSampler<T> s{data, shape, job.volume.slope, job.volume.intercept, job.compactGradients};
+    tilesSampled<T>(job, s, tile0, tile1, st);
   } else if (job.gradientMode == GradientMode::Precomputed && job.gradients.data) {
     PrecomputedGradientSampler<T> s{data, shape, job.volume.slope, job.volume.intercept, job.gradients};
     tilesSampled<T>(job, s, tile0, tile1, st);

@@ -183,6 +183,60 @@ struct PackedSampler {
   }
 };
 
+// Compact gradients for big volumes (CpuRenderer's GradientStorage::Compact): 4 bytes a voxel
+// instead of the records' 8, the model-frame gradient (value units per mm) as three int8
+// mantissas and a shared exponent byte e: g = q * 2^(e - 128) (e = 0: the zero vector). The
+// shared exponent keeps 7 bits of every gradient relative to its own length (about half a
+// degree of direction), weak and strong alike, with no scale to choose per volume; corners are
+// decoded before they are interpolated, so a sample interpolates the true gradients, as the
+// records do.
+struct CompactGradientView {
+  const std::int8_t* data = nullptr;  // 4 per voxel: x, y, z, exponent (as uint8)
+};
+
+LL_HD_INLINE float compactExponentScale(std::uint8_t e) {
+#if defined(__CUDACC__)
+  return e == 0 ? 0.f : ldexpf(1.f, int(e) - 128);
+#else
+  // The float 2^(e - 128) built from its bits (biased exponent e - 1): no ldexp per corner.
+  const std::uint32_t bits = e == 0 ? 0u : std::uint32_t(e - 1) << 23;
+  float f;
+  __builtin_memcpy(&f, &bits, sizeof f);
+  return f;
+#endif
+}
+
+LL_HD_INLINE Vec3f compactGradientAt(const std::int8_t* r) {
+  const float k = compactExponentScale(std::uint8_t(r[3]));
+  return Vec3f{float(r[0]) * k, float(r[1]) * k, float(r[2]) * k};
+}
+
+// Trilinear interpolation of the decoded compact records at cell c (lerps y, z, then x, as
+// trilinearRecords4).
+LL_HD_INLINE Vec3f trilinearCompact(const std::int8_t* records, const Cell& c) {
+  const std::int8_t* q = records + c.base * 4;
+  const std::int64_t ox = std::int64_t(c.dx) * 4, oy = std::int64_t(c.dy) * 4, oz = std::int64_t(c.dz) * 4;
+  auto lerp3 = [](Vec3f a, Vec3f b, float t) { return Vec3f{klerp(a.x, b.x, t), klerp(a.y, b.y, t), klerp(a.z, b.z, t)}; };
+  const Vec3f a0 = lerp3(compactGradientAt(q), compactGradientAt(q + oy), c.fy);
+  const Vec3f b0 = lerp3(compactGradientAt(q + oz), compactGradientAt(q + oz + oy), c.fy);
+  const Vec3f a1 = lerp3(compactGradientAt(q + ox), compactGradientAt(q + ox + oy), c.fy);
+  const Vec3f b1 = lerp3(compactGradientAt(q + ox + oz), compactGradientAt(q + ox + oz + oy), c.fy);
+  return lerp3(lerp3(a0, b0, c.fz), lerp3(a1, b1, c.fz), c.fx);
+}
+
+// The value from the plain volume, the gradient from the compact grid.
+template <class T>
+struct CompactGradientSampler {
+  using Value = float;
+  const T* data = nullptr;
+  GridShape shape;
+  float slope = 1.f, intercept = 0.f;
+  CompactGradientView grad;
+
+  LL_HD_INLINE float sample(Vec3f p) const { return trilinearStored(data, shape.cell(p)) * slope + intercept; }
+  LL_HD_INLINE Vec3f gradient(Vec3f p) const { return trilinearCompact(grad.data, shape.cell(p)); }
+};
+
 // Does the sampler give the gradient with the value (one fetch)?
 template <class S, class = void>
 struct FusesGradient {
