@@ -135,6 +135,24 @@ TEST(NiftiIo, IntegerInterceptIsBakedIntoIntegerVoxels) {
   EXPECT_TRUE(r.meta().count("rescale_baked"));
 }
 
+TEST(NiftiIo, IntegerInterceptWidensNarrowVoxels) {
+  // uint8 + intercept -100 spans -100..155: no longer uint8, so a wider int16 copy (the
+  // uint16 -> int16 case above converts in place).
+  const auto dir = test::scratchDir();
+  Volume v(Dims{3, 1, 1}, VoxelType::UInt8);
+  const std::uint8_t raw[3] = {0, 100, 255};
+  std::memcpy(v.data(), raw, sizeof(raw));
+  v.setRescale(1.0, -100);
+  io::writeVolume(v, dir / "u8.nii.gz");
+  Volume r = io::readVolume(dir / "u8.nii.gz");
+  EXPECT_EQ(r.type(), VoxelType::Int16);
+  EXPECT_EQ(r.intercept(), 0.0);
+  EXPECT_EQ(r.storedAt(0), -100);
+  EXPECT_EQ(r.storedAt(1), 0);
+  EXPECT_EQ(r.storedAt(2), 155);
+  EXPECT_EQ(r.meta().at("format"), "nifti1");  // the meta data come along
+}
+
 TEST(NiftiIo, Float64AndInt8AreConvertedAndRecorded) {
   const auto dir = test::scratchDir();
   Volume v(Dims{2, 2, 2}, VoxelType::Int16);

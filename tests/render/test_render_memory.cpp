@@ -96,7 +96,7 @@ TEST(RendererMemory, MemoryBytesIsWhatTheProcessHolds) {
 
 TEST(RendererMemory, CompactGradientsLookLikeTheRecords) {
   auto vol = test::headPhantom(64, 72, 56);
-  Image rec, cmp, otf;
+  Image rec, cmp;
   Camera cam;
   for (GradientStorage s : {GradientStorage::Records, GradientStorage::Compact}) {
     CpuRenderer r(vol, {.threads = 2, .gradientStorage = s});
@@ -106,17 +106,12 @@ TEST(RendererMemory, CompactGradientsLookLikeTheRecords) {
     EXPECT_EQ(r.gradientStorage(), s);
     EXPECT_TRUE(r.gradientsReady());
   }
-  {
-    CpuRenderer r(vol, {.threads = 2, .gradients = GradientMode::OnTheFly});
-    r.setTransferFunction(test::ctPhantomTf());
-    r.render(cam, RenderSettings{}, otf);
-  }
   const test::ImageDiff d = test::compareImages(rec, cmp, 8);
   EXPECT_GT(d.maxDiff, 0);  // a different encoding, really used
-  EXPECT_LT(d.meanDiff, 1.0);
-  EXPECT_LT(d.badShare, 0.01);
-  // Closer to the records than on-the-fly gradients are.
-  EXPECT_LT(d.meanDiff, test::compareImages(rec, otf, 8).meanDiff);
+  EXPECT_LT(d.meanDiff, 0.25);
+  EXPECT_LT(d.badShare, 0.005);
+  // (A fixed int8 scale clamped at 4x the weighting reference gave a mean of 0.97 and 4 % of
+  // the pixels off by more than 8 here: the clamp let noise steer the normals at the shells.)
 }
 
 TEST(RendererMemory, CompactGradientsForEveryVoxelType) {
@@ -147,7 +142,7 @@ TEST(RendererMemory, CompactGradientsForEveryVoxelType) {
 TEST(RendererMemory, FramesBeforeTheBackgroundBuildAreOnTheFlyThenUseTheGrid) {
   auto vol = test::headPhantom();
   const RenderSettings s;
-  Image otf, sync, first, second, third;
+  Image otf, sync, first, second;
   Camera cam;
   {
     CpuRenderer r(vol, {.threads = 2, .gradients = GradientMode::OnTheFly});
@@ -168,7 +163,10 @@ TEST(RendererMemory, FramesBeforeTheBackgroundBuildAreOnTheFlyThenUseTheGrid) {
   r.render(cam, flat, first);  // unshaded frames need no grid and start no build
   EXPECT_FALSE(r.gradientsReady());
   EXPECT_EQ(r.gradientBuildMs(), 0.0);
-  r.render(cam, s, first);  // on the fly; the build starts after it
+  r.render(cam, s, first);  // on the fly
+  EXPECT_TRUE(sameImage(first, otf));
+  EXPECT_FALSE(r.gradientsReady());
+  r.render(cam, s, first);  // on the fly; a second shaded frame starts the build after it
   EXPECT_TRUE(sameImage(first, otf));
   r.waitForGradients();
   EXPECT_TRUE(r.gradientsReady());
@@ -184,6 +182,7 @@ TEST(RendererMemory, DestroyingDuringABackgroundBuildCancelsIt) {
     CpuRenderer r(vol, {.threads = 2, .asyncGradientVoxels = 0});
     r.setTransferFunction(test::ctPhantomTf());
     Image img;
+    r.render(cameraFor(r, 16), RenderSettings{}, img);
     r.render(cameraFor(r, 16), RenderSettings{}, img);
     // r goes out of scope while its grid may still be building: the build stops and is joined.
   }

@@ -92,9 +92,10 @@ struct CpuRendererOptions {
   // InputError naming the bytes needed, before anything is allocated.
   std::uint64_t memoryCap = 0;
   // Volumes of at least this many voxels build their gradient grid in the background after the
-  // first shaded frame; frames until it is ready use on-the-fly gradients. Smaller ones build it
-  // before their first shaded frame (well under a second).
-  std::int64_t asyncGradientVoxels = std::int64_t(1) << 24;
+  // second shaded frame (one-shot renders never build it); frames until it is ready use
+  // on-the-fly gradients. Smaller ones (the shared CT, 17.5 M voxels, ~1 s) build it before their
+  // first shaded frame.
+  std::int64_t asyncGradientVoxels = std::int64_t(1) << 25;
 };
 
 class CpuRenderer {
@@ -134,7 +135,8 @@ class CpuRenderer {
   GradientStorage gradientStorage() const { return storage_; }
   // Is the gradient grid built (frames then use it instead of on-the-fly gradients)?
   bool gradientsReady() const { return gradientsReady_.load(std::memory_order_acquire); }
-  // Blocks until a background gradient build has finished (returns at once when none runs).
+  // Blocks until the gradient grid a shaded frame asked for is built: joins the background
+  // build, or builds it now when no second frame started one (returns at once when none is wanted).
   void waitForGradients();
   // Bytes of the renderer's own data now: gradient grid, skipping grids, tables, frame buffers
   // (not the volume, which the caller shares).
@@ -197,6 +199,7 @@ class CpuRenderer {
   std::atomic<bool> gradientsReady_{false};
   std::atomic<std::uint64_t> gradientBytes_{0};
   bool gradientsStarted_ = false;
+  int shadedFramesWithoutGrid_ = 0;
   std::atomic<bool> cancelBuild_{false};
   std::thread buildThread_;
   ProgressFn progress_;

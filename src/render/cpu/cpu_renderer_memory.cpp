@@ -222,7 +222,9 @@ bool CpuRenderer::fillGradients(detail::TileJob& job) {
       gradientsStarted_ = true;
       buildGradients(nullptr);
     } else {
-      buildAfterFrame = true;  // this frame on the fly; the grid is built while the user looks at it
+      // This frame on the fly. A second shaded frame says that more will follow (a viewer, a
+      // turntable, a benchmark: not a one-shot `render`), so the grid is built after it.
+      buildAfterFrame = ++shadedFramesWithoutGrid_ >= 2;
     }
   }
   const bool ready = precomputed && gradientsReady();
@@ -257,6 +259,10 @@ void CpuRenderer::stopGradientBuild() {
 }
 
 void CpuRenderer::waitForGradients() {
+  if (!gradientsStarted_ && shadedFramesWithoutGrid_ > 0) {
+    gradientsStarted_ = true;
+    buildGradients(nullptr);
+  }
   if (buildThread_.joinable()) buildThread_.join();
 }
 
