@@ -25,12 +25,11 @@ std::uint64_t residentBytes() {
   return resident * std::uint64_t(sysconf(_SC_PAGESIZE));
 }
 
-bool sameImage(const Image& a, const Image& b) {
-  return test::compareImages(a, b, 0).maxDiff == 0;
-}
+bool sameImage(const Image& a, const Image& b) { return test::compareImages(a, b, 0).maxDiff == 0; }
 
 Camera cameraFor(const CpuRenderer& r, int size = 72) {
-  return makeViewCamera(ViewSpec{.azimuthDeg = 25, .elevationDeg = 10, .width = size, .height = size}, r.geometry());
+  return makeViewCamera(ViewSpec{.azimuthDeg = 25, .elevationDeg = 10, .width = size, .height = size},
+                        r.geometry());
 }
 
 TEST(RendererMemory, BudgetIsTheVolumePlusSlackWithAFloor) {
@@ -71,7 +70,8 @@ TEST(RendererMemory, RefusesACapTooSmallWithTheBytesNeeded) {
     EXPECT_NE(std::string(e.what()).find("needs"), std::string::npos) << e.what();
   }
   // A forced storage over the cap is refused too (Auto would step down instead).
-  EXPECT_THROW(CpuRenderer(vol, {.threads = 1, .gradientStorage = GradientStorage::Records,
+  EXPECT_THROW(CpuRenderer(vol, {.threads = 1,
+                                 .gradientStorage = GradientStorage::Records,
                                  .memoryCap = kRendererTableAllowance + 3 * kMiB}),
                InputError);
 }
@@ -122,7 +122,8 @@ TEST(RendererMemory, CompactGradientsForEveryVoxelType) {
     const double k = t == VoxelType::UInt8 ? 0.1 : 1.0;
     for (std::int64_t i = 0; i < vol->voxelCount(); ++i) {
       const double v = std::clamp((base->storedAt(i) + 1000.0) * k, 0.0, t == VoxelType::UInt8 ? 255.0 : 1e6);
-      dispatchVoxelType(t, [&](auto tag) { static_cast<decltype(tag)*>(vol->data())[i] = decltype(tag)(std::lround(v)); });
+      dispatchVoxelType(
+          t, [&](auto tag) { static_cast<decltype(tag)*>(vol->data())[i] = decltype(tag)(std::lround(v)); });
     }
     TransferFunction tf = test::ctPhantomTf();
     for (auto& b : tf.bands)

@@ -67,7 +67,7 @@ void encodeCompactGradient(const double g[3], std::int8_t out[4]) {
   if (!(m > 0.0) || !std::isfinite(m)) return;  // the zero vector (e = 0)
   // The smallest power of two with m / 2^p <= 127, kept to the exponents the byte holds.
   int p;
-  std::frexp(m / 127.0, &p);  // m / 127 = f * 2^p, f in [0.5, 1)
+  std::frexp(m / 127.0, &p);     // m / 127 = f * 2^p, f in [0.5, 1)
   p = std::clamp(p, -126, 127);  // (e = 1 would decode as a zero float exponent)
   const double k = std::ldexp(1.0, -p);
   for (int i = 0; i < 3; ++i) out[i] = std::int8_t(std::clamp<long>(std::lround(g[i] * k), -127, 127));
@@ -78,10 +78,14 @@ void encodeCompactGradient(const double g[3], std::int8_t out[4]) {
 
 const char* gradientStorageName(GradientStorage s) {
   switch (s) {
-    case GradientStorage::Auto: return "auto";
-    case GradientStorage::Records: return "records";
-    case GradientStorage::Compact: return "compact";
-    case GradientStorage::None: return "none";
+    case GradientStorage::Auto:
+      return "auto";
+    case GradientStorage::Records:
+      return "records";
+    case GradientStorage::Compact:
+      return "compact";
+    case GradientStorage::None:
+      return "none";
   }
   return "?";
 }
@@ -92,9 +96,12 @@ std::uint64_t defaultRendererBudget(std::uint64_t volumeBytes) {
 
 std::uint64_t gradientGridBytes(GradientStorage storage, std::int64_t voxels) {
   switch (storage) {
-    case GradientStorage::Records: return std::uint64_t(voxels) * 4 * sizeof(std::int16_t);
-    case GradientStorage::Compact: return std::uint64_t(voxels) * 4 * sizeof(std::int8_t);
-    default: return 0;
+    case GradientStorage::Records:
+      return std::uint64_t(voxels) * 4 * sizeof(std::int16_t);
+    case GradientStorage::Compact:
+      return std::uint64_t(voxels) * 4 * sizeof(std::int8_t);
+    default:
+      return 0;
   }
 }
 
@@ -153,7 +160,9 @@ void CpuRenderer::buildGradients(const std::atomic<bool>* cancel) {
   dispatchVoxelType(volume_->type(), [&](auto tag) {
     using T = decltype(tag);
     const T* data = static_cast<const T*>(volume_->data());
-    auto grad = [&](int x, int y, int z, double out[3]) { voxelGradient(data, nx, ny, nz, x, y, z, G, slope, out); };
+    auto grad = [&](int x, int y, int z, double out[3]) {
+      voxelGradient(data, nx, ny, nz, x, y, z, G, slope, out);
+    };
     auto at = [&](int y, int z) { return (std::int64_t(z) * ny + y) * std::int64_t(nx); };
     if (storage_ == GradientStorage::Records) {
       // The record's 4th int16 holds the stored value where that is exact (PackedSampler).
@@ -215,7 +224,8 @@ void CpuRenderer::buildGradients(const std::atomic<bool>* cancel) {
 }
 
 bool CpuRenderer::fillGradients(detail::TileJob& job) {
-  const bool precomputed = options_.gradients == GradientMode::Precomputed && storage_ != GradientStorage::None;
+  const bool precomputed =
+      options_.gradients == GradientMode::Precomputed && storage_ != GradientStorage::None;
   bool buildAfterFrame = false;
   if (precomputed && job.frame.shading && !gradientsStarted_) {
     if (volume_->voxelCount() < options_.asyncGradientVoxels) {
@@ -232,8 +242,10 @@ bool CpuRenderer::fillGradients(detail::TileJob& job) {
   job.gradients = GradientGridView{};
   job.compactGradients = CompactGradientView{};
   if (ready && storage_ == GradientStorage::Records)
-    job.gradients = GradientGridView{gradients_.data(), gradientScale_, gradientHasValue_, gradientValueOffset_};
-  if (ready && storage_ == GradientStorage::Compact) job.compactGradients = CompactGradientView{compact_.data()};
+    job.gradients =
+        GradientGridView{gradients_.data(), gradientScale_, gradientHasValue_, gradientValueOffset_};
+  if (ready && storage_ == GradientStorage::Compact)
+    job.compactGradients = CompactGradientView{compact_.data()};
   return buildAfterFrame;
 }
 
@@ -267,7 +279,9 @@ void CpuRenderer::waitForGradients() {
 }
 
 std::uint64_t CpuRenderer::memoryBytes() const {
-  auto bytes = [](const auto& v) { return std::uint64_t(v.capacity()) * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+  auto bytes = [](const auto& v) {
+    return std::uint64_t(v.capacity()) * sizeof(typename std::decay_t<decltype(v)>::value_type);
+  };
   std::uint64_t n = gradientBytes_.load() + bytes(brickRanges_) + bytes(brickVisible_) + bytes(coarseFlags_) +
                     bytes(fineRanges_) + bytes(fineFlags_) + bytes(lowRes_) + preintSteps_.bytes();
   for (const auto& s : stepCache_) n += s.bytes();
