@@ -50,6 +50,7 @@ ll_export_library(ll_io io HEADERS io EXCLUDE io/itk_support.hpp io/itk_volume_i
 ll_export_library(ll_transfer transfer HEADERS transfer)
 ll_export_library(ll_lens lens HEADERS lens)
 ll_export_library(ll_render_kernel render_kernel HEADERS render/kernel)
+ll_export_library(ll_render_common render_common HEADERS render/common)
 ll_export_library(ll_render_cpu render_cpu HEADERS render render/cpu
                   EXCLUDE render/cpu/tiles_impl.hpp render/cpu/packet_march.hpp render/cpu/tile_job.hpp)
 ll_export_library(ll_mri mri HEADERS mri)

@@ -9,7 +9,7 @@
 
 #include "core/volume.hpp"
 #include "render/cpu/cpu_renderer.hpp"
-#include "render/cpu/step_tables.hpp"
+#include "render/common/step_tables.hpp"
 #include "render/kernel/camera_setup.hpp"
 #include "render/kernel/classifier.hpp"
 #include "render/kernel/march.hpp"

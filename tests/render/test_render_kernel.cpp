@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "phantoms.hpp"
-#include "render/cpu/step_tables.hpp"
+#include "render/common/step_tables.hpp"
 #include "render/kernel/camera_setup.hpp"
 #include "render/kernel/classifier.hpp"
 #include "render/kernel/march.hpp"

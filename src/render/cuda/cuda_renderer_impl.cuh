@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "lens/lens.hpp"
-#include "render/cpu/lens_tables.hpp"
-#include "render/cpu/step_tables.hpp"
+#include "render/common/lens_tables.hpp"
+#include "render/common/step_tables.hpp"
 #include "render/cuda/cuda_renderer.hpp"
 #include "render/cuda/cuda_support.cuh"
 #include "render/kernel/classifier.hpp"

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "lens/lens.hpp"
-#include "render/cpu/step_tables.hpp"
+#include "render/common/step_tables.hpp"
 #include "render/kernel/lens_classifier.hpp"
 #include "render/kernel/skip_grid.hpp"
 #include "transfer/baked_tf.hpp"

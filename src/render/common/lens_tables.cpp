@@ -1,4 +1,4 @@
-#include "render/cpu/lens_tables.hpp"
+#include "render/common/lens_tables.hpp"
 
 #include "lens/lens_tf.hpp"
 

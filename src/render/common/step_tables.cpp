@@ -1,4 +1,4 @@
-#include "render/cpu/step_tables.hpp"
+#include "render/common/step_tables.hpp"
 
 #include <algorithm>
 #include <cstring>

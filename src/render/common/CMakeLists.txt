@@ -1,0 +1,5 @@
+# render/common: what every backend needs beside the kernel (host code, no threads, no CUDA):
+# the step-corrected and lens tables.
+add_library(ll_render_common step_tables.cpp lens_tables.cpp)
+add_library(ll::render_common ALIAS ll_render_common)
+target_link_libraries(ll_render_common PUBLIC ll::render_kernel ll::transfer ll::lens)
