@@ -155,11 +155,12 @@ void BM_MarchFrame(benchmark::State& st) {
   o.threads = 1;
   o.simd = SimdLevel(st.range(0));
   o.gradients = GradientMode(st.range(1));
-  CpuRenderer r(phantom(), o);
-  if (int(r.simdLevel()) != st.range(0)) {
+  const IsaQuery isa = IsaQuery::current();
+  if (!isa.cpu.has(o.simd) || !isa.build.has(o.simd)) {  // the renderer would refuse it
     st.SkipWithError("SIMD level not available");
     return;
   }
+  CpuRenderer r(phantom(), o);
   r.setTransferFunction(ctTf());
   RenderSettings s;
   Camera cam = makeViewCamera(ViewSpec{.azimuthDeg = 25, .elevationDeg = 10, .width = 128, .height = 128}, r.geometry());

@@ -153,7 +153,8 @@ class Renderer:
     renderers in different Python threads render in parallel; calls on one renderer take turns.
 
     tf: a TransferFunction, a preset name, a JSON path, or None (ct-head for a CT in HU, the
-    automatic TF otherwise). threads: 0 for all cores. simd: 'auto', 'scalar', 'avx2', 'avx512'.
+    automatic TF otherwise). threads: 0 for all cores. simd: 'auto' (LAYERLENS_ISA if set, else the
+    best the CPU has), 'scalar', 'avx2', 'avx512'; one the CPU lacks raises InputError.
     """
 
     def __init__(self, volume: _core.Volume, tf=None, *, threads: int = 0, simd: str = "auto",

@@ -153,16 +153,16 @@ class PyRenderer {
     stats["skipped_share"] = st.skippedShare();
     stats["width"] = st.width;
     stats["height"] = st.height;
-    stats["simd"] = render::simdLevelName(r_->simdLevel());
+    stats["simd"] = r_->isaName();
     return py::make_tuple(px, stats);
   }
 
   int threads() const { return r_->threads(); }
-  std::string simd() const { return render::simdLevelName(r_->simdLevel()); }
+  std::string simd() const { return r_->isaName(); }
 
  private:
   VolumePtr volume_;
-  std::unique_ptr<render::CpuRenderer> r_;
+  std::unique_ptr<render::Renderer> r_;  // the CPU backend's (simd: "auto" defers to LAYERLENS_ISA)
   std::mutex mu_;
 };
 

@@ -2,6 +2,9 @@
 // options refused with exit 2 before anything is written.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
 #include <filesystem>
 
 #include "io/png.hpp"
@@ -53,4 +56,50 @@ TEST(RenderCli, BadOptionsExitTwoAndWriteNothing) {
   auto r = test::runCli("render /nonexistent/head.nii.gz -o " + png.string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_FALSE(fs::exists(png));
+}
+
+// --isa and LAYERLENS_ISA reach the renderer, bench --json says which ISA ran and where, and an
+// unknown or unsupported ISA is one line and exit 2 before anything is read or written.
+TEST(RenderCli, IsaOverrideAndBenchReport) {
+  const fs::path ct = test::dataPath(kCt);
+  LL_REQUIRE_DATA(ct);
+  const std::string exe = test::layerlensExe().string();
+  auto bench = [&](const std::string& env, const std::string& args) {
+    auto r = test::runShell(env + " " + exe + " -q bench " + ct.string() + " --size 32 --frames 2 --json " + args);
+    EXPECT_EQ(r.code, 0) << r.out;
+    return nlohmann::json::parse(r.out.substr(0, r.out.find('\n')));
+  };
+  nlohmann::json j = bench("LAYERLENS_ISA=scalar", "");
+  EXPECT_EQ(j["isa"], "scalar");
+  EXPECT_FALSE(j["cpu"].get<std::string>().empty());
+  // samples_per_s is the samples of the timed frames over their time.
+  const double perFrame = j["samples_per_frame"].get<double>(), meanMs = j["mean_ms"].get<double>();
+  EXPECT_GT(perFrame, 0.0);
+  EXPECT_NEAR(j["samples_per_s"].get<double>(), perFrame / (meanMs * 1e-3), 1e-6 * perFrame / (meanMs * 1e-3));
+  // The volume (48x62x42 uint8: 1 byte a voxel) and the gradient grid a shaded frame builds
+  // (4 int16 a voxel), plus bricks and tables (under a few MB).
+  const double voxels = 48.0 * 62.0 * 42.0;
+  EXPECT_GE(j["renderer_bytes"].get<double>(), voxels * 9.0);
+  EXPECT_LT(j["renderer_bytes"].get<double>(), voxels * 9.0 + 4e6);
+  EXPECT_EQ(bench("", "--isa scalar")["isa"], "scalar");
+  EXPECT_EQ(bench("", "--simd scalar")["isa"], "scalar");             // the older name
+  EXPECT_EQ(bench("LAYERLENS_ISA=scalar", "--isa auto")["isa"], "scalar");  // auto defers to the environment
+  const std::string best = bench("LAYERLENS_ISA=", "")["isa"];
+  EXPECT_TRUE(best == "scalar" || best == "avx2" || best == "avx512") << best;
+  if (best != "scalar") {
+    EXPECT_EQ(bench("LAYERLENS_ISA=scalar", "--isa " + best)["isa"], best);  // the option wins
+  }
+
+  const fs::path out = test::scratchDir();
+  auto r = test::runShell("LAYERLENS_ISA=sse2 " + exe + " render " + ct.string() + " -o " + (out / "a.png").string() + " 2>&1");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("LAYERLENS_ISA"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_FALSE(fs::exists(out / "a.png"));
+  if (best != "avx512") {  // this CPU or build lacks AVX-512: the real refusal
+    r = test::runCli("bench " + ct.string() + " --frames 1 --isa avx512");
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find("no avx512"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("it runs scalar"), std::string::npos) << r.out;
+  }
 }

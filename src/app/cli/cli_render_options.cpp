@@ -7,6 +7,8 @@
 
 #include "core/error.hpp"
 #include "core/names.hpp"
+#include "render/cpu/cpu_renderer.hpp"
+#include "render/cuda/cuda_renderer.hpp"
 #include "scene/parse.hpp"
 
 namespace ll::cli {
@@ -29,7 +31,11 @@ void addRenderOptions(CLI::App& sub, RenderCliOptions& o) {
   sub.add_flag("--ortho", o.ortho, "Orthographic projection");
   sub.add_option("--background", o.background, "black|white|gray|transparent|R,G,B (0..255)")->capture_default_str();
   sub.add_option("--gradients", o.gradients, choiceList(render::kGradientModeNames))->capture_default_str();
-  sub.add_option("--simd", o.simd, choiceList(render::kSimdLevelNames))->capture_default_str();
+  sub.add_option("--isa,--simd", o.isa,
+                 choiceList(render::kSimdLevelNames) +
+                     ": instruction set of the CPU renderer; auto: LAYERLENS_ISA if set, else the best the CPU has; "
+                     "one the CPU or the build lacks is an error")
+      ->capture_default_str();
   sub.add_flag("--no-skip", o.noSkip, "Disable empty-space skipping");
   sub.add_flag("--no-packets", o.noPackets, "AVX2/AVX-512: march one ray at a time instead of in ray packets (for comparisons)");
   sub.add_flag("--no-jitter", o.noJitter, "Disable the per-pixel jittered ray start");
@@ -96,7 +102,7 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads, bool quiet) 
   ro.threads = threads;
   ro.packets = !o.noPackets;
   ro.gradients = parseName(render::kGradientModeNames, o.gradients, "--gradients");
-  ro.simd = parseName(render::kSimdLevelNames, o.simd, "--simd");
+  ro.simd = render::resolveIsa(parseName(render::kSimdLevelNames, o.isa, "--isa"));
   if (o.backend != "cpu" && o.backend != "cuda" && o.backend != "auto")
     throw InputError("", "--backend", "expected cpu|cuda|auto, got '" + o.backend + "'");
   render::CudaRendererOptions co;
@@ -115,7 +121,21 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads, bool quiet) 
   r.view.elevationDeg = r.input.view.elevationDeg + o.elevation;
   r.view.zoom = o.zoom > 0 ? o.zoom : r.input.view.zoom;
   auto t1 = std::chrono::steady_clock::now();
-  r.renderer = std::make_unique<render::CpuRenderer>(r.volume, ro);
+  if (o.backend != "cpu") {
+    // No GPU is not an error: say so and render on the CPU.
+    std::string why;
+    if (render::cudaAvailable(&why)) {
+      try {
+        r.renderer = std::make_unique<render::CudaRenderer>(r.volume, co);
+      } catch (const render::CudaError& e) {
+        why = e.what();
+      }
+    }
+    if (r.renderer && o.preintegrated)
+      std::fprintf(stderr, "layerlens: --preintegrated: the CUDA backend renders post-classified (1-D table)\n");
+    if (!r.renderer) std::fprintf(stderr, "layerlens: --backend %s: %s; using the CPU backend\n", o.backend.c_str(), why.c_str());
+  }
+  if (!r.renderer) r.renderer = std::make_unique<render::CpuRenderer>(r.volume, ro);
   r.renderer->setTransferFunction(r.tf);
   {
     render::Camera cam = render::makeViewCamera(r.view, r.renderer->geometry());
@@ -125,22 +145,6 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads, bool quiet) 
     const double focal = dot(Vec3f(centre) - cam.position, cam.forward);
     r.renderer->setLenses(makeLensSet(o.lens, r.tf, r.view.width, r.view.height, focal));
     r.renderer->setLabelBands(labelBandsFor(o.lens.sampling, r.tf));
-  }
-  if (o.backend != "cpu") {
-    // No GPU is not an error: say so and render on the CPU.
-    std::string why;
-    if (render::cudaAvailable(&why)) {
-      try {
-        r.cuda = std::make_unique<render::CudaRenderer>(r.volume, co);
-        r.cuda->setTransferFunction(r.tf);
-      } catch (const render::CudaError& e) {
-        r.cuda.reset();
-        why = e.what();
-      }
-    }
-    if (r.cuda && o.preintegrated)
-      std::fprintf(stderr, "layerlens: --preintegrated: the CUDA backend renders post-classified (1-D table)\n");
-    if (!r.cuda) std::fprintf(stderr, "layerlens: --backend %s: %s; using the CPU backend\n", o.backend.c_str(), why.c_str());
   }
   auto t2 = std::chrono::steady_clock::now();
   r.loadMs = std::chrono::duration<double, std::milli>(t1 - t0).count();
@@ -153,17 +157,9 @@ render::FrameStats renderFrame(RenderSetup& s, const render::Camera& camera, Ima
 }
 
 render::FrameStats renderFrame(RenderSetup& s, const render::Camera& camera, const Mat4& worldFromModel, Image& out) {
-  if (!s.cuda) return s.renderer->render(camera, worldFromModel, s.settings, out);
-  // The CPU renderer holds the lens and label state (commands set it there); copying it is
-  // cheap: the CUDA renderer re-uploads a lens table only when its band, mode or step changes.
-  s.cuda->setLenses(s.renderer->lenses());
-  s.cuda->setLabelBands(s.renderer->labelBands());
-  return s.cuda->render(camera, worldFromModel, s.settings, out);
+  return s.renderer->render(camera, worldFromModel, s.settings, out);
 }
 
-std::string backendLabel(const RenderSetup& s) {
-  if (s.cuda) return "cuda " + s.cuda->deviceInfo().name;
-  return std::string("cpu ") + render::simdLevelName(s.renderer->simdLevel());
-}
+std::string backendLabel(const RenderSetup& s) { return s.renderer->description(); }
 
 }  // namespace ll::cli

@@ -9,8 +9,7 @@
 
 #include "app/cli/cli_lens_options.hpp"
 #include "core/volume.hpp"
-#include "render/cpu/cpu_renderer.hpp"
-#include "render/cuda/cuda_renderer.hpp"
+#include "render/common/renderer.hpp"
 #include "render/kernel/camera_setup.hpp"
 #include "render/kernel/render_params.hpp"
 #include "scene/input.hpp"
@@ -34,7 +33,7 @@ struct RenderCliOptions {
   bool ortho = false;
   std::string background = "black";
   std::string gradients = "precomputed";
-  std::string simd = "auto";
+  std::string isa = "auto";  // --isa (alias --simd); auto: LAYERLENS_ISA, else the best the CPU has
   bool noSkip = false, noJitter = false, preintegrated = false, noPackets = false;
   float ert = 0.99f;
   std::string phong;  // "ka,kd,ks,power"
@@ -52,10 +51,9 @@ struct RenderSetup {
   scene::ResolvedInput input;  // the volume, its TF and why, band names, frames
   std::shared_ptr<const Volume> volume;  // = input.volume
   TransferFunction tf;                   // = input.tf
-  std::unique_ptr<render::CpuRenderer> renderer;
-  // The CUDA renderer when --backend cuda|auto found a GPU (null: frames come from `renderer`).
-  // `renderer` stays the owner of the lens and label state; renderFrame() passes it on.
-  std::unique_ptr<render::CudaRenderer> cuda;
+  // The CPU renderer, or the CUDA one when --backend cuda|auto found a GPU; it holds the TF,
+  // lens and label state.
+  std::unique_ptr<render::Renderer> renderer;
   render::ViewSpec view;
   render::RenderSettings settings;
   double loadMs = 0, setupMs = 0;
@@ -65,12 +63,12 @@ struct RenderSetup {
 // unless quiet.
 RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads, bool quiet = false);
 
-// One frame on the chosen backend (CUDA when s.cuda, else the CPU). FrameStats::ms is the
-// kernel time (CUDA events) on the GPU, the wall time of the frame on the CPU.
+// One frame of s.renderer with s.settings. FrameStats::ms is the kernel time (CUDA events) on
+// the GPU, the wall time of the frame on the CPU.
 render::FrameStats renderFrame(RenderSetup& s, const render::Camera& camera, Image& out);
 // The same with a model pose (worldFromModel: the gesture/mouse-driven turn and shift of the head).
 render::FrameStats renderFrame(RenderSetup& s, const render::Camera& camera, const Mat4& worldFromModel, Image& out);
-// "cuda" or "cpu" and the SIMD level, for logs.
+// The renderer's description ("cpu avx512, 2 threads", "cuda NVIDIA H100 ..."), for logs.
 std::string backendLabel(const RenderSetup& s);
 
 }  // namespace ll::cli

@@ -14,6 +14,8 @@
 #include "app/cli/cli_render_options.hpp"
 #include "app/cli/commands.hpp"
 #include "core/error.hpp"
+#include "render/cpu/cpu_renderer.hpp"
+#include "render/cuda/cuda_renderer.hpp"
 
 namespace ll::cli {
 
@@ -37,6 +39,9 @@ int runBench(const BenchArgs& a, const Context& ctx) {
   if (a.frames < 1 || a.frames > 100000) throw InputError("", "--frames", "expected 1..100000 frames");
   if (a.warmup < 0) throw InputError("", "--warmup", "expected 0 or more frames");
   RenderSetup s = makeRenderSetup(a.r, ctx.threads, ctx.quiet || a.json);
+  // The backend's own figures (null when the other backend renders).
+  const auto* cuda = dynamic_cast<const render::CudaRenderer*>(s.renderer.get());
+  const auto* cpu = dynamic_cast<const render::CpuRenderer*>(s.renderer.get());
   Image img;
   auto cameraFor = [&](int i) {
     render::ViewSpec v = s.view;
@@ -52,7 +57,7 @@ int runBench(const BenchArgs& a, const Context& ctx) {
   for (int i = 0; i < a.frames; ++i) {
     render::FrameStats st = renderFrame(s, cameraFor(i), img);
     ms.push_back(st.ms);
-    if (s.cuda) frameTotalMs.push_back(s.cuda->lastTiming().totalMs);  // kernel + tables + download
+    if (cuda) frameTotalMs.push_back(cuda->lastTiming().totalMs);  // kernel + tables + download
     totalMs += st.ms;
     samples += st.samples;
     skipped += st.skipped;
@@ -92,32 +97,38 @@ int runBench(const BenchArgs& a, const Context& ctx) {
     j["warmup_ms"] = warmMs;
     j["load_ms"] = s.loadMs;
     j["setup_ms"] = s.setupMs;
-    j["gradient_build_ms"] = s.cuda ? s.cuda->gradientBuildMs() : s.renderer->gradientBuildMs();
+    j["gradient_build_ms"] = s.renderer->gradientBuildMs();
     j["threads"] = s.renderer->threads();
-    j["simd"] = render::simdLevelName(s.renderer->simdLevel());
-    j["packets"] = s.renderer->options().packets && s.renderer->simdLevel() != render::SimdLevel::Scalar;
+    // The instruction set the tiles ran (after --isa / LAYERLENS_ISA) and where: ratios between
+    // machines or ISAs are only meaningful with both named.
+    j["isa"] = s.renderer->isaName();
+    j["simd"] = j["isa"];  // the older key, kept for scripts that read it
+    j["cpu"] = render::cpuModelName();
+    j["renderer_bytes"] = s.renderer->memoryBytes();
+    j["packets"] = cpu && cpu->options().packets && cpu->simdLevel() != render::SimdLevel::Scalar;
     j["shading"] = st.shading;
     j["step_vox"] = st.stepVoxels * st.stepScale;
     j["skipping"] = st.emptySpaceSkipping;
     j["gradients"] = a.r.gradients;
     j["visible_brick_share"] = s.renderer->visibleBrickShare();
-    j["backend"] = s.cuda ? "cuda" : "cpu";
-    if (s.cuda) {  // ms above: CUDA events around the kernel; upload and download excluded
+    j["backend"] = s.renderer->backendName();
+    if (cuda) {  // ms above: CUDA events around the kernel; upload and download excluded
       std::sort(frameTotalMs.begin(), frameTotalMs.end());
-      j["device"] = s.cuda->deviceInfo().name;
+      j["device"] = cuda->deviceInfo().name;
       j["cuda_volume"] = a.r.cudaVolume;
-      j["upload_ms"] = s.cuda->uploadMs();
+      j["upload_ms"] = cuda->uploadMs();
       j["frame_total_median_ms"] = frameTotalMs[frameTotalMs.size() / 2];
     }
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("size=%dx%d render=%dx%d frames=%d median_ms=%.2f min_ms=%.2f max_ms=%.2f fps=%.2f "
-                "samples_per_s=%.3g skipped=%.1f%% threads=%d simd=%s shading=%s step=%.2g warmup_ms=%.1f "
-                "gradient_build_ms=%.1f backend=%s cpu_ms_per_frame=%.1f\n",
+                "samples_per_s=%.3g skipped=%.1f%% threads=%d isa=%s shading=%s step=%.2g warmup_ms=%.1f "
+                "gradient_build_ms=%.1f backend=%s cpu_ms_per_frame=%.1f renderer_mb=%.1f cpu='%s'\n",
                 s.view.width, s.view.height, rw, rh, a.frames, median, sorted.front(), sorted.back(), fps, samplesPerS,
-                100.0 * skipShare, s.renderer->threads(), render::simdLevelName(s.renderer->simdLevel()),
+                100.0 * skipShare, s.renderer->threads(), s.renderer->isaName().c_str(),
                 st.shading ? "on" : "off", double(st.stepVoxels * st.stepScale), warmMs,
-                s.cuda ? s.cuda->gradientBuildMs() : s.renderer->gradientBuildMs(), backendLabel(s).c_str(), cpuPerFrame);
+                s.renderer->gradientBuildMs(), backendLabel(s).c_str(), cpuPerFrame,
+                double(s.renderer->memoryBytes()) / 1048576.0, render::cpuModelName().c_str());
   }
   return 0;
 }

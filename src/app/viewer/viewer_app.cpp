@@ -114,7 +114,7 @@ class Viewer {
     gui_.controller = Controller(ControllerParams{}, initial);
     gui_.showUi = !o.hideUi;
     worker_ = std::make_unique<RenderWorker>(
-        std::make_unique<CpuFrameRenderer>(scene_.volume, o.threads, scene_.labelSampling));
+        std::make_unique<CpuFrameRenderer>(scene_.volume, o.threads, o.isa, scene_.labelSampling));
     gui_.stats.renderer = worker_->rendererName();
     if (!o.replay.empty()) {
       replay_.emplace(o.replay, o.replaySpeed, o.replayLoop);
@@ -389,7 +389,7 @@ class Viewer {
       worker_.reset();  // stops the render thread before the old volume goes
       scene_ = std::move(next);
       worker_ = std::make_unique<RenderWorker>(
-          std::make_unique<CpuFrameRenderer>(scene_.volume, opt_.threads, scene_.labelSampling));
+          std::make_unique<CpuFrameRenderer>(scene_.volume, opt_.threads, opt_.isa, scene_.labelSampling));
       bounds_ = scene_.volume->worldBounds();
       gui_.touchTf();
       gui_.message = "frame " + std::to_string(scene_.frame) + " of " + std::to_string(scene_.frames);

@@ -1,5 +1,6 @@
 # render/common: what every backend needs beside the kernel (host code, no threads, no CUDA):
-# the step-corrected and lens tables.
-add_library(ll_render_common step_tables.cpp lens_tables.cpp)
+# the Renderer interface, the step-corrected and lens tables, the coarse-frame upscale.
+# ll::render_cpu and ll::render_cuda both link it; neither links the other.
+add_library(ll_render_common step_tables.cpp lens_tables.cpp upscale.cpp)
 add_library(ll::render_common ALIAS ll_render_common)
 target_link_libraries(ll_render_common PUBLIC ll::render_kernel ll::transfer ll::lens)

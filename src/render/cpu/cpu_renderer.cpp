@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "render/common/upscale.hpp"
 #include "render/cpu/tile_job.hpp"
 #include "render/kernel/volume_prep.hpp"
 
@@ -20,35 +21,6 @@ struct CpuRenderer::Arena {
   explicit Arena(int n) : arena(n) {}
   tbb::task_arena arena;
 };
-
-const char* simdLevelName(SimdLevel s) {
-  switch (s) {
-    case SimdLevel::Auto: return "auto";
-    case SimdLevel::Scalar: return "scalar";
-    case SimdLevel::Avx2: return "avx2";
-    case SimdLevel::Avx512: return "avx512";
-  }
-  return "?";
-}
-
-SimdLevel detectSimdLevel() {
-#if defined(__x86_64__) || defined(__i386__)
-  __builtin_cpu_init();
-#if defined(LAYERLENS_HAVE_AVX512_TILES)
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
-      __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
-      __builtin_cpu_supports("bmi2"))
-    return SimdLevel::Avx512;
-#endif
-#if defined(LAYERLENS_HAVE_AVX2_TILES)
-  // (the AVX2 unit is built with -mfma -mbmi2 -mf16c: the ray packets' binary16 table)
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2") &&
-      __builtin_cpu_supports("f16c"))
-    return SimdLevel::Avx2;
-#endif
-#endif
-  return SimdLevel::Scalar;
-}
 
 namespace {
 
@@ -85,11 +57,15 @@ CpuRenderer::CpuRenderer(std::shared_ptr<const Volume> volume, const CpuRenderer
   arena_ = std::make_unique<Arena>(threads_);
   if (options_.brickSize < 2) options_.brickSize = 2;
   if (options_.tileSize < 4) options_.tileSize = 4;
-  setSimdLevel(options_.simd);
+  simd_ = resolveIsa(options_.simd);
   buildBricks();
 }
 
 CpuRenderer::~CpuRenderer() = default;
+
+std::string CpuRenderer::description() const {
+  return "cpu " + isaName() + ", " + std::to_string(threads_) + (threads_ == 1 ? " thread" : " threads");
+}
 
 void CpuRenderer::setSimdLevel(SimdLevel s) {
   SimdLevel best = detectSimdLevel();
@@ -184,6 +160,30 @@ void CpuRenderer::classifyBricks() {
           fineFlags_[i] = std::uint8_t((own ? 1 : 0) | (brick ? 2 : 0) | (coarse ? 4 : 0));
         }
   }
+}
+
+namespace {
+template <class T>
+std::size_t vectorBytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+// The entries a table view points at (combined, per band, pre-integrated), plus the prefix
+// counts and the binary16 copy StepTables keeps beside them.
+std::size_t tableBytes(const TfTableView& t) {
+  const std::size_t n = std::size_t(t.size), bands = std::size_t(t.bandCount);
+  std::size_t b = n * (1 + bands) * (sizeof(Rgbaf) + sizeof(std::int32_t)) + n * 4 * sizeof(std::uint16_t);
+  if (t.preint) b += std::size_t(t.preintSize) * std::size_t(t.preintSize) * sizeof(Rgbaf) * (t.bandPreint ? 1 + bands : 1);
+  return b;
+}
+}  // namespace
+
+std::size_t CpuRenderer::memoryBytes() const {
+  std::size_t b = volume_->byteSize() + vectorBytes(gradients_) + vectorBytes(brickRanges_) + vectorBytes(brickVisible_) +
+                  vectorBytes(coarseFlags_) + vectorBytes(fineRanges_) + vectorBytes(fineFlags_) + vectorBytes(lowRes_);
+  if (haveTf_) b += tableBytes(baked_.view());
+  for (const auto& st : stepCache_) b += tableBytes(st.view());
+  if (preintBaked_.preintSize() > 0) b += tableBytes(preintBaked_.view()) + tableBytes(preintSteps_.view());
+  return b;
 }
 
 double CpuRenderer::visibleBrickShare() const {
@@ -367,30 +367,6 @@ FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel,
   s.cancelled = cancelled.load();
   s.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return s;
-}
-
-void upscaleBilinear(const Rgba8* src, int w, int h, Image& out) {
-  const int W = out.width(), H = out.height();
-  const float sx = float(w) / float(W), sy = float(h) / float(H);
-  for (int y = 0; y < H; ++y) {
-    float fy = std::clamp((float(y) + 0.5f) * sy - 0.5f, 0.f, float(h - 1));
-    int y0 = int(fy), y1 = std::min(y0 + 1, h - 1);
-    float ty = fy - float(y0);
-    for (int x = 0; x < W; ++x) {
-      float fx = std::clamp((float(x) + 0.5f) * sx - 0.5f, 0.f, float(w - 1));
-      int x0 = int(fx), x1 = std::min(x0 + 1, w - 1);
-      float tx = fx - float(x0);
-      const Rgba8& a = src[std::size_t(y0) * w + x0];
-      const Rgba8& b = src[std::size_t(y0) * w + x1];
-      const Rgba8& c = src[std::size_t(y1) * w + x0];
-      const Rgba8& d = src[std::size_t(y1) * w + x1];
-      auto mix = [&](std::uint8_t p, std::uint8_t q, std::uint8_t r, std::uint8_t s) {
-        float top = float(p) + (float(q) - float(p)) * tx, bot = float(r) + (float(s) - float(r)) * tx;
-        return std::uint8_t(top + (bot - top) * ty + 0.5f);
-      };
-      out.at(x, y) = Rgba8{mix(a.r, b.r, c.r, d.r), mix(a.g, b.g, c.g, d.g), mix(a.b, b.b, c.b, d.b), mix(a.a, b.a, c.a, d.a)};
-    }
-  }
 }
 
 }  // namespace ll::render

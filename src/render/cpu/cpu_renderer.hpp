@@ -1,5 +1,5 @@
 #pragma once
-// CpuRenderer: the ray caster on the CPU. Holds a volume, its baked transfer function and the
+// CpuRenderer: the ray caster on the CPU (a render::Renderer, render/common/renderer.hpp). Holds a volume, its baked transfer function and the
 // empty-space skipping grid; renders frames into an ll::Image with tiles on a oneTBB arena and
 // the tile body compiled for the best instruction set the CPU has (AVX-512, AVX2, or scalar).
 //
@@ -27,6 +27,8 @@
 #include "core/progress.hpp"
 #include "core/volume.hpp"
 #include "lens/lens.hpp"
+#include "render/common/renderer.hpp"
+#include "render/cpu/isa.hpp"
 #include "render/common/lens_tables.hpp"
 #include "render/common/step_tables.hpp"
 #include "render/kernel/labeled_sampler.hpp"
@@ -39,23 +41,14 @@
 
 namespace ll::render {
 
-enum class SimdLevel : int { Auto = -1, Scalar = 0, Avx2 = 1, Avx512 = 2 };
-const char* simdLevelName(SimdLevel s);
-inline constexpr NameEntry<SimdLevel> kSimdLevelNames[] = {
-    {"auto", SimdLevel::Auto}, {"scalar", SimdLevel::Scalar}, {"avx2", SimdLevel::Avx2}, {"avx512", SimdLevel::Avx512}};
 // GradientMode (render_params.hpp, host-device) spelled for users.
 inline constexpr NameEntry<GradientMode> kGradientModeNames[] = {{"precomputed", GradientMode::Precomputed},
                                                                  {"onthefly", GradientMode::OnTheFly}};
-// The best level this build and this CPU support.
-SimdLevel detectSimdLevel();
-
-struct RenderControl {
-  const std::atomic<bool>* cancel = nullptr;  // set to true to abandon the frame (checked per tile)
-};
 
 struct CpuRendererOptions {
   int threads = 0;                  // 0: all cores
-  SimdLevel simd = SimdLevel::Auto; // forced level (clamped to what the CPU supports)
+  SimdLevel simd = SimdLevel::Auto; // Auto: LAYERLENS_ISA, else the best; resolveIsa() (isa.hpp)
+                                    // refuses a level the CPU or the build lacks
   GradientMode gradients = GradientMode::Precomputed;
   int brickSize = 8;                // voxels per skipping brick edge
   int coarseBricks = 4;             // bricks per edge of the octree's upper level (0: off)
@@ -65,42 +58,50 @@ struct CpuRendererOptions {
   bool packets = true;              // AVX2 / AVX-512: plain 16-bit frames in ray packets
 };
 
-class CpuRenderer {
+class CpuRenderer final : public Renderer {
  public:
+  // Throws ll::InputError when options.simd (or LAYERLENS_ISA) names an ISA this CPU or build lacks.
   explicit CpuRenderer(std::shared_ptr<const Volume> volume, const CpuRendererOptions& options = {});
-  ~CpuRenderer();
+  ~CpuRenderer() override;
   CpuRenderer(const CpuRenderer&) = delete;
   CpuRenderer& operator=(const CpuRenderer&) = delete;
 
   // Bakes the TF over the volume's value range and re-classifies the brick grid (the min-max
   // ranges stay; only the per-brick visibility flags are recomputed).
-  void setTransferFunction(const TransferFunction& tf);
-  const TransferFunction& transferFunction() const { return baked_.source(); }
+  void setTransferFunction(const TransferFunction& tf) override;
+  const TransferFunction& transferFunction() const override { return baked_.source(); }
   const BakedTf& bakedTf() const { return baked_; }
 
   // Renders into `out` (resized to camera.width x camera.height). worldFromModel is the model
   // pose (identity: the volume where its header puts it).
   FrameStats render(const Camera& camera, const Mat4& worldFromModel, const RenderSettings& settings, Image& out,
-                    const RenderControl& control = {});
-  FrameStats render(const Camera& camera, const RenderSettings& settings, Image& out,
-                    const RenderControl& control = {}) {
-    return render(camera, Mat4::identity(), settings, out, control);
-  }
+                    const RenderControl& control = {}) override;
+  using Renderer::render;
 
-  const Volume& volume() const { return *volume_; }
-  const VolumeGeometry& geometry() const { return geometry_; }
-  ValueRange valueRange() const { return range_; }
+  const Volume& volume() const override { return *volume_; }
+  const VolumeGeometry& geometry() const override { return geometry_; }
+  ValueRange valueRange() const override { return range_; }
   SimdLevel simdLevel() const { return simd_; }
+  // Switches the tile code between frames, clamped to the best level available (for tests and
+  // benchmarks that loop over levels; users' requests go through the constructor, which refuses).
   void setSimdLevel(SimdLevel s);
-  int threads() const { return threads_; }
+  int threads() const override { return threads_; }
+  std::string backendName() const override { return "cpu"; }
+  std::string isaName() const override { return simdLevelName(simd_); }
+  std::string description() const override;
   const CpuRendererOptions& options() const { return options_; }
+  // Host memory this renderer holds, bytes: the volume (shared, counted here once), the gradient
+  // grid once built, the brick grids, the coarse-frame buffer and the TF tables (the step-
+  // corrected ones from their sizes; kilobytes beside the rest; a lens's own tables, as big, are
+  // not counted).
+  std::size_t memoryBytes() const override;
   // Share of bricks the current TF classifies as visible (for stats and tests).
-  double visibleBrickShare() const;
+  double visibleBrickShare() const override;
   // Time spent building the gradient grid (0 until a shaded frame needed it), ms.
-  double gradientBuildMs() const { return gradientMs_; }
+  double gradientBuildMs() const override { return gradientMs_; }
   // Progress of the slow one-off work of big volumes (the gradient grid, stage "gradients", from
   // the worker threads); empty (the default): none.
-  void setProgress(ProgressFn progress) { progress_ = std::move(progress); }
+  void setProgress(ProgressFn progress) override { progress_ = std::move(progress); }
   // The step-corrected tables of the last frame (the lens builds its classifier from these).
   const StepTables& stepTables(float opacityExponent);
   // The same with the pre-integrated table (baked on first use after a TF change: ~0.1-1 s).
@@ -108,11 +109,11 @@ class CpuRenderer {
 
   // Lenses (issue 5, docs/lens.md): an empty set renders the plain path. Cheap to change per
   // frame (the per-lens tables are rebuilt only when a lens's band, mode or factors change).
-  void setLenses(const LensSet& lenses) { lensSet_ = lenses; }
-  const LensSet& lenses() const { return lensSet_; }
+  void setLenses(const LensSet& lenses) override { lensSet_ = lenses; }
+  const LensSet& lenses() const override { return lensSet_; }
   // Label-aware sampling of layered volumes (labeled_sampler.hpp); count == 0 turns it off.
-  void setLabelBands(const LabelBandsView& labels) { labels_ = labels; }
-  const LabelBandsView& labelBands() const { return labels_; }
+  void setLabelBands(const LabelBandsView& labels) override { labels_ = labels; }
+  const LabelBandsView& labelBands() const override { return labels_; }
 
  private:
   void buildBricks();
@@ -151,8 +152,5 @@ class CpuRenderer {
   struct Arena;
   std::unique_ptr<Arena> arena_;
 };
-
-// Upscales a w x h RGBA8 buffer bilinearly into `out` (its size is the target size).
-void upscaleBilinear(const Rgba8* src, int w, int h, Image& out);
 
 }  // namespace ll::render

@@ -2,10 +2,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <string>
 #include <type_traits>
 #include <vector>
 
 #include "core/error.hpp"
+#include "render/common/upscale.hpp"
 #include "render/cuda/cuda_kernels.cuh"
 #include "render/cuda/cuda_renderer_impl.cuh"
 
@@ -448,6 +450,7 @@ void CudaRenderer::setLenses(const LensSet& lenses) {
 }
 const LensSet& CudaRenderer::lenses() const { return impl_->lenses; }
 void CudaRenderer::setLabelBands(const LabelBandsView& bands) { impl_->labelBands = bands; }
+const LabelBandsView& CudaRenderer::labelBands() const { return impl_->labelBands; }
 
 FrameStats CudaRenderer::render(const Camera& camera, const Mat4& worldFromModel, const RenderSettings& settings,
                                 Image& out, const RenderControl& control) {
@@ -491,6 +494,10 @@ const CudaRendererOptions& CudaRenderer::options() const { return impl_->options
 const CudaDeviceInfo& CudaRenderer::deviceInfo() const { return impl_->device; }
 const CudaFrameTiming& CudaRenderer::lastTiming() const { return impl_->timing; }
 double CudaRenderer::uploadMs() const { return impl_->uploadMs; }
+std::string CudaRenderer::isaName() const {
+  return "sm_" + std::to_string(impl_->device.computeMajor) + std::to_string(impl_->device.computeMinor);
+}
+std::string CudaRenderer::description() const { return "cuda " + impl_->device.name; }
 double CudaRenderer::gradientBuildMs() const { return impl_->gradientMs; }
 
 double CudaRenderer::visibleBrickShare() const {

@@ -1,6 +1,6 @@
 #pragma once
-// CudaRenderer: the ray caster on an NVIDIA GPU. Same API shape as CpuRenderer and the same
-// kernel (render/kernel/march.hpp: sampling, classification, Phong, compositing exist once); this
+// CudaRenderer: the ray caster on an NVIDIA GPU, a render::Renderer (render/common/renderer.hpp)
+// as CpuRenderer is, with the same kernel (render/kernel/march.hpp: sampling, classification, Phong, compositing exist once); this
 // backend only uploads the data and launches one thread per pixel around it.
 //
 //   std::string why;
@@ -29,7 +29,8 @@
 #include "core/math.hpp"
 #include "core/volume.hpp"
 #include "lens/lens.hpp"
-#include "render/cpu/cpu_renderer.hpp"
+#include "core/names.hpp"
+#include "render/common/renderer.hpp"
 #include "render/kernel/frame.hpp"
 #include "render/kernel/labeled_sampler.hpp"
 #include "render/kernel/render_params.hpp"
@@ -86,35 +87,34 @@ struct CudaFrameTiming {
   double totalMs = 0.0;     // the whole render() call, host clock
 };
 
-class CudaRenderer {
+class CudaRenderer final : public Renderer {
  public:
   // Picks options.device, uploads the volume and builds the brick ranges. Throws CudaError when
   // there is no device (check cudaAvailable() first) or memory runs out.
   explicit CudaRenderer(std::shared_ptr<const Volume> volume, const CudaRendererOptions& options = {});
-  ~CudaRenderer();
+  ~CudaRenderer() override;
   CudaRenderer(const CudaRenderer&) = delete;
   CudaRenderer& operator=(const CudaRenderer&) = delete;
 
   // Bakes the TF over the volume's value range (as CpuRenderer) and re-classifies the bricks on
   // the device.
-  void setTransferFunction(const TransferFunction& tf);
-  const TransferFunction& transferFunction() const;
+  void setTransferFunction(const TransferFunction& tf) override;
+  const TransferFunction& transferFunction() const override;
   const BakedTf& bakedTf() const;
 
   // Lenses (render/kernel/lens_classifier.hpp): each lens's TF is baked once here (and again
   // when the TF changes); frames then use the LensClassifier. An empty set: the plain TF path.
-  void setLenses(const LensSet& lenses);
-  const LensSet& lenses() const;
+  void setLenses(const LensSet& lenses) override;
+  const LensSet& lenses() const override;
   // Label-aware sampling for layered volumes (render/kernel/labeled_sampler.hpp); count 0 turns
   // it off. Integer volumes only (uint8, int16, uint16); other types ignore it.
-  void setLabelBands(const LabelBandsView& bands);
+  void setLabelBands(const LabelBandsView& bands) override;
+  const LabelBandsView& labelBands() const override;
 
   // Renders into `out` (resized to camera.width x camera.height), as CpuRenderer::render.
   FrameStats render(const Camera& camera, const Mat4& worldFromModel, const RenderSettings& settings, Image& out,
-                    const RenderControl& control = {});
-  FrameStats render(const Camera& camera, const RenderSettings& settings, Image& out, const RenderControl& control = {}) {
-    return render(camera, Mat4::identity(), settings, out, control);
-  }
+                    const RenderControl& control = {}) override;
+  using Renderer::render;
 
   // --- viewer hook: frames straight into an OpenGL pixel buffer, no round trip to the host ---
   // Registers the GL pixel-unpack buffer `glBuffer` (GLuint; at least width * height * 4 bytes,
@@ -129,16 +129,21 @@ class CudaRenderer {
   // glTexSubImage2D from the bound PBO (a GPU-side copy).
   FrameStats renderToGlPixelBuffer(const Camera& camera, const Mat4& worldFromModel, const RenderSettings& settings);
 
-  const Volume& volume() const;
-  const VolumeGeometry& geometry() const;
-  ValueRange valueRange() const;
+  const Volume& volume() const override;
+  const VolumeGeometry& geometry() const override;
+  ValueRange valueRange() const override;
   const CudaRendererOptions& options() const;
   const CudaDeviceInfo& deviceInfo() const;
   const CudaFrameTiming& lastTiming() const;
   double uploadMs() const;          // volume upload + brick build (constructor), host clock
-  double gradientBuildMs() const;   // precomputed gradients on the device (0 until needed)
-  double visibleBrickShare() const;
+  double gradientBuildMs() const override;   // precomputed gradients on the device (0 until needed)
+  double visibleBrickShare() const override;
   std::size_t deviceBytes() const;  // device memory this renderer holds
+  std::size_t memoryBytes() const override { return deviceBytes(); }
+  std::string backendName() const override { return "cuda"; }
+  std::string isaName() const override;      // "sm_90": the device's compute capability
+  int threads() const override { return 1; }
+  std::string description() const override;  // "cuda NVIDIA H100 80GB HBM3"
 
   struct Impl;
 

@@ -32,6 +32,7 @@ const BakedTf& CudaRenderer::bakedTf() const { throw CudaError(kWhy); }
 void CudaRenderer::setLenses(const LensSet&) { throw CudaError(kWhy); }
 const LensSet& CudaRenderer::lenses() const { throw CudaError(kWhy); }
 void CudaRenderer::setLabelBands(const LabelBandsView&) { throw CudaError(kWhy); }
+const LabelBandsView& CudaRenderer::labelBands() const { throw CudaError(kWhy); }
 FrameStats CudaRenderer::render(const Camera&, const Mat4&, const RenderSettings&, Image&, const RenderControl&) {
   throw CudaError(kWhy);
 }
@@ -49,5 +50,7 @@ double CudaRenderer::uploadMs() const { return 0.0; }
 double CudaRenderer::gradientBuildMs() const { return 0.0; }
 double CudaRenderer::visibleBrickShare() const { return 0.0; }
 std::size_t CudaRenderer::deviceBytes() const { return 0; }
+std::string CudaRenderer::isaName() const { throw CudaError(kWhy); }
+std::string CudaRenderer::description() const { throw CudaError(kWhy); }
 
 }  // namespace ll::render

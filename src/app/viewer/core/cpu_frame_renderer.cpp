@@ -6,13 +6,12 @@
 
 namespace ll::app {
 
-CpuFrameRenderer::CpuFrameRenderer(std::shared_ptr<const Volume> volume, int threads, bool labelSampling)
-    : volume_(std::move(volume)), threads_(threads), labelSampling_(labelSampling) {}
+CpuFrameRenderer::CpuFrameRenderer(std::shared_ptr<const Volume> volume, int threads, render::SimdLevel isa,
+                                   bool labelSampling)
+    : volume_(std::move(volume)), threads_(threads), isa_(isa), labelSampling_(labelSampling) {}
 
 std::string CpuFrameRenderer::name() const {
-  return renderer_ ? std::string("CPU ray caster (") + render::simdLevelName(renderer_->simdLevel()) + ", " +
-                         std::to_string(renderer_->threads()) + " threads)"
-                   : std::string("CPU ray caster");
+  return renderer_ ? renderer_->description() : std::string("cpu");
 }
 
 bool CpuFrameRenderer::render(const RenderSnapshot& snap, int divisor, float stepScale,
@@ -20,6 +19,7 @@ bool CpuFrameRenderer::render(const RenderSnapshot& snap, int divisor, float ste
   if (!renderer_) {
     render::CpuRendererOptions o;
     o.threads = threads_;
+    o.simd = isa_;
     renderer_ = std::make_unique<render::CpuRenderer>(volume_, o);
   }
   if (snap.tfGeneration != tfGeneration_ || snap.bandVisible != bandVisible_) {

@@ -1,5 +1,5 @@
 #pragma once
-// The render thread's adapter to render::CpuRenderer: re-bakes the TF only when the snapshot's
+// The render thread's adapter to a render::Renderer (the CPU backend's, made on the render thread): re-bakes the TF only when the snapshot's
 // tfGeneration changes, turns the snapshot's normalized lenses into pixel lenses, and maps the
 // pass ladder onto the renderer's progressive settings (downsample, stepScale) and cancellation.
 #include <memory>
@@ -12,7 +12,8 @@ namespace ll::app {
 class CpuFrameRenderer : public FrameRenderer {
  public:
   // labelSampling: label-aware sampling of a layered volume (by the TF's disjoint bands).
-  CpuFrameRenderer(std::shared_ptr<const Volume> volume, int threads, bool labelSampling);
+  // isa: the instruction set, as resolveIsa() returned it (Auto: resolved again on the render thread).
+  CpuFrameRenderer(std::shared_ptr<const Volume> volume, int threads, render::SimdLevel isa, bool labelSampling);
   bool render(const RenderSnapshot& snap, int divisor, float stepScale, const std::atomic<bool>& cancel, Image& out,
               FrameStats& stats) override;
   std::string name() const override;
@@ -20,8 +21,9 @@ class CpuFrameRenderer : public FrameRenderer {
  private:
   std::shared_ptr<const Volume> volume_;
   int threads_;
+  render::SimdLevel isa_;
   bool labelSampling_;
-  std::unique_ptr<render::CpuRenderer> renderer_;  // created on the render thread
+  std::unique_ptr<render::Renderer> renderer_;  // created on the render thread
   std::uint64_t tfGeneration_ = ~std::uint64_t(0);
   std::vector<std::uint8_t> bandVisible_;
 };

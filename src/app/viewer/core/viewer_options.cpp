@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/error.hpp"
+#include "core/names.hpp"
 #include "core/version.hpp"
 #include "scene/parse.hpp"
 #include "scene/read_options_cli.hpp"
@@ -33,6 +34,11 @@ std::optional<ViewerOptions> parseViewerOptions(int argc, const char* const* arg
   std::string size;
   app.add_option("--size", size, "Window size WxH, or N for NxN (default 1280x800)");
   app.add_option("--threads", o.threads, "Render threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  std::string isa = "auto";
+  app.add_option("--isa", isa,
+                 choiceList(render::kSimdLevelNames) +
+                     ": instruction set of the CPU renderer (auto: LAYERLENS_ISA, else the best the CPU has)")
+      ->capture_default_str();
   app.add_option("--layer", o.layer, "Initial layer inside the lens (band name or index)");
   std::string lens;
   app.add_option("--lens", lens, "Initial lens X,Y,R in pixels of the view (right of the panels), as `render --lens`");
@@ -63,6 +69,8 @@ std::optional<ViewerOptions> parseViewerOptions(int argc, const char* const* arg
       throw InputError("command line", "--lens", "expected X,Y >= 0 and R > 0 pixels, got '" + lens + "'");
   }
   o.read = scene::toReadOptions(read);
+  // Resolved here, not on the render thread, so that an ISA the CPU lacks is a start-up error.
+  o.isa = render::resolveIsa(parseName(render::kSimdLevelNames, isa, "--isa"));
   return o;
 }
 

@@ -8,6 +8,7 @@
 
 #include "gesture/leap_client.hpp"
 #include "io/volume_io.hpp"
+#include "render/cpu/isa.hpp"
 
 namespace ll::app {
 
@@ -23,6 +24,7 @@ struct ViewerOptions {
   std::int64_t exitAfterFrames = 0;   // 0: run until the window is closed
   int width = 1280, height = 800;     // window size in screen coordinates
   int threads = 0;                    // render threads (0 = all cores)
+  render::SimdLevel isa = render::SimdLevel::Auto;  // --isa / LAYERLENS_ISA, resolved (render/cpu/isa.hpp)
   std::string layer;                  // initial layer (band name or index)
   std::vector<double> lens;           // initial lens X,Y,R in pixels of the view (as `render --lens`)
   bool hideUi = false;                // no panels (a clean image; the lens outline stays)
