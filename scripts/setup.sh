@@ -21,6 +21,7 @@ PKGS=(
   libglfw3-dev libimgui-dev libepoxy-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri mesa-utils
+  libvtk9-dev
   pybind11-dev python3-dev python3-setuptools python3-wheel python3-pip python3-pytest
   python3-numpy python3-nibabel python3-pydicom python3-pil
   mricron-data invesalius-examples

@@ -35,6 +35,15 @@ TEST(ViewerOptions, ParsesEverything) {
   EXPECT_DOUBLE_EQ(o->replaySpeed, 4);
 }
 
+// --isa is resolved at start-up (render/cpu/isa.hpp), so a bad one is an InputError there and
+// not on the render thread.
+TEST(ViewerOptions, IsaIsResolvedAtStartUp) {
+  auto o = parse({"head.nii.gz", "--isa", "scalar"});
+  ASSERT_TRUE(o);
+  EXPECT_EQ(o->isa, render::SimdLevel::Scalar);
+  EXPECT_THROW(parse({"head.nii.gz", "--isa", "sse4"}), InputError);
+}
+
 TEST(ViewerOptions, BadInputIsAnInputError) {
   EXPECT_THROW(parse({}), InputError);                            // PATH missing
   EXPECT_THROW(parse({"x", "--size", "640y"}), InputError);       // not WxH or N
