@@ -11,7 +11,7 @@
 #   env: VOLS="128 256 384 512 640" SIZES="256 512 768 1024" FRAMES=3 WARMUP=1 THREADS=2 REPS=1
 #        VTK=1 (0: ours only)  ISA= (LAYERLENS_ISA for our runs; empty: the best the CPU has)
 #        SHADE=on  VOLUME=<the shared CT>  TF=<harness ct_head_hu.txt>  OUT=/tmp/bench_scaling
-#        TMP_DIR=/tmp
+#        TMP_DIR=/tmp  LAYERLENS_DATA=../shared/data  VTKDIR=$LAYERLENS_DATA/../baselines/vtk
 #
 # Needs /usr/bin/python3 with numpy and nibabel (python3-numpy, python3-nibabel) for the
 # resampling, and for VTK the harness's packages (libvtk9-dev xvfb xauth libgl1-mesa-dri).
@@ -25,7 +25,7 @@ fi
 LL="$BUILD/bin/layerlens"
 [ -x "$LL" ] || { echo "bench_scaling: no layerlens binary under '$BUILD'" >&2; exit 1; }
 DATA="${LAYERLENS_DATA:-$ROOT/../shared/data}"
-VTKDIR="$ROOT/../shared/baselines/vtk"
+VTKDIR="${VTKDIR:-$(dirname "$DATA")/baselines/vtk}"   # the harness beside the shared data
 export VTK_BENCH_BUILD="${VTK_BENCH_BUILD:-/tmp/vtk_bench_build}"
 VOLS="${VOLS:-128 256 384 512 640}"; SIZES="${SIZES:-256 512 768 1024}"
 FRAMES="${FRAMES:-3}"; WARMUP="${WARMUP:-1}"; THREADS="${THREADS:-2}"; REPS="${REPS:-1}"
