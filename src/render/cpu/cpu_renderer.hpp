@@ -1,7 +1,8 @@
 #pragma once
-// CpuRenderer: the ray caster on the CPU (a render::Renderer, render/common/renderer.hpp). Holds a volume, its baked transfer function and the
-// empty-space skipping grid; renders frames into an ll::Image with tiles on a oneTBB arena and
-// the tile body compiled for the best instruction set the CPU has (AVX-512, AVX2, or scalar).
+// CpuRenderer: the ray caster on the CPU, a render::Renderer (render/common/renderer.hpp). Holds
+// a volume, its baked transfer function and the empty-space skipping grid; renders frames into
+// an ll::Image with tiles on a oneTBB arena and the tile body compiled for the instruction set
+// resolveIsa() picks (render/cpu/isa.hpp: --isa, LAYERLENS_ISA, else the best the CPU has).
 //
 //   auto vol = std::make_shared<const ll::Volume>(ll::io::readVolume(path));
 //   ll::render::CpuRenderer r(vol, {.threads = 2});
@@ -27,10 +28,10 @@
 #include "core/progress.hpp"
 #include "core/volume.hpp"
 #include "lens/lens.hpp"
-#include "render/common/renderer.hpp"
-#include "render/cpu/isa.hpp"
 #include "render/common/lens_tables.hpp"
+#include "render/common/renderer.hpp"
 #include "render/common/step_tables.hpp"
+#include "render/cpu/isa.hpp"
 #include "render/kernel/labeled_sampler.hpp"
 #include "render/kernel/camera_setup.hpp"
 #include "render/kernel/frame.hpp"
