@@ -12,6 +12,7 @@
 #        VTK=1 (0: ours only)  ISA= (LAYERLENS_ISA for our runs; empty: the best the CPU has)
 #        SHADE=on  VOLUME=<the shared CT>  TF=<harness ct_head_hu.txt>  OUT=/tmp/bench_scaling
 #        TMP_DIR=/tmp  LAYERLENS_DATA=../shared/data  VTKDIR=$LAYERLENS_DATA/../baselines/vtk
+#        TABLE_ONLY=1: no runs, the table from $OUT/runs.txt (e.g. of a run stopped part way)
 #
 # Needs /usr/bin/python3 with numpy and nibabel (python3-numpy, python3-nibabel) for the
 # resampling, and for VTK the harness's packages (libvtk9-dev xvfb xauth libgl1-mesa-dri).
@@ -35,9 +36,12 @@ TF="${TF:-$VTKDIR/tf/ct_head_hu.txt}"
 FROM=Y VIEW=anterior   # the same framing as scripts/bench_vs_vtk.sh (+Y is anterior for this LAS CT)
 OUT="${OUT:-/tmp/bench_scaling}"; TMP_DIR="${TMP_DIR:-/tmp}"
 PY=/usr/bin/python3    # Debian's, with numpy and nibabel
+TABLE_ONLY="${TABLE_ONLY:-0}"
 mkdir -p "$OUT"
-: > "$OUT/runs.txt"
-if [ "$VTK" = 1 ]; then "$VTKDIR/run.sh" --build-only >/dev/null; fi
+if [ "$TABLE_ONLY" != 1 ]; then
+  : > "$OUT/runs.txt"
+  if [ "$VTK" = 1 ]; then "$VTKDIR/run.sh" --build-only >/dev/null; fi
+fi
 
 # Resamples $1 to $2^3 voxels into $3 (uncompressed NIfTI: read fast by both programs).
 # Separable linear interpolation (= trilinear) one axis at a time, voxel centres mapped over the
@@ -89,8 +93,8 @@ json_num() { grep -o "\"$1\":[0-9.e+-]*" "$2" | head -1 | cut -d: -f2; }
 json_str() { grep -o "\"$1\":\"[^\"]*\"" "$2" | head -1 | cut -d: -f2- | tr -d '"'; }
 
 CPU_MODEL="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
+if [ "$TABLE_ONLY" != 1 ]; then
 echo "# machine: $CPU_MODEL, $(nproc) cores, $(free -g | awk '/Mem:/ {print $2}') GiB; load at start: $(cut -d' ' -f1-3 /proc/loadavg)" | tee "$OUT/summary.txt"
-ours_isa=""
 for n in $VOLS; do
   vol="$TMP_DIR/bench_scaling_ct_${n}.nii"
   t0=$(date +%s)
@@ -103,7 +107,6 @@ for n in $VOLS; do
       LAYERLENS_ISA="$ISA" "$LL" --threads "$THREADS" -q bench "$vol" --tf "$TF" --view "$VIEW" --shading "$SHADE" \
           --step 0.5 --size "$s" --frames "$FRAMES" --warmup "$WARMUP" --json > "$j"
       l=$(json_num median_ms "$j"); lc=$(json_num cpu_ms_per_frame "$j"); mb=$(json_num renderer_bytes "$j")
-      ours_isa=$(json_str isa "$j")
       v=NA; vc=NA
       if [ "$VTK" = 1 ]; then
         log="$OUT/vtk_${n}_${s}_$rep.log"
@@ -119,6 +122,8 @@ for n in $VOLS; do
   done
   rm -f "$vol"
 done
+fi
+ours_isa=$(cat "$OUT"/ll_*.json 2>/dev/null | grep -o '"isa":"[^"]*"' | sort -u | cut -d'"' -f4 | paste -sd/ -)
 
 field() { grep "vol=$1 size=$2 " "$OUT/runs.txt" | grep -o "$3=[0-9.e+-]*" | cut -d= -f2 | median_of || true; }
 {
@@ -129,10 +134,12 @@ field() { grep "vol=$1 size=$2 " "$OUT/runs.txt" | grep -o "$3=[0-9.e+-]*" | cut
   printf "| volume | MB held |"; for s in $SIZES; do printf " %s^2 |" "$s"; done; echo
   printf "|---|---|"; for s in $SIZES; do printf -- "---|"; done; echo
   for n in $VOLS; do
+    grep -q "vol=$n " "$OUT/runs.txt" || continue   # not run (a run stopped part way)
     mb=$(field "$n" "$(echo $SIZES | cut -d' ' -f1)" ll_bytes)
     printf "| %s^3 | %s |" "$n" "$(awk -v b="${mb:-0}" 'BEGIN{printf "%.0f", b / 1048576}')"
     for s in $SIZES; do
       l=$(field "$n" "$s" ll_ms); v=$(field "$n" "$s" vtk_ms)
+      if [ -z "$l" ]; then printf " - |"; continue; fi
       lc=$(field "$n" "$s" ll_cpu_ms); vc=$(field "$n" "$s" vtk_cpu_ms)
       if [ -n "$v" ]; then
         r=$(awk -v a="$v" -v b="$l" 'BEGIN{printf "%.1fx", a/b}')
