@@ -9,7 +9,7 @@
 
 #include "core/volume.hpp"
 #include "render/cpu/cpu_renderer.hpp"
-#include "render/cpu/step_tables.hpp"
+#include "render/common/step_tables.hpp"
 #include "render/kernel/camera_setup.hpp"
 #include "render/kernel/classifier.hpp"
 #include "render/kernel/march.hpp"
@@ -155,11 +155,12 @@ void BM_MarchFrame(benchmark::State& st) {
   o.threads = 1;
   o.simd = SimdLevel(st.range(0));
   o.gradients = GradientMode(st.range(1));
-  CpuRenderer r(phantom(), o);
-  if (int(r.simdLevel()) != st.range(0)) {
+  const IsaQuery isa = IsaQuery::current();
+  if (!isa.cpu.has(o.simd) || !isa.build.has(o.simd)) {  // the renderer would refuse it
     st.SkipWithError("SIMD level not available");
     return;
   }
+  CpuRenderer r(phantom(), o);
   r.setTransferFunction(ctTf());
   RenderSettings s;
   Camera cam = makeViewCamera(ViewSpec{.azimuthDeg = 25, .elevationDeg = 10, .width = 128, .height = 128}, r.geometry());

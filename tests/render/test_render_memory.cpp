@@ -87,7 +87,7 @@ TEST(RendererMemory, MemoryBytesIsWhatTheProcessHolds) {
   r.waitForGradients();
   ASSERT_EQ(r.gradientStorage(), GradientStorage::Records);
   ASSERT_TRUE(r.gradientsReady());
-  const std::uint64_t held = r.memoryBytes();
+  const std::uint64_t held = r.ownMemoryBytes();
   EXPECT_GE(held, gradientGridBytes(GradientStorage::Records, vol->voxelCount()));
   const double grown = double(residentBytes()) - double(before);
   // Thread stacks, the allocator's slack and the image come on top: a few MiB.

@@ -1,7 +1,8 @@
 #pragma once
-// CpuRenderer: the ray caster on the CPU. Holds a volume, its baked transfer function and the
-// empty-space skipping grid; renders frames into an ll::Image with tiles on a oneTBB arena and
-// the tile body compiled for the best instruction set the CPU has (AVX-512, AVX2, or scalar).
+// CpuRenderer: the ray caster on the CPU, a render::Renderer (render/common/renderer.hpp). Holds
+// a volume, its baked transfer function and the empty-space skipping grid; renders frames into
+// an ll::Image with tiles on a oneTBB arena and the tile body compiled for the instruction set
+// resolveIsa() picks (render/cpu/isa.hpp: --isa, LAYERLENS_ISA, else the best the CPU has).
 //
 //   auto vol = std::make_shared<const ll::Volume>(ll::io::readVolume(path));
 //   ll::render::CpuRenderer r(vol, {.threads = 2});
@@ -28,8 +29,10 @@
 #include "core/progress.hpp"
 #include "core/volume.hpp"
 #include "lens/lens.hpp"
-#include "render/cpu/lens_tables.hpp"
-#include "render/cpu/step_tables.hpp"
+#include "render/common/lens_tables.hpp"
+#include "render/common/renderer.hpp"
+#include "render/common/step_tables.hpp"
+#include "render/cpu/isa.hpp"
 #include "render/kernel/labeled_sampler.hpp"
 #include "render/kernel/camera_setup.hpp"
 #include "render/kernel/frame.hpp"
@@ -43,16 +46,6 @@ namespace ll::render {
 namespace detail {
 struct TileJob;
 }
-
-enum class SimdLevel : int { Auto = -1, Scalar = 0, Avx2 = 1, Avx512 = 2 };
-const char* simdLevelName(SimdLevel s);
-inline constexpr NameEntry<SimdLevel> kSimdLevelNames[] = {
-    {"auto", SimdLevel::Auto}, {"scalar", SimdLevel::Scalar}, {"avx2", SimdLevel::Avx2}, {"avx512", SimdLevel::Avx512}};
-// GradientMode (render_params.hpp, host-device) spelled for users.
-inline constexpr NameEntry<GradientMode> kGradientModeNames[] = {{"precomputed", GradientMode::Precomputed},
-                                                                 {"onthefly", GradientMode::OnTheFly}};
-// The best level this build and this CPU support.
-SimdLevel detectSimdLevel();
 
 // Where the precomputed gradients live (options().gradients == Precomputed; docs/render.md,
 // "Memory and big volumes"). Auto picks the first that fits the memory budget:
@@ -72,13 +65,10 @@ inline constexpr std::uint64_t kRendererTableAllowance = std::uint64_t(16) << 20
 // Bytes a gradient grid of `storage` takes for `voxels` voxels (0 for None and Auto).
 std::uint64_t gradientGridBytes(GradientStorage storage, std::int64_t voxels);
 
-struct RenderControl {
-  const std::atomic<bool>* cancel = nullptr;  // set to true to abandon the frame (checked per tile)
-};
-
 struct CpuRendererOptions {
   int threads = 0;                  // 0: all cores
-  SimdLevel simd = SimdLevel::Auto; // forced level (clamped to what the CPU supports)
+  SimdLevel simd = SimdLevel::Auto; // Auto: LAYERLENS_ISA, else the best; resolveIsa() (isa.hpp)
+                                    // refuses a level the CPU or the build lacks
   GradientMode gradients = GradientMode::Precomputed;
   int brickSize = 8;                // voxels per skipping brick edge
   int coarseBricks = 4;             // bricks per edge of the octree's upper level (0: off)
@@ -98,52 +88,58 @@ struct CpuRendererOptions {
   std::int64_t asyncGradientVoxels = std::int64_t(1) << 25;
 };
 
-class CpuRenderer {
+class CpuRenderer final : public Renderer {
  public:
+  // Throws ll::InputError when options.simd (or LAYERLENS_ISA) names an ISA this CPU or build lacks.
   explicit CpuRenderer(std::shared_ptr<const Volume> volume, const CpuRendererOptions& options = {});
-  ~CpuRenderer();
+  ~CpuRenderer() override;
   CpuRenderer(const CpuRenderer&) = delete;
   CpuRenderer& operator=(const CpuRenderer&) = delete;
 
   // Bakes the TF over the volume's value range and re-classifies the brick grid (the min-max
   // ranges stay; only the per-brick visibility flags are recomputed).
-  void setTransferFunction(const TransferFunction& tf);
-  const TransferFunction& transferFunction() const { return baked_.source(); }
+  void setTransferFunction(const TransferFunction& tf) override;
+  const TransferFunction& transferFunction() const override { return baked_.source(); }
   const BakedTf& bakedTf() const { return baked_; }
 
   // Renders into `out` (resized to camera.width x camera.height). worldFromModel is the model
   // pose (identity: the volume where its header puts it).
   FrameStats render(const Camera& camera, const Mat4& worldFromModel, const RenderSettings& settings, Image& out,
-                    const RenderControl& control = {});
-  FrameStats render(const Camera& camera, const RenderSettings& settings, Image& out,
-                    const RenderControl& control = {}) {
-    return render(camera, Mat4::identity(), settings, out, control);
-  }
+                    const RenderControl& control = {}) override;
+  using Renderer::render;
 
-  const Volume& volume() const { return *volume_; }
-  const VolumeGeometry& geometry() const { return geometry_; }
-  ValueRange valueRange() const { return range_; }
+  const Volume& volume() const override { return *volume_; }
+  const VolumeGeometry& geometry() const override { return geometry_; }
+  ValueRange valueRange() const override { return range_; }
   SimdLevel simdLevel() const { return simd_; }
+  // Switches the tile code between frames, clamped to the best level available (for tests and
+  // benchmarks that loop over levels; users' requests go through the constructor, which refuses).
   void setSimdLevel(SimdLevel s);
-  int threads() const { return threads_; }
+  int threads() const override { return threads_; }
+  std::string backendName() const override { return "cpu"; }
+  std::string isaName() const override { return simdLevelName(simd_); }
+  std::string description() const override;
   const CpuRendererOptions& options() const { return options_; }
+  // Host memory this renderer holds, bytes: the volume (shared, counted here once), the gradient
+  // grid once built, the brick grids, the coarse-frame buffer and the step-corrected TF tables
+  // (the baked source table and a lens's own tables, kilobytes beside the rest, are not counted).
+  std::size_t memoryBytes() const override;
+  // The renderer's own part of memoryBytes(): everything but the (shared) volume.
+  std::uint64_t ownMemoryBytes() const;
   // Share of bricks the current TF classifies as visible (for stats and tests).
-  double visibleBrickShare() const;
+  double visibleBrickShare() const override;
   // Time spent building the gradient grid (0 until a shaded frame needed it and it was built), ms.
-  double gradientBuildMs() const { return gradientMs_.load(std::memory_order_acquire); }
+  double gradientBuildMs() const override { return gradientMs_.load(std::memory_order_acquire); }
   // The storage the gradient grid uses (never Auto: resolved in the constructor).
   GradientStorage gradientStorage() const { return storage_; }
   // Is the gradient grid built (frames then use it instead of on-the-fly gradients)?
   bool gradientsReady() const { return gradientsReady_.load(std::memory_order_acquire); }
   // Blocks until the gradient grid a shaded frame asked for is built: joins the background
   // build, or builds it now when no second frame started one (returns at once when none is wanted).
-  void waitForGradients();
-  // Bytes of the renderer's own data now: gradient grid, skipping grids, tables, frame buffers
-  // (not the volume, which the caller shares).
-  std::uint64_t memoryBytes() const;
+  void waitForGradients() override;
   // Progress of the slow one-off work of big volumes (the gradient grid, stage "gradients", from
   // the worker threads); empty (the default): none.
-  void setProgress(ProgressFn progress) { progress_ = std::move(progress); }
+  void setProgress(ProgressFn progress) override { progress_ = std::move(progress); }
   // The step-corrected tables of the last frame (the lens builds its classifier from these).
   const StepTables& stepTables(float opacityExponent);
   // The same with the pre-integrated table (baked on first use after a TF change: ~0.1-1 s).
@@ -151,11 +147,11 @@ class CpuRenderer {
 
   // Lenses (issue 5, docs/lens.md): an empty set renders the plain path. Cheap to change per
   // frame (the per-lens tables are rebuilt only when a lens's band, mode or factors change).
-  void setLenses(const LensSet& lenses) { lensSet_ = lenses; }
-  const LensSet& lenses() const { return lensSet_; }
+  void setLenses(const LensSet& lenses) override { lensSet_ = lenses; }
+  const LensSet& lenses() const override { return lensSet_; }
   // Label-aware sampling of layered volumes (labeled_sampler.hpp); count == 0 turns it off.
-  void setLabelBands(const LabelBandsView& labels) { labels_ = labels; }
-  const LabelBandsView& labelBands() const { return labels_; }
+  void setLabelBands(const LabelBandsView& labels) override { labels_ = labels; }
+  const LabelBandsView& labelBands() const override { return labels_; }
 
  private:
   void buildBricks();
@@ -210,8 +206,5 @@ class CpuRenderer {
   struct Arena;
   std::unique_ptr<Arena> arena_;
 };
-
-// Upscales a w x h RGBA8 buffer bilinearly into `out` (its size is the target size).
-void upscaleBilinear(const Rgba8* src, int w, int h, Image& out);
 
 }  // namespace ll::render

@@ -278,7 +278,7 @@ void CpuRenderer::waitForGradients() {
   if (buildThread_.joinable()) buildThread_.join();
 }
 
-std::uint64_t CpuRenderer::memoryBytes() const {
+std::uint64_t CpuRenderer::ownMemoryBytes() const {
   auto bytes = [](const auto& v) {
     return std::uint64_t(v.capacity()) * sizeof(typename std::decay_t<decltype(v)>::value_type);
   };
