@@ -47,6 +47,10 @@ namespace detail {
 struct TileJob;
 }
 
+// GradientMode (render_params.hpp, host-device) spelled for users.
+inline constexpr NameEntry<GradientMode> kGradientModeNames[] = {{"precomputed", GradientMode::Precomputed},
+                                                                 {"onthefly", GradientMode::OnTheFly}};
+
 // Where the precomputed gradients live (options().gradients == Precomputed; docs/render.md,
 // "Memory and big volumes"). Auto picks the first that fits the memory budget:
 //   Records  int16 x 4 a voxel (8 bytes: the gradient and the value, what the ray packets read),
