@@ -148,42 +148,39 @@ void CpuRenderer::classifyBricks() {
   brickVisible_.resize(brickRanges_.size());
   for (std::size_t i = 0; i < brickRanges_.size(); ++i)
     brickVisible_[i] = range.any(brickRanges_[i].lo, brickRanges_[i].hi) ? 1 : 0;
-  const int C = options_.coarseBricks;
-  coarseFlags_.clear();
-  if (C > 1 && !brickVisible_.empty()) {
-    cbx_ = (bx_ + C - 1) / C;
-    cby_ = (by_ + C - 1) / C;
-    cbz_ = (bz_ + C - 1) / C;
-    coarseFlags_.assign(std::size_t(cbx_) * cby_ * cbz_, 0);
-    for (int cz = 0; cz < cbz_; ++cz)
-      for (int cy = 0; cy < cby_; ++cy)
-        for (int cx = 0; cx < cbx_; ++cx) {
-          bool any = false, all = true;
-          for (int z = cz * C; z < std::min((cz + 1) * C, bz_); ++z)
-            for (int y = cy * C; y < std::min((cy + 1) * C, by_); ++y)
-              for (int x = cx * C; x < std::min((cx + 1) * C, bx_); ++x) {
-                const bool v = brickVisible_[(std::size_t(z) * by_ + y) * bx_ + x] != 0;
-                any = any || v;
-                all = all && v;
-              }
-          coarseFlags_[(std::size_t(cz) * cby_ + cy) * cbx_ + cx] = std::uint8_t((any ? 1 : 0) | (all ? 2 : 0));
-        }
-  }
-  // The fine blocks' flags with their brick's and coarse block's (skip_grid.hpp).
-  fineFlags_.assign(fineRanges_.empty() ? 0 : fineRanges_.size() + 3, 0);
+  const SkipLevels levels = skipLevels();
+  cbx_ = levels.cbx;
+  cby_ = levels.cby;
+  cbz_ = levels.cbz;
+  coarseFlags_ = coarseSkipFlags(brickVisible_, levels);
+  // The fine blocks' flags with their brick's and coarse block's (skip_grid.hpp), + 3 bytes of
+  // padding for the packets' 32-bit gathers.
+  fineFlags_.clear();
   if (!fineRanges_.empty()) {
-    const int per = options_.brickSize / options_.fineBrickSize;  // fine blocks per brick edge
-    for (int z = 0; z < fbz_; ++z)
-      for (int y = 0; y < fby_; ++y)
-        for (int x = 0; x < fbx_; ++x) {
-          const std::size_t i = (std::size_t(z) * fby_ + y) * fbx_ + x;
-          const int bx = x / per, by = y / per, bz = z / per;
-          const bool brick = brickVisible_[(std::size_t(bz) * by_ + by) * bx_ + bx] != 0;
-          const bool coarse = coarseFlags_.empty() || (coarseFlags_[(std::size_t(bz / C) * cby_ + by / C) * cbx_ + bx / C] & 1) != 0;
-          const bool own = range.any(fineRanges_[i].lo, fineRanges_[i].hi);
-          fineFlags_[i] = std::uint8_t((own ? 1 : 0) | (brick ? 2 : 0) | (coarse ? 4 : 0));
-        }
+    fineFlags_ = fineSkipFlags(fineRanges_, range, brickVisible_, coarseFlags_, levels);
+    fineFlags_.resize(fineFlags_.size() + 3, 0);
   }
+}
+
+SkipLevels CpuRenderer::skipLevels() const {
+  SkipLevels s;
+  s.bx = bx_;
+  s.by = by_;
+  s.bz = bz_;
+  const int C = options_.coarseBricks;
+  s.coarseBricks = C;
+  if (C > 1) {
+    s.cbx = (bx_ + C - 1) / C;
+    s.cby = (by_ + C - 1) / C;
+    s.cbz = (bz_ + C - 1) / C;
+  }
+  if (!fineRanges_.empty()) {
+    s.fbx = fbx_;
+    s.fby = fby_;
+    s.fbz = fbz_;
+    s.finePerBrick = options_.brickSize / options_.fineBrickSize;
+  }
+  return s;
 }
 
 double CpuRenderer::visibleBrickShare() const {
@@ -318,10 +315,17 @@ FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel,
   }
   job.classifier = TfClassifier{st.view(), st.range(), brickVisible_.data(), preint, job.frame.stepMm};
   job.tfHalf = st.halfEntries();
+  job.preintHalf = st.halfPreint();
+  const bool packets = options_.packets && simd_ != SimdLevel::Scalar;
   if (!lensSet_.empty()) {
     lensTables_.prepare(lensSet_, baked_, job.frame.opacityExponent, st, brickVisible_, brickRanges_);
     job.lens = lensTables_.classifier(lensSet_, st, brickVisible_, camera);
     job.useLens = true;
+    if (packets) {
+      lensTables_.preparePackets(lensSet_, st, fineFlags_, fineRanges_, skipLevels());
+      job.lensHalf = lensTables_.halfTables();
+      job.lensFineWords = lensTables_.fineWords();
+    }
   }
   job.labels = labels_;
   job.labelAware = labels_.count > 0;

@@ -28,6 +28,7 @@
 #include "core/volume.hpp"
 #include "lens/lens.hpp"
 #include "render/cpu/lens_tables.hpp"
+#include "render/cpu/skip_flags.hpp"
 #include "render/cpu/step_tables.hpp"
 #include "render/kernel/labeled_sampler.hpp"
 #include "render/kernel/camera_setup.hpp"
@@ -117,6 +118,7 @@ class CpuRenderer {
  private:
   void buildBricks();
   void classifyBricks();
+  SkipLevels skipLevels() const;
   void buildGradients();
 
   std::shared_ptr<const Volume> volume_;

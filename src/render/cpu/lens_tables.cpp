@@ -1,5 +1,7 @@
 #include "render/cpu/lens_tables.hpp"
 
+#include <algorithm>
+
 #include "lens/lens_tf.hpp"
 
 namespace ll::render {
@@ -7,6 +9,7 @@ namespace ll::render {
 void LensTables::invalidate() {
   for (auto& e : lens_) e.exponent = -1.f;
   context_.exponent = -1.f;
+  wordsDirty_ = true;
 }
 
 void LensTables::classify(const StepTables& s, const std::vector<BrickRange>& ranges, std::vector<std::uint8_t>& out) {
@@ -16,7 +19,7 @@ void LensTables::classify(const StepTables& s, const std::vector<BrickRange>& ra
 }
 
 void LensTables::build(Entry& e, const TransferFunction& tf, const BakedTf& baked, float exponent,
-                       const std::vector<BrickRange>& ranges) {
+                       const std::vector<BrickRange>& ranges, bool sameZeros) {
   TfTableView v = baked.view();
   BakeOptions o;
   o.size = v.size;
@@ -25,6 +28,10 @@ void LensTables::build(Entry& e, const TransferFunction& tf, const BakedTf& bake
   e.steps = StepTables(e.baked.view(), exponent);
   e.exponent = exponent;
   classify(e.steps, ranges, e.bricks);
+  if (!sameZeros) {
+    e.fine.clear();
+    wordsDirty_ = true;
+  }
 }
 
 void LensTables::prepare(const LensSet& set, const BakedTf& baked, float exponent, const StepTables& /*context*/,
@@ -33,17 +40,55 @@ void LensTables::prepare(const LensSet& set, const BakedTf& baked, float exponen
   for (int l = 0; l < set.count && l < kMaxLenses; ++l) {
     const Lens& L = set.lenses[l];
     Entry& e = lens_[l];
-    if (e.exponent == exponent && e.band == L.band && e.mode == L.mode && e.boost == L.boost && e.xray == L.xray) continue;
+    const bool sameTf = e.exponent > 0.f && e.band == L.band && e.mode == L.mode && e.boost == L.boost && e.xray == L.xray;
+    if (sameTf && e.exponent == exponent) continue;
     e.band = L.band;
     e.mode = L.mode;
     e.boost = L.boost;
     e.xray = L.xray;
-    build(e, lensTransferFunction(tf, L), baked, exponent, ranges);
+    // Only the step changed (progressive frames alternate two): the opacities that are zero stay
+    // zero, so the skip flags stay.
+    build(e, lensTransferFunction(tf, L), baked, exponent, ranges, sameTf);
   }
   if (set.contextFade != 1.f && (context_.exponent != exponent || contextFade_ != set.contextFade)) {
+    const bool sameTf = context_.exponent > 0.f && contextFade_ == set.contextFade;
     contextFade_ = set.contextFade;
-    build(context_, fadedTransferFunction(tf, set.contextFade), baked, exponent, ranges);
+    build(context_, fadedTransferFunction(tf, set.contextFade), baked, exponent, ranges, sameTf);
   }
+}
+
+void LensTables::preparePackets(const LensSet& set, const StepTables& context, const std::vector<std::uint8_t>& contextFine,
+                                const std::vector<BrickRange>& fineRanges, const SkipLevels& levels) {
+  const int n = set.count < kMaxLenses ? set.count : kMaxLenses;
+  const bool faded = set.contextFade != 1.f;
+  const StepTables* tables[kMaxLenses + 1] = {faded ? &context_.steps : &context};
+  for (int l = 0; l < n; ++l) tables[l + 1] = &lens_[l].steps;
+  // One copy per frame: the tables are a few thousand entries, the copy microseconds.
+  const std::size_t per = std::size_t(context.view().size) * 4;
+  half_.resize(per * std::size_t(n + 1));
+  for (int t = 0; t <= n; ++t) {
+    const std::uint16_t* h = tables[t]->halfEntries();
+    std::copy(h, h + per, half_.begin() + std::ptrdiff_t(per * std::size_t(t)));
+  }
+  if (fineRanges.empty()) {
+    words_.clear();
+    return;
+  }
+  auto fineOf = [&](Entry& e) -> const std::vector<std::uint8_t>& {
+    if (e.fine.empty()) e.fine = fineSkipFlags(fineRanges, e.steps.range(), e.bricks, coarseSkipFlags(e.bricks, levels), levels);
+    return e.fine;
+  };
+  if (!wordsDirty_ && wordsCount_ == n && wordsFade_ == set.contextFade && words_.size() == fineRanges.size()) return;
+  const std::vector<std::uint8_t>& c = faded ? fineOf(context_) : contextFine;
+  words_.assign(fineRanges.size(), 0);
+  for (std::size_t i = 0; i < words_.size(); ++i) words_[i] = c[i];
+  for (int l = 0; l < n; ++l) {
+    const std::vector<std::uint8_t>& f = fineOf(lens_[l]);
+    for (std::size_t i = 0; i < words_.size(); ++i) words_[i] |= std::uint32_t(f[i]) << (3 * (l + 1));
+  }
+  wordsDirty_ = false;
+  wordsCount_ = n;
+  wordsFade_ = set.contextFade;
 }
 
 LensClassifier LensTables::classifier(const LensSet& set, const StepTables& context,

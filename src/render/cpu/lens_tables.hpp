@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "lens/lens.hpp"
+#include "render/cpu/skip_flags.hpp"
 #include "render/cpu/step_tables.hpp"
 #include "render/kernel/lens_classifier.hpp"
 #include "render/kernel/skip_grid.hpp"
@@ -24,6 +25,14 @@ class LensTables {
   // step-corrected context tables and brick flags (used as they are when contextFade == 1).
   void prepare(const LensSet& set, const BakedTf& baked, float exponent, const StepTables& context,
                const std::vector<std::uint8_t>& contextBricks, const std::vector<BrickRange>& ranges);
+  // What the CPU's ray packets need besides the classifier (after prepare): every table the set
+  // uses in one binary16 array (table 0 the context, table 1 + l lens l; halfTables()), and per
+  // fine block one word with each table's three skip bits at bit 3t (fineWords(); empty
+  // without a fine level). contextFine: the renderer's fine flags of the context table.
+  void preparePackets(const LensSet& set, const StepTables& context, const std::vector<std::uint8_t>& contextFine,
+                      const std::vector<BrickRange>& fineRanges, const SkipLevels& levels);
+  const std::uint16_t* halfTables() const { return half_.empty() ? nullptr : half_.data(); }
+  const std::uint32_t* fineWords() const { return words_.empty() ? nullptr : words_.data(); }
   // The classifier for the prepared set (valid until the next prepare/invalidate).
   LensClassifier classifier(const LensSet& set, const StepTables& context, const std::vector<std::uint8_t>& contextBricks,
                             const Camera& camera) const;
@@ -36,14 +45,21 @@ class LensTables {
     BakedTf baked;
     StepTables steps;
     std::vector<std::uint8_t> bricks;
+    std::vector<std::uint8_t> fine;  // fine skip flags (preparePackets; empty: to build)
   };
+  // sameZeros: the entry's TF is the same, only the step changed (keep its fine flags).
   void build(Entry& e, const TransferFunction& tf, const BakedTf& baked, float exponent,
-             const std::vector<BrickRange>& ranges);
+             const std::vector<BrickRange>& ranges, bool sameZeros);
   static void classify(const StepTables& s, const std::vector<BrickRange>& ranges, std::vector<std::uint8_t>& out);
 
   Entry lens_[kMaxLenses];
   Entry context_;  // faded context (contextFade != 1)
   float contextFade_ = 1.f;
+  std::vector<std::uint16_t> half_;
+  std::vector<std::uint32_t> words_;
+  bool wordsDirty_ = true;
+  int wordsCount_ = -1;
+  float wordsFade_ = 1.f;
 };
 
 }  // namespace ll::render

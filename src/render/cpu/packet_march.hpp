@@ -26,8 +26,10 @@
 #pragma GCC diagnostic pop
 
 #include <cstdint>
+#include <type_traits>
 
 #include "render/cpu/tile_job.hpp"
+#include "render/kernel/lanes.hpp"
 #include "render/kernel/march.hpp"
 #include "render/kernel/volume_prep.hpp"
 
@@ -45,6 +47,9 @@ inline VF vceil(VF v) { return VF(_mm512_roundscale_ps(__m512(v), _MM_FROUND_TO_
 inline VI gatherBytes(const std::uint8_t* base, VI idx) { return VI(_mm512_i32gather_epi32(__m512i(idx), base, 1)) & 0xff; }
 // 32 bits at base + 2 * idx bytes: two neighbouring 16-bit voxels.
 inline VI gatherPairs(const void* base, VI idx) { return VI(_mm512_i32gather_epi32(__m512i(idx), base, 2)); }
+// 32 bits at base + idx bytes (uint8 voxels) / base + 4 * idx bytes (float voxels, 32-bit words).
+inline VI gatherBytes4(const void* base, VI idx) { return VI(_mm512_i32gather_epi32(__m512i(idx), base, 1)); }
+inline VI gatherWords(const void* base, VI idx) { return VI(_mm512_i32gather_epi32(__m512i(idx), base, 4)); }
 // binary16 -> float of the low / high 16 bits of each lane.
 inline VF halfLow(VI w) { return VF(_mm512_cvtph_ps(_mm512_cvtepi32_epi16(__m512i(w)))); }
 inline VF halfHigh(VI w) { return VF(_mm512_cvtph_ps(_mm512_cvtepi32_epi16(_mm512_srli_epi32(__m512i(w), 16)))); }
@@ -71,6 +76,12 @@ inline VI gatherBytes(const std::uint8_t* base, VI idx) {
 }
 inline VI gatherPairs(const void* base, VI idx) {
   return VI(_mm256_i32gather_epi32(static_cast<const int*>(base), __m256i(idx), 2));
+}
+inline VI gatherBytes4(const void* base, VI idx) {
+  return VI(_mm256_i32gather_epi32(static_cast<const int*>(base), __m256i(idx), 1));
+}
+inline VI gatherWords(const void* base, VI idx) {
+  return VI(_mm256_i32gather_epi32(static_cast<const int*>(base), __m256i(idx), 4));
 }
 inline VF halfOf(VI w16) {  // w16: values < 2^16
   const __m256i t = __m256i(w16);
@@ -107,6 +118,33 @@ inline VF low16(VI pair, bool isSigned) {
 inline VF high16(VI pair, bool isSigned) {
   return toF(isSigned ? pair >> 16 : (pair >> 16) & 0xffff);
 }
+
+// The lane policy of render/kernel/lanes.hpp for kLanes rays: the packets run the kernel's
+// per-sample math (cell, trilinear, label-aware value, lookups, lens mix, Phong, Eq. 3) on it.
+struct VecLane {
+  using F = VF;
+  using I = VI;
+  static F splat(float v) { return VF{} + v; }
+  static I splati(int v) { return VI{} + v; }
+  static F toF(I v) { return __builtin_convertvector(v, VF); }
+  static I toI(F v) { return __builtin_convertvector(v, VI); }
+  static F sqrt(F v) { return vsqrt(v); }
+  static F abs(F v) { return v < 0.f ? -v : v; }
+  static F pow(F x, float p) {  // kpow per lane: repeated squaring for the usual integral powers
+    const int n0 = int(p);
+    if (float(n0) == p && n0 >= 0 && n0 <= 256) {
+      F r = splat(1.f), b = x;
+      for (int n = n0; n; n >>= 1) {
+        if (n & 1) r *= b;
+        b *= b;
+      }
+      return r;
+    }
+    F r;
+    for (int l = 0; l < kLanes; ++l) r[l] = kpow(x[l], p);
+    return r;
+  }
+};
 
 // The pixels of tiles [tile0, tile1) in blocks of 4 x (kLanes / 4), so the rays in flight stay
 // close together on screen (and in the volume).
@@ -145,6 +183,7 @@ struct PixelStream {
 struct RayQueue {
   float ox[kLanes], oy[kLanes], oz[kLanes], dx[kLanes], dy[kLanes], dz[kLanes];
   float ix[kLanes], iy[kLanes], iz[kLanes], t0[kLanes];
+  float wx[kLanes], wy[kLanes], wz[kLanes], pxf[kLanes], pyf[kLanes];  // world direction, RayContext::px/py
   int kEnd[kLanes], px[kLanes], py[kLanes];
   int n = 0, next = 0;
 
@@ -227,6 +266,8 @@ struct RayQueue {
         dx[n] = d[0][l]; dy[n] = d[1][l]; dz[n] = d[2][l];
         ix[n] = inv[0][l]; iy[n] = inv[1][l]; iz[n] = inv[2][l];
         t0[n] = ts[l];
+        wx[n] = wdx[l]; wy[n] = wdy[l]; wz[n] = wdz[l];
+        pxf[n] = rpx[l]; pyf[n] = rpy[l];
         kEnd[n] = ke[l];
         px[n] = xs[l];
         py[n] = ys[l];
@@ -237,28 +278,129 @@ struct RayQueue {
   }
 };
 
-// Can tilesPacket render this job (else the scalar march does)?
+// What a packet sample reads its value (and gradient) from, as the scalar march's samplers do.
+enum class PacketValue {
+  Records,  // value and gradient from the 8-byte records (PackedSampler; shading on)
+  Volume,   // value from the volume (TrilinearSampler::sample), gradient from the records
+  Labeled,  // label-aware value from the volume's corners (LabeledSampler), gradient as Volume
+};
+// How it is classified: the plain table, the pre-integrated table, or the lenses.
+enum class PacketClass { Tf, Preint, Lens };
+
+// Can tilesPacket render this job (else the scalar march does)? int32 volumes stay scalar (their
+// values do not fit the float lanes exactly, and no scan in use stores them).
 template <class T>
 inline bool packetsApply(const TileJob& job) {
+  constexpr bool kType = std::is_same_v<T, std::uint8_t> || std::is_same_v<T, std::int16_t> ||
+                         std::is_same_v<T, std::uint16_t> || std::is_same_v<T, float>;
+  if constexpr (!kType) return false;
   const VolumeView& v = job.volume;
-  const bool packed = job.frame.shading;
-  if (!job.packets || job.useLens || job.labelAware || job.classifier.preintegrated) return false;
+  if (!job.packets) return false;
   if (v.nx < 2 || v.ny < 2 || v.nz < 2) return false;
-  // Indices are 32-bit lanes (gathers scale them by 2 or 8 bytes).
+  // Indices are 32-bit lanes (gathers scale them by 1 to 8 bytes).
   if (double(v.nx) * double(v.ny) * double(v.nz) >= 2147483647.0) return false;
   if (job.classifier.table.size < 2 || job.tfHalf == nullptr) return false;
+  const bool skip = job.frame.skipping && job.grid.valid();
   // Skipping here reads the three-level flags of the fine grid (skip_grid.hpp).
-  if (job.frame.skipping && job.grid.valid() && job.grid.fineFlags == nullptr) return false;
-  if (packed) return job.gradientMode == GradientMode::Precomputed && job.gradients.data && job.gradients.hasValue;
+  if (skip && job.grid.fineFlags == nullptr) return false;
+  if (job.useLens && (job.lensHalf == nullptr || (skip && job.lensFineWords == nullptr))) return false;
+  if (!job.useLens && job.classifier.preintegrated && (job.preintHalf == nullptr || job.classifier.table.preintSize < 2))
+    return false;
+  if (job.frame.shading) return job.gradientMode == GradientMode::Precomputed && job.gradients.data != nullptr;
   return true;
 }
 
-// kPacked: value and gradient from the 8-byte records (as PackedSampler, shading on); else the
-// value from the plain volume (as TrilinearSampler::sample, shading off).
-template <class T, bool kPacked>
+// A binary16 table's entries (4 x binary16: r g b a) per lane, at a per-lane offset (the lens:
+// the table each lane's ray uses); the fetch policy of lanes.hpp's lookups.
+struct HalfFetch {
+  const std::int16_t* table;
+  VI offset;
+  RgbaL<VF> operator()(VI i) const {
+    VI lo, hi;
+    gatherRecords(table, i + offset, lo, hi);
+    return RgbaL<VF>{halfLow(lo), halfHigh(lo), halfLow(hi), halfHigh(hi)};
+  }
+};
+
+// The 8 corners (i = x + 2y + 4z) of each lane's cell from the volume, as stored values.
+template <class T>
+inline void gatherCorners(const T* data, VI base, int oy, int oz, VF v[8]) {
+  const VI rows[4] = {base, base + oy, base + oz, base + oz + oy};
+  for (int r = 0; r < 4; ++r) {
+    if constexpr (sizeof(T) == 2) {  // one gather brings a voxel and its +x neighbour
+      constexpr bool kSigned = T(-1) < T(0);
+      const VI p = gatherPairs(data, rows[r]);
+      v[2 * r] = low16(p, kSigned);
+      v[2 * r + 1] = high16(p, kSigned);
+    } else if constexpr (sizeof(T) == 1) {
+      // 32 bits that hold the voxel and its +x neighbour, read at most 2 bytes before the voxel
+      // so the read never passes the volume's last byte (the +x neighbour exists, i <= nx - 2),
+      // nor its first.
+      const VI a = vmaxi(rows[r] - 2, splati(0));
+      const VI sh = (rows[r] - a) * 8;
+      const VI w = gatherBytes4(data, a);
+      v[2 * r] = toF((w >> sh) & 0xff);
+      v[2 * r + 1] = toF((w >> (sh + 8)) & 0xff);
+    } else {  // float32
+      v[2 * r] = VF(gatherWords(data, rows[r]));
+      v[2 * r + 1] = VF(gatherWords(data, rows[r] + 1));
+    }
+  }
+}
+
+// trilinearRecords4 in lanes: per x side, lerp in y then z; then in x. Returns the record's
+// three gradient components (scaled) and, when wanted, its 4th (the value minus valueOffset).
+inline void interpolateRecords(const GradientGridView& gr, VI base, int oy, int oz, VF fx, VF fy, VF fz, VF& gx, VF& gy,
+                               VF& gz, VF* w) {
+  VF m[2][4];
+  for (int side = 0; side < 2; ++side) {
+    const VI b = base + side;
+    VI lo00, hi00, lo10, hi10, lo01, hi01, lo11, hi11;
+    gatherRecords(gr.data, b, lo00, hi00);
+    gatherRecords(gr.data, b + oy, lo10, hi10);
+    gatherRecords(gr.data, b + oz, lo01, hi01);
+    gatherRecords(gr.data, b + oz + oy, lo11, hi11);
+    auto yz = [&](VI c00, VI c10, VI c01, VI c11, bool high) {
+      VF a = high ? vlerp(high16(c00, true), high16(c10, true), fy) : vlerp(low16(c00, true), low16(c10, true), fy);
+      VF e = high ? vlerp(high16(c01, true), high16(c11, true), fy) : vlerp(low16(c01, true), low16(c11, true), fy);
+      return vlerp(a, e, fz);
+    };
+    m[side][0] = yz(lo00, lo10, lo01, lo11, false);
+    m[side][1] = yz(lo00, lo10, lo01, lo11, true);
+    m[side][2] = yz(hi00, hi10, hi01, hi11, false);
+    if (w) m[side][3] = yz(hi00, hi10, hi01, hi11, true);
+  }
+  gx = vlerp(m[0][0], m[1][0], fx) * gr.scale;
+  gy = vlerp(m[0][1], m[1][1], fx) * gr.scale;
+  gz = vlerp(m[0][2], m[1][2], fx) * gr.scale;
+  if (w) *w = vlerp(m[0][3], m[1][3], fx);
+}
+
+// Prefetch the four record lines of each lane's sample at ray parameter tn: the record gathers
+// wait on memory otherwise (8 bytes a voxel, 56 MB for the CT; measured ~8 % less time per
+// shaded CT frame).
+inline void prefetchRecords(const GradientGridView& gr, VF ox, VF oy_, VF oz_, VF dx, VF dy, VF dz, VF tn, int nx, int ny,
+                            int nz) {
+  const int oy = nx, oz = nx * ny;
+  const VI ni = vmini(toI(vclamp0(ox + dx * tn, float(nx - 1))), splati(nx - 2));
+  const VI nj = vmini(toI(vclamp0(oy_ + dy * tn, float(ny - 1))), splati(ny - 2));
+  const VI nk = vmini(toI(vclamp0(oz_ + dz * tn, float(nz - 1))), splati(nz - 2));
+  const VI nb = (nk * ny + nj) * nx + ni;
+  for (int l = 0; l < kLanes; ++l) {
+    const char* q = reinterpret_cast<const char*>(gr.data + std::int64_t(nb[l]) * 4);
+    _mm_prefetch(q, _MM_HINT_T0);
+    _mm_prefetch(q + std::int64_t(oy) * 8, _MM_HINT_T0);
+    _mm_prefetch(q + std::int64_t(oz) * 8, _MM_HINT_T0);
+    _mm_prefetch(q + std::int64_t(oz + oy) * 8, _MM_HINT_T0);
+  }
+}
+
+// The packet march for one (voxel type, value source, classifier) variant. The per-sample math
+// is lanes.hpp's, on VecLane; what is here is the lane bookkeeping (refill, three-level skipping)
+// and the loads (gathers).
+template <class T, PacketValue kValue, PacketClass kClass>
 __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile0, int tile1, TileStats& st) {
-  static_assert(sizeof(T) == 2, "packets gather 16-bit voxels");
-  constexpr bool kSigned = T(-1) < T(0);
+  constexpr bool kLens = kClass == PacketClass::Lens, kPreint = kClass == PacketClass::Preint;
   const FrameParams& f = job.frame;
   const T* data = static_cast<const T*>(job.volume.data);
   const int nx = job.volume.nx, ny = job.volume.ny, nz = job.volume.nz;
@@ -266,18 +408,28 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
   const float slope = job.volume.slope, intercept = job.volume.intercept;
   const GradientGridView& gr = job.gradients;
   const TfTableView& tf = job.classifier.table;
-  const auto* tfHalf = reinterpret_cast<const std::int16_t*>(job.tfHalf);  // 4 x binary16 per entry
-  const float tfLo = tf.lo, tfScale = tf.scale(), tfLast = float(tf.size - 1);
-  const int tfMaxI = tf.size - 2;
+  const float tfScale = kPreint ? tf.preintScale() : tf.scale();
+  const auto* table = reinterpret_cast<const std::int16_t*>(
+      kLens ? job.lensHalf : (kPreint ? job.preintHalf : job.tfHalf));  // 4 x binary16 per entry
   const bool skip = f.skipping && job.grid.valid();
-  const int phongN = int(f.phong.power);
-  const bool phongInt = float(phongN) == f.phong.power && phongN >= 0 && phongN <= 256;  // as kpow
 
   // Lane state: the ray (origin, direction, its inverse, first sample t0, last sample kEnd), its
   // current sample k and accumulated colour. A lane with k > kEnd, or terminated early (done),
   // takes the next pixel.
-  VF ox{}, oy_{}, oz_{}, dx{}, dy{}, dz{}, idx_{}, idy{}, idz{}, t0{}, accR{}, accG{}, accB{}, accA{};
+  VF ox{}, oy_{}, oz_{}, dx{}, dy{}, dz{}, idx_{}, idy{}, idz{}, t0{};
+  RgbaL<VF> acc{VF{}, VF{}, VF{}, VF{}};
   VI k{}, kEnd = splati(-1);
+  // Pre-integration: each lane's previous sample (value, t).
+  VF prevV{}, prevT = splat(-3.0e38f);
+  // Lenses: per lane and slot (a lens that covers the ray, LensClassifier::PerRay), the table's
+  // entry offset, weight and slab; and the union of the contributing tables' skip bits (bit 3t:
+  // table t, 0 = context; lens_tables.hpp's fine words). Plain frames: the context's bit only.
+  VI tabOff[kMaxLenses] = {}, skipMask = splati(1);
+  VF lw[kMaxLenses] = {}, lt0[kMaxLenses], lt1[kMaxLenses];
+  for (int s = 0; s < kMaxLenses; ++s) {
+    lt0[s] = splat(3.0e38f);
+    lt1[s] = splat(-3.0e38f);
+  }
   int pxX[kLanes], pxY[kLanes];
   bool hasRay[kLanes] = {};
   VI skippedLanes{};  // per lane, summed at the end
@@ -289,18 +441,43 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
   RayQueue queue;
 
   auto writePixel = [&](int l) {
-    Rgbaf c = overBackground(Rgbaf{accR[l], accG[l], accB[l], accA[l]}, f.background);
+    Rgbaf c = overBackground(Rgbaf{acc.r[l], acc.g[l], acc.b[l], acc.a[l]}, f.background);
     job.out[std::size_t(pxY[l]) * std::size_t(f.renderWidth) + std::size_t(pxX[l])] =
         Rgba8{unitToByte(c.r), unitToByte(c.g), unitToByte(c.b), unitToByte(c.a)};
+  };
+  // The lens slots of lane l's new ray (the scalar classifier's forRay, once per ray).
+  auto setLenses = [&](int l, int q) {
+    RayContext rc;
+    rc.px = queue.pxf[q];
+    rc.py = queue.pyf[q];
+    rc.dirWorld = Vec3f{queue.wx[q], queue.wy[q], queue.wz[q]};
+    const LensClassifier::PerRay p = job.lens.forRay(rc);
+    int mask = p.contextContributes ? 1 : 0;
+    for (int s = 0; s < kMaxLenses; ++s) {
+      if (s < p.n) {
+        tabOff[s][l] = (p.idx[s] + 1) * tf.size;
+        lw[s][l] = p.w[s];
+        lt0[s][l] = p.t0[s];
+        lt1[s][l] = p.t1[s];
+        if (p.insideContributes[s]) mask |= 1 << (3 * (p.idx[s] + 1));
+      } else {
+        tabOff[s][l] = 0;
+        lw[s][l] = 0.f;
+        lt0[s][l] = 3.0e38f;
+        lt1[s][l] = -3.0e38f;
+      }
+    }
+    skipMask[l] = mask;
   };
   // Finishes lane l's ray and starts the next pixel's (the same ray and span as renderPixel).
   auto refill = [&](int l) {
     if (hasRay[l]) writePixel(l);
     done &= ~(1u << l);
     hasRay[l] = false;
-    accR[l] = accG[l] = accB[l] = accA[l] = 0.f;
+    acc.r[l] = acc.g[l] = acc.b[l] = acc.a[l] = 0.f;
     k[l] = 0;
     kEnd[l] = -1;
+    prevT[l] = -3.0e38f;
     if (queue.next < queue.n || queue.fill(f, pixels, job.out)) {
       const int q = queue.next++;
       ox[l] = queue.ox[q]; oy_[l] = queue.oy[q]; oz_[l] = queue.oz[q];
@@ -310,6 +487,7 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
       kEnd[l] = queue.kEnd[q];
       pxX[l] = queue.px[q];
       pxY[l] = queue.py[q];
+      if constexpr (kLens) setLenses(l, q);
       hasRay[l] = true;
       return;
     }
@@ -326,10 +504,13 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     if (!live) break;
     // Empty-space skipping, all lanes at once (the scalar march's nextSegment, vectorised, over
     // three levels): one gather of the flags of the sample's fine block says whether the fine
-    // block, its brick and its coarse block are empty; a lane in an empty fine block jumps to
-    // the exit of the largest empty block around it instead of sampling this round. The bricks'
-    // ranges have a 1-voxel border and the fine blocks' cover exactly the voxels their points
-    // interpolate from (cpu_renderer.cpp, kFineBorder), so the jumped samples have zero opacity.
+    // block, its brick and its coarse block are empty for the tables the lane's ray uses; a
+    // lane in an empty fine block jumps to the exit of the largest empty block around it
+    // instead of sampling this round. The bricks' ranges have a 1-voxel border and the fine
+    // blocks' cover exactly the voxels their points interpolate from (cpu_renderer.cpp,
+    // kFineBorder), so the jumped samples have zero opacity. Pre-integrated frames skip bricks
+    // and coarse blocks only, as the scalar march: a sample's segment starts at the previous
+    // sample, so both must take the same samples.
     VI act = k <= kEnd;
     const VF t = t0 + toF(k) * f.stepMm;
     const VF rx = ox + dx * t, ry = oy_ + dy * t, rz = oz_ + dz * t;
@@ -340,10 +521,11 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
       const VI fi = vmini(toI(px * grid.invFineSize), splati(grid.fbx - 1));
       const VI fj = vmini(toI(py * grid.invFineSize), splati(grid.fby - 1));
       const VI fk = vmini(toI(pz * grid.invFineSize), splati(grid.fbz - 1));
-      const VI flags = gatherBytes(grid.fineFlags, (fk * grid.fby + fj) * grid.fbx + fi);
-      const VI empty = act & ((flags & 1) == 0);
+      const VI fine = (fk * grid.fby + fj) * grid.fbx + fi;
+      const VI flags = kLens ? gatherWords(job.lensFineWords, fine) : gatherBytes(grid.fineFlags, fine);
+      const VI brickEmpty = (flags & (skipMask << 1)) == 0, coarseEmpty = (flags & (skipMask << 2)) == 0;
+      const VI empty = act & (kPreint ? brickEmpty : (flags & skipMask) == 0);
       if (laneBits(empty)) {
-        const VI coarseEmpty = (flags & 4) == 0, brickEmpty = (flags & 2) == 0;
         const VF g = coarseEmpty ? splat(C) : (brickEmpty ? splat(B) : splat(F));
         const VF ig = coarseEmpty ? splat(grid.invCoarseSize) : (brickEmpty ? splat(grid.invBrickSize) : splat(grid.invFineSize));
         // exitDistance() of that block.
@@ -364,123 +546,93 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     const unsigned actBits = laneBits(act);
     samples += std::uint64_t(__builtin_popcount(actBits));
 
-    // The cell (GridShape::cell): clamp, floor, fractions.
-    const VF x = vclamp0(rx, float(nx - 1)), y = vclamp0(ry, float(ny - 1)), z = vclamp0(rz, float(nz - 1));
-    const VI i = vmini(toI(x), splati(nx - 2)), j = vmini(toI(y), splati(ny - 2)), kk = vmini(toI(z), splati(nz - 2));
-    const VF fx = x - toF(i), fy = y - toF(j), fz = z - toF(kk);
+    VI i, j, kk;
+    VF fx, fy, fz;
+    cellLane<VecLane>(rx, ry, rz, nx, ny, nz, i, j, kk, fx, fy, fz);
     const VI base = (kk * ny + j) * nx + i;
 
     VF value, gx{}, gy{}, gz{};
-    if constexpr (kPacked) {
-      {
-        // Prefetch the four record lines of each lane's next sample: the gathers below wait on
-        // memory otherwise (the records are 8 bytes a voxel, 56 MB for the CT; measured ~8 %
-        // less time per shaded CT frame).
-        const VF tn = t + f.stepMm;
-        const VI ni = vmini(toI(vclamp0(ox + dx * tn, float(nx - 1))), splati(nx - 2));
-        const VI nj = vmini(toI(vclamp0(oy_ + dy * tn, float(ny - 1))), splati(ny - 2));
-        const VI nk = vmini(toI(vclamp0(oz_ + dz * tn, float(nz - 1))), splati(nz - 2));
-        const VI nb = (nk * ny + nj) * nx + ni;
-        for (int l = 0; l < kLanes; ++l) {
-          const char* q = reinterpret_cast<const char*>(gr.data + std::int64_t(nb[l]) * 4);
-          _mm_prefetch(q, _MM_HINT_T0);
-          _mm_prefetch(q + std::int64_t(oy) * 8, _MM_HINT_T0);
-          _mm_prefetch(q + std::int64_t(oz) * 8, _MM_HINT_T0);
-          _mm_prefetch(q + std::int64_t(oz + oy) * 8, _MM_HINT_T0);
-        }
-      }
-      // trilinearRecords4: per x side, lerp in y then z; then in x.
-      VF m[2][4];
-      for (int side = 0; side < 2; ++side) {
-        const VI b = base + side;
-        VI lo00, hi00, lo10, hi10, lo01, hi01, lo11, hi11;
-        gatherRecords(gr.data, b, lo00, hi00);
-        gatherRecords(gr.data, b + oy, lo10, hi10);
-        gatherRecords(gr.data, b + oz, lo01, hi01);
-        gatherRecords(gr.data, b + oz + oy, lo11, hi11);
-        auto yz = [&](VI c00, VI c10, VI c01, VI c11, bool high) {
-          VF a = high ? vlerp(high16(c00, true), high16(c10, true), fy) : vlerp(low16(c00, true), low16(c10, true), fy);
-          VF e = high ? vlerp(high16(c01, true), high16(c11, true), fy) : vlerp(low16(c01, true), low16(c11, true), fy);
-          return vlerp(a, e, fz);
-        };
-        m[side][0] = yz(lo00, lo10, lo01, lo11, false);
-        m[side][1] = yz(lo00, lo10, lo01, lo11, true);
-        m[side][2] = yz(hi00, hi10, hi01, hi11, false);
-        m[side][3] = yz(hi00, hi10, hi01, hi11, true);
-      }
-      gx = vlerp(m[0][0], m[1][0], fx) * gr.scale;
-      gy = vlerp(m[0][1], m[1][1], fx) * gr.scale;
-      gz = vlerp(m[0][2], m[1][2], fx) * gr.scale;
-      value = (vlerp(m[0][3], m[1][3], fx) + gr.valueOffset) * slope + intercept;
+    if constexpr (kValue == PacketValue::Records) {
+      prefetchRecords(gr, ox, oy_, oz_, dx, dy, dz, t + f.stepMm, nx, ny, nz);
+      VF w;
+      interpolateRecords(gr, base, oy, oz, fx, fy, fz, gx, gy, gz, &w);
+      value = (w + gr.valueOffset) * slope + intercept;
     } else {
-      // trilinearStored: x first (each gather brings a voxel and its +x neighbour), then y, z.
-      const VI p00 = gatherPairs(data, base), p10 = gatherPairs(data, base + oy);
-      const VI p01 = gatherPairs(data, base + oz), p11 = gatherPairs(data, base + oz + oy);
-      const VF a = vlerp(low16(p00, kSigned), high16(p00, kSigned), fx);
-      const VF b = vlerp(low16(p10, kSigned), high16(p10, kSigned), fx);
-      const VF e = vlerp(low16(p01, kSigned), high16(p01, kSigned), fx);
-      const VF g = vlerp(low16(p11, kSigned), high16(p11, kSigned), fx);
-      value = vlerp(vlerp(a, b, fy), vlerp(e, g, fy), fz) * slope + intercept;
+      VF v[8];
+      gatherCorners(data, base, oy, oz, v);
+      if constexpr (kValue == PacketValue::Labeled) {
+        for (auto& c : v) c = c * slope + intercept;
+        value = labeledValueLane<VecLane>(job.labels, v, fx, fy, fz);
+      } else {
+        value = trilinearLane(v, fx, fy, fz) * slope + intercept;
+      }
     }
 
-    // Classification (TfTableView::lookupScaled) from the binary16 copy of the table: one
-    // 8-byte entry per lookup, 4 gathers of 8 bytes rather than 8 of 4. Alpha first; the
-    // colours only if a lane is visible.
-    VF ti = vclamp0((value - tfLo) * tfScale, tfLast);
-    const VI ii = vmini(toI(ti), splati(tfMaxI));
-    const VF fr = ti - toF(ii);
-    VI lo0, hi0, lo1, hi1;
-    gatherRecords(tfHalf, ii, lo0, hi0);
-    gatherRecords(tfHalf, ii + 1, lo1, hi1);
-    VF alpha = vlerp(halfHigh(hi0), halfHigh(hi1), fr);
-    const VI vis = act & (alpha > 0.f);
+    // Classification from the binary16 copies of the tables: one 8-byte entry per lookup.
+    RgbaL<VF> c;
+    if constexpr (kPreint) {
+      const VF front = preintFront(value, t, prevV, prevT, f.stepMm);
+      prevV = act ? value : prevV;
+      prevT = act ? t : prevT;
+      c = lookupPreintLane<VecLane>(HalfFetch{table, VI{}}, front, value, tf.lo, tfScale, tf.preintSize);
+    } else {
+      c = lookupLane<VecLane>(HalfFetch{table, VI{}}, value, tf.lo, tfScale, tf.size);
+      if constexpr (kLens) {
+        for (int s = 0; s < kMaxLenses; ++s) {
+          const VI in = act & ~((t < lt0[s]) | (t > lt1[s]));
+          if (!laneBits(in)) continue;
+          const RgbaL<VF> l = lookupLane<VecLane>(HalfFetch{table, tabOff[s]}, value, tf.lo, tfScale, tf.size);
+          c = applyLensLane<VecLane>(c, l, lw[s], t, lt0[s], lt1[s]);
+        }
+      }
+    }
+    const VI vis = act & (c.a > 0.f);
     const unsigned visBits = laneBits(vis);
     if (!visBits) { k -= act; continue; }
-    VF r = vlerp(halfLow(lo0), halfLow(lo1), fr);
-    VF g = vlerp(halfHigh(lo0), halfHigh(lo1), fr);
-    VF bl = vlerp(halfLow(hi0), halfLow(hi1), fr);
-    alpha = vis ? alpha : 0.f;
+    c.a = vis ? c.a : 0.f;
     if (f.shading) {
-      // shadePhong, all lanes: a zero gradient is the unlit colour (w = 0, no specular).
       shaded += std::uint64_t(__builtin_popcount(visBits));
-      const VF len = vsqrt(gx * gx + gy * gy + gz * gz);
-      const VI lit = len > 0.f;
-      const VF safeLen = lit ? len : 1.f;
-      VF w = f.gradientRefInv > 0.f ? vmin(len * f.gradientRefInv, splat(1.f)) : splat(1.f);
-      w = lit ? w : 0.f;
-      VF dot = gx * f.lightModel.x + gy * f.lightModel.y + gz * f.lightModel.z;
-      dot = dot < 0.f ? -dot : dot;
-      const VF nl = lit ? dot / safeLen : 0.f;
-      const VF diffuse = f.phong.ambient + f.phong.diffuse * (w * nl + (1.f - w));
-      VF pw;
-      if (phongInt) {
-        pw = splat(1.f);
-        VF bsq = nl;
-        for (int n = phongN; n; n >>= 1) {
-          if (n & 1) pw *= bsq;
-          bsq *= bsq;
-        }
-      } else {
-        for (int l = 0; l < kLanes; ++l) pw[l] = kpow(nl[l], f.phong.power);
-      }
-      const VF spec = w * f.phong.specular * pw;
-      r = vmin(r * diffuse + spec, splat(1.f));
-      g = vmin(g * diffuse + spec, splat(1.f));
-      bl = vmin(bl * diffuse + spec, splat(1.f));
+      if constexpr (kValue != PacketValue::Records) interpolateRecords(gr, base, oy, oz, fx, fy, fz, gx, gy, gz, nullptr);
+      shadePhongLane<VecLane>(f, c, gx, gy, gz);
     }
-    // Eq. 3 (compositeFrontToBack).
-    const VF wgt = (1.f - accA) * alpha;
-    accR += wgt * r;
-    accG += wgt * g;
-    accB += wgt * bl;
-    accA += wgt;
-    done |= laneBits(act & (accA >= f.earlyTermination));
+    compositeLane(acc, c);
+    done |= laneBits(act & (acc.a >= f.earlyTermination));
     k -= act;  // act is -1 on active lanes: k + 1
   }
   st.samples += samples;
   for (int l = 0; l < kLanes; ++l) st.skipped += std::uint64_t(skippedLanes[l]);
   st.shaded += shaded;
   st.rays += pixels.pixels;
+}
+
+// The variant for this job (packetsApply(job) must hold).
+template <class T>
+inline void tilesPacketFor(const TileJob& job, int tile0, int tile1, TileStats& st) {
+  if constexpr (std::is_same_v<T, std::uint8_t> || std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t> ||
+                std::is_same_v<T, float>) {
+    const bool records = job.frame.shading && job.gradients.hasValue;
+    if (job.labelAware) {
+      if (job.useLens) tilesPacket<T, PacketValue::Labeled, PacketClass::Lens>(job, tile0, tile1, st);
+      else tilesPacket<T, PacketValue::Labeled, PacketClass::Tf>(job, tile0, tile1, st);
+      return;
+    }
+    const PacketClass cls = job.useLens ? PacketClass::Lens : (job.classifier.preintegrated ? PacketClass::Preint : PacketClass::Tf);
+    auto run = [&](auto value) {
+      constexpr PacketValue kV = decltype(value)::value;
+      switch (cls) {
+        case PacketClass::Tf: tilesPacket<T, kV, PacketClass::Tf>(job, tile0, tile1, st); break;
+        case PacketClass::Preint: tilesPacket<T, kV, PacketClass::Preint>(job, tile0, tile1, st); break;
+        case PacketClass::Lens: tilesPacket<T, kV, PacketClass::Lens>(job, tile0, tile1, st); break;
+      }
+    };
+    if constexpr (!std::is_same_v<T, float>) {
+      if (records) {
+        run(std::integral_constant<PacketValue, PacketValue::Records>{});
+        return;
+      }
+    }
+    run(std::integral_constant<PacketValue, PacketValue::Volume>{});
+  }
 }
 
 }  // namespace

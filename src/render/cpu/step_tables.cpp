@@ -13,6 +13,25 @@ std::vector<std::int32_t> opacityPrefix(const Rgbaf* e, int size) {
   return p;
 }
 
+namespace {
+// The half-precision copy of a table for the ray packets (4 x binary16 per entry, round to
+// nearest; a non-zero opacity stays non-zero, so it is zero exactly where the float table's is).
+void toHalf(const std::vector<Rgbaf>& entries, std::vector<std::uint16_t>& half) {
+  half.resize(entries.size() * 4);
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const Rgbaf& e = entries[i];
+    const float c[4] = {e.r, e.g, e.b, e.a};
+    for (int j = 0; j < 4; ++j) {
+      const _Float16 h = static_cast<_Float16>(c[j]);
+      std::uint16_t u;
+      std::memcpy(&u, &h, sizeof u);
+      if (j == 3 && c[j] > 0.f && u == 0) u = 1;  // the smallest positive (subnormal) half
+      half[i * 4 + std::size_t(j)] = u;
+    }
+  }
+}
+}  // namespace
+
 StepTables::StepTables(const TfTableView& baked, float exponent) : src_(baked), exponent_(exponent) {
   const int n = baked.size;
   entries_.resize(std::size_t(n));
@@ -22,20 +41,7 @@ StepTables::StepTables(const TfTableView& baked, float exponent) : src_(baked), 
     entries_[std::size_t(i)] = e;
   }
   prefix_ = opacityPrefix(entries_.data(), n);
-  // The half-precision copy for the ray packets (4 x binary16 per entry, round to nearest; a
-  // non-zero opacity stays non-zero, so it is zero exactly where the float table's is).
-  half_.resize(std::size_t(n) * 4);
-  for (int i = 0; i < n; ++i) {
-    const Rgbaf& e = entries_[std::size_t(i)];
-    const float c[4] = {e.r, e.g, e.b, e.a};
-    for (int j = 0; j < 4; ++j) {
-      const _Float16 h = static_cast<_Float16>(c[j]);
-      std::uint16_t u;
-      std::memcpy(&u, &h, sizeof u);
-      if (j == 3 && c[j] > 0.f && u == 0) u = 1;  // the smallest positive (subnormal) half
-      half_[std::size_t(i) * 4 + std::size_t(j)] = u;
-    }
-  }
+  toHalf(entries_, half_);
   if (baked.hasPreintegrated()) {
     // Pre-integrated entries are per opacity unit too; the same correction is exact for them
     // (tf_table.hpp).
@@ -46,6 +52,7 @@ StepTables::StepTables(const TfTableView& baked, float exponent) : src_(baked), 
       e.a = correctOpacity(e.a, exponent);
       preint_[i] = e;
     }
+    toHalf(preint_, halfPreint_);
   }
   bandCount_ = baked.bandEntries ? baked.bandCount : 0;
   if (bandCount_ > 0) {

@@ -25,6 +25,8 @@ class StepTables {
   // The combined table in IEEE binary16, r g b a per entry (the ray packets gather one 8-byte
   // entry per lookup instead of four floats).
   const std::uint16_t* halfEntries() const { return half_.empty() ? nullptr : half_.data(); }
+  // The pre-integrated table in binary16 likewise (null without one).
+  const std::uint16_t* halfPreint() const { return halfPreint_.empty() ? nullptr : halfPreint_.data(); }
 
  private:
   TfTableView src_;
@@ -32,7 +34,7 @@ class StepTables {
   int bandCount_ = 0;
   std::vector<Rgbaf> entries_, bands_, preint_;
   std::vector<std::int32_t> prefix_, bandPrefix_;
-  std::vector<std::uint16_t> half_;
+  std::vector<std::uint16_t> half_, halfPreint_;
 };
 
 // prefix[i] = number of entries < i with alpha > 0 (size + 1 values).

@@ -28,10 +28,12 @@ struct TileJob {
   bool useLens = false;
   LabelBandsView labels;
   bool labelAware = false;
-  // A classifier added later (the lens) goes here next to `classifier` and is chosen in
-  // tiles_impl.hpp's dispatch: the march and the compositing stay the one copy in the kernel.
-  const std::uint16_t* tfHalf = nullptr;  // classifier.table in binary16 (StepTables::halfEntries)
-  bool packets = true;   // SIMD tiles: march the plain path in ray packets (packet_march.hpp)
+  // The ray packets' binary16 tables and lens skip words (packet_march.hpp):
+  const std::uint16_t* tfHalf = nullptr;      // classifier.table (StepTables::halfEntries)
+  const std::uint16_t* preintHalf = nullptr;  // classifier.table.preint (StepTables::halfPreint)
+  const std::uint16_t* lensHalf = nullptr;    // context + lens tables (LensTables::halfTables)
+  const std::uint32_t* lensFineWords = nullptr;  // per fine block, 3 bits per table (LensTables::fineWords)
+  bool packets = true;   // SIMD tiles: march in ray packets where packetsApply() holds
   Rgba8* out = nullptr;  // renderWidth x renderHeight, row-major
   int tileW = 16, tileH = 16;
   int tilesX = 0, tilesY = 0;

@@ -40,7 +40,8 @@ __attribute__((flatten, noinline)) void tilesBody(const TileJob& job, const Samp
   }
 }
 
-// Lens and label-aware variants (issue 5); the plain path below stays TfClassifier + base sampler.
+// Lens and label-aware variants of the scalar march (the reference; the SIMD units take ray
+// packets for them where packetsApply holds).
 template <class T, class Base>
 inline void tilesSampled(const TileJob& job, const Base& base, int tile0, int tile1, TileStats& st) {
   if (job.labelAware) {
@@ -57,12 +58,9 @@ inline void tilesSampled(const TileJob& job, const Base& base, int tile0, int ti
 template <class T>
 inline void tilesTyped(const TileJob& job, int tile0, int tile1, TileStats& st) {
 #if defined(__AVX2__)
-  if constexpr (sizeof(T) == 2 && std::is_integral_v<T>) {  // ray packets (packet_march.hpp)
-    if (packetsApply<T>(job)) {
-      if (job.frame.shading) tilesPacket<T, true>(job, tile0, tile1, st);
-      else tilesPacket<T, false>(job, tile0, tile1, st);
-      return;
-    }
+  if (packetsApply<T>(job)) {  // ray packets (packet_march.hpp)
+    tilesPacketFor<T>(job, tile0, tile1, st);
+    return;
   }
 #endif
   GridShape shape{job.volume.nx, job.volume.ny, job.volume.nz};

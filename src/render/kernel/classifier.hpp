@@ -16,6 +16,7 @@
 
 #include "core/hd.hpp"
 #include "render/kernel/kmath.hpp"
+#include "render/kernel/lanes.hpp"
 #include "render/kernel/render_params.hpp"
 #include "transfer/tf_table.hpp"
 
@@ -40,6 +41,29 @@ struct OpacityRangeView {
   }
 };
 
+// Table entry fetch for the scalar lane (lanes.hpp's lookups take the loads as a policy: pointer
+// loads here and in CUDA, gathers in the ray packets).
+struct EntryFetch {
+  const Rgbaf* e;
+  LL_HD_INLINE RgbaL<float> operator()(int i) const {
+    const Rgbaf& x = e[i];
+    return RgbaL<float>{x.r, x.g, x.b, x.a};
+  }
+};
+
+// 1-D lookup in table entries e laid out as t (scale: t.scale(), computed once per ray).
+LL_HD_INLINE Rgbaf lookupTable(const TfTableView& t, const Rgbaf* e, float v, float scale) {
+  if (t.size < 2) return e[0];
+  const RgbaL<float> c = lookupLane<ScalarLane>(EntryFetch{e}, v, t.lo, scale, t.size);
+  return Rgbaf{c.r, c.g, c.b, c.a};
+}
+
+// Pre-integrated lookup (front, back) in t.preint (scale: t.preintScale()).
+LL_HD_INLINE Rgbaf lookupPreintTable(const TfTableView& t, float front, float back, float scale) {
+  const RgbaL<float> c = lookupPreintLane<ScalarLane>(EntryFetch{t.preint}, front, back, t.lo, scale, t.preintSize);
+  return Rgbaf{c.r, c.g, c.b, c.a};
+}
+
 // The plain TF classifier: one step-corrected table for every ray; brick visibility comes from
 // the per-brick flags the backend classified when the TF last changed.
 //
@@ -62,11 +86,11 @@ struct TfClassifier {
     float scale;  // table entries per value unit (once per ray, not a division per sample)
     float prevV = 0.f, prevT = -3.0e38f;
     LL_HD_INLINE Rgbaf classify(float v, float tMm) {
-      if (!c->preintegrated) return c->table.lookupScaled(c->table.entries, v, scale);
-      float front = tMm - prevT < 1.5f * c->stepMm ? prevV : v;
+      if (!c->preintegrated) return lookupTable(c->table, c->table.entries, v, scale);
+      const float front = preintFront(v, tMm, prevV, prevT, c->stepMm);
       prevV = v;
       prevT = tMm;
-      return c->table.lookupPreintScaled(c->table.preint, front, v, scale);
+      return lookupPreintTable(c->table, front, v, scale);
     }
     LL_HD_INLINE bool regionVisible(int brick, float lo, float hi) const {
       return c->brickVisible ? c->brickVisible[brick] != 0 : c->range.any(lo, hi);

@@ -24,21 +24,13 @@
 #include "core/hd.hpp"
 #include "core/math.hpp"
 #include "render/kernel/kmath.hpp"
+#include "render/kernel/lanes.hpp"
 #include "render/kernel/sampler.hpp"
 
 namespace ll::render {
 
-// Label intervals (real values): label j + 1 is [lo[j], hi[j]]; the first match wins.
-struct LabelBandsView {
-  static constexpr int kMax = 8;
-  float lo[kMax]{}, hi[kMax]{};
-  int count = 0;
-  LL_HD_INLINE int labelOf(float v) const {
-    for (int j = 0; j < count; ++j)
-      if (v >= lo[j] && v <= hi[j]) return j + 1;
-    return 0;
-  }
-};
+// (LabelBandsView, the label intervals, and the rule itself, labeledValueLane, live in lanes.hpp:
+// the ray packets run the same code in SIMD lanes.)
 
 // Base: TrilinearSampler<T> or PrecomputedGradientSampler<T> (data, shape, slope, intercept,
 // gradient()).
@@ -52,37 +44,9 @@ struct LabeledSampler {
     Cell c = base.shape.cell(p);
     const T* d = base.data + c.base;
     const std::int64_t off[8] = {0, c.dx, c.dy, c.dy + c.dx, c.dz, c.dz + c.dx, c.dz + c.dy, c.dz + c.dy + c.dx};
-    const float gx[2] = {1.f - c.fx, c.fx}, gy[2] = {1.f - c.fy, c.fy}, gz[2] = {1.f - c.fz, c.fz};
-    float v[8], w[8];
-    int lab[8];
-    float lw[LabelBandsView::kMax + 1];
-    for (int j = 0; j <= LabelBandsView::kMax; ++j) lw[j] = 0.f;
-    int nearest = 0;
-    float wNearest = -1.f;
-    for (int i = 0; i < 8; ++i) {
-      v[i] = float(d[off[i]]) * base.slope + base.intercept;
-      w[i] = gx[i & 1] * gy[(i >> 1) & 1] * gz[(i >> 2) & 1];
-      lab[i] = labels.labelOf(v[i]);
-      lw[lab[i]] += w[i];
-      if (w[i] > wNearest) {
-        wNearest = w[i];
-        nearest = i;
-      }
-    }
-    // Winner: the largest label weight; the nearest voxel's label on a tie (so a voxel centre
-    // always gets its own label).
-    int best = lab[nearest];
-    for (int j = 0; j <= labels.count; ++j)
-      if (lw[j] > lw[best]) best = j;
-    if (lw[best] >= 1.f - 1e-6f) {  // one label in the whole cell: plain trilinear
-      float s = 0.f;
-      for (int i = 0; i < 8; ++i) s += w[i] * v[i];
-      return s;
-    }
-    float s = 0.f;
-    for (int i = 0; i < 8; ++i)
-      if (lab[i] == best) s += w[i] * v[i];
-    return lw[best] > 0.f ? s / lw[best] : v[nearest];
+    float v[8];
+    for (int i = 0; i < 8; ++i) v[i] = float(d[off[i]]) * base.slope + base.intercept;
+    return labeledValueLane<ScalarLane>(labels, v, c.fx, c.fy, c.fz);
   }
   LL_HD_INLINE Vec3f gradient(Vec3f p) const { return base.gradient(p); }
 };

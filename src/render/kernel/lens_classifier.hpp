@@ -30,16 +30,6 @@
 
 namespace ll::render {
 
-// Mix of two straight (not premultiplied) samples with weight w for b: opacities lerp, colours
-// are opacity-weighted, so a transparent side does not tint the other.
-LL_HD_INLINE Rgbaf mixSamples(const Rgbaf& a, const Rgbaf& b, float w) {
-  float wa = (1.f - w) * a.a, wb = w * b.a;
-  float al = wa + wb;
-  if (!(al > 0.f)) return Rgbaf{klerp(a.r, b.r, w), klerp(a.g, b.g, w), klerp(a.b, b.b, w), 0.f};
-  float inv = 1.f / al;
-  return Rgbaf{(wa * a.r + wb * b.r) * inv, (wa * a.g + wb * b.g) * inv, (wa * a.b + wb * b.b) * inv, al};
-}
-
 // One table with its "any opacity in [lo, hi]" tests.
 struct ClassTable {
   TfTableView table;                    // step-corrected
@@ -65,12 +55,17 @@ struct LensClassifier {
     bool contextContributes = true;        // some sample of the ray is classified (partly) by context
     bool insideContributes[kMaxLenses];
 
+    // (applyLensLane, lanes.hpp: the ray packets compose the lenses with the same code.)
     LL_HD_INLINE Rgbaf classify(float v, float tMm) const {
-      Rgbaf s = c->context.table.lookup(v);
+      const TfTableView& ct = c->context.table;
+      Rgbaf s = lookupTable(ct, ct.entries, v, ct.scale());
       for (int i = 0; i < n; ++i) {
         if (tMm < t0[i] || tMm > t1[i]) continue;
-        Rgbaf l = c->inside[idx[i]].table.lookup(v);
-        s = w[i] >= 1.f ? l : mixSamples(s, l, w[i]);
+        const TfTableView& lt = c->inside[idx[i]].table;
+        const Rgbaf l = lookupTable(lt, lt.entries, v, lt.scale());
+        const RgbaL<float> m = applyLensLane<ScalarLane>(RgbaL<float>{s.r, s.g, s.b, s.a}, RgbaL<float>{l.r, l.g, l.b, l.a},
+                                                         w[i], tMm, t0[i], t1[i]);
+        s = Rgbaf{m.r, m.g, m.b, m.a};
       }
       return s;
     }

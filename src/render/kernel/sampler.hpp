@@ -14,6 +14,7 @@
 #include "core/math.hpp"
 #include "core/volume_view.hpp"
 #include "render/kernel/kmath.hpp"
+#include "render/kernel/lanes.hpp"
 
 namespace ll::render {
 
@@ -27,21 +28,15 @@ struct Cell {
 struct GridShape {
   int nx = 1, ny = 1, nz = 1;
   LL_HD_INLINE Cell cell(Vec3f p) const {
-    // Clamp first: a ray clipped to the box may stray by a rounding error, and NaNs must not
-    // turn into indices.
-    float x = kclamp(p.x, 0.f, float(nx - 1)), y = kclamp(p.y, 0.f, float(ny - 1)),
-          z = kclamp(p.z, 0.f, float(nz - 1));
-    int i = kmini(int(x), kmaxi(nx - 2, 0));
-    int j = kmini(int(y), kmaxi(ny - 2, 0));
-    int k = kmini(int(z), kmaxi(nz - 2, 0));
+    // Clamp first (cellLane): a ray clipped to the box may stray by a rounding error, and NaNs
+    // must not turn into indices.
     Cell c;
+    int i, j, k;
+    cellLane<ScalarLane>(p.x, p.y, p.z, nx, ny, nz, i, j, k, c.fx, c.fy, c.fz);
     c.base = (std::int64_t(k) * ny + j) * std::int64_t(nx) + i;
     c.dx = nx > 1 ? 1 : 0;
     c.dy = ny > 1 ? nx : 0;
     c.dz = nz > 1 ? nx * ny : 0;
-    c.fx = x - float(i);
-    c.fy = y - float(j);
-    c.fz = z - float(k);
     return c;
   }
 };
@@ -49,13 +44,9 @@ struct GridShape {
 template <class T>
 LL_HD_INLINE float trilinearStored(const T* d, const Cell& c) {
   const T* p = d + c.base;
-  float v000 = float(p[0]), v100 = float(p[c.dx]);
-  float v010 = float(p[c.dy]), v110 = float(p[c.dy + c.dx]);
-  float v001 = float(p[c.dz]), v101 = float(p[c.dz + c.dx]);
-  float v011 = float(p[c.dz + c.dy]), v111 = float(p[c.dz + c.dy + c.dx]);
-  float a = klerp(v000, v100, c.fx), b = klerp(v010, v110, c.fx);
-  float e = klerp(v001, v101, c.fx), g = klerp(v011, v111, c.fx);
-  return klerp(klerp(a, b, c.fy), klerp(e, g, c.fy), c.fz);
+  const float v[8] = {float(p[0]), float(p[c.dx]), float(p[c.dy]), float(p[c.dy + c.dx]),
+                      float(p[c.dz]), float(p[c.dz + c.dx]), float(p[c.dz + c.dy]), float(p[c.dz + c.dy + c.dx])};
+  return trilinearLane(v, c.fx, c.fy, c.fz);
 }
 
 // 3x3 linear map (row-major) taking voxel-space gradients to model-space ones: the inverse

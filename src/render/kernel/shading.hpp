@@ -3,6 +3,7 @@
 #include "core/hd.hpp"
 #include "render/kernel/frame.hpp"
 #include "render/kernel/kmath.hpp"
+#include "render/kernel/lanes.hpp"
 #include "transfer/trapezoid.hpp"
 
 namespace ll::render {
@@ -15,26 +16,16 @@ namespace ll::render {
 // TF colour looks under a light facing it) and fully lit, so flat noisy regions, whose normals
 // are random, do not sparkle.
 LL_HD_INLINE Rgbaf shadePhong(const FrameParams& f, Rgbaf c, Vec3f g) {
-  float len = klength(g);
-  if (!(len > 0.f)) {
-    float k = f.phong.ambient + f.phong.diffuse;
-    return Rgbaf{kmin(c.r * k, 1.f), kmin(c.g * k, 1.f), kmin(c.b * k, 1.f), c.a};
-  }
-  float w = f.gradientRefInv > 0.f ? kmin(len * f.gradientRefInv, 1.f) : 1.f;
-  float nl = fabsf(dot(g, f.lightModel)) / len;
-  float diffuse = f.phong.ambient + f.phong.diffuse * (w * nl + (1.f - w));
-  float spec = w * f.phong.specular * kpow(nl, f.phong.power);
-  return Rgbaf{kmin(c.r * diffuse + spec, 1.f), kmin(c.g * diffuse + spec, 1.f), kmin(c.b * diffuse + spec, 1.f), c.a};
+  RgbaL<float> s{c.r, c.g, c.b, c.a};
+  shadePhongLane<ScalarLane>(f, s, g.x, g.y, g.z);  // lanes.hpp: the one copy (packets too)
+  return Rgbaf{s.r, s.g, s.b, s.a};
 }
 
-// Front-to-back compositing, Eq. 3: c* += (1 - a*) a c ; a* += (1 - a*) a.
-// `s.a` is the opacity of ONE step (already corrected for the step length).
+// Front-to-back compositing, Eq. 3 (compositeLane in lanes.hpp).
 LL_HD_INLINE void compositeFrontToBack(Rgbaf& acc, const Rgbaf& s) {
-  float w = (1.f - acc.a) * s.a;
-  acc.r += w * s.r;
-  acc.g += w * s.g;
-  acc.b += w * s.b;
-  acc.a += w;
+  RgbaL<float> a{acc.r, acc.g, acc.b, acc.a};
+  compositeLane(a, RgbaL<float>{s.r, s.g, s.b, s.a});
+  acc = Rgbaf{a.r, a.g, a.b, a.a};
 }
 
 // The ray's colour over the background (premultiplied accumulation over a straight background).

@@ -1,0 +1,46 @@
+#include "render/cpu/skip_flags.hpp"
+
+#include <algorithm>
+
+namespace ll::render {
+
+std::vector<std::uint8_t> coarseSkipFlags(const std::vector<std::uint8_t>& bricks, const SkipLevels& s) {
+  const int C = s.coarseBricks;
+  std::vector<std::uint8_t> out;
+  if (C <= 1 || bricks.empty()) return out;
+  out.assign(std::size_t(s.cbx) * s.cby * s.cbz, 0);
+  for (int cz = 0; cz < s.cbz; ++cz)
+    for (int cy = 0; cy < s.cby; ++cy)
+      for (int cx = 0; cx < s.cbx; ++cx) {
+        bool any = false, all = true;
+        for (int z = cz * C; z < std::min((cz + 1) * C, s.bz); ++z)
+          for (int y = cy * C; y < std::min((cy + 1) * C, s.by); ++y)
+            for (int x = cx * C; x < std::min((cx + 1) * C, s.bx); ++x) {
+              const bool v = bricks[(std::size_t(z) * s.by + y) * s.bx + x] != 0;
+              any = any || v;
+              all = all && v;
+            }
+        out[(std::size_t(cz) * s.cby + cy) * s.cbx + cx] = std::uint8_t((any ? 1 : 0) | (all ? 2 : 0));
+      }
+  return out;
+}
+
+std::vector<std::uint8_t> fineSkipFlags(const std::vector<BrickRange>& fineRanges, const OpacityRangeView& range,
+                                        const std::vector<std::uint8_t>& bricks,
+                                        const std::vector<std::uint8_t>& coarse, const SkipLevels& s) {
+  std::vector<std::uint8_t> out(fineRanges.size(), 0);
+  const int per = s.finePerBrick, C = s.coarseBricks;
+  for (int z = 0; z < s.fbz; ++z)
+    for (int y = 0; y < s.fby; ++y)
+      for (int x = 0; x < s.fbx; ++x) {
+        const std::size_t i = (std::size_t(z) * s.fby + y) * s.fbx + x;
+        const int bx = x / per, by = y / per, bz = z / per;
+        const bool brick = bricks[(std::size_t(bz) * s.by + by) * s.bx + bx] != 0;
+        const bool co = coarse.empty() || (coarse[(std::size_t(bz / C) * s.cby + by / C) * s.cbx + bx / C] & 1) != 0;
+        const bool own = range.any(fineRanges[i].lo, fineRanges[i].hi);
+        out[i] = std::uint8_t((own ? 1 : 0) | (brick ? 2 : 0) | (co ? 4 : 0));
+      }
+  return out;
+}
+
+}  // namespace ll::render

@@ -1,0 +1,33 @@
+#pragma once
+// The flags of the skipping levels (render/kernel/skip_grid.hpp) for one step-corrected table:
+// the coarse blocks' "some / all bricks visible" from the brick flags, and the fine blocks'
+// three bits (own range visible, brick visible, coarse block has a visible brick). The renderer
+// builds them for the context table; LensTables for each lens table, so a lens ray in the ray
+// packets skips by the union of the tables it uses.
+#include <cstdint>
+#include <vector>
+
+#include "render/kernel/classifier.hpp"
+#include "render/kernel/skip_grid.hpp"
+
+namespace ll::render {
+
+// Brick and block counts of a renderer's skipping levels.
+struct SkipLevels {
+  int bx = 0, by = 0, bz = 0;     // bricks
+  int coarseBricks = 0;           // bricks per coarse block edge (<= 1: no coarse level)
+  int cbx = 0, cby = 0, cbz = 0;  // coarse blocks
+  int fbx = 0, fby = 0, fbz = 0;  // fine blocks (0: no fine level)
+  int finePerBrick = 1;           // fine blocks per brick edge
+};
+
+// Coarse flags (bit 0: some brick of the block visible, bit 1: all are) from per-brick flags.
+std::vector<std::uint8_t> coarseSkipFlags(const std::vector<std::uint8_t>& bricks, const SkipLevels& s);
+
+// Fine flags: bit 0 = `range` is non-zero over the block's range, bit 1 = its brick's flag, bit 2
+// = its coarse block's bit 0 (set when there is no coarse level). No padding.
+std::vector<std::uint8_t> fineSkipFlags(const std::vector<BrickRange>& fineRanges, const OpacityRangeView& range,
+                                        const std::vector<std::uint8_t>& bricks,
+                                        const std::vector<std::uint8_t>& coarse, const SkipLevels& s);
+
+}  // namespace ll::render

@@ -1,0 +1,262 @@
+#pragma once
+// The per-sample math of the march, written once over a lane policy L, so the scalar march
+// (march.hpp, also the CUDA kernel's) and the CPU's ray packets (render/cpu/packet_march.hpp:
+// 8 or 16 rays in AVX2 / AVX-512 lanes) instantiate the same code: a change to the trilinear
+// rule, the label-aware rule, the table lookups, the lens mix, Phong or Eq. 3 is one edit.
+//
+// A lane policy names its types and the few operations that differ between a float and a
+// vector (everything else is plain arithmetic, and `m ? a : b` selects per lane on GCC vector
+// types as it does on floats):
+//   using F = ...;                 one float per lane (float, or a GCC vector of floats)
+//   using I = ...;                 one int per lane
+//   static F splat(float); static I splati(int);
+//   static F toF(I); static I toI(F);       (truncation, as int(float))
+//   static F sqrt(F); static F abs(F);
+//   static F pow(F x, float p);              kpow per lane
+// Comparisons give a bool (scalar) or an integer mask vector (lanes); both select with `?:`.
+//
+// Loads stay outside: the functions here take the 8 corner values, the table entries etc. that
+// the caller's fetch policy (pointer loads, or gathers) brought in.
+#include <cmath>
+
+#include "core/hd.hpp"
+#include "render/kernel/frame.hpp"
+#include "render/kernel/kmath.hpp"
+
+namespace ll::render {
+
+// The scalar lane: what the scalar march and the CUDA kernel instantiate.
+struct ScalarLane {
+  using F = float;
+  using I = int;
+  LL_HD_INLINE static F splat(float v) { return v; }
+  LL_HD_INLINE static I splati(int v) { return v; }
+  LL_HD_INLINE static F toF(I v) { return float(v); }
+  LL_HD_INLINE static I toI(F v) { return int(v); }
+  LL_HD_INLINE static F sqrt(F v) { return sqrtf(v); }
+  LL_HD_INLINE static F abs(F v) { return fabsf(v); }
+  LL_HD_INLINE static F pow(F x, float p) { return kpow(x, p); }
+};
+
+// A straight (not premultiplied) colour per lane.
+template <class F>
+struct RgbaL {
+  F r, g, b, a;
+};
+
+// clamp to [0, hi] written as max then min (a NaN goes to 0), as kclamp / TfTableView::clampIndex.
+template <class F>
+LL_HD_INLINE F clampLane(F v, float hi) {
+  v = v > 0.f ? v : 0.f;
+  return v < hi ? v : hi;
+}
+
+template <class F>
+LL_HD_INLINE F lerpLane(F a, F b, F t) {
+  return a + (b - a) * t;
+}
+
+// The cell of a sample (GridShape::cell): clamp to the grid, floor, fractions. i stays <= n - 2
+// (and 0 on a one-voxel axis) so the +1 neighbour exists.
+template <class L>
+LL_HD_INLINE void cellLane(typename L::F x, typename L::F y, typename L::F z, int nx, int ny, int nz, typename L::I& i,
+                           typename L::I& j, typename L::I& k, typename L::F& fx, typename L::F& fy, typename L::F& fz) {
+  using F = typename L::F;
+  using I = typename L::I;
+  const F cx = clampLane(x, float(nx - 1)), cy = clampLane(y, float(ny - 1)), cz = clampLane(z, float(nz - 1));
+  const I ti = L::toI(cx), tj = L::toI(cy), tk = L::toI(cz);
+  const I mi = L::splati(kmaxi(nx - 2, 0)), mj = L::splati(kmaxi(ny - 2, 0)), mk = L::splati(kmaxi(nz - 2, 0));
+  i = ti < mi ? ti : mi;
+  j = tj < mj ? tj : mj;
+  k = tk < mk ? tk : mk;
+  fx = cx - L::toF(i);
+  fy = cy - L::toF(j);
+  fz = cz - L::toF(k);
+}
+
+// Trilinear interpolation of the cell's 8 corners v[i], i = x + 2y + 4z: x first, then y, z.
+template <class F>
+LL_HD_INLINE F trilinearLane(const F v[8], F fx, F fy, F fz) {
+  const F a = lerpLane(v[0], v[1], fx), b = lerpLane(v[2], v[3], fx);
+  const F e = lerpLane(v[4], v[5], fx), g = lerpLane(v[6], v[7], fx);
+  return lerpLane(lerpLane(a, b, fy), lerpLane(e, g, fy), fz);
+}
+
+// Label intervals (real values): label j + 1 is [lo[j], hi[j]]; the first match wins.
+struct LabelBandsView {
+  static constexpr int kMax = 8;
+  float lo[kMax]{}, hi[kMax]{};
+  int count = 0;
+  LL_HD_INLINE int labelOf(float v) const {
+    for (int j = 0; j < count; ++j)
+      if (v >= lo[j] && v <= hi[j]) return j + 1;
+    return 0;
+  }
+};
+
+// The label-aware value (labeled_sampler.hpp explains the rule) from the cell's 8 real corner
+// values v[i] (i = x + 2y + 4z) and fractions: each corner's label from the bands, the label
+// with the largest total trilinear weight wins (the nearest corner's label on a tie), the value
+// is the trilinear mix of the winner's corners, renormalised. Per lane with selects: labels
+// are per-lane integers, the per-label weights a short loop over the bands.
+template <class L>
+LL_HD_INLINE typename L::F labeledValueLane(const LabelBandsView& bands, const typename L::F v[8], typename L::F fx,
+                                            typename L::F fy, typename L::F fz) {
+  using F = typename L::F;
+  using I = typename L::I;
+  const F gx[2] = {1.f - fx, fx}, gy[2] = {1.f - fy, fy}, gz[2] = {1.f - fz, fz};
+  F w[8];
+  I lab[8];
+  const int nb = bands.count < LabelBandsView::kMax ? bands.count : LabelBandsView::kMax;
+  F wNearest = L::splat(-1.f);
+  I labNearest = L::splati(0);
+  for (int i = 0; i < 8; ++i) {
+    w[i] = gx[i & 1] * gy[(i >> 1) & 1] * gz[(i >> 2) & 1];
+    I l = L::splati(0);
+    for (int j = nb - 1; j >= 0; --j)  // backwards, so the first matching band is the last write
+      l = (v[i] >= bands.lo[j] && v[i] <= bands.hi[j]) ? L::splati(j + 1) : l;
+    lab[i] = l;
+    const auto nearer = w[i] > wNearest;
+    wNearest = nearer ? w[i] : wNearest;
+    labNearest = nearer ? l : labNearest;
+  }
+  // The winner: start from the nearest corner's label, take a label only if strictly heavier.
+  F lwBest = L::splat(0.f);
+  for (int i = 0; i < 8; ++i) lwBest += lab[i] == labNearest ? w[i] : 0.f;
+  I best = labNearest;
+  for (int j = 0; j <= nb; ++j) {
+    F lw = L::splat(0.f);
+    for (int i = 0; i < 8; ++i) lw += lab[i] == j ? w[i] : 0.f;
+    const auto heavier = lw > lwBest;
+    best = heavier ? L::splati(j) : best;
+    lwBest = heavier ? lw : lwBest;
+  }
+  F all = L::splat(0.f), own = L::splat(0.f), vNearest = v[0];
+  wNearest = L::splat(-1.f);
+  for (int i = 0; i < 8; ++i) {
+    all += w[i] * v[i];
+    own += lab[i] == best ? w[i] * v[i] : 0.f;
+    const auto nearer = w[i] > wNearest;
+    wNearest = nearer ? w[i] : wNearest;
+    vNearest = nearer ? v[i] : vNearest;
+  }
+  // One label in the whole cell: the plain weighted sum.
+  const F safe = lwBest > 0.f ? lwBest : 1.f;
+  const F mixed = lwBest > 0.f ? own / safe : vNearest;
+  return lwBest >= 1.f - 1e-6f ? all : mixed;
+}
+
+// Index and fraction of a 1-D table lookup (TfTableView::lookupScaled): t = (v - lo) * scale,
+// clamped to [0, size - 1]; entry i <= size - 2 so i + 1 exists (t = size - 1 gives f = 1).
+template <class L>
+LL_HD_INLINE void tableIndexLane(typename L::F v, float lo, float scale, int size, typename L::I& i, typename L::F& f) {
+  const typename L::F t = clampLane((v - lo) * scale, float(size - 1));
+  const typename L::I ti = L::toI(t), m = L::splati(size - 2);
+  i = ti < m ? ti : m;
+  f = t - L::toF(i);
+}
+
+template <class F>
+LL_HD_INLINE RgbaL<F> lerpRgba(const RgbaL<F>& a, const RgbaL<F>& b, F f) {
+  return RgbaL<F>{lerpLane(a.r, b.r, f), lerpLane(a.g, b.g, f), lerpLane(a.b, b.b, f), lerpLane(a.a, b.a, f)};
+}
+
+// A 1-D table lookup: `fetch(i)` returns entry i (RgbaL) per lane.
+template <class L, class Fetch>
+LL_HD_INLINE RgbaL<typename L::F> lookupLane(const Fetch& fetch, typename L::F v, float lo, float scale, int size) {
+  typename L::I i;
+  typename L::F f;
+  tableIndexLane<L>(v, lo, scale, size, i, f);
+  return lerpRgba(fetch(i), fetch(i + 1), f);
+}
+
+// A pre-integrated lookup (TfTableView::lookupPreintScaled): bilinear over (front, back) in the
+// n x n table; `fetch(index)` returns entry front * n + back.
+template <class L, class Fetch>
+LL_HD_INLINE RgbaL<typename L::F> lookupPreintLane(const Fetch& fetch, typename L::F front, typename L::F back, float lo,
+                                                   float scale, int n) {
+  using F = typename L::F;
+  using I = typename L::I;
+  I i, j;
+  F fx, fy;
+  tableIndexLane<L>(front, lo, scale, n, i, fx);
+  tableIndexLane<L>(back, lo, scale, n, j, fy);
+  const I row = i * n + j;
+  const RgbaL<F> e00 = fetch(row), e01 = fetch(row + 1), e10 = fetch(row + n), e11 = fetch(row + n + 1);
+  const F w00 = (1.f - fx) * (1.f - fy), w01 = (1.f - fx) * fy, w10 = fx * (1.f - fy), w11 = fx * fy;
+  return RgbaL<F>{w00 * e00.r + w01 * e01.r + w10 * e10.r + w11 * e11.r, w00 * e00.g + w01 * e01.g + w10 * e10.g + w11 * e11.g,
+                  w00 * e00.b + w01 * e01.b + w10 * e10.b + w11 * e11.b, w00 * e00.a + w01 * e01.a + w10 * e10.a + w11 * e11.a};
+}
+
+// Pre-integration's front value (TfClassifier): the previous sample's value when it is the
+// sample just before (t a step back), else the sample's own (after a skip, or the first).
+template <class F>
+LL_HD_INLINE F preintFront(F v, F t, F prevV, F prevT, float stepMm) {
+  return t - prevT < 1.5f * stepMm ? prevV : v;
+}
+
+// Mix of two straight samples with weight w for b (the lens): opacities lerp, colours are
+// opacity-weighted, so a transparent side does not tint the other.
+template <class L>
+LL_HD_INLINE RgbaL<typename L::F> mixSamplesLane(const RgbaL<typename L::F>& a, const RgbaL<typename L::F>& b,
+                                                 typename L::F w) {
+  using F = typename L::F;
+  const F wa = (1.f - w) * a.a, wb = w * b.a;
+  const F al = wa + wb;
+  const auto pos = al > 0.f;
+  const F inv = 1.f / (pos ? al : L::splat(1.f));
+  return RgbaL<F>{pos ? (wa * a.r + wb * b.r) * inv : lerpLane(a.r, b.r, w),
+                  pos ? (wa * a.g + wb * b.g) * inv : lerpLane(a.g, b.g, w),
+                  pos ? (wa * a.b + wb * b.b) * inv : lerpLane(a.b, b.b, w), pos ? al : L::splat(0.f)};
+}
+
+// One lens over the classification so far (LensClassifier::classify): where the sample is in
+// the lens's slab [t0, t1], the lens table's colour l replaces s (weight 1) or is mixed in.
+template <class L>
+LL_HD_INLINE RgbaL<typename L::F> applyLensLane(const RgbaL<typename L::F>& s, const RgbaL<typename L::F>& l,
+                                                typename L::F w, typename L::F t, typename L::F t0, typename L::F t1) {
+  using F = typename L::F;
+  const RgbaL<F> m = mixSamplesLane<L>(s, l, w);
+  const auto full = w >= 1.f;
+  const auto in = !(t < t0 || t > t1);
+  return RgbaL<F>{in ? (full ? l.r : m.r) : s.r, in ? (full ? l.g : m.g) : s.g, in ? (full ? l.b : m.b) : s.b,
+                  in ? (full ? l.a : m.a) : s.a};
+}
+
+// Phong with a headlight (shading.hpp says why each term), on the TF colour c with the
+// model-frame gradient (gx, gy, gz). A zero gradient gives the unlit colour: w = 0, so
+// diffuse = ambient + diffuse and no specular.
+template <class L>
+LL_HD_INLINE void shadePhongLane(const FrameParams& f, RgbaL<typename L::F>& c, typename L::F gx, typename L::F gy,
+                                 typename L::F gz) {
+  using F = typename L::F;
+  const F len = L::sqrt(gx * gx + gy * gy + gz * gz);
+  const auto lit = len > 0.f;
+  const F safeLen = lit ? len : L::splat(1.f);
+  F w = L::splat(1.f);
+  if (f.gradientRefInv > 0.f) {
+    const F r = len * f.gradientRefInv;
+    w = r < 1.f ? r : L::splat(1.f);
+  }
+  w = lit ? w : L::splat(0.f);
+  const F nl = lit ? L::abs(gx * f.lightModel.x + gy * f.lightModel.y + gz * f.lightModel.z) / safeLen : L::splat(0.f);
+  const F diffuse = f.phong.ambient + f.phong.diffuse * (w * nl + (1.f - w));
+  const F spec = w * f.phong.specular * L::pow(nl, f.phong.power);
+  const F r = c.r * diffuse + spec, g = c.g * diffuse + spec, b = c.b * diffuse + spec;
+  c.r = r < 1.f ? r : L::splat(1.f);
+  c.g = g < 1.f ? g : L::splat(1.f);
+  c.b = b < 1.f ? b : L::splat(1.f);
+}
+
+// Front-to-back compositing, Eq. 3: c* += (1 - a*) a c ; a* += (1 - a*) a (s.a is the opacity
+// of ONE step, already corrected for the step length).
+template <class F>
+LL_HD_INLINE void compositeLane(RgbaL<F>& acc, const RgbaL<F>& s) {
+  const F w = (1.f - acc.a) * s.a;
+  acc.r += w * s.r;
+  acc.g += w * s.g;
+  acc.b += w * s.b;
+  acc.a += w;
+}
+
+}  // namespace ll::render
