@@ -23,19 +23,32 @@ namespace {
 
 // Renders `s` with the scalar march and with each SIMD level the CPU has; checks the bounds.
 // Returns the number of SIMD levels compared (0: none on this CPU).
+// The test's scratch folder, made once (scratchDir() empties it on every call).
+const std::filesystem::path& scratch() {
+  static std::string test;
+  static std::filesystem::path dir;
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string now = std::string(info->test_suite_name()) + "." + info->name();
+  if (now != test) {
+    test = now;
+    dir = test::scratchDir();
+  }
+  return dir;
+}
+
 int expectPacketsAgree(CpuRenderer& r, const Camera& cam, const RenderSettings& s, const std::string& name,
                        double maxBad = 0.002, double maxMean = 0.05) {
   r.setSimdLevel(SimdLevel::Scalar);
   Image ref, img;
   const FrameStats a = r.render(cam, s, ref);
-  io::writePng(ref, test::scratchDir() / (name + "_scalar.png"));
+  io::writePng(ref, scratch() / (name + "_scalar.png"));
   int compared = 0;
   for (SimdLevel level : {SimdLevel::Avx2, SimdLevel::Avx512}) {
     r.setSimdLevel(level);
     if (r.simdLevel() != level) continue;
     ++compared;
     const FrameStats b = r.render(cam, s, img);
-    io::writePng(img, test::scratchDir() / (name + "_" + simdLevelName(level) + ".png"));
+    io::writePng(img, scratch() / (name + "_" + simdLevelName(level) + ".png"));
     test::ImageDiff d = test::compareImages(ref, img, 2);
     EXPECT_LE(d.maxDiff, 8) << name << " " << simdLevelName(level);
     EXPECT_LT(d.meanDiff, maxMean) << name << " " << simdLevelName(level);

@@ -130,6 +130,7 @@ struct VecLane {
   static I toI(F v) { return __builtin_convertvector(v, VI); }
   static F sqrt(F v) { return vsqrt(v); }
   static F abs(F v) { return v < 0.f ? -v : v; }
+  static bool all(VI m) { return laneBits(m) == (1u << kLanes) - 1u; }
   static F pow(F x, float p) {  // kpow per lane: repeated squaring for the usual integral powers
     const int n0 = int(p);
     if (float(n0) == p && n0 >= 0 && n0 <= 256) {
@@ -610,7 +611,10 @@ template <class T>
 inline void tilesPacketFor(const TileJob& job, int tile0, int tile1, TileStats& st) {
   if constexpr (std::is_same_v<T, std::uint8_t> || std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t> ||
                 std::is_same_v<T, float>) {
-    const bool records = job.frame.shading && job.gradients.hasValue;
+    // Pre-integrated frames march about twice the samples (bricks skipped, not fine blocks),
+    // most of them transparent: the value from the 2-byte volume, and the records only for the
+    // visible samples' gradient.
+    const bool records = job.frame.shading && job.gradients.hasValue && (job.useLens || !job.classifier.preintegrated);
     if (job.labelAware) {
       if (job.useLens) tilesPacket<T, PacketValue::Labeled, PacketClass::Lens>(job, tile0, tile1, st);
       else tilesPacket<T, PacketValue::Labeled, PacketClass::Tf>(job, tile0, tile1, st);

@@ -13,6 +13,7 @@
 //   static F toF(I); static I toI(F);       (truncation, as int(float))
 //   static F sqrt(F); static F abs(F);
 //   static F pow(F x, float p);              kpow per lane
+//   static bool all(M m);                    every lane's mask set (a branch for the whole packet)
 // Comparisons give a bool (scalar) or an integer mask vector (lanes); both select with `?:`.
 //
 // Loads stay outside: the functions here take the 8 corner values, the table entries etc. that
@@ -36,6 +37,7 @@ struct ScalarLane {
   LL_HD_INLINE static F sqrt(F v) { return sqrtf(v); }
   LL_HD_INLINE static F abs(F v) { return fabsf(v); }
   LL_HD_INLINE static F pow(F x, float p) { return kpow(x, p); }
+  LL_HD_INLINE static bool all(bool m) { return m; }
 };
 
 // A straight (not premultiplied) colour per lane.
@@ -119,6 +121,15 @@ LL_HD_INLINE typename L::F labeledValueLane(const LabelBandsView& bands, const t
     const auto nearer = w[i] > wNearest;
     wNearest = nearer ? w[i] : wNearest;
     labNearest = nearer ? l : labNearest;
+  }
+  // Inside one tissue (most samples) every corner has the same label: the winner's weight is 1
+  // and the value the plain weighted sum, without the per-label loops.
+  auto uniform = lab[1] == lab[0];
+  for (int i = 2; i < 8; ++i) uniform = uniform & (lab[i] == lab[0]);
+  if (L::all(uniform)) {
+    F s = L::splat(0.f);
+    for (int i = 0; i < 8; ++i) s += w[i] * v[i];
+    return s;
   }
   // The winner: start from the nearest corner's label, take a label only if strictly heavier.
   F lwBest = L::splat(0.f);
