@@ -63,7 +63,8 @@ struct CpuRendererOptions {
   int fineBrickSize = 2;            // ray packets: finer skipping blocks inside bricks (0: off;
                                     // powers of two only, else off)
   int tileSize = 16;                // pixels per tile edge
-  bool packets = true;              // AVX2 / AVX-512: plain 16-bit frames in ray packets
+  bool packets = true;              // AVX2 / AVX-512: march in ray packets (every mode but int32
+                                    // volumes and on-the-fly gradients; packet_march.hpp)
 };
 
 class CpuRenderer {

@@ -1,22 +1,23 @@
 #pragma once
-// Ray packets: the plain CPU path (TF classifier, no lens, no labels, post-classified; 16-bit
-// integer volumes) marched kLanes rays at a time in SIMD lanes: 8 with AVX2, 16 with AVX-512.
-// Included by tiles_impl.hpp in the AVX2 and AVX-512 tile units only.
+// Ray packets: the CPU's march for every mode (plain, lenses, label-aware, pre-integrated;
+// uint8 / int16 / uint16 / float32 volumes, precomputed gradients) kLanes rays at a time in SIMD
+// lanes: 8 with AVX2, 16 with AVX-512. Included by tiles_impl.hpp in the AVX2 and AVX-512 tile
+// units only; packetsApply() says which jobs (int32 volumes and on-the-fly gradients stay on
+// the scalar march).
 //
 // Why: one ray at a time, a sample is a long dependent chain (cell, 8 loads, lerps, table,
 // Phong) that the core runs almost alone; the scalar march (render/kernel/march.hpp) stays the
-// reference, the CUDA kernel and the path for every other variant. Here each lane is a ray at
-// its own sample k: the corner loads are gathers, the lerps, table lookup, Phong and Eq. 3
-// compositing run on all lanes at once, and a lane whose ray ends (early termination, past the
+// reference and the CUDA kernel. Here each lane is a ray at its own sample k: the loads are
+// gathers, and the per-sample math is render/kernel/lanes.hpp's, the same functions the scalar
+// march calls, instantiated on VecLane. A lane whose ray ends (early termination, past the
 // box, or no visible brick left) takes the next pixel of the tile range at once, so lanes do not
 // idle behind the longest ray of a fixed block.
 //
 // Same images as the scalar march: every lane takes the same sample positions t_k (makeRay,
 // clipToBox and beginMarch's formulas, in SIMD in RayQueue; empty-space skipping jumps only over
 // zero opacity, like nextSegment() in march.hpp, but over three levels and vectorised), the same
-// trilinear and table formulas in the same order and the same stopping rule; FMA contraction
-// and the binary16 colour table change the last bits (tests/render: CpuRenderer.SimdLevels-
-// AgreeWithScalar, Packets.AgreeWithScalarOnTheCt, Packets.UnsignedVolumeAndRaggedTiles).
+// per-sample functions and the same stopping rule; FMA contraction and the binary16 tables
+// change the last bits (tests/render: CpuRenderer.SimdLevelsAgreeWithScalar, Packets.*).
 #if defined(__AVX2__)
 // GCC 12's AVX-512 intrinsics start from _mm512_undefined_*(), which -Wmaybe-uninitialized
 // reports once inlined (GCC bug 105593, fixed in GCC 13); the warning points into the header.
