@@ -612,10 +612,10 @@ template <class T>
 inline void tilesPacketFor(const TileJob& job, int tile0, int tile1, TileStats& st) {
   if constexpr (std::is_same_v<T, std::uint8_t> || std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t> ||
                 std::is_same_v<T, float>) {
-    // Pre-integrated frames march about twice the samples (bricks skipped, not fine blocks),
-    // most of them transparent: the value from the 2-byte volume, and the records only for the
-    // visible samples' gradient.
-    const bool records = job.frame.shading && job.gradients.hasValue && (job.useLens || !job.classifier.preintegrated);
+    // (Pre-integrated frames from the 2-byte volume, with the records for the visible samples'
+    // gradient only, measured no faster, so every shaded frame of an integer volume of at most
+    // 16 bits reads the records.)
+    const bool records = job.frame.shading && job.gradients.hasValue;
     if (job.labelAware) {
       if (job.useLens) tilesPacket<T, PacketValue::Labeled, PacketClass::Lens>(job, tile0, tile1, st);
       else tilesPacket<T, PacketValue::Labeled, PacketClass::Tf>(job, tile0, tile1, st);
