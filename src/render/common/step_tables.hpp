@@ -28,8 +28,10 @@ class StepTables {
   // Bytes the tables hold (CpuRenderer::memoryBytes).
   std::size_t bytes() const {
     return (entries_.capacity() + bands_.capacity() + preint_.capacity()) * sizeof(Rgbaf) +
-           (prefix_.capacity() + bandPrefix_.capacity()) * sizeof(std::int32_t) + half_.capacity() * sizeof(std::uint16_t);
+           (prefix_.capacity() + bandPrefix_.capacity()) * sizeof(std::int32_t) + (half_.capacity() + halfPreint_.capacity()) * sizeof(std::uint16_t);
   }
+  // The pre-integrated table in binary16 likewise (null without one).
+  const std::uint16_t* halfPreint() const { return halfPreint_.empty() ? nullptr : halfPreint_.data(); }
 
  private:
   TfTableView src_;
@@ -37,7 +39,7 @@ class StepTables {
   int bandCount_ = 0;
   std::vector<Rgbaf> entries_, bands_, preint_;
   std::vector<std::int32_t> prefix_, bandPrefix_;
-  std::vector<std::uint16_t> half_;
+  std::vector<std::uint16_t> half_, halfPreint_;
 };
 
 // prefix[i] = number of entries < i with alpha > 0 (size + 1 values).

@@ -31,6 +31,7 @@
 #include "lens/lens.hpp"
 #include "render/common/lens_tables.hpp"
 #include "render/common/renderer.hpp"
+#include "render/common/skip_flags.hpp"
 #include "render/common/step_tables.hpp"
 #include "render/cpu/isa.hpp"
 #include "render/kernel/labeled_sampler.hpp"
@@ -79,7 +80,8 @@ struct CpuRendererOptions {
   int fineBrickSize = 2;            // ray packets: finer skipping blocks inside bricks (0: off;
                                     // powers of two only, else off)
   int tileSize = 16;                // pixels per tile edge
-  bool packets = true;              // AVX2 / AVX-512: plain 16-bit frames in ray packets
+  bool packets = true;              // AVX2 / AVX-512: march in ray packets (every mode but int32
+                                    // volumes and on-the-fly gradients; packet_march.hpp)
   GradientStorage gradientStorage = GradientStorage::Auto;
   // The most the renderer's own data may take (bytes; 0: defaultRendererBudget). Auto storage
   // steps down to what fits; a forced storage or the skipping grids over it are refused with an
@@ -161,6 +163,7 @@ class CpuRenderer final : public Renderer {
   void buildBricks();
   bool fineGridEnabled() const;
   void classifyBricks();
+  SkipLevels skipLevels() const;
   // Gradient grid (the memory parts of the renderer; cpu_renderer_memory.cpp).
   void planMemory();
   void buildGradients(const std::atomic<bool>* cancel);
