@@ -7,6 +7,7 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
 #include <chrono>
+#include <cmath>
 #include <optional>
 
 #include "core/error.hpp"
@@ -18,6 +19,32 @@ namespace asio = boost::asio;
 namespace beast = boost::beast;
 namespace websocket = beast::websocket;
 using tcp = asio::ip::tcp;
+
+namespace {
+
+std::int64_t nowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// Bytes read per step: an oversized message is discarded piece by piece, never held whole.
+constexpr std::size_t kReadChunk = 64 * 1024;
+// Beyond this the message is not even skipped: Beast fails the read and the client reconnects
+// (a message this long is a broken service, not a frame).
+constexpr std::uint64_t kHardMessageLimit = std::uint64_t(64) << 20;
+
+}  // namespace
+
+const char* streamStateName(StreamState s) {
+  switch (s) {
+    case StreamState::Idle: return "idle";
+    case StreamState::Connecting: return "connecting";
+    case StreamState::Connected: return "connected";
+    case StreamState::Stalled: return "stalled";
+    case StreamState::Reconnecting: return "reconnecting";
+  }
+  return "?";
+}
 
 WsUrl parseWsUrl(const std::string& url) {
   const std::string scheme = "ws://";
@@ -40,6 +67,22 @@ WsUrl parseWsUrl(const std::string& url) {
   return u;
 }
 
+std::string implausibleFrameReason(const HandFrame& f, double maxAbsMm) {
+  auto bad = [&](const Vec3& v) {
+    return !(std::fabs(v.x) <= maxAbsMm && std::fabs(v.y) <= maxAbsMm && std::fabs(v.z) <= maxAbsMm);
+  };
+  const std::string limit = " beyond " + std::to_string(int(maxAbsMm)) + " mm";
+  if (f.hasInteractionBox && (bad(f.interactionBox.center) || bad(f.interactionBox.size)))
+    return "interactionBox:" + limit;
+  for (std::size_t i = 0; i < f.hands.size(); ++i) {
+    const Hand& h = f.hands[i];
+    if (bad(h.palmPosition)) return "hands[" + std::to_string(i) + "].palmPosition:" + limit;
+    for (const Finger& g : h.fingers)
+      if (bad(g.tipPosition)) return "pointable " + std::to_string(g.id) + " tipPosition:" + limit;
+  }
+  return {};
+}
+
 // One connection attempt and its read loop, as a chain of asynchronous operations on the
 // client thread's io_context (async, so that stop() and the timeouts can interrupt it).
 struct LeapClient::Impl {
@@ -48,6 +91,11 @@ struct LeapClient::Impl {
   tcp::resolver resolver{ioc};
   beast::flat_buffer buffer;
   std::string focus, bg;
+  bool skipping = false;  // the message being read is oversized: its pieces are discarded
+  // Time order, per connection (a restarted service starts a new clock).
+  bool haveTimestamp = false;
+  std::int64_t lastTimestampUs = 0;
+  int backInARow = 0;
 };
 
 LeapClient::LeapClient(LeapClientOptions opts, FrameCallback onFrame)
@@ -58,22 +106,62 @@ LeapClient::~LeapClient() { stop(); }
 void LeapClient::start() {
   if (thread_.joinable()) return;
   stopping_ = false;
+  running_ = true;
   thread_ = std::thread([this] { run(); });
 }
 
 void LeapClient::stop() {
-  stopping_ = true;
+  {
+    // Under the lock: the backoff wait checks stopping_ under it, so the wake-up is not lost.
+    std::lock_guard<std::mutex> lk(mu_);
+    stopping_ = true;
+  }
   cv_.notify_all();
   asio::post(impl_->ioc, [this] {
+    if (!stopping_) return;  // left over from an earlier stop(), run after a new start()
     if (impl_->ws) beast::get_lowest_layer(*impl_->ws).close();
     impl_->resolver.cancel();
   });
   if (thread_.joinable()) thread_.join();
+  running_ = false;
 }
 
 LeapClientStats LeapClient::stats() const {
   std::lock_guard<std::mutex> lk(mu_);
   return stats_;
+}
+
+std::vector<HandFrame> LeapClient::takeFrames() {
+  std::vector<HandFrame> out;
+  std::lock_guard<std::mutex> lk(mu_);
+  out.reserve(queue_.size());
+  for (auto& f : queue_) out.push_back(std::move(f));
+  queue_.clear();
+  return out;
+}
+
+StreamState LeapClient::state() const {
+  if (!running_) return StreamState::Idle;
+  if (connected_) {
+    const double quiet = double(nowNs() - lastMessageNs_.load()) * 1e-9;
+    return quiet > opts_.stallSeconds ? StreamState::Stalled : StreamState::Connected;
+  }
+  return everConnected_ ? StreamState::Reconnecting : StreamState::Connecting;
+}
+
+// Called with mu_ held (no callback): counts the frame and queues it.
+void LeapClient::accept(HandFrame&& f) {
+  ++stats_.frames;
+  if (opts_.queueCapacity == 0) {
+    ++stats_.dropped;
+    return;
+  }
+  while (queue_.size() >= opts_.queueCapacity) {
+    // The newest frames matter for a live view: the oldest go.
+    queue_.pop_front();
+    ++stats_.dropped;
+  }
+  queue_.push_back(std::move(f));
 }
 
 void LeapClient::run() {
@@ -85,40 +173,95 @@ void LeapClient::run() {
     im.ioc.restart();
     im.ws.emplace(im.ioc);
     im.buffer.clear();
+    im.skipping = false;
+    im.haveTimestamp = false;
+    im.backInARow = 0;
     bool handshaken = false;
+    // Every failure ends the attempt at once: Beast's idle timer would otherwise keep run()
+    // busy until it fires (up to idleTimeoutSeconds after the service went away).
     auto fail = [&](const std::string& what, beast::error_code ec) {
-      std::lock_guard<std::mutex> lk(mu_);
-      ++stats_.failures;
-      stats_.lastError = what + ": " + ec.message();
+      {
+        std::lock_guard<std::mutex> lk(mu_);
+        ++stats_.failures;
+        stats_.lastError = what + ": " + ec.message();
+      }
+      im.ioc.stop();
     };
-    // read loop (re-armed after every message)
-    std::function<void()> readNext = [&] {
-      im.ws->async_read(im.buffer, [&](beast::error_code ec, std::size_t) {
-        if (ec) {
-          if (!stopping_) fail("read", ec);
-          return;
-        }
-        std::string text = beast::buffers_to_string(im.buffer.data());
-        im.buffer.consume(im.buffer.size());
-        HandFrame f;
-        MessageInfo info = parseMessage(text, f);
-        {
-          std::lock_guard<std::mutex> lk(mu_);
-          ++stats_.messages;
+    // One complete message: classify, count, deliver. Runs on the client thread.
+    auto onMessage = [&](bool text, bool oversized, const std::string& msg) {
+      HandFrame f;
+      MessageInfo info;
+      if (text && !oversized) info = parseMessage(msg, f);
+      std::string implausible;
+      if (text && !oversized && info.kind == MessageKind::Frame)
+        implausible = implausibleFrameReason(f, opts_.maxCoordinateMm);
+      bool deliver = false;
+      {
+        std::lock_guard<std::mutex> lk(mu_);
+        ++stats_.messages;
+        auto reject = [&](long& counter, const std::string& why) {
+          ++counter;
+          ++stats_.rejected;
+          stats_.lastError = why;
+        };
+        if (!text) {
+          reject(stats_.binary, "binary message (" + std::to_string(msg.size()) + " bytes)");
+        } else if (oversized) {
+          reject(stats_.oversized, "message longer than " + std::to_string(opts_.maxMessageBytes) + " bytes");
+        } else {
           switch (info.kind) {
-            case MessageKind::Frame: ++stats_.frames; break;
+            case MessageKind::Frame:
+              if (!implausible.empty()) {
+                reject(stats_.implausible, "implausible frame: " + implausible);
+              } else if (im.haveTimestamp && f.timestampUs <= im.lastTimestampUs &&
+                         ++im.backInARow < opts_.resyncAfter) {
+                reject(stats_.outOfOrder, "frame " + std::to_string(f.id) + ": timestamp " +
+                                              std::to_string(f.timestampUs) + " not after " +
+                                              std::to_string(im.lastTimestampUs));
+              } else {
+                // In order, or the service's clock went back for good (resyncAfter frames in a
+                // row): follow the new clock rather than reject everything from now on.
+                if (im.backInARow >= opts_.resyncAfter) ++stats_.resyncs;
+                im.haveTimestamp = true;
+                im.lastTimestampUs = f.timestampUs;
+                im.backInARow = 0;
+                deliver = bool(onFrame_);
+                if (!deliver) accept(std::move(f));
+                else ++stats_.frames;
+              }
+              break;
             case MessageKind::Version:
               stats_.protocolVersion = info.version;
               stats_.serviceVersion = info.serviceVersion;
               break;
             case MessageKind::Event: ++stats_.events; break;
-            case MessageKind::Malformed:
-              ++stats_.malformed;
-              stats_.lastError = "malformed message: " + info.error;
-              break;
+            case MessageKind::Malformed: reject(stats_.malformed, "malformed message: " + info.error); break;
           }
         }
-        if (info.kind == MessageKind::Frame && onFrame_) onFrame_(f);
+      }
+      if (deliver) onFrame_(f);
+    };
+    // Read loop (re-armed after every piece): pieces of at most kReadChunk bytes, so that a
+    // message longer than maxMessageBytes is dropped as it arrives instead of being buffered.
+    std::function<void()> readNext = [&] {
+      im.ws->async_read_some(im.buffer, kReadChunk, [&](beast::error_code ec, std::size_t) {
+        if (ec) {
+          if (stopping_) im.ioc.stop();
+          else fail("read", ec);
+          return;
+        }
+        lastMessageNs_ = nowNs();
+        if (im.buffer.size() > opts_.maxMessageBytes) {
+          im.skipping = true;
+          im.buffer.clear();
+        }
+        if (im.ws->is_message_done()) {
+          const bool oversized = im.skipping;
+          std::string msg = beast::buffers_to_string(im.buffer.data());
+          im.buffer.clear();
+          im.skipping = false;
+          onMessage(im.ws->got_text(), oversized, msg);
+        }
         if (!stopping_) readNext();
       });
     };
@@ -128,18 +271,21 @@ void LeapClient::run() {
         return;
       }
       handshaken = true;
-      connected_ = true;
-      backoff = opts_.backoffMinSeconds;
+      lastMessageNs_ = nowNs();
       {
         std::lock_guard<std::mutex> lk(mu_);
         ++stats_.connects;
+        if (everConnected_) ++stats_.reconnects;
       }
+      everConnected_ = true;
+      connected_ = true;
       beast::get_lowest_layer(*im.ws).expires_never();  // the websocket timeouts take over
       websocket::stream_base::timeout to{};
       to.handshake_timeout = toDur(opts_.connectTimeoutSeconds);
       to.idle_timeout = toDur(opts_.idleTimeoutSeconds);
       to.keep_alive_pings = false;
       im.ws->set_option(to);
+      im.ws->read_message_max(kHardMessageLimit);
       im.ws->text(true);
       // Both messages go out before frames are read: the service streams only to focused or
       // background-enabled clients.
@@ -164,7 +310,13 @@ void LeapClient::run() {
     im.ioc.run();
     connected_ = false;
     im.ws.reset();
+    // What is left in the queue (Beast's cancelled timers) runs now, while this attempt's
+    // handlers and their captures still exist.
+    im.ioc.restart();
+    im.ioc.poll();
     if (stopping_) break;
+    // A connection that was up retries at once after the shortest delay (the service is most
+    // likely restarting); failed attempts double the delay up to the cap.
     if (handshaken) backoff = opts_.backoffMinSeconds;
     std::unique_lock<std::mutex> lk(mu_);
     cv_.wait_for(lk, toDur(backoff), [this] { return stopping_.load(); });

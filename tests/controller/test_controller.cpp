@@ -38,7 +38,9 @@ TEST(Controller, LayersWrapAndReset) {
 }
 
 TEST(Controller, HandRotationIsAppliedInViewSpace) {
-  Controller c;
+  ControllerParams wide;  // one large turn, beyond the per-event bound a live hand gets
+  wide.maxRotationPerEventDeg = 180;
+  Controller c(wide);
   // Palm turned 90 degrees about the view's up axis (leap +y). With the default camera (looking
   // at the face from anterior, up = superior), view up is world +z.
   GestureEvent e;
@@ -53,7 +55,7 @@ TEST(Controller, HandRotationIsAppliedInViewSpace) {
   EXPECT_NEAR(c.state().model.translation.x, -10, 1e-9);
   // After the camera orbits 90 degrees, the same hand motion turns about the same world axis
   // (up stays up) but moves along another world axis.
-  Controller d;
+  Controller d(wide);
   d.state().camera.azimuthDeg = 90;
   d.apply(e);
   EXPECT_NEAR(d.state().model.rotation.rotate({1, 0, 0}).y, 1, 1e-9);
@@ -151,4 +153,46 @@ TEST(ReplaySession, RealTwoHandRecording) {
   auto again = replaySession(rec, 12);
   EXPECT_DOUBLE_EQ(again.back().model.rotation.w, states.back().model.rotation.w);
   EXPECT_THROW(replaySession(rec, 0), ll::InputError);
+}
+
+// What one gesture event may do to the view: no NaN gets in, a model event moves the pose by at
+// most the per-event bounds (the direction kept), a lens event stays on the screen.
+TEST(Controller, GestureEventsAreBoundedAndNaNIsIgnored) {
+  Controller c;
+  const ControllerParams p;
+  GestureEvent e;
+  e.type = EventType::Model;
+  e.rotation = gesture::Quat::fromAxisAngle({0, 1, 0}, 2.0);  // 115 degrees in one frame
+  e.translation = {0, 1e9, 0};
+  c.apply(e);
+  EXPECT_NEAR(c.state().model.rotation.angle() * 180 / M_PI, p.maxRotationPerEventDeg, 1e-9);
+  EXPECT_NEAR(length(c.state().model.translation), p.maxTranslationPerEventMm, 1e-6);
+  EXPECT_NEAR(c.state().model.translation.z, p.maxTranslationPerEventMm, 1e-6);  // view up = world +z
+  EXPECT_EQ(c.counters().clamped, 1);
+  const ModelPose before = c.state().model;
+  e.translation = {std::nan(""), 0, 0};
+  c.apply(e);
+  e.translation = {};
+  e.rotation = {std::nan(""), 0, 0, 0};
+  c.apply(e);
+  EXPECT_EQ(c.counters().ignored, 2);
+  EXPECT_EQ(c.state().model.translation.z, before.translation.z);
+  EXPECT_EQ(c.state().model.rotation.w, before.rotation.w);
+  // Within the bounds: applied exactly, not counted.
+  e.rotation = gesture::Quat::fromAxisAngle({1, 0, 0}, 0.1);
+  e.translation = {5, 0, 0};
+  c.apply(e);
+  EXPECT_EQ(c.counters().clamped, 1);
+  GestureEvent lens;
+  lens.type = EventType::Lens;
+  lens.lensX = 7;
+  lens.lensY = -1;
+  lens.lensRadius = 0.2;
+  c.apply(lens);
+  EXPECT_EQ(c.state().lenses[0].x, 1.0);
+  EXPECT_EQ(c.state().lenses[0].y, 0.0);
+  lens.lensRadius = std::nan("");
+  c.apply(lens);
+  EXPECT_EQ(c.counters().ignored, 3);
+  EXPECT_EQ(c.state().lenses[0].radius, 0.2);
 }

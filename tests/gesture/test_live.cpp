@@ -1,32 +1,26 @@
-// Live test over loopback: a local WebSocket server (Boost.Beast, 127.0.0.1, ephemeral port)
-// speaks protocol v6 and streams a real recording with malformed messages mixed in, restarts
-// half-way (closes the connection and the listening socket, then listens again on the same
-// port); the client must reconnect, deliver every good frame in order and count the bad ones.
-// Bounded: every wait has a deadline of a few seconds.
+// Live test over loopback: the fault server (fault_server.hpp) speaks protocol v6 and streams a
+// real recording with malformed messages mixed in, restarts half-way (drops the connection and
+// the listening socket, then listens again on the same port); the client must reconnect, deliver
+// every good frame in order and count the bad ones. Bounded: every wait has a deadline of a few
+// seconds.
 #include <gtest/gtest.h>
 
 #include <boost/asio/ip/tcp.hpp>
-#include <boost/beast/core.hpp>
-#include <boost/beast/websocket.hpp>
 #include <chrono>
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <optional>
 #include <thread>
-#include <atomic>
 
 #include "core/error.hpp"
-
+#include "fault_server.hpp"
 #include "gesture/leap_client.hpp"
 #include "gesture/recording.hpp"
 #include "support/test_data.hpp"
 
 using namespace ll::gesture;
 namespace asio = boost::asio;
-namespace beast = boost::beast;
-namespace websocket = beast::websocket;
 using tcp = asio::ip::tcp;
 
 namespace {
@@ -55,84 +49,11 @@ std::vector<std::string> badMessages(const std::string& goodFrame) {
   return {"{\"id\":1,\"timestamp\":", nan, wrong.dump()};
 }
 
-class FakeService {
- public:
-  // Streams `sessions[i]` on the i-th connection; between sessions the listener is closed for
-  // `downtime` (the service restarting).
-  FakeService(std::string version, std::vector<std::vector<std::string>> sessions, std::chrono::milliseconds downtime)
-      : version_(std::move(version)), sessions_(std::move(sessions)), downtime_(downtime) {
-    listen(0);
-    port_ = acceptor_->local_endpoint().port();
-    thread_ = std::thread([this] { run(); });
-  }
-  ~FakeService() {
-    stop_ = true;
-    {
-      std::lock_guard<std::mutex> lk(mu_);
-      if (acceptor_) {
-        beast::error_code ec;
-        acceptor_->close(ec);
-      }
-    }
-    if (thread_.joinable()) thread_.join();
-  }
-  unsigned short port() const { return port_; }
-  std::vector<std::string> received() {
-    std::lock_guard<std::mutex> lk(mu_);
-    return received_;
-  }
-
- private:
-  void listen(unsigned short port) {
-    std::lock_guard<std::mutex> lk(mu_);
-    acceptor_.emplace(ioc_);
-    tcp::endpoint ep(asio::ip::make_address("127.0.0.1"), port);
-    acceptor_->open(ep.protocol());
-    acceptor_->set_option(asio::socket_base::reuse_address(true));
-    acceptor_->bind(ep);
-    acceptor_->listen();
-  }
-  void run() {
-    for (std::size_t s = 0; s < sessions_.size() && !stop_; ++s) {
-      try {
-        tcp::socket sock(ioc_);
-        acceptor_->accept(sock);
-        websocket::stream<tcp::socket> ws(std::move(sock));
-        ws.accept();
-        ws.text(true);
-        ws.write(asio::buffer(version_));
-        for (int i = 0; i < 2; ++i) {  // {"focused":true} and {"background":true}
-          beast::flat_buffer b;
-          ws.read(b);
-          std::lock_guard<std::mutex> lk(mu_);
-          received_.push_back(beast::buffers_to_string(b.data()));
-        }
-        for (const auto& m : sessions_[s]) ws.write(asio::buffer(m));
-        ws.close(websocket::close_code::going_away);
-      } catch (const std::exception&) {
-        if (stop_) return;
-      }
-      if (s + 1 < sessions_.size()) {
-        {
-          std::lock_guard<std::mutex> lk(mu_);
-          acceptor_->close();
-        }
-        std::this_thread::sleep_for(downtime_);
-        listen(port_);
-      }
-    }
-  }
-  asio::io_context ioc_;
-  std::optional<tcp::acceptor> acceptor_;
-  std::string version_;
-  std::vector<std::vector<std::string>> sessions_;
-  std::chrono::milliseconds downtime_;
-  unsigned short port_ = 0;
-  std::thread thread_;
-  std::atomic<bool> stop_{false};
-  std::mutex mu_;
-  std::vector<std::string> received_;
-};
+ll::test::FaultScript script(const std::vector<std::string>& messages) {
+  ll::test::FaultScript s;
+  for (const auto& m : messages) s.push_back(ll::test::FaultStep::text(m));
+  return s;
+}
 
 struct Collected {
   std::mutex mu;
@@ -163,13 +84,14 @@ TEST(LiveLoopback, StreamsSurvivesRestartAndCountsMalformed) {
   s1.insert(s1.begin() + 5, bad.begin(), bad.end());
   s1.insert(s1.begin() + 20, R"({"event":{"type":"deviceEvent","state":{"attached":true,"id":1,"streaming":true,"type":"peripheral"}}})");
   s2.insert(s2.begin() + 30, bad.begin(), bad.end());
-  FakeService service(R"({"serviceVersion":"2.3.1+33747","version":6})", {s1, s2}, std::chrono::milliseconds(300));
+  auto first = script(s1);
+  first.push_back(ll::test::FaultStep::restart(300));
+  auto second = script(s2);  // then held open: no third connection
+  ll::test::FaultServer service(R"({"serviceVersion":"2.3.1+33747","version":6})", {first, second});
 
   Collected got;
   LeapClientOptions o;
   o.url = "ws://127.0.0.1:" + std::to_string(service.port()) + "/v6.json";
-  o.backoffMinSeconds = 0.05;
-  o.backoffMaxSeconds = 0.2;
   LeapClient client(o, [&](const HandFrame& f) {
     std::lock_guard<std::mutex> lk(got.mu);
     got.frames.push_back(f);
@@ -209,7 +131,7 @@ TEST(LiveLoopback, UltraleapBridgeDialect) {
   LL_REQUIRE_DATA(ll::test::dataPath("leap/gun.json"));
   auto good = recordingMessages("gun.json", true);
   good.resize(40);
-  FakeService service(R"({"version":6})", {good}, std::chrono::milliseconds(0));
+  ll::test::FaultServer service(R"({"version":6})", {script(good)});
   Collected got;
   LeapClientOptions o;
   o.url = "ws://127.0.0.1:" + std::to_string(service.port()) + "/v6.json";

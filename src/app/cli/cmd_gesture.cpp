@@ -56,9 +56,9 @@ int runRecord(const RecordArgs& a, bool quiet) {
   const LiveRecordingResult r = recordLiveSession(a.url, a.out, a.seconds);
   const LeapClientStats& st = r.stats;
   if (!quiet)
-    std::fprintf(stderr, "recorded %ld frames from %s in %.1f s (connects %d, failures %d, malformed %ld%s%s)\n", r.frames,
-                 a.url.c_str(), a.seconds, st.connects, st.failures, st.malformed, st.lastError.empty() ? "" : ", last: ",
-                 st.lastError.c_str());
+    std::fprintf(stderr, "recorded %ld frames from %s in %.1f s (connects %d, reconnects %d, failures %d, rejected %ld%s%s)\n",
+                 r.frames, a.url.c_str(), a.seconds, st.connects, st.reconnects, st.failures, st.rejected,
+                 st.lastError.empty() ? "" : ", last: ", st.lastError.c_str());
   return st.connects > 0 ? 0 : 1;
 }
 

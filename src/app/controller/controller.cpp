@@ -38,28 +38,57 @@ void Controller::stepLayer(int delta) {
   lens().layer = l;
 }
 
+namespace {
+bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const gesture::Quat& q) {
+  return std::isfinite(q.w) && std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z);
+}
+}  // namespace
+
 void Controller::apply(const gesture::GestureEvent& e) {
   using gesture::EventType;
   switch (e.type) {
     case EventType::Model: {
+      if (!finite(e.rotation) || !finite(e.translation)) {
+        ++counters_.ignored;
+        return;
+      }
       // The event is in the view frame (leap axes = view axes); the pose lives in world.
       Quat viewFromWorld = viewFromWorldRotation(s_.camera);
       Quat worldFromView = viewFromWorld.conjugate();
-      Quat r = e.rotation;
-      if (p_.rotationGain != 1.0) r = Quat::fromAxisAngle(r.axis(), r.angle() * p_.rotationGain);
+      Quat r = e.rotation.normalized();
+      bool clamped = false;
+      double angle = r.angle() * p_.rotationGain;
+      const double maxAngle = p_.maxRotationPerEventDeg * M_PI / 180;
+      if (std::fabs(angle) > maxAngle) {
+        angle = std::copysign(maxAngle, angle);
+        clamped = true;
+      }
+      if (angle != r.angle()) r = Quat::fromAxisAngle(r.axis(), angle);
+      Vec3 t = e.translation * p_.translationGain;
+      const double len = length(t);
+      if (len > p_.maxTranslationPerEventMm) {
+        t = t * (p_.maxTranslationPerEventMm / len);
+        clamped = true;
+      }
+      if (clamped) ++counters_.clamped;
       Quat rWorld = (worldFromView * r * viewFromWorld).normalized();
       s_.model.rotation = (rWorld * s_.model.rotation).normalized();
-      s_.model.translation = s_.model.translation + worldFromView.rotate(e.translation * p_.translationGain);
+      s_.model.translation = s_.model.translation + worldFromView.rotate(t);
       break;
     }
     case EventType::Lens: {
+      if (!std::isfinite(e.lensX) || !std::isfinite(e.lensY) || !std::isfinite(e.lensRadius)) {
+        ++counters_.ignored;
+        return;
+      }
       LensState& l = lens();
-      l.x = e.lensX;
-      l.y = e.lensY;
+      l.x = std::clamp(e.lensX, 0.0, 1.0);
+      l.y = std::clamp(e.lensY, 0.0, 1.0);
       l.radius = std::clamp(e.lensRadius, p_.minLensRadius, p_.maxLensRadius);
       break;
     }
-    case EventType::Layer: stepLayer(e.layerStep); break;
+    case EventType::Layer: stepLayer(e.layerStep > 0 ? 1 : e.layerStep < 0 ? -1 : 0); break;
     case EventType::Pose:
     case EventType::Clutch: break;  // state of the hands, not of the view
   }

@@ -21,6 +21,18 @@ struct ControllerParams {
   double minLensRadius = 0.02, maxLensRadius = 0.5;
   double panMmPerScreen = 200;   // mm of pan for a drag across the whole window
   bool wrapLayers = true;        // ] on the last layer goes to the first
+  // Bounds on what one gesture event (one hand frame) may do to the model pose, after the gains:
+  // a tracking glitch that passes the client's checks (a wild palm, a hand that jumps) moves the
+  // view by at most this much. 15 degrees and 30 mm per frame are 1650 degrees/s and 3.3 m/s at
+  // 110 fps (555 degrees/s, 1.1 m/s at a slow service's 37 fps): beyond what a hand does.
+  double maxRotationPerEventDeg = 15;
+  double maxTranslationPerEventMm = 30;
+};
+
+// Gesture events the controller did not apply as they came (see ControllerParams' bounds).
+struct ControllerCounters {
+  long ignored = 0;  // events with a non-finite number: dropped
+  long clamped = 0;  // model events beyond a per-event bound: applied at the bound
 };
 
 enum class MouseButton { Left, Right, Middle };
@@ -38,7 +50,10 @@ class Controller {
   void setViewport(int width, int height);  // for the trackball's aspect ratio
   void reset();                             // back to the initial state (keeps layerCount)
 
+  // Applies one event from the recognizer. Never lets a NaN into the state; a model event
+  // changes the pose by at most the per-event bounds (ControllerParams).
   void apply(const gesture::GestureEvent& e);
+  const ControllerCounters& counters() const { return counters_; }
 
   void mouseDown(MouseButton b, double x, double y, Modifiers m = {});
   void mouseMove(double x, double y, Modifiers m = {});
@@ -58,6 +73,7 @@ class Controller {
   double aspect_ = 1;
   bool rotating_ = false, panning_ = false, followHeld_ = false;
   double lastX_ = 0, lastY_ = 0;
+  ControllerCounters counters_;
 };
 
 }  // namespace ll::app

@@ -11,6 +11,7 @@
 #include "app/viewer/core/render_worker.hpp"
 #include "app/viewer/core/scene.hpp"
 #include "gesture/hand_frame.hpp"
+#include "gesture/leap_client.hpp"
 
 namespace ll::app {
 
@@ -23,6 +24,9 @@ struct HandStatus {
   bool haveFrame = false;
   std::uint64_t framesIn = 0;
   double replayProgress = 0;     // 0..1 of the recording
+  bool live = false;             // a live service: the two below are meaningful
+  gesture::StreamState streamState = gesture::StreamState::Idle;
+  gesture::LeapClientStats stream;  // reconnects, dropped and rejected frames
 };
 
 struct GuiStats {

@@ -149,7 +149,16 @@ void drawStatisticsPanel(GuiState& s) {
 void drawHandsPanel(GuiState& s) {
   const auto& h = s.hands;
   ImGui::Text("source: %s", h.source.c_str());
-  ImGui::Text("connected: %s", h.connected ? "yes" : "no");
+  if (h.live) {
+    const auto& st = h.stream;
+    ImGui::Text("stream: %s   reconnects: %d", gesture::streamStateName(h.streamState), st.reconnects);
+    ImGui::Text("dropped: %ld   rejected: %ld", st.dropped, st.rejected);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("malformed %ld, binary %ld, oversized %ld, out of order %ld, implausible %ld\n%s", st.malformed,
+                        st.binary, st.oversized, st.outOfOrder, st.implausible, st.lastError.c_str());
+  } else {
+    ImGui::Text("connected: %s", h.connected ? "yes" : "no");
+  }
   ImGui::Text("hands seen: %d   frames: %llu", h.handsSeen, (unsigned long long)h.framesIn);
   ImGui::Text("left: %s   right: %s", h.leftPose.c_str(), h.rightPose.c_str());
   if (h.replayProgress > 0) ImGui::ProgressBar(float(h.replayProgress), ImVec2(-1, 0), "replay");

@@ -18,7 +18,6 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
-#include <mutex>
 #include <optional>
 #include <thread>
 
@@ -123,12 +122,12 @@ class Viewer {
     } else if (o.leapUrl != "off" && !o.leapUrl.empty()) {
       gesture::LeapClientOptions lo;
       lo.url = o.leapUrl;
-      live_ = std::make_unique<gesture::LeapClient>(lo, [this](const gesture::HandFrame& f) {
-        std::lock_guard lk(liveMu_);
-        if (liveFrames_.size() < 1000) liveFrames_.push_back(f);  // the GUI drains it every frame
-      });
+      // No callback: the client queues frames (bounded, drops counted) and the GUI drains the
+      // queue every frame without waiting on the network.
+      live_ = std::make_unique<gesture::LeapClient>(lo);
       live_->start();
       gui_.hands.source = "live " + o.leapUrl;
+      gui_.hands.live = true;
     }
   }
 
@@ -325,9 +324,10 @@ class Viewer {
       gui_.hands.replayProgress = replay_->progress();
       gui_.hands.connected = !replay_->finished();
     } else if (live_) {
-      std::lock_guard lk(liveMu_);
-      frames.swap(liveFrames_);
+      frames = live_->takeFrames();
       gui_.hands.connected = live_->connected();
+      gui_.hands.streamState = live_->state();
+      gui_.hands.stream = live_->stats();
     }
     return frames;
   }
@@ -412,9 +412,7 @@ class Viewer {
   std::uint64_t generation_ = 0;
   std::optional<ReplaySource> replay_;
   gesture::Recognizer recognizer_;
-  std::mutex liveMu_;
-  std::vector<gesture::HandFrame> liveFrames_;
-  std::unique_ptr<gesture::LeapClient> live_;  // after its queue: stops (joins) before it goes
+  std::unique_ptr<gesture::LeapClient> live_;
   std::unique_ptr<RenderWorker> worker_;  // last: stops before the rest goes away
 };
 
