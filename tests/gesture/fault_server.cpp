@@ -1,7 +1,4 @@
-#include "fault_server.hpp"
-
-// Boost 1.74's awaitable.hpp uses std::exchange without including <utility>.
-#include <utility>
+#include "fault_server.hpp"  // first: its <utility> is what Boost 1.74's awaitable.hpp forgets (std::exchange)
 
 #include <boost/asio/co_spawn.hpp>
 #include <boost/asio/detached.hpp>
@@ -109,7 +106,8 @@ struct FaultServer::Impl {
               next = Clock::now();
               break;
             case FaultStep::Kind::Pace:
-              interval = st.n > 0 ? std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / double(st.n)))
+              interval = st.n > 0 ? std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(1.0 / double(st.n)))
                                   : Clock::duration{};
               next = Clock::now();
               break;
@@ -153,7 +151,8 @@ struct FaultServer::Impl {
   }
 };
 
-FaultServer::FaultServer(std::string versionMessage, std::vector<FaultScript> scripts, std::chrono::milliseconds limit)
+FaultServer::FaultServer(std::string versionMessage, std::vector<FaultScript> scripts,
+                         std::chrono::milliseconds limit)
     : impl_(std::make_unique<Impl>()) {
   impl_->version = std::move(versionMessage);
   impl_->scripts = std::move(scripts);

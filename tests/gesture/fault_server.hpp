@@ -13,6 +13,7 @@
 #include <chrono>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ll::test {
@@ -43,9 +44,9 @@ class FaultServer {
   FaultServer& operator=(const FaultServer&) = delete;
 
   unsigned short port() const;
-  std::string url() const;  // ws://127.0.0.1:PORT/v6.json
-  int connections() const;  // handshakes completed
-  int scriptsDone() const;  // scripts played to their end
+  std::string url() const;                           // ws://127.0.0.1:PORT/v6.json
+  int connections() const;                           // handshakes completed
+  int scriptsDone() const;                           // scripts played to their end
   std::vector<Clock::time_point> listening() const;  // when the listener opened (first + after each restart)
   std::vector<std::string> received() const;         // the client's messages, in order
 

@@ -59,8 +59,11 @@ json fingersOf(const json& hand) {
 
 // A v6 frame message; `hands` empty: no hand in view.
 std::string frame(std::int64_t id, std::int64_t timestampUs, const std::vector<json>& hands = {}) {
-  json f = {{"id", id}, {"timestamp", timestampUs}, {"currentFrameRate", 100.0},
-            {"hands", json::array()}, {"pointables", json::array()}};
+  json f = {{"id", id},
+            {"timestamp", timestampUs},
+            {"currentFrameRate", 100.0},
+            {"hands", json::array()},
+            {"pointables", json::array()}};
   for (const json& h : hands) {
     f["hands"].push_back(h);
     for (const json& p : fingersOf(h)) f["pointables"].push_back(p);
@@ -119,16 +122,18 @@ TEST(LeapFaults, RestartAfterAbruptCloseStreamsAgainWithinOneSecond) {
   });
   client.start();
   std::set<StreamState> seen;
-  bool all = waitFor([&] {
-    seen.insert(client.state());
-    return got.size() >= 80;
-  }, std::chrono::seconds(8));
+  bool all = waitFor(
+      [&] {
+        seen.insert(client.state());
+        return got.size() >= 80;
+      },
+      std::chrono::seconds(8));
   client.stop();
   ASSERT_TRUE(all) << got.size() << " frames; " << client.stats().lastError;
   LeapClientStats st = client.stats();
   EXPECT_EQ(st.connects, 2);
   EXPECT_EQ(st.reconnects, 1);
-  EXPECT_GE(st.failures, 2);  // the lost connection and at least one refused attempt while down
+  EXPECT_GE(st.failures, 2);               // the lost connection and at least one refused attempt while down
   EXPECT_LE(st.failures, 1 + 1.5 / 0.05);  // backoff, not a busy loop
   EXPECT_EQ(st.frames, 80);
   EXPECT_EQ(st.rejected, 0);
@@ -154,7 +159,8 @@ TEST(LeapFaults, CloseWithAndWithoutCloseFrame) {
   FaultServer server(kVersion, {a, b, c});
   LeapClient client(optionsFor(server));
   client.start();
-  ASSERT_TRUE(waitFor([&] { return client.stats().frames >= 30; }, std::chrono::seconds(5))) << client.stats().lastError;
+  ASSERT_TRUE(waitFor([&] { return client.stats().frames >= 30; }, std::chrono::seconds(5)))
+      << client.stats().lastError;
   auto frames = client.takeFrames();
   client.stop();
   LeapClientStats st = client.stats();
@@ -174,19 +180,21 @@ TEST(LeapFaults, GarbageIsRejectedByKindAndTheConnectionStays) {
   std::string good = frame(99, 2'000'000, {openLeftHand(1, {0, 200, 0})});
   std::string nan = good;
   nan.replace(nan.find("\"palmPosition\":[") + 16, 1, "NaN");
-  s.push_back(FaultStep::text(good.substr(0, good.size() / 2)));         // truncated
-  s.push_back(FaultStep::text("not json at all"));                        // not JSON
-  s.push_back(FaultStep::text(nan));                                      // NaN literal
-  s.push_back(FaultStep::binary(std::string(4096, '\x7f')));              // binary message
-  s.push_back(FaultStep::text(std::string(16u << 20, ' ') + good));      // a 16 MB message
+  s.push_back(FaultStep::text(good.substr(0, good.size() / 2)));                          // truncated
+  s.push_back(FaultStep::text("not json at all"));                                        // not JSON
+  s.push_back(FaultStep::text(nan));                                                      // NaN literal
+  s.push_back(FaultStep::binary(std::string(4096, '\x7f')));                              // binary message
+  s.push_back(FaultStep::text(std::string(16u << 20, ' ') + good));                       // a 16 MB message
   s.push_back(FaultStep::text(frame(100, 1'100'000, {openLeftHand(1, {1e7, 200, 0})})));  // 10 km away
   s.push_back(FaultStep::text(frame(101, 1'010'000, {openLeftHand(1, {0, 200, 0})})));    // time goes back
-  s.push_back(FaultStep::text(frame(102, 1'040'000, {openLeftHand(1, {0, 200, 0})})));    // same time as the last good one
+  s.push_back(FaultStep::text(
+      frame(102, 1'040'000, {openLeftHand(1, {0, 200, 0})})));  // same time as the last good one
   appendFrames(s, 5, 6, 1'050'000);
   FaultServer server(kVersion, {s});
   LeapClient client(optionsFor(server));
   client.start();
-  ASSERT_TRUE(waitFor([&] { return client.stats().messages >= 19; }, std::chrono::seconds(10))) << client.stats().lastError;
+  ASSERT_TRUE(waitFor([&] { return client.stats().messages >= 19; }, std::chrono::seconds(10)))
+      << client.stats().lastError;
   auto frames = client.takeFrames();
   client.stop();
   LeapClientStats st = client.stats();
@@ -237,14 +245,16 @@ TEST(LeapFaults, StallIsReportedAndTheUiThreadNeverBlocks) {
   std::set<StreamState> seen;
   std::vector<HandFrame> frames;
   double slowestCall = 0;
-  bool all = waitFor([&] {
-    auto t0 = Clock::now();
-    seen.insert(client.state());
-    for (auto& f : client.takeFrames()) frames.push_back(std::move(f));
-    (void)client.stats();
-    slowestCall = std::max(slowestCall, std::chrono::duration<double>(Clock::now() - t0).count());
-    return frames.size() >= 40;
-  }, std::chrono::seconds(6));
+  bool all = waitFor(
+      [&] {
+        auto t0 = Clock::now();
+        seen.insert(client.state());
+        for (auto& f : client.takeFrames()) frames.push_back(std::move(f));
+        (void)client.stats();
+        slowestCall = std::max(slowestCall, std::chrono::duration<double>(Clock::now() - t0).count());
+        return frames.size() >= 40;
+      },
+      std::chrono::seconds(6));
   client.stop();
   ASSERT_TRUE(all) << frames.size();
   LeapClientStats st = client.stats();
@@ -268,7 +278,8 @@ TEST(LeapFaults, SilentConnectionIsDroppedAfterTheIdleTimeout) {
   o.idleTimeoutSeconds = 0.6;
   LeapClient client(o);
   client.start();
-  ASSERT_TRUE(waitFor([&] { return client.stats().frames >= 20; }, std::chrono::seconds(3))) << client.stats().lastError;
+  ASSERT_TRUE(waitFor([&] { return client.stats().frames >= 20; }, std::chrono::seconds(3)))
+      << client.stats().lastError;
   client.stop();
   LeapClientStats st = client.stats();
   EXPECT_EQ(st.connects, 2);
@@ -310,18 +321,20 @@ TEST(LeapFaults, FloodIsBoundedAndDropsAreCounted) {
 TEST(LeapFaults, ViewStateNeverJumps) {
   FaultScript s;
   std::int64_t id = 1, t = 1'000'000;
-  auto add = [&](const std::vector<json>& hands) { s.push_back(FaultStep::text(frame(id++, t += 10000, hands))); };
+  auto add = [&](const std::vector<json>& hands) {
+    s.push_back(FaultStep::text(frame(id++, t += 10000, hands)));
+  };
   for (int i = 0; i < 40; ++i) add({openLeftHand(7, {i * 1.0, 200, 0})});  // moves right 100 mm/s
-  add({openLeftHand(7, {190, 200, 0})});                                     // jumps 150 mm for one frame
+  add({openLeftHand(7, {190, 200, 0})});                                   // jumps 150 mm for one frame
   add({openLeftHand(7, {41, 200, 0})});
-  add({openLeftHand(7, {42, 200, 0}, {0, 1, 0})});                           // palm flipped over
+  add({openLeftHand(7, {42, 200, 0}, {0, 1, 0})});  // palm flipped over
   add({openLeftHand(7, {43, 200, 0})});
   std::string nan = frame(id++, t += 10000, {openLeftHand(7, {44, 200, 0})});
   nan.replace(nan.find("\"palmPosition\":[") + 16, 1, "NaN");
   s.push_back(FaultStep::text(nan));
   s.push_back(FaultStep::text(frame(id++, t += 10000, {openLeftHand(7, {1e9, 200, 0})})));
   s.push_back(FaultStep::text(frame(id++, t - 500000, {openLeftHand(7, {45, 200, 0})})));
-  for (int i = 0; i < 10; ++i) add({});  // the hand leaves
+  for (int i = 0; i < 10; ++i) add({});                                          // the hand leaves
   for (int i = 0; i < 40; ++i) add({openLeftHand(8, {245 + i * 1.0, 200, 0})});  // a new id, 200 mm away
   const int total = int(s.size());
   FaultServer server(kVersion, {s});
@@ -352,10 +365,12 @@ TEST(LeapFaults, ViewStateNeverJumps) {
       translationAfterFrame.push_back(ctl.state().model.translation);
     }
   };
-  bool all = waitFor([&] {
-    consume();
-    return client.stats().messages >= total + 1;
-  }, std::chrono::seconds(5));
+  bool all = waitFor(
+      [&] {
+        consume();
+        return client.stats().messages >= total + 1;
+      },
+      std::chrono::seconds(5));
   consume();
   client.stop();
   ASSERT_TRUE(all);
