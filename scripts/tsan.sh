@@ -25,7 +25,9 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}
 targets=(ll_test_leap ll_test_controller test_viewer_core)
 cmake --build "$build" -j "$jobs" --target "${targets[@]}"
 export LAYERLENS_DATA="${LAYERLENS_DATA:-$root/../shared/data}"
-export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$root/scripts/tsan.supp}"
+# No suppressions: these tests run no TBB or ITK threads (the render worker's tests use a fake
+# renderer), and Boost.Asio/Beast are header-only, so TSan sees all of their synchronization.
+export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}"
 cd "$build"
 # ctest runs the tests one process each (gtest_discover_tests), like the other builds.
 ctest --output-on-failure -j "$jobs" -R '^(LiveLoopback|LeapFaults|Controller|ReplaySession|ViewState|RenderWorker|ViewerOptions|ViewMapping)\.'

@@ -150,7 +150,7 @@ StreamState LeapClient::state() const {
 }
 
 // Called with mu_ held (no callback): counts the frame and queues it.
-void LeapClient::accept(HandFrame&& f) {
+void LeapClient::enqueue(HandFrame&& f) {
   ++stats_.frames;
   if (opts_.queueCapacity == 0) {
     ++stats_.dropped;
@@ -225,9 +225,12 @@ void LeapClient::run() {
                 im.haveTimestamp = true;
                 im.lastTimestampUs = f.timestampUs;
                 im.backInARow = 0;
-                deliver = bool(onFrame_);
-                if (!deliver) accept(std::move(f));
-                else ++stats_.frames;
+                if (onFrame_) {
+                  ++stats_.frames;
+                  deliver = true;  // after the lock: the callback may take its time
+                } else {
+                  enqueue(std::move(f));
+                }
               }
               break;
             case MessageKind::Version:

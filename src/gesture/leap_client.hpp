@@ -110,7 +110,7 @@ class LeapClient {
  private:
   struct Impl;
   void run();
-  void accept(HandFrame&& f);
+  void enqueue(HandFrame&& f);  // with mu_ held
   LeapClientOptions opts_;
   WsUrl url_;
   FrameCallback onFrame_;
