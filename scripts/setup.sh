@@ -24,6 +24,7 @@ PKGS=(
   pybind11-dev python3-dev python3-setuptools python3-wheel python3-pip python3-pytest
   python3-numpy python3-nibabel python3-pydicom python3-pil
   mricron-data invesalius-examples
+  snakemake slurm-wlm munge
 )
 missing=()
 for p in "${PKGS[@]}"; do

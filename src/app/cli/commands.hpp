@@ -35,6 +35,7 @@ void addRenderCommand(CLI::App& app, Context& ctx);
 void addBenchCommand(CLI::App& app, Context& ctx);
 void addFiguresCommand(CLI::App& app, Context& ctx);
 void addMriCommand(CLI::App& app, Context& ctx);
+void addBidsCommand(CLI::App& app, Context& ctx);
 void addEvalCommand(CLI::App& app, Context& ctx);
 void addGestureCommand(CLI::App& app, Context& ctx);
 void addViewCommand(CLI::App& app, Context& ctx);

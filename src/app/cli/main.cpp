@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   ll::cli::addBenchCommand(app, ctx);
   ll::cli::addFiguresCommand(app, ctx);
   ll::cli::addMriCommand(app, ctx);
+  ll::cli::addBidsCommand(app, ctx);
   ll::cli::addEvalCommand(app, ctx);
   ll::cli::addGestureCommand(app, ctx);
   ll::cli::addViewCommand(app, ctx);
