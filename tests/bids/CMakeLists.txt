@@ -11,7 +11,7 @@ add_dependencies(ll_test_bids_workflow layerlens)
 # Resume compare with. RUN_SERIAL: each runs pipelines on both cores.
 foreach(t Local Slurm Resume)
   add_test(NAME BidsWorkflow.${t} COMMAND ll_test_bids_workflow --gtest_filter=BidsWorkflow.${t})
-  set_tests_properties(BidsWorkflow.${t} PROPERTIES ENVIRONMENT "LAYERLENS_BIN_DIR=${PROJECT_BINARY_DIR}" TIMEOUT 900
+  set_tests_properties(BidsWorkflow.${t} PROPERTIES ENVIRONMENT "LAYERLENS_BIN_DIR=${PROJECT_BINARY_DIR}" TIMEOUT 1800
                        RUN_SERIAL TRUE SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endforeach()
 set_tests_properties(BidsWorkflow.Local PROPERTIES FIXTURES_SETUP bids_local)

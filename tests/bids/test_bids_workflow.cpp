@@ -5,7 +5,6 @@
 //   BidsWorkflow.Resume  killed half-way, unlocked and rerun: finishes the rest, nothing partial
 // Local leaves its output for the other two to compare against (ctest fixture "bids_local").
 // Each skips with a message without snakemake or the scans (Slurm: without root or Slurm).
-#include <signal.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -108,9 +107,10 @@ TEST(BidsWorkflow, Slurm) {
                                                  "--profile '" + (sourceDir() / "workflow/profiles/slurm").string() + "'") +
                                 " 2>&1");
   EXPECT_NE(r.code, 0) << r.out;  // the broken subject
-  // The jobs ran through Slurm: sbatch submitted them (the profile's job names).
-  EXPECT_NE(r.out.find("Submitted job"), std::string::npos) << r.out;
-  const std::string logs = test::runShell("cat " + (dir / "work/.snakemake/slurm_logs").string() + "/* 2>/dev/null").out;
+  // The jobs ran through Slurm: Snakemake's executor says so, and their output is in its Slurm logs.
+  EXPECT_NE(r.out.find("has been submitted with SLURM jobid"), std::string::npos) << r.out;
+  const std::string logs =
+      test::runShell("find '" + (dir / "work/.snakemake/slurm_logs").string() + "' -name '*.log' -exec cat {} +").out;
   expectFailedSubjectReported(out, r.out + logs);
   checkDerivatives(ds, out);
   expectSameAsLocal(ds, out);
@@ -126,8 +126,9 @@ TEST(BidsWorkflow, Resume) {
   // subject is done and the second is running.
   const std::string cmd = snakemakeCommand(ds, out, dir / "work", "--cores 2 --keep-going") + " > '" +
                           (dir / "first.log").string() + "' 2>&1";
-  const auto bg = test::runShell("setsid bash -c \"" + cmd + "\" & echo $!");
-  const pid_t pgid = pid_t(std::stol(bg.out));
+  // setsid: its own session, so that the kill reaches snakemake and every job it started.
+  const auto bg = test::runShell("setsid bash -c \"" + cmd + "\" > /dev/null 2>&1 < /dev/null & echo $!");
+  const std::string sid = std::to_string(std::stol(bg.out));
   auto doneMarkers = [&] {
     int n = 0;
     for (const char* s : {"01", "02", "03"}) n += fs::exists(logs / ("sub-" + std::string(s) + "_participant.done"));
@@ -137,8 +138,8 @@ TEST(BidsWorkflow, Resume) {
   while (doneMarkers() < 1 && std::chrono::steady_clock::now() - t0 < std::chrono::minutes(5))
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   std::this_thread::sleep_for(std::chrono::seconds(3));  // the next job is under way
-  ASSERT_EQ(::kill(-pgid, SIGKILL), 0);
-  test::runShell("while kill -0 -" + std::to_string(pgid) + " 2>/dev/null; do sleep 0.1; done");
+  // Everything in the session (a job may sit in a process group of its own), until none is left.
+  test::runShell("while pids=$(pgrep -s " + sid + "); do kill -9 $pids 2>/dev/null; sleep 0.2; done");
   const int doneBefore = doneMarkers();
   ASSERT_GE(doneBefore, 1) << readText(dir / "first.log");
   ASSERT_LT(doneBefore, 3) << "the run finished before it was killed; nothing to resume";

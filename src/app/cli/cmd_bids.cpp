@@ -38,15 +38,14 @@ int runBids(const BidsArgs& a, const Context& ctx) {
   const bids::ParticipantResult r = bids::runParticipants(a.bidsDir, a.outDir, scans, o, sinks);
   const int failed = r.failed();
   if (failed == 0) return 0;
-  // The first failure's message (the reader's, for an unreadable T1) is the command's error line.
+  // The first failure's message (the reader's, for an unreadable T1: it names the file) is the
+  // command's error line.
   for (const auto& s : r.scans)
-    if (s.state == bids::ScanStatus::State::Failed) {
-      const std::string what = (failed > 1 ? std::to_string(failed) + " of " + std::to_string(r.scans.size()) +
-                                                 " scans failed; first: "
-                                           : std::string()) +
-                               s.scan.relPath + ": " + s.message;
-      throw Error(s.inputError ? ErrorKind::Input : ErrorKind::Internal, what);
-    }
+    if (s.state == bids::ScanStatus::State::Failed)
+      throw Error(s.inputError ? ErrorKind::Input : ErrorKind::Internal,
+                  failed == 1 ? s.message
+                              : std::to_string(failed) + " of " + std::to_string(r.scans.size()) +
+                                    " scans failed; first: " + s.message);
   return 0;
 }
 
