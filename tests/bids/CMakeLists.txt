@@ -5,7 +5,7 @@ ll_add_test(ll_test_bids SOURCES test_bids.cpp LIBS ll::bids nlohmann_json::nloh
 add_executable(ll_test_bids_workflow test_bids_workflow.cpp)
 target_link_libraries(ll_test_bids_workflow PRIVATE ll_test_support ll::bids ll::io nlohmann_json::nlohmann_json)
 target_compile_definitions(ll_test_bids_workflow PRIVATE LAYERLENS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                         LAYERLENS_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/../tmp")
+                                                         LAYERLENS_TEST_TMP_DIR="${PROJECT_BINARY_DIR}/tests/tmp")
 add_dependencies(ll_test_bids_workflow layerlens)
 # Registered one by one (not discovered) for the fixture: Local's output is what Slurm and
 # Resume compare with. RUN_SERIAL: each runs pipelines on both cores.

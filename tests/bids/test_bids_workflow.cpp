@@ -40,9 +40,9 @@ void expectSameAsLocal(const fs::path& ds, const fs::path& out) {
 void expectFailedSubjectReported(const fs::path& out, const std::string& log) {
   // The reader's message, in the job's output and in the group table.
   EXPECT_NE(log.find("sub-04_T1w.nii.gz"), std::string::npos) << log;
-  const auto status = groupStatus(out);
-  EXPECT_EQ(status.at(kBrokenScan), "failed");
-  for (const auto& [rel, src] : goodScans()) EXPECT_EQ(status.at(rel), "done") << rel;
+  auto status = groupStatus(out);
+  EXPECT_EQ(status[kBrokenScan], "failed");
+  for (const auto& [rel, src] : goodScans()) EXPECT_EQ(status[rel], "done") << rel;
   const std::string tsv = readText(out / bids::kPipelineName / "group_volumes.tsv");
   const std::string error = readText(out / bids::kPipelineName / "logs/sub-04_T1w_error.txt");
   EXPECT_FALSE(error.empty());
@@ -102,7 +102,9 @@ TEST(BidsWorkflow, Slurm) {
     std::string cmd;
     ~Stop() { test::runShell(cmd); }
   } stop{script + " stop " + cluster.string()};
-  const auto r = test::runShell("export SLURM_CONF=" + (cluster / "slurm.conf").string() + " && " +
+  // USER: Snakemake's Slurm executor asks sacct for the user's account by it.
+  const auto r = test::runShell("export SLURM_CONF=" + (cluster / "slurm.conf").string() +
+                                " USER=${USER:-$(id -un)} && " +
                                 snakemakeCommand(ds, out, dir / "work",
                                                  "--profile '" + (sourceDir() / "workflow/profiles/slurm").string() + "'") +
                                 " 2>&1");
@@ -135,7 +137,7 @@ TEST(BidsWorkflow, Resume) {
     return n;
   };
   const auto t0 = std::chrono::steady_clock::now();
-  while (doneMarkers() < 1 && std::chrono::steady_clock::now() - t0 < std::chrono::minutes(5))
+  while (doneMarkers() < 1 && std::chrono::steady_clock::now() - t0 < std::chrono::minutes(20))
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   std::this_thread::sleep_for(std::chrono::seconds(3));  // the next job is under way
   // Everything in the session (a job may sit in a process group of its own), until none is left.

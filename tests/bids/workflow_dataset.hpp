@@ -93,7 +93,7 @@ inline void checkDerivatives(const fs::path& ds, const fs::path& out) {
   EXPECT_EQ(desc["DatasetType"], "derivative");
   EXPECT_EQ(desc["GeneratedBy"][0]["Name"], "layerlens");
   EXPECT_TRUE(desc.contains("BIDSVersion") && desc.contains("Name"));
-  EXPECT_EQ(desc["DatasetLinks"]["raw"], "file://" + ds.string());
+  EXPECT_EQ(desc["DatasetLinks"]["raw"], "file://" + fs::absolute(ds).lexically_normal().string());
   EXPECT_EQ(readText(root / "dseg.tsv").substr(0, 5), "index");
   const bids::IgnoreRules ignore = bids::IgnoreRules::forDataset(root);
   int images = 0;
