@@ -7,5 +7,5 @@ participant_label: []    # subjects to process (empty: every subject outside .bi
 session_label: []        # sessions to process (empty: all)
 frac: 0.5                # brain extraction's fractional threshold
 threads: 2               # per participant job: the pipeline's worker threads
-mem_mb: 3000             # per participant job (Colin27 1 mm peaks at about 1.3 GB)
+mem_mb: 6000             # per participant job: about 400 bytes a voxel (2.9 GB peak measured on a 1 mm head)
 runtime_min: 30          # per participant job (about 15 s a subject on 2 cores here)

@@ -9,8 +9,8 @@ rerun-incomplete: true          # a job killed half-way is run again (it writes 
 latency-wait: 60                # shared file systems may show a job's outputs late
 max-status-checks-per-second: 1 # one sweep over the running jobs a second (Snakemake's Slurm default: 1 per 30 s)
 printshellcmds: true
-default-resources:
-  - mem_mb=3000
-  - runtime=30
-#  - slurm_account=myaccount
-#  - slurm_partition=mypartition
+# The participant rule declares threads, mem_mb and runtime itself (workflow/config.yaml). For a
+# cluster that needs an account or a partition other than its default:
+# default-resources:
+#   - slurm_account=myaccount
+#   - slurm_partition=mypartition
