@@ -10,6 +10,7 @@
 #include "bids/group.hpp"
 #include "bids/participant.hpp"
 #include "core/error.hpp"
+#include "support/run_cli.hpp"
 #include "support/test_data.hpp"
 
 using namespace ll;
@@ -236,4 +237,37 @@ TEST(BidsGroup, FailedAndMissingScansAndOutliers) {
   EXPECT_NE(page.find("sub-05/anat/sub-05_T1w.nii.gz</td><td>failed"), std::string::npos);
   EXPECT_NE(page.find("sub-01/figures/sub-01_desc-qc_T1w.png"), std::string::npos);
   EXPECT_NE(page.find("<tr class=\"marked\"><td>sub-04"), std::string::npos);
+}
+
+// Through the executable: bad input exits 2 with one error line; an unreadable T1 fails with the
+// reader's message, leaves its error record and no image, and the group level lists it.
+TEST(BidsCli, BadInputExit2AndUnreadableT1) {
+  const fs::path d = test::scratchDir();
+  auto r = test::runCli("bids " + (d / "nope").string() + " " + (d / "out").string() + " participant");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("expected a BIDS dataset folder"), std::string::npos) << r.out;
+  r = test::runCli("bids " + d.string() + " " + (d / "out").string() + " everything");
+  EXPECT_EQ(r.code, 2) << r.out;
+
+  const fs::path ds = d / "ds";
+  touch(ds / "dataset_description.json", R"({"Name": "x", "BIDSVersion": "1.8.0"})");
+  touch(ds / "sub-07/anat/sub-07_T1w.nii.gz", "not an image");
+  const std::string args = ds.string() + " " + (d / "out").string();
+  r = test::runCli("-q bids " + args + " participant --list-participants");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out, "07\n");
+  r = test::runCli("-q bids " + args + " participant --participant-label sub-07");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("sub-07_T1w.nii.gz: header: expected at least 348 bytes"), std::string::npos) << r.out;
+  const fs::path root = d / "out" / kPipelineName;
+  EXPECT_TRUE(fs::exists(root / "logs/sub-07_T1w_error.txt"));
+  EXPECT_TRUE(fs::exists(root / "dataset_description.json"));
+  EXPECT_FALSE(fs::exists(root / "sub-07/anat/sub-07_dseg.nii.gz"));
+  r = test::runCli("-q bids " + args + " group");
+  EXPECT_EQ(r.code, 0) << r.out;
+  std::ifstream tsv(root / "group_volumes.tsv");
+  std::string header, row;
+  std::getline(tsv, header);
+  std::getline(tsv, row);
+  EXPECT_EQ(row.rfind("sub-07\tn/a\tsub-07/anat/sub-07_T1w.nii.gz\tfailed\t", 0), 0u) << row;
 }
