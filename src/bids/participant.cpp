@@ -143,7 +143,6 @@ void runScan(const T1wScan& scan, const fs::path& root, const ParticipantOptions
 
   mri::PipelineOptions o;
   o.threads = po.threads;
-  if (!(po.frac > 0 && po.frac < 1)) throw InputError("", "--frac", "expected a fractional threshold in (0, 1)");
   o.extraction.fractionalThreshold = po.frac;
   // Read as `layerlens mri` does, so that the derivatives are its outputs voxel for voxel.
   const scene::InputVolume in = scene::readInput(scan.path);
@@ -204,6 +203,7 @@ int ParticipantResult::failed() const {
 
 ParticipantResult runParticipants(const fs::path& bidsRoot, const fs::path& outputDir, const std::vector<T1wScan>& scans,
                                   const ParticipantOptions& po, const Sinks& sinks) {
+  if (!(po.frac > 0 && po.frac < 1)) throw InputError("", "--frac", "expected a fractional threshold in (0, 1)");
   const fs::path root = outputDir / kPipelineName;
   writeRootFiles(bidsRoot, root);
   ParticipantResult result;

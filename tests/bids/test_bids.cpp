@@ -256,6 +256,10 @@ TEST(BidsCli, BadInputExit2AndUnreadableT1) {
   r = test::runCli("-q bids " + args + " participant --list-participants");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(r.out, "07\n");
+  r = test::runCli("-q bids " + args + " participant --frac 1.5");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--frac"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "out" / kPipelineName / "logs")) << "a bad option is not a failed scan";
   r = test::runCli("-q bids " + args + " participant --participant-label sub-07");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("sub-07_T1w.nii.gz: header: expected at least 348 bytes"), std::string::npos) << r.out;
