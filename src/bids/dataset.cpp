@@ -128,7 +128,8 @@ bool IgnoreRules::matchOne(const std::string& relPath, bool isDir) const {
 bool IgnoreRules::ignored(const std::string& relPath, bool isDir) const {
   if (rules_.empty()) return false;
   // Every folder above the path first: an ignored folder hides all below it.
-  for (std::size_t slash = relPath.find('/'); slash != std::string::npos; slash = relPath.find('/', slash + 1))
+  for (std::size_t slash = relPath.find('/'); slash != std::string::npos;
+       slash = relPath.find('/', slash + 1))
     if (matchOne(relPath.substr(0, slash), true)) return true;
   return matchOne(relPath, isDir);
 }
@@ -149,7 +150,9 @@ std::vector<fs::directory_entry> entries(const fs::path& dir) {
   return out;
 }
 
-bool isT1wImage(const Entities& e) { return e.suffix == "T1w" && (e.extension == ".nii" || e.extension == ".nii.gz"); }
+bool isT1wImage(const Entities& e) {
+  return e.suffix == "T1w" && (e.extension == ".nii" || e.extension == ".nii.gz");
+}
 
 }  // namespace
 
@@ -157,15 +160,17 @@ std::vector<T1wScan> findT1wScans(const fs::path& root, const DiscoveryOptions& 
   std::error_code ec;
   if (!fs::is_directory(root, ec)) throw InputError(root.string(), "", "expected a BIDS dataset folder");
   if (!fs::is_regular_file(root / "dataset_description.json", ec))
-    throw InputError(root.string(), "dataset_description.json",
-                     "missing: expected a BIDS dataset (a folder with dataset_description.json and sub-*/ folders)");
+    throw InputError(
+        root.string(), "dataset_description.json",
+        "missing: expected a BIDS dataset (a folder with dataset_description.json and sub-*/ folders)");
   const IgnoreRules ignore = IgnoreRules::forDataset(root);
   std::set<std::string> wantSub, wantSes;
   for (const auto& p : o.participants) wantSub.insert(stripPrefix(p, "sub"));
   for (const auto& s : o.sessions) wantSes.insert(stripPrefix(s, "ses"));
 
   std::vector<T1wScan> scans;
-  auto scanAnat = [&](const fs::path& anat, const std::string& rel, const std::string& sub, const std::string& ses) {
+  auto scanAnat = [&](const fs::path& anat, const std::string& rel, const std::string& sub,
+                      const std::string& ses) {
     for (const auto& f : entries(anat)) {
       const std::string name = f.path().filename().string();
       const std::string relFile = rel + "/" + name;
@@ -195,7 +200,8 @@ std::vector<T1wScan> findT1wScans(const fs::path& root, const DiscoveryOptions& 
         scanAnat(d.path() / "anat", relSes + "/anat", sub, ses);
     }
   }
-  std::sort(scans.begin(), scans.end(), [](const T1wScan& a, const T1wScan& b) { return a.relPath < b.relPath; });
+  std::sort(scans.begin(), scans.end(),
+            [](const T1wScan& a, const T1wScan& b) { return a.relPath < b.relPath; });
   for (const std::string& sub : wantSub)
     if (std::none_of(scans.begin(), scans.end(), [&](const T1wScan& t) { return t.subject() == sub; }))
       throw InputError(root.string(), "--participant-label",
@@ -204,7 +210,8 @@ std::vector<T1wScan> findT1wScans(const fs::path& root, const DiscoveryOptions& 
     if (std::none_of(scans.begin(), scans.end(), [&](const T1wScan& t) { return t.session() == ses; }))
       throw InputError(root.string(), "--session-label", "no T1w scan in ses-" + ses);
   if (scans.empty())
-    throw InputError(root.string(), "", "no T1w scans (sub-*/[ses-*/]anat/*_T1w.nii[.gz]) outside .bidsignore");
+    throw InputError(root.string(), "",
+                     "no T1w scans (sub-*/[ses-*/]anat/*_T1w.nii[.gz]) outside .bidsignore");
   return scans;
 }
 

@@ -40,9 +40,12 @@ std::string optFixed(const std::optional<double>& v) { return v ? fixed(*v, 2) :
 
 const char* stateName(GroupRow::State s) {
   switch (s) {
-    case GroupRow::State::Done: return "done";
-    case GroupRow::State::Failed: return "failed";
-    default: return "missing";
+    case GroupRow::State::Done:
+      return "done";
+    case GroupRow::State::Failed:
+      return "failed";
+    default:
+      return "missing";
   }
 }
 
@@ -65,7 +68,8 @@ void readVolumes(const fs::path& sidecar, GroupRow& row) {
   const auto* seg = j.is_object() && j.contains("segmentation") ? &j["segmentation"] : nullptr;
   if (!seg || !seg->is_object() || !seg->contains("pve_volume_ml") || !(*seg)["pve_volume_ml"].is_array() ||
       (*seg)["pve_volume_ml"].size() != 3)
-    throw InputError(sidecar.string(), "segmentation.pve_volume_ml", "expected three volumes (CSF, GM, WM) in mL");
+    throw InputError(sidecar.string(), "segmentation.pve_volume_ml",
+                     "expected three volumes (CSF, GM, WM) in mL");
   const json& ml = (*seg)["pve_volume_ml"];
   for (const auto& v : ml)
     if (!v.is_number()) throw InputError(sidecar.string(), "segmentation.pve_volume_ml", "expected numbers");
@@ -102,17 +106,20 @@ std::vector<GroupRow> collectGroup(const fs::path& outputDir, const std::vector<
     GroupRow row;
     row.scan = scan;
     const std::vector<OutputFile> outputs = scanOutputs(scan);
-    auto missing = std::find_if(outputs.begin(), outputs.end(),
-                                [&](const OutputFile& f) { return !fs::is_regular_file(root / f.relPath, ec); });
+    auto missing = std::find_if(outputs.begin(), outputs.end(), [&](const OutputFile& f) {
+      return !fs::is_regular_file(root / f.relPath, ec);
+    });
     const fs::path err = errorRecord(root, scan);
     if (fs::is_regular_file(err, ec)) {
       row.state = GroupRow::State::Failed;
       row.message = readText(err);
-      while (!row.message.empty() && (row.message.back() == '\n' || row.message.back() == '\r')) row.message.pop_back();
+      while (!row.message.empty() && (row.message.back() == '\n' || row.message.back() == '\r'))
+        row.message.pop_back();
     } else if (missing != outputs.end()) {
       row.message = "not run: " + missing->relPath + " is missing";
     } else {
-      auto sidecar = std::find_if(outputs.begin(), outputs.end(), [](const OutputFile& f) { return f.kind == "layers.json"; });
+      auto sidecar = std::find_if(outputs.begin(), outputs.end(),
+                                  [](const OutputFile& f) { return f.kind == "layers.json"; });
       try {
         readVolumes(root / sidecar->relPath, row);
         row.state = GroupRow::State::Done;
@@ -151,23 +158,24 @@ std::vector<GroupRow> collectGroup(const fs::path& outputDir, const std::vector<
 
 std::string groupTsv(const std::vector<GroupRow>& rows) {
   std::string t =
-      "participant_id\tsession_id\tscan\tstatus\tcsf_ml\tgm_ml\twm_ml\ttiv_ml\tcsf_z\tgm_z\twm_z\ttiv_z\toutlier\tmessage\n";
+      "participant_id\tsession_id\tscan\tstatus\tcsf_ml\tgm_ml\twm_ml\ttiv_ml\tcsf_z\tgm_z\twm_z\ttiv_"
+      "z\toutlier\tmessage\n";
   for (const GroupRow& r : rows) {
     const bool done = r.state == GroupRow::State::Done;
     std::string outliers;
     for (const auto& o : r.outliers) outliers += (outliers.empty() ? "" : ",") + o;
     const std::string ses = r.scan.session();
-    t += "sub-" + r.scan.subject() + "\t" + (ses.empty() ? "n/a" : "ses-" + ses) + "\t" + cell(r.scan.relPath) + "\t" +
-         stateName(r.state) + "\t" + (done ? fixed(r.csfMl, 2) : "n/a") + "\t" + (done ? fixed(r.gmMl, 2) : "n/a") +
-         "\t" + (done ? fixed(r.wmMl, 2) : "n/a") + "\t" + (done ? fixed(r.tivMl, 2) : "n/a") + "\t" +
-         optFixed(r.zCsf) + "\t" + optFixed(r.zGm) + "\t" + optFixed(r.zWm) + "\t" + optFixed(r.zTiv) + "\t" +
-         cell(outliers) + "\t" + cell(r.message) + "\n";
+    t += "sub-" + r.scan.subject() + "\t" + (ses.empty() ? "n/a" : "ses-" + ses) + "\t" +
+         cell(r.scan.relPath) + "\t" + stateName(r.state) + "\t" + (done ? fixed(r.csfMl, 2) : "n/a") + "\t" +
+         (done ? fixed(r.gmMl, 2) : "n/a") + "\t" + (done ? fixed(r.wmMl, 2) : "n/a") + "\t" +
+         (done ? fixed(r.tivMl, 2) : "n/a") + "\t" + optFixed(r.zCsf) + "\t" + optFixed(r.zGm) + "\t" +
+         optFixed(r.zWm) + "\t" + optFixed(r.zTiv) + "\t" + cell(outliers) + "\t" + cell(r.message) + "\n";
   }
   return t;
 }
 
-std::vector<GroupRow> runGroup(const fs::path& bidsRoot, const fs::path& outputDir, const std::vector<T1wScan>& scans,
-                               const Sinks& sinks) {
+std::vector<GroupRow> runGroup(const fs::path& bidsRoot, const fs::path& outputDir,
+                               const std::vector<T1wScan>& scans, const Sinks& sinks) {
   const fs::path root = outputDir / kPipelineName;
   std::vector<GroupRow> rows = collectGroup(outputDir, scans);
   const std::string tsv = groupTsv(rows);
@@ -187,34 +195,41 @@ std::vector<GroupRow> runGroup(const fs::path& bidsRoot, const fs::path& outputD
     nMissing += r.state == GroupRow::State::Missing;
     nOutliers += !r.outliers.empty();
   }
-  page.lines = {"Dataset: " + fs::absolute(bidsRoot).lexically_normal().string(),
-                std::to_string(rows.size()) + " T1w scans: " + std::to_string(nDone) + " done, " + std::to_string(nFailed) +
-                    " failed, " + std::to_string(nMissing) + " not run; " + std::to_string(nOutliers) + " with outliers",
-                "Volumes in mL from the partial volumes; TIV = CSF + GM + WM (the brain mask). Outlier: robust z "
-                "(median, 1.4826 MAD) beyond " + fixed(kOutlierZ, 1) + " among the scans done."};
-  page.table.header = {"scan", "status", "CSF mL", "GM mL", "WM mL", "TIV mL", "z CSF", "z GM", "z WM", "z TIV", "outlier",
-                       "message"};
+  page.lines = {
+      "Dataset: " + fs::absolute(bidsRoot).lexically_normal().string(),
+      std::to_string(rows.size()) + " T1w scans: " + std::to_string(nDone) + " done, " +
+          std::to_string(nFailed) + " failed, " + std::to_string(nMissing) + " not run; " +
+          std::to_string(nOutliers) + " with outliers",
+      "Volumes in mL from the partial volumes; TIV = CSF + GM + WM (the brain mask). Outlier: robust z "
+      "(median, 1.4826 MAD) beyond " +
+          fixed(kOutlierZ, 1) + " among the scans done."};
+  page.table.header = {"scan",  "status", "CSF mL", "GM mL", "WM mL",   "TIV mL",
+                       "z CSF", "z GM",   "z WM",   "z TIV", "outlier", "message"};
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const GroupRow& r = rows[i];
     const bool done = r.state == GroupRow::State::Done;
     std::string outliers;
     for (const auto& o : r.outliers) outliers += (outliers.empty() ? "" : ", ") + o;
-    page.table.rows.push_back({r.scan.relPath, stateName(r.state), done ? fixed(r.csfMl, 1) : "", done ? fixed(r.gmMl, 1) : "",
-                               done ? fixed(r.wmMl, 1) : "", done ? fixed(r.tivMl, 1) : "", done ? optFixed(r.zCsf) : "",
-                               done ? optFixed(r.zGm) : "", done ? optFixed(r.zWm) : "", done ? optFixed(r.zTiv) : "",
-                               outliers, r.message});
+    page.table.rows.push_back({r.scan.relPath, stateName(r.state), done ? fixed(r.csfMl, 1) : "",
+                               done ? fixed(r.gmMl, 1) : "", done ? fixed(r.wmMl, 1) : "",
+                               done ? fixed(r.tivMl, 1) : "", done ? optFixed(r.zCsf) : "",
+                               done ? optFixed(r.zGm) : "", done ? optFixed(r.zWm) : "",
+                               done ? optFixed(r.zTiv) : "", outliers, r.message});
     if (!done || !r.outliers.empty()) page.table.marked.push_back(i);
     if (done) {
       const auto outputs = scanOutputs(r.scan);
-      auto qc = std::find_if(outputs.begin(), outputs.end(), [](const OutputFile& f) { return f.kind == "qc"; });
-      page.figures.push_back({qc->relPath, r.scan.relPath + (outliers.empty() ? "" : " (outlier: " + outliers + ")")});
+      auto qc =
+          std::find_if(outputs.begin(), outputs.end(), [](const OutputFile& f) { return f.kind == "qc"; });
+      page.figures.push_back(
+          {qc->relPath, r.scan.relPath + (outliers.empty() ? "" : " (outlier: " + outliers + ")")});
     }
   }
   report::writeFigurePage(page, root / "group_report.html");
-  sinks.info(std::to_string(nDone) + " done, " + std::to_string(nFailed) + " failed, " + std::to_string(nMissing) +
-             " not run; " + (root / "group_report.html").string());
+  sinks.info(std::to_string(nDone) + " done, " + std::to_string(nFailed) + " failed, " +
+             std::to_string(nMissing) + " not run; " + (root / "group_report.html").string());
   for (const auto& r : rows)
-    if (r.state != GroupRow::State::Done) sinks.warn(r.scan.relPath + ": " + stateName(r.state) + ": " + r.message);
+    if (r.state != GroupRow::State::Done)
+      sinks.warn(r.scan.relPath + ": " + stateName(r.state) + ": " + r.message);
   return rows;
 }
 

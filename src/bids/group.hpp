@@ -26,11 +26,11 @@ inline constexpr double kOutlierZ = 3.5;
 struct GroupRow {
   T1wScan scan;
   enum class State { Done, Failed, Missing } state = State::Missing;
-  std::string message;                       // Failed: the participant job's error; Missing: what is missing
-  double csfMl = 0, gmMl = 0, wmMl = 0;      // partial-volume sums
-  double tivMl = 0;                          // CSF + GM + WM: the brain mask's volume
+  std::string message;                   // Failed: the participant job's error; Missing: what is missing
+  double csfMl = 0, gmMl = 0, wmMl = 0;  // partial-volume sums
+  double tivMl = 0;                      // CSF + GM + WM: the brain mask's volume
   std::optional<double> zCsf, zGm, zWm, zTiv;  // over the Done rows
-  std::vector<std::string> outliers;         // measures with |z| > kOutlierZ ("GM", "TIV", ...)
+  std::vector<std::string> outliers;           // measures with |z| > kOutlierZ ("GM", "TIV", ...)
 };
 
 // The rows for `scans` read from the derivatives under outputDir/layerlens (the layered

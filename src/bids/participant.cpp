@@ -99,7 +99,8 @@ std::string sidecarText(const T1wScan& s, const Mapping& m, const mri::PipelineR
     j["source"] = rawUri(s);
     j["Description"] = "T1w intensities of each tissue mapped into its own 12-bit band (layerlens mri)";
     j["GeneratedBy"] = {{{"Name", kPipelineName}, {"Version", kVersion}}};
-    j["Options"] = {{"frac", po.frac}, {"bias", mri::biasMethodName(o.bias)}, {"classes", o.segmentation.classes}};
+    j["Options"] = {
+        {"frac", po.frac}, {"bias", mri::biasMethodName(o.bias)}, {"classes", o.segmentation.classes}};
   }
   j["Sources"] = {rawUri(s)};
   return j.dump(2) + "\n";
@@ -115,7 +116,8 @@ bool present(const fs::path& p) {
 void removeTemporaries(const fs::path& root, const std::vector<OutputFile>& outputs) {
   std::error_code ec;
   std::map<fs::path, std::vector<std::string>> byDir;
-  for (const auto& o : outputs) byDir[(root / o.relPath).parent_path()].push_back(fs::path(o.relPath).filename());
+  for (const auto& o : outputs)
+    byDir[(root / o.relPath).parent_path()].push_back(fs::path(o.relPath).filename());
   for (const auto& [dir, names] : byDir)
     for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
       const std::string n = it->path().filename().string();
@@ -153,7 +155,8 @@ void runScan(const T1wScan& scan, const fs::path& root, const ParticipantOptions
   std::vector<mri::NamedVolume> vols = mri::pipelineVolumes(r, input, o.segmentation.classes);
   const fs::path dir = root / anatDir(scan);
   for (const Mapping& m : kMappings) {
-    auto it = std::find_if(vols.begin(), vols.end(), [&](const mri::NamedVolume& v) { return v.file == m.mriFile; });
+    auto it = std::find_if(vols.begin(), vols.end(),
+                           [&](const mri::NamedVolume& v) { return v.file == m.mriFile; });
     LL_CHECK(it != vols.end());
     const std::string name = imageName(scan, m);
     it->volume.meta()["description"] = std::string("layerlens bids ") + m.kind;
@@ -192,7 +195,8 @@ std::vector<OutputFile> scanOutputs(const T1wScan& scan) {
 }
 
 fs::path errorRecord(const fs::path& derivRoot, const T1wScan& scan) {
-  return derivRoot / "logs" / (derivativeName(scan.entities, "", "", scan.entities.suffix, "") + "_error.txt");
+  return derivRoot / "logs" /
+         (derivativeName(scan.entities, "", "", scan.entities.suffix, "") + "_error.txt");
 }
 
 int ParticipantResult::failed() const {
@@ -201,16 +205,19 @@ int ParticipantResult::failed() const {
   return n;
 }
 
-ParticipantResult runParticipants(const fs::path& bidsRoot, const fs::path& outputDir, const std::vector<T1wScan>& scans,
-                                  const ParticipantOptions& po, const Sinks& sinks) {
-  if (!(po.frac > 0 && po.frac < 1)) throw InputError("", "--frac", "expected a fractional threshold in (0, 1)");
+ParticipantResult runParticipants(const fs::path& bidsRoot, const fs::path& outputDir,
+                                  const std::vector<T1wScan>& scans, const ParticipantOptions& po,
+                                  const Sinks& sinks) {
+  if (!(po.frac > 0 && po.frac < 1))
+    throw InputError("", "--frac", "expected a fractional threshold in (0, 1)");
   const fs::path root = outputDir / kPipelineName;
   writeRootFiles(bidsRoot, root);
   ParticipantResult result;
   for (const T1wScan& scan : scans) {
     ScanStatus st{scan, ScanStatus::State::Done, "", true};
     const std::vector<OutputFile> outputs = scanOutputs(scan);
-    const bool complete = std::all_of(outputs.begin(), outputs.end(), [&](const OutputFile& f) { return present(root / f.relPath); });
+    const bool complete = std::all_of(outputs.begin(), outputs.end(),
+                                      [&](const OutputFile& f) { return present(root / f.relPath); });
     std::error_code ec;
     if (po.skipExisting && complete) {
       st.state = ScanStatus::State::Skipped;
@@ -248,16 +255,20 @@ std::string derivativeDescription(const fs::path& bidsRoot) {
   std::string url = "file://" + abs.string();
   if (!url.empty() && url.back() == '/') url.pop_back();
   ordered_json j;
-  const std::string srcName = src.is_object() && src.contains("Name") && src["Name"].is_string() ? src["Name"].get<std::string>() : "";
+  const std::string srcName = src.is_object() && src.contains("Name") && src["Name"].is_string()
+                                  ? src["Name"].get<std::string>()
+                                  : "";
   j["Name"] = "LayerLens tissue layers" + (srcName.empty() ? std::string() : " of " + srcName);
   j["BIDSVersion"] = "1.8.0";
   j["DatasetType"] = "derivative";
   j["GeneratedBy"] = {{{"Name", kPipelineName},
                        {"Version", kVersion},
-                       {"Description", "Brain extraction, N4 bias correction, CSF/GM/WM segmentation and the "
-                                       "layered 12-bit volume of each T1w scan (layerlens bids)"}}};
+                       {"Description",
+                        "Brain extraction, N4 bias correction, CSF/GM/WM segmentation and the "
+                        "layered 12-bit volume of each T1w scan (layerlens bids)"}}};
   ordered_json source = {{"URL", url}};
-  if (src.is_object() && src.contains("DatasetDOI") && src["DatasetDOI"].is_string()) source["DOI"] = src["DatasetDOI"];
+  if (src.is_object() && src.contains("DatasetDOI") && src["DatasetDOI"].is_string())
+    source["DOI"] = src["DatasetDOI"];
   j["SourceDatasets"] = {source};
   j["DatasetLinks"] = {{"raw", url}};
   return j.dump(2) + "\n";

@@ -27,8 +27,8 @@ namespace ll::bids {
 inline constexpr const char* kPipelineName = "layerlens";
 
 struct ParticipantOptions {
-  double frac = 0.5;        // brain extraction's fractional threshold (layerlens mri -f)
-  int threads = 0;          // 0: all cores
+  double frac = 0.5;          // brain extraction's fractional threshold (layerlens mri -f)
+  int threads = 0;            // 0: all cores
   bool skipExisting = false;  // write only the files that are missing; a complete scan is skipped
 };
 
@@ -53,7 +53,7 @@ std::filesystem::path errorRecord(const std::filesystem::path& derivRoot, const 
 struct ScanStatus {
   T1wScan scan;
   enum class State { Done, Skipped, Failed } state = State::Done;
-  std::string message;  // the error for Failed
+  std::string message;     // the error for Failed
   bool inputError = true;  // Failed with bad input (else an internal error)
 };
 
@@ -66,9 +66,9 @@ struct ParticipantResult {
 // T1 cannot be read, the pipeline rejects it) is recorded (errorRecord, the message) and the
 // others go on; a scan that succeeds removes its old error record and any temporaries a killed
 // run left behind. `bidsRoot`: the source dataset (for dataset_description.json's links).
-ParticipantResult runParticipants(const std::filesystem::path& bidsRoot, const std::filesystem::path& outputDir,
-                                  const std::vector<T1wScan>& scans, const ParticipantOptions& options,
-                                  const Sinks& sinks = {});
+ParticipantResult runParticipants(const std::filesystem::path& bidsRoot,
+                                  const std::filesystem::path& outputDir, const std::vector<T1wScan>& scans,
+                                  const ParticipantOptions& options, const Sinks& sinks = {});
 
 // The derivative root's dataset_description.json text (BIDS 1.8: Name, BIDSVersion,
 // DatasetType "derivative", GeneratedBy layerlens with its version, SourceDatasets and

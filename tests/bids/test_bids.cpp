@@ -26,7 +26,8 @@ void touch(const fs::path& p, const std::string& text = "x") {
 
 fs::path fakeDataset() {
   const fs::path d = test::scratchDir() / "ds";
-  touch(d / "dataset_description.json", R"({"Name": "Fake", "BIDSVersion": "1.8.0", "DatasetDOI": "doi:10.0/x"})");
+  touch(d / "dataset_description.json",
+        R"({"Name": "Fake", "BIDSVersion": "1.8.0", "DatasetDOI": "doi:10.0/x"})");
   touch(d / "sub-01/anat/sub-01_T1w.nii.gz");
   touch(d / "sub-01/anat/sub-01_T1w.json");
   touch(d / "sub-01/anat/sub-01_T2w.nii.gz");
@@ -63,7 +64,7 @@ TEST(BidsEntities, ParsesNamesAndRejectsOthers) {
   EXPECT_EQ(e->suffix, "T1w");
   EXPECT_EQ(e->extension, ".nii.gz");
   EXPECT_EQ(e->prefix(), "sub-01_ses-a_acq-mprage_run-2");
-  EXPECT_FALSE(parseEntities("ses-a_sub-01_T1w.nii.gz"));    // sub first
+  EXPECT_FALSE(parseEntities("ses-a_sub-01_T1w.nii.gz"));     // sub first
   EXPECT_FALSE(parseEntities("sub-01_run-1_run-2_T1w.nii"));  // repeated entity
   EXPECT_FALSE(parseEntities("sub-0_1_T1w.nii"));             // a part without '-'
   EXPECT_FALSE(parseEntities("sub-01_acq-a.b_T1w.nii"));      // '.' ends the stem: suffix missing
@@ -77,7 +78,7 @@ TEST(BidsIgnore, GitignoreStyleRules) {
   EXPECT_TRUE(r.ignored("a/b/c.tmp", false));
   EXPECT_TRUE(r.ignored("c.tmp", false));
   EXPECT_TRUE(r.ignored("extra", true));
-  EXPECT_FALSE(r.ignored("extra", false));     // a file named like a folder rule
+  EXPECT_FALSE(r.ignored("extra", false));              // a file named like a folder rule
   EXPECT_TRUE(r.ignored("extra/sub/file.nii", false));  // below an ignored folder
   EXPECT_TRUE(r.ignored("sub-01/anat/x.nii", false));
   EXPECT_FALSE(r.ignored("sub-02/sub-01/anat/x.nii", false));  // anchored at the root
@@ -90,11 +91,11 @@ TEST(BidsIgnore, GitignoreStyleRules) {
 TEST(BidsDiscovery, SessionsRunsAndBidsignore) {
   const fs::path d = fakeDataset();
   const auto all = findT1wScans(d);
-  EXPECT_EQ(rels(all), (std::vector<std::string>{"sub-01/anat/sub-01_T1w.nii.gz",
-                                                  "sub-02/ses-a/anat/sub-02_ses-a_run-1_T1w.nii.gz",
-                                                  "sub-02/ses-a/anat/sub-02_ses-a_run-2_T1w.nii",
-                                                  "sub-02/ses-b/anat/sub-02_ses-b_acq-fast_T1w.nii.gz",
-                                                  "sub-03/anat/sub-03_T1w.nii.gz"}));
+  EXPECT_EQ(rels(all),
+            (std::vector<std::string>{
+                "sub-01/anat/sub-01_T1w.nii.gz", "sub-02/ses-a/anat/sub-02_ses-a_run-1_T1w.nii.gz",
+                "sub-02/ses-a/anat/sub-02_ses-a_run-2_T1w.nii",
+                "sub-02/ses-b/anat/sub-02_ses-b_acq-fast_T1w.nii.gz", "sub-03/anat/sub-03_T1w.nii.gz"}));
   EXPECT_EQ(all[1].subject(), "02");
   EXPECT_EQ(all[1].session(), "a");
   EXPECT_EQ(participantLabels(all), (std::vector<std::string>{"01", "02", "03"}));
@@ -118,7 +119,7 @@ TEST(BidsDiscovery, BadDatasetsAreInputErrors) {
     EXPECT_EQ(e.field(), "dataset_description.json");
   }
   touch(d / "dataset_description.json", "{}");
-  EXPECT_THROW(findT1wScans(d), InputError);  // no scans
+  EXPECT_THROW(findT1wScans(d), InputError);   // no scans
   touch(d / "sub-02/anat/sub-01_T1w.nii.gz");  // name disagrees with its folder
   try {
     findT1wScans(d);
@@ -134,7 +135,8 @@ TEST(BidsDerivatives, NamesFollowTheSourceEntities) {
   EXPECT_EQ(derivativeName(e, "GM", "", "probseg", ".nii.gz"), "sub-01_ses-a_run-2_label-GM_probseg.nii.gz");
   EXPECT_EQ(derivativeName(e, "", "", "dseg", ".nii.gz"), "sub-01_ses-a_run-2_dseg.nii.gz");
 
-  const T1wScan scan{"/x/sub-01_ses-a_run-2_T1w.nii.gz", "sub-01/ses-a/anat/sub-01_ses-a_run-2_T1w.nii.gz", e};
+  const T1wScan scan{"/x/sub-01_ses-a_run-2_T1w.nii.gz", "sub-01/ses-a/anat/sub-01_ses-a_run-2_T1w.nii.gz",
+                     e};
   const auto outs = scanOutputs(scan);
   ASSERT_EQ(outs.size(), 15u);  // 7 images, 7 sidecars, the QC picture
   std::vector<std::string> paths;
@@ -151,7 +153,8 @@ TEST(BidsDerivatives, NamesFollowTheSourceEntities) {
     ASSERT_TRUE(d) << p;
     EXPECT_EQ(d->prefix().rfind("sub-01_ses-a_run-2", 0), 0u) << p;
   }
-  EXPECT_EQ(errorRecord("/o/layerlens", scan), fs::path("/o/layerlens/logs/sub-01_ses-a_run-2_T1w_error.txt"));
+  EXPECT_EQ(errorRecord("/o/layerlens", scan),
+            fs::path("/o/layerlens/logs/sub-01_ses-a_run-2_T1w_error.txt"));
 }
 
 TEST(BidsDerivatives, DatasetDescriptionAndDsegTable) {
@@ -192,7 +195,8 @@ TEST(BidsGroup, RobustZScores) {
 TEST(BidsGroup, FailedAndMissingScansAndOutliers) {
   const fs::path d = test::scratchDir() / "ds";
   touch(d / "dataset_description.json", "{}");
-  for (int i = 1; i <= 6; ++i) touch(d / ("sub-0" + std::to_string(i)) / "anat" / ("sub-0" + std::to_string(i) + "_T1w.nii.gz"));
+  for (int i = 1; i <= 6; ++i)
+    touch(d / ("sub-0" + std::to_string(i)) / "anat" / ("sub-0" + std::to_string(i) + "_T1w.nii.gz"));
   const auto scans = findT1wScans(d);
   const fs::path out = test::scratchDir() / "out";
   const fs::path root = out / kPipelineName;
@@ -202,7 +206,8 @@ TEST(BidsGroup, FailedAndMissingScansAndOutliers) {
     for (const auto& f : scanOutputs(scans[std::size_t(i)])) touch(root / f.relPath);
     for (const auto& f : scanOutputs(scans[std::size_t(i)]))
       if (f.kind == "layers.json")
-        touch(root / f.relPath, nlohmann::json{{"segmentation", {{"pve_volume_ml", {300.0, gm[i], 500.0}}}}}.dump());
+        touch(root / f.relPath,
+              nlohmann::json{{"segmentation", {{"pve_volume_ml", {300.0, gm[i], 500.0}}}}}.dump());
   }
   touch(errorRecord(root, scans[4]), "sub-05_T1w.nii.gz: not a NIfTI file\n");
   const auto rows = runGroup(d, out, scans);
@@ -226,7 +231,8 @@ TEST(BidsGroup, FailedAndMissingScansAndOutliers) {
   std::string failedLine;
   while (std::getline(tsvFile, line)) {
     ++n;
-    EXPECT_EQ(std::count(line.begin(), line.end(), '\t'), std::count(header.begin(), header.end(), '\t')) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), '\t'), std::count(header.begin(), header.end(), '\t'))
+        << line;
     if (line.rfind("sub-05", 0) == 0) failedLine = line;
   }
   EXPECT_EQ(n, 6);

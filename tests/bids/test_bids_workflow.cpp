@@ -18,11 +18,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-#define LL_REQUIRE_WORKFLOW()                                                   \
-  do {                                                                          \
+#define LL_REQUIRE_WORKFLOW()                                                           \
+  do {                                                                                  \
     if (!haveSnakemake()) GTEST_SKIP() << "snakemake not installed (scripts/setup.sh)"; \
-    LL_REQUIRE_DATA(colin());                                                   \
-    LL_REQUIRE_DATA(chris());                                                   \
+    LL_REQUIRE_DATA(colin());                                                           \
+    LL_REQUIRE_DATA(chris());                                                           \
   } while (0)
 
 // The Local test's output (a fixed place, so that the later tests find it).
@@ -65,11 +65,13 @@ TEST(BidsWorkflow, Local) {
   checkDerivatives(ds, out);
 
   // The same voxels as `layerlens mri` on each subject's T1.
-  const std::pair<const char*, const char*> files[] = {
-      {"brain_mask.nii.gz", "desc-brain_mask.nii.gz"}, {"biascorr.nii.gz", "desc-preproc_T1w.nii.gz"},
-      {"seg.nii.gz", "dseg.nii.gz"},                   {"pve_csf.nii.gz", "label-CSF_probseg.nii.gz"},
-      {"pve_gm.nii.gz", "label-GM_probseg.nii.gz"},    {"pve_wm.nii.gz", "label-WM_probseg.nii.gz"},
-      {"layers.nii.gz", "desc-layers_T1w.nii.gz"}};
+  const std::pair<const char*, const char*> files[] = {{"brain_mask.nii.gz", "desc-brain_mask.nii.gz"},
+                                                       {"biascorr.nii.gz", "desc-preproc_T1w.nii.gz"},
+                                                       {"seg.nii.gz", "dseg.nii.gz"},
+                                                       {"pve_csf.nii.gz", "label-CSF_probseg.nii.gz"},
+                                                       {"pve_gm.nii.gz", "label-GM_probseg.nii.gz"},
+                                                       {"pve_wm.nii.gz", "label-WM_probseg.nii.gz"},
+                                                       {"layers.nii.gz", "desc-layers_T1w.nii.gz"}};
   std::map<fs::path, fs::path> mriRuns;  // T1 -> `layerlens mri` output
   for (const auto& [rel, src] : goodScans()) {
     if (!mriRuns.count(src)) {
@@ -81,7 +83,8 @@ TEST(BidsWorkflow, Local) {
     const std::string anat = (out / bids::kPipelineName / fs::path(rel).parent_path()).string();
     const std::string prefix = bids::parseEntities(fs::path(rel).filename().string())->prefix();
     for (const auto& [mriName, bidsName] : files)
-      EXPECT_TRUE(sameVoxels(io::readVolume(mriRuns[src] / mriName), io::readVolume(fs::path(anat) / (prefix + "_" + bidsName))))
+      EXPECT_TRUE(sameVoxels(io::readVolume(mriRuns[src] / mriName),
+                             io::readVolume(fs::path(anat) / (prefix + "_" + bidsName))))
           << rel << ": " << bidsName;
   }
 }
@@ -89,7 +92,8 @@ TEST(BidsWorkflow, Local) {
 TEST(BidsWorkflow, Slurm) {
   LL_REQUIRE_WORKFLOW();
   if (geteuid() != 0) GTEST_SKIP() << "not root: slurmd cannot run jobs as their user";
-  if (test::runShell("command -v slurmctld && command -v slurmd && command -v sbatch && command -v munged").code != 0)
+  if (test::runShell("command -v slurmctld && command -v slurmd && command -v sbatch && command -v munged")
+          .code != 0)
     GTEST_SKIP() << "Slurm or munge not installed (apt-get install slurm-wlm munge)";
   const fs::path dir = test::scratchDir();
   fs::create_directories(dir / "work");
@@ -103,16 +107,17 @@ TEST(BidsWorkflow, Slurm) {
     ~Stop() { test::runShell(cmd); }
   } stop{script + " stop " + cluster.string()};
   // USER: Snakemake's Slurm executor asks sacct for the user's account by it.
-  const auto r = test::runShell("export SLURM_CONF=" + (cluster / "slurm.conf").string() +
-                                " USER=${USER:-$(id -un)} && " +
-                                snakemakeCommand(ds, out, dir / "work",
-                                                 "--profile '" + (sourceDir() / "workflow/profiles/slurm").string() + "'") +
-                                " 2>&1");
+  const auto r = test::runShell(
+      "export SLURM_CONF=" + (cluster / "slurm.conf").string() + " USER=${USER:-$(id -un)} && " +
+      snakemakeCommand(ds, out, dir / "work",
+                       "--profile '" + (sourceDir() / "workflow/profiles/slurm").string() + "'") +
+      " 2>&1");
   EXPECT_NE(r.code, 0) << r.out;  // the broken subject
   // The jobs ran through Slurm: Snakemake's executor says so, and their output is in its Slurm logs.
   EXPECT_NE(r.out.find("has been submitted with SLURM jobid"), std::string::npos) << r.out;
-  const std::string logs =
-      test::runShell("find '" + (dir / "work/.snakemake/slurm_logs").string() + "' -name '*.log' -exec cat {} +").out;
+  const std::string logs = test::runShell("find '" + (dir / "work/.snakemake/slurm_logs").string() +
+                                          "' -name '*.log' -exec cat {} +")
+                               .out;
   expectFailedSubjectReported(out, r.out + logs);
   checkDerivatives(ds, out);
   expectSameAsLocal(ds, out);
@@ -133,7 +138,8 @@ TEST(BidsWorkflow, Resume) {
   const std::string sid = std::to_string(std::stol(bg.out));
   auto doneMarkers = [&] {
     int n = 0;
-    for (const char* s : {"01", "02", "03"}) n += fs::exists(logs / ("sub-" + std::string(s) + "_participant.done"));
+    for (const char* s : {"01", "02", "03"})
+      n += fs::exists(logs / ("sub-" + std::string(s) + "_participant.done"));
     return n;
   };
   const auto t0 = std::chrono::steady_clock::now();
@@ -153,11 +159,13 @@ TEST(BidsWorkflow, Resume) {
   if (!fs::exists(logs / "sub-02_participant.done")) writeFile(stale, "partial");
 
   // A SIGKILLed snakemake leaves its lock: unlock, then rerun the incomplete jobs.
-  const std::string again = snakemakeCommand(ds, out, dir / "work", "--cores 2 --keep-going --rerun-incomplete");
+  const std::string again =
+      snakemakeCommand(ds, out, dir / "work", "--cores 2 --keep-going --rerun-incomplete");
   ASSERT_EQ(test::runShell(snakemakeCommand(ds, out, dir / "work", "--unlock") + " 2>&1").code, 0);
   const auto r = test::runShell(again + " 2>&1");
   EXPECT_NE(r.code, 0) << r.out;  // the broken subject still fails
-  for (const auto& [marker, time] : finished) EXPECT_EQ(fs::last_write_time(marker), time) << marker << " was redone";
+  for (const auto& [marker, time] : finished)
+    EXPECT_EQ(fs::last_write_time(marker), time) << marker << " was redone";
   EXPECT_FALSE(fs::exists(stale));
   expectFailedSubjectReported(out, r.out);
   checkDerivatives(ds, out);

@@ -10,8 +10,8 @@
 
 #include <cstring>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
@@ -59,8 +59,8 @@ inline fs::path sourceDir() { return LAYERLENS_SOURCE_DIR; }
 inline std::string snakemakeCommand(const fs::path& ds, const fs::path& out, const fs::path& workdir,
                                     const std::string& extra) {
   return "cd '" + workdir.string() + "' && snakemake -s '" + (sourceDir() / "workflow/Snakefile").string() +
-         "' --config bids='" + ds.string() + "' out='" + out.string() + "' layerlens='" + layerlensExe().string() +
-         "' " + extra;
+         "' --config bids='" + ds.string() + "' out='" + out.string() + "' layerlens='" +
+         layerlensExe().string() + "' " + extra;
 }
 
 inline bool haveSnakemake() { return runShell("command -v snakemake >/dev/null 2>&1").code == 0; }
@@ -105,7 +105,8 @@ inline void checkDerivatives(const fs::path& ds, const fs::path& out) {
     if (rel == "dataset_description.json" || rel == "dseg.tsv" || rel == ".bidsignore") continue;
     const auto e = bids::parseEntities(name);
     ASSERT_TRUE(e) << "not a BIDS name: " << rel;
-    std::string folders = "sub-" + e->get("sub") + "/" + (e->get("ses").empty() ? "" : "ses-" + e->get("ses") + "/") + "anat/";
+    std::string folders =
+        "sub-" + e->get("sub") + "/" + (e->get("ses").empty() ? "" : "ses-" + e->get("ses") + "/") + "anat/";
     EXPECT_EQ(rel.rfind(folders, 0), 0u) << rel;
     if (e->extension == ".nii.gz") {
       ++images;
@@ -114,7 +115,8 @@ inline void checkDerivatives(const fs::path& ds, const fs::path& out) {
       ASSERT_TRUE(fs::is_regular_file(sidecar)) << rel;
       const auto j = nlohmann::json::parse(readText(sidecar));
       ASSERT_TRUE(j.contains("Sources")) << sidecar;
-      EXPECT_EQ(j["Sources"][0].get<std::string>().rfind("bids:raw:sub-" + e->get("sub") + "/", 0), 0u) << sidecar;
+      EXPECT_EQ(j["Sources"][0].get<std::string>().rfind("bids:raw:sub-" + e->get("sub") + "/", 0), 0u)
+          << sidecar;
       if (e->suffix == "mask") {
         EXPECT_EQ(j["Type"], "Brain");
       }

@@ -54,19 +54,25 @@ int runBids(const BidsArgs& a, const Context& ctx) {
 void addBidsCommand(CLI::App& app, Context& ctx) {
   auto a = std::make_shared<BidsArgs>();
   auto* sub = app.add_subcommand(
-      "bids", "BIDS App: layer every T1w of a BIDS dataset (participant) into BIDS-Derivatives, then report (group)");
+      "bids",
+      "BIDS App: layer every T1w of a BIDS dataset (participant) into BIDS-Derivatives, then report (group)");
   sub->add_option("BIDS_DIR", a->bidsDir, "BIDS dataset (with dataset_description.json)")->required();
-  sub->add_option("OUTPUT_DIR", a->outDir, "Output folder; derivatives go to OUTPUT_DIR/layerlens")->required();
+  sub->add_option("OUTPUT_DIR", a->outDir, "Output folder; derivatives go to OUTPUT_DIR/layerlens")
+      ->required();
   sub->add_option("ANALYSIS_LEVEL", a->level, "participant (one job per subject) or group (report over all)")
       ->required()
       ->check(CLI::IsMember({"participant", "group"}));
-  sub->add_option("--participant-label", a->participants, "Subjects to process (labels, with or without sub-)");
+  sub->add_option("--participant-label", a->participants,
+                  "Subjects to process (labels, with or without sub-)");
   sub->add_option("--session-label", a->sessions, "Sessions to process (labels, with or without ses-)");
-  sub->add_flag("--skip-existing", a->skipExisting, "Write only missing derivatives; skip scans that are complete");
-  sub->add_option("--frac", a->frac, "Brain extraction's fractional threshold (layerlens mri -f)")->capture_default_str();
+  sub->add_flag("--skip-existing", a->skipExisting,
+                "Write only missing derivatives; skip scans that are complete");
+  sub->add_option("--frac", a->frac, "Brain extraction's fractional threshold (layerlens mri -f)")
+      ->capture_default_str();
   sub->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
-  sub->add_flag("--list-participants", a->list,
-                "Print the participant labels found (after the filters and .bidsignore), one a line, and exit");
+  sub->add_flag(
+      "--list-participants", a->list,
+      "Print the participant labels found (after the filters and .bidsignore), one a line, and exit");
   sub->callback([a, &ctx] { ctx.run = [a, &ctx] { return runBids(*a, ctx); }; });
 }
 
