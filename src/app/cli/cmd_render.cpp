@@ -1,7 +1,9 @@
 // `layerlens render INPUT [options] -o out.png`: one image; or a turntable of N frames into a
 // folder (-o DIR: DIR/frame_0000.png, ...: the camera turns 360/N degrees about the view-up
 // axis); or with --replay REC the movie of a recorded hand session: N frames of the view state
-// the session drives (left hand turns/moves the head, right index steers the lens and the layer).
+// the session drives (left hand turns/moves the head, right index steers the lens and the layer);
+// or with --session FILE the 3D view of a saved viewer session, as the viewer shows it.
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -10,6 +12,10 @@
 #include "app/cli/commands.hpp"
 #include "app/controller/replay_session.hpp"
 #include "app/controller/view_mapping.hpp"
+#include "app/viewer/core/cpu_frame_renderer.hpp"
+#include "app/viewer/core/render_worker.hpp"
+#include "app/viewer/core/scene.hpp"
+#include "app/viewer/core/session.hpp"
 #include "gesture/recording.hpp"
 #include "core/error.hpp"
 #include "io/png.hpp"
@@ -25,6 +31,7 @@ struct RenderArgs {
   bool stats = false;
   std::string replay;       // a hand recording: render what it does to the view
   bool leftHanded = false;  // with --replay: swap the hands
+  std::string session;      // a viewer session: its input and 3D view (replaces INPUT)
 };
 
 // Frame i of a turntable or replay: DIR/frame_0000.png, ...
@@ -79,6 +86,34 @@ int runReplay(const RenderArgs& a, const Context& ctx, RenderSetup& s, const std
   return 0;
 }
 
+// The 3D view of a viewer session, rendered the way the viewer renders its sharp pass (the same
+// snapshot, app::snapshotFor, through the same adapter, app::CpuFrameRenderer), so the image is
+// the viewer's pixel for pixel.
+int runSession(const RenderArgs& a, const Context& ctx, const std::filesystem::path& out) {
+  if (!a.r.volume.empty())
+    throw InputError(a.r.volume, "INPUT", "expected no INPUT with --session (the session names its input)");
+  if (a.frames != 1 || !a.replay.empty())
+    throw InputError(a.session, "--session", "renders one image: expected no --frames or --replay with it");
+  app::Session session = app::loadSession(a.session);
+  io::ReadOptions read = scene::toReadOptions(a.r.read);
+  read.frame = session.frame;
+  app::Scene scene = app::loadScene(session.input, "", read);
+  app::CpuFrameRenderer renderer(scene.volume, ctx.threads, scene.labelSampling);
+  app::RenderSnapshot snap = app::snapshotFor(session, scene.volume->worldBounds());
+  snap.tfGeneration = 1;
+  std::atomic<bool> cancel{false};
+  Image img;
+  app::FrameStats st;
+  renderer.render(snap, app::RenderWorker::sharpestDivisor(snap.progressive), 1.f, cancel, img, st);
+  io::writePng(img, out);
+  char line[512];
+  std::snprintf(line, sizeof line, "%s: %dx%d %.1f ms (session %s)", out.string().c_str(), img.width(), img.height(), st.ms,
+                a.session.c_str());
+  if (ctx.quiet && a.stats) std::fprintf(stderr, "%s\n", line);
+  else ctx.sinks().info(line);
+  return 0;
+}
+
 int runRender(const RenderArgs& a, const Context& ctx) {
   if (a.frames < 1 || a.frames > 100000) throw InputError("", "--frames", "expected 1..100000 frames");
   // -o is a file where one file is written, a folder where several are.
@@ -90,6 +125,8 @@ int runRender(const RenderArgs& a, const Context& ctx) {
                                                " writes DIR/frame_0000.png, ...)");
   if (several && std::filesystem::exists(out) && !std::filesystem::is_directory(out))
     throw InputError(a.output, "--output", "expected a folder, found a file");
+  if (!a.session.empty()) return runSession(a, ctx, out);
+  if (a.r.volume.empty()) throw InputError("command line", "INPUT", "expected an input volume (or --session FILE)");
   RenderSetup s = makeRenderSetup(a.r, ctx.threads, ctx.quiet);
   s.renderer->setProgress(ctx.sinks().progress);  // the gradient grid of a big volume
   if (several) std::filesystem::create_directories(out);
@@ -124,6 +161,12 @@ void addRenderCommand(CLI::App& app, Context& ctx) {
                   "Hand recording (leapjs-playback JSON or LayerLens JSON lines): render --frames N frames of what "
                   "the session does to the view (model pose, lens, layer) into the -o folder");
   sub->add_flag("--left-handed", args->leftHanded, "With --replay: the right hand turns the head, the left steers the lens");
+  // INPUT is optional here: a session names its own.
+  sub->get_option("INPUT")->required(false);
+  sub->add_option("--session", args->session,
+                  "A viewer session (JSON, saved by `layerlens view`): render its 3D view (input, TF, lenses, camera, "
+                  "size) as the viewer shows it; no INPUT")
+      ->check(CLI::ExistingFile);
   sub->callback([args, &ctx] { ctx.run = [args, &ctx] { return runRender(*args, ctx); }; });
 }
 

@@ -38,6 +38,8 @@ RenderView renderViewFor(const ViewState& v, const Box& bounds, int width, int h
     L.soft = float(std::clamp(l.softBorder, 0.0, 1.0)) * L.radius;
     L.band = std::clamp(l.layer, 0, bandCount - 1);
     L.mode = toRenderLensMode(l.mode);
+    L.depthNear = float(l.depthNear);
+    L.depthFar = float(l.depthFar);
     if (!out.lenses.add(L)) break;
   }
   return out;

@@ -31,6 +31,8 @@ struct LensState {
   double softBorder = 0.1;  // width of the blend at the rim, as a fraction of the radius
   int layer = 0;            // index of the layer (band) this lens shows
   bool enabled = true;
+  // Depth range of the ROI in mm of view depth (as ll::Lens); depthFar <= depthNear: the whole cone.
+  double depthNear = 0, depthFar = 0;
 };
 
 struct ModelPose {

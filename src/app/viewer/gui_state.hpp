@@ -10,6 +10,7 @@
 #include "app/viewer/core/render_snapshot.hpp"
 #include "app/viewer/core/render_worker.hpp"
 #include "app/viewer/core/scene.hpp"
+#include "app/viewer/core/session.hpp"
 #include "gesture/hand_frame.hpp"
 
 namespace ll::app {
@@ -53,6 +54,19 @@ struct GuiState {
   bool resetViewRequested = false;
   HandStatus hands;
   GuiStats stats;
+
+  // Slice panes, cursor and layout (app/viewer/core/slice_view.hpp); panels edit them directly.
+  SliceState slices;
+  std::uint64_t cursorGeneration = 0;  // increases when the cursor moves (look here follows it)
+  void moveCursor(const Vec3& world) {
+    slices.cursor = world;
+    ++cursorGeneration;
+  }
+  // Files: the session path field, the open-file dialog and the recent files.
+  std::string sessionPath = "session.json";
+  bool sessionSaveRequested = false, sessionLoadRequested = false;
+  std::string openRequested;      // a path to open (dialog, drop, recent list); empty: none
+  std::vector<std::string> recent;  // most recent first
 };
 
 }  // namespace ll::app

@@ -156,6 +156,66 @@ void drawHandsPanel(GuiState& s) {
   ImGui::Checkbox("skeleton overlay", &s.showSkeleton);
 }
 
+void drawSlicesPanel(GuiState& s) {
+  SliceState& sl = s.slices;
+  int layout = int(sl.layout);
+  ImGui::Combo("layout (1 2 3)", &layout, "3d\0slices\0quad\0");
+  sl.layout = Layout(layout);
+  int conv = int(sl.convention);
+  ImGui::Combo("convention", &conv, "radiological (R on the left)\0neurological (R on the right)\0");
+  sl.convention = Convention(conv);
+  float window = float(sl.wl.window), level = float(sl.wl.level);
+  const Histogram& h = s.scene->histogram;
+  const float range = float(std::max(1e-6, h.hi - h.lo));
+  if (ImGui::DragFloat("window", &window, range / 500.f, range * 1e-4f, 4.f * range, "%.1f")) sl.wl.window = window;
+  if (ImGui::DragFloat("level", &level, range / 500.f, float(h.lo) - range, float(h.hi) + range, "%.1f")) sl.wl.level = level;
+  if (ImGui::Button("auto")) sl.wl = autoWindowLevel(h);
+  // The CT windows in HU (a CT is what holds Hounsfield values).
+  if (s.scene->modality == scene::Modality::Ct)
+    for (const WindowPreset& p : kCtWindowPresets) {
+      ImGui::SameLine();
+      if (ImGui::Button(p.name)) sl.wl = p.wl;
+    }
+  ImGui::SliderFloat("overlay opacity", &sl.overlayOpacity, 0.f, 1.f, "%.2f");
+  ImGui::Checkbox("lens footprint", &sl.showFootprint);
+  ImGui::SameLine();
+  bool look = sl.lookHere;
+  if (ImGui::Checkbox("look here (o)", &look)) {
+    sl.lookHere = look;
+    ViewState& v = s.controller.state();
+    if (!look && !v.lenses.empty()) {
+      LensState& l = v.lenses[std::size_t(std::clamp(v.activeLens, 0, int(v.lenses.size()) - 1))];
+      l.depthNear = l.depthFar = 0;  // the whole cone again
+    }
+  }
+  float depth = float(sl.lookHereDepthMm);
+  if (ImGui::SliderFloat("behind the cursor (mm)", &depth, 0.f, 100.f, "%.0f")) sl.lookHereDepthMm = depth;
+  // The cursor: world mm, voxel index and the value there.
+  const Volume& vol = *s.scene->volume;
+  const Vec3 c = sl.cursor;
+  const Vec3 ijk = vol.voxelFromWorld().transformPoint(c);
+  const long long i = std::llround(ijk.x), j = std::llround(ijk.y), k = std::llround(ijk.z);
+  ImGui::Text("cursor %.1f, %.1f, %.1f mm (RAS)", c.x, c.y, c.z);
+  if (i >= 0 && j >= 0 && k >= 0 && i < vol.dims().x && j < vol.dims().y && k < vol.dims().z) {
+    const double v = vol.valueAt(i, j, k);
+    const int band = overlayBand(s.edit.tf, float(v));
+    ImGui::Text("voxel %lld, %lld, %lld: %.6g %s", i, j, k, v,
+                band >= 0 ? s.edit.tf.bands[std::size_t(band)].name.c_str() : "");
+  }
+  ImGui::TextDisabled("slices: click/drag cursor, right drag window/level, wheel pages;\n3D: click puts the cursor on "
+                      "what it shows (c under the mouse)");
+}
+
+void drawSessionPanel(GuiState& s) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%s", s.sessionPath.c_str());
+  if (ImGui::InputText("file", buf, sizeof buf)) s.sessionPath = buf;
+  if (ImGui::Button("save session")) s.sessionSaveRequested = true;
+  ImGui::SameLine();
+  if (ImGui::Button("load session")) s.sessionLoadRequested = true;
+  ImGui::TextDisabled("layerlens render --session FILE -o out.png renders this 3D view");
+}
+
 namespace {
 
 // Leap frame (mm, +y up) -> a small inset in the bottom-right corner of the view.

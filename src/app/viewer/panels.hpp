@@ -11,6 +11,8 @@ void drawLensesPanel(GuiState& s);
 void drawRenderingPanel(GuiState& s);
 void drawStatisticsPanel(GuiState& s);
 void drawHandsPanel(GuiState& s);
+void drawSlicesPanel(GuiState& s);   // layout, convention, window/level, overlay, cursor, look here
+void drawSessionPanel(GuiState& s);  // save / load the view as JSON
 
 // Lens outlines and the hand skeleton over the render view (x0, y0, w, h in ImGui coordinates).
 void drawOverlay(GuiState& s, float x0, float y0, float w, float h);

@@ -32,6 +32,10 @@
 #include "app/viewer/gui_state.hpp"
 #include "app/viewer/panels.hpp"
 #include "app/viewer/screenshot.hpp"
+#include "app/viewer/slice_panes.hpp"
+#include "app/viewer/core/session.hpp"
+#include "app/viewer/core/slice_view.hpp"
+#include "render/kernel/lens_classifier.hpp"
 #include "core/error.hpp"
 #include "lens/lens_tf.hpp"
 
@@ -91,7 +95,7 @@ class Window {
 
 class Viewer {
  public:
-  Viewer(const ViewerOptions& o, Scene scene, GLFWwindow* win)
+  Viewer(const ViewerOptions& o, Scene scene, GLFWwindow* win, const std::optional<Session>& session)
       : opt_(o), scene_(std::move(scene)), win_(win), quad_() {
     bounds_ = scene_.volume->worldBounds();
     frameSlider_ = scene_.frame;
@@ -116,6 +120,12 @@ class Viewer {
     worker_ = std::make_unique<RenderWorker>(
         std::make_unique<CpuFrameRenderer>(scene_.volume, o.threads, scene_.labelSampling));
     gui_.stats.renderer = worker_->rendererName();
+    picker_ = std::make_unique<CpuFrameRenderer>(scene_.volume, 1, scene_.labelSampling);
+    gui_.slices.layout = o.layout;
+    gui_.slices.convention = o.convention;
+    gui_.slices.wl = autoWindowLevel(scene_.histogram);
+    gui_.moveCursor(bounds_.center());
+    if (session) applySession(*session);
     if (!o.replay.empty()) {
       replay_.emplace(o.replay, o.replaySpeed, o.replayLoop);
       gui_.hands.source = "replay " + o.replay.filename().string();
@@ -150,15 +160,24 @@ class Viewer {
       const float sx = disp.x > 0 ? float(fbw) / disp.x : 1.f, sy = disp.y > 0 ? float(fbh) / disp.y : 1.f;
       // The render view: right of the panel column (whole window when the panels are hidden).
       const float vx = gui_.showUi ? std::min(kPanelWidth, disp.x * 0.5f) : 0.f;
-      view_ = {vx, 0.f, std::max(1.f, disp.x - vx), std::max(1.f, disp.y)};
+      panes_ = layoutPanes(gui_.slices.layout, PaneRect{vx, 0.f, std::max(1.f, disp.x - vx), std::max(1.f, disp.y)});
+      // The 3D view's pane (the slices layout has none: nothing is rendered then).
+      const PaneRect& p3 = panes_.pane[kPane3d];
+      has3d_ = p3.w > 0 && p3.h > 0;
+      view_ = has3d_ ? Rect{p3.x, p3.y, p3.w, p3.h} : Rect{vx, 0.f, 1.f, 1.f};
 
       if (!finishing) {
         handleMouse();
         handleKeys();
         handleHands(seconds(t0));
+        handleSessionRequests();
       }
       if (gui_.showUi) drawPanels(vx, disp.y);
-      drawOverlay(gui_, view_.x, view_.y, view_.w, view_.h);
+      if (has3d_) {
+        drawOverlay(gui_, view_.x, view_.y, view_.w, view_.h);
+        drawCursorMarker();
+      }
+      slices_->draw(gui_, panes_, footprint(), generation_);
 
       // Full-quality render size in framebuffer pixels.
       const int rw = std::max(1, int(std::lround(view_.w * sx))), rh = std::max(1, int(std::lround(view_.h * sy)));
@@ -167,7 +186,10 @@ class Viewer {
         renderH_ = rh;
         gui_.touch();
       }
-      if (gui_.dirty || viewChanged()) submit();
+      if (gui_.slices.lookHere && has3d_)
+        lookHere(gui_.controller.state(), bounds_, renderW_, renderH_, gui_.projection, gui_.slices.cursor,
+                 gui_.slices.lookHereDepthMm);
+      if (has3d_ && (gui_.dirty || viewChanged())) submit();
       if (finishing) worker_->waitIdle(300.0);  // the screenshot shows the sharp frame
       if (auto f = worker_->takeFrame()) quad_.upload(f->image);
 
@@ -175,7 +197,8 @@ class Viewer {
       glViewport(0, 0, fbw, fbh);
       glClearColor(0.05f, 0.05f, 0.06f, 1.f);
       glClear(GL_COLOR_BUFFER_BIT);
-      quad_.draw(int(std::lround(view_.x * sx)), 0, rw, rh);
+      if (has3d_)
+        quad_.draw(int(std::lround(view_.x * sx)), int(std::lround(fbh - (view_.y + view_.h) * sy)), rw, rh);
       glViewport(0, 0, fbw, fbh);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
@@ -221,19 +244,88 @@ class Viewer {
                                                     spec + "'");
   }
 
+  // The snapshot of the GUI's current view (what submit() sends, what a click picks in).
+  RenderSnapshot currentSnapshot() const {
+    RenderSnapshot snap = snapshotFor(gui_.controller.state(), gui_.edit.tf, gui_.bandVisible, gui_.edit.settings,
+                                      gui_.edit.progressive, gui_.projection, bounds_, std::max(1, renderW_),
+                                      std::max(1, renderH_));
+    snap.tfGeneration = gui_.edit.tfGeneration;
+    snap.progressive = gui_.edit.progressive;
+    return snap;
+  }
+
   void submit() {
-    RenderSnapshot snap = gui_.edit;
+    RenderSnapshot snap = currentSnapshot();
     snap.generation = ++generation_;
-    RenderView rv = renderViewFor(gui_.controller.state(), bounds_, renderW_, renderH_, gui_.projection,
-                                  int(snap.tf.bands.size()));
-    snap.camera = rv.camera;
-    snap.worldFromModel = rv.worldFromModel;
-    snap.lenses = rv.lenses;
-    snap.bandVisible = gui_.bandVisible;
     gui_.edit.camera = snap.camera;
     lastView_ = gui_.controller.state();
+    lastSnap_ = snap;
     worker_->submit(std::move(snap));
     gui_.dirty = false;
+  }
+
+  // The lens's region as the slices outline it (the last submitted view).
+  LensFootprint footprint() const {
+    LensFootprint f;
+    f.camera = lastSnap_.camera;
+    f.worldFromModel = lastSnap_.worldFromModel;
+    f.lenses = lastSnap_.lenses;
+    f.enabled = has3d_ && !lastSnap_.lenses.empty() && lastSnap_.camera.width > 0;
+    return f;
+  }
+
+  // The cursor to the first visible sample under render pixel (px, py) of the 3D view.
+  bool pickAt(double px, double py) {
+    RenderSnapshot snap = currentSnapshot();
+    std::optional<Vec3> hit = picker_->pick(snap, px, py);
+    if (!hit) return false;
+    gui_.moveCursor(*hit);
+    return true;
+  }
+
+  // A marker at the cursor in the 3D view (where the displayed head puts it).
+  void drawCursorMarker() {
+    const Vec3f shown = Vec3f(lastSnap_.worldFromModel.transformPoint(gui_.slices.cursor));
+    float px, py, depth;
+    if (lastSnap_.camera.width <= 0 || !render::projectToImage(lastSnap_.camera, shown, px, py, depth)) return;
+    const float x = view_.x + px * view_.w / float(lastSnap_.camera.width);
+    const float y = view_.y + py * view_.h / float(lastSnap_.camera.height);
+    if (x < view_.x || y < view_.y || x > view_.x + view_.w || y > view_.y + view_.h) return;
+    ImDrawList* dl = ImGui::GetForegroundDrawList();
+    const ImU32 col = IM_COL32(60, 255, 120, 230);
+    dl->AddCircle(ImVec2(x, y), 6.f, col, 24, 1.5f);
+    dl->AddLine(ImVec2(x - 10, y), ImVec2(x - 3, y), col, 1.5f);
+    dl->AddLine(ImVec2(x + 3, y), ImVec2(x + 10, y), col, 1.5f);
+    dl->AddLine(ImVec2(x, y - 10), ImVec2(x, y - 3), col, 1.5f);
+    dl->AddLine(ImVec2(x, y + 3), ImVec2(x, y + 10), col, 1.5f);
+  }
+
+  static Vec3 clampToBox(const Vec3& p, const Box& b) {
+    return {std::clamp(p.x, b.lo.x, b.hi.x), std::clamp(p.y, b.lo.y, b.hi.y), std::clamp(p.z, b.lo.z, b.hi.z)};
+  }
+
+  // Mouse in a slice pane: left click / drag moves the cursor, right drag sets window (x) and
+  // level (y), the wheel pages through slices (one voxel a notch).
+  void handleSliceMouse(int pane, ImVec2 m) {
+    ImGuiIO& io = ImGui::GetIO();
+    const SliceFrame f = slices_->frame(gui_, panes_, SliceAxis(pane));
+    if (ImGui::IsMouseClicked(0) || ImGui::IsMouseClicked(1)) dragPane_ = pane;
+    if (dragPane_ == pane && ImGui::IsMouseDown(0)) {
+      // Only the in-plane coordinates move: the pane's own slice stays.
+      Vec3 w = clampToBox(f.worldAt(m.x, m.y), bounds_);
+      w = w - f.plane.normal * dot(w - gui_.slices.cursor, f.plane.normal);
+      gui_.moveCursor(w);
+    }
+    if (dragPane_ == pane && ImGui::IsMouseDown(1) && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0)) {
+      const double range = std::max(1e-6, scene_.histogram.hi - scene_.histogram.lo);
+      WindowLevel& wl = gui_.slices.wl;
+      wl.window = std::max(range * 1e-4, wl.window + double(io.MouseDelta.x) * range / 500.0);
+      wl.level -= double(io.MouseDelta.y) * range / 500.0;
+    }
+    if (io.MouseWheel != 0) {
+      const double step = sliceStepMm(*scene_.volume, f.plane);
+      gui_.moveCursor(clampToBox(gui_.slices.cursor + f.plane.normal * (step * (io.MouseWheel > 0 ? 1.0 : -1.0)), bounds_));
+    }
   }
 
   // Something in the view state changed since the last submit (the controller has no change
@@ -254,17 +346,16 @@ class Viewer {
     for (std::size_t i = 0; i < a.lenses.size(); ++i) {
       const LensState &l = a.lenses[i], &m = b.lenses[i];
       if (l.x != m.x || l.y != m.y || l.radius != m.radius || l.shape != m.shape || l.mode != m.mode ||
-          l.softBorder != m.softBorder || l.layer != m.layer || l.enabled != m.enabled)
+          l.softBorder != m.softBorder || l.layer != m.layer || l.enabled != m.enabled || l.depthNear != m.depthNear ||
+          l.depthFar != m.depthFar)
         return true;
     }
     return false;
   }
 
-  bool inView(ImVec2 p) const {
-    return p.x >= view_.x && p.y >= view_.y && p.x < view_.x + view_.w && p.y < view_.y + view_.h;
-  }
-
-  // Mouse in the render view -> controller (normalized view coordinates, y down).
+  // Mouse in the 3D view -> controller (normalized view coordinates, y down); a left click that
+  // does not move puts the cursor on the first visible sample under it. In a slice pane: the
+  // cursor, window/level and paging. A drag stays with the pane it started in.
   void handleMouse() {
     ImGuiIO& io = ImGui::GetIO();
     const ImVec2 m = io.MousePos;
@@ -276,9 +367,25 @@ class Viewer {
     // Releases always reach the controller (a drag may end over a panel).
     for (int b = 0; b < 3; ++b)
       if (ImGui::IsMouseReleased(b)) c.mouseUp(buttons[b]);
-    if (io.WantCaptureMouse || !inView(m)) return;
+    if (ImGui::IsMouseReleased(0) && dragPane_ == kPane3d && has3d_) {
+      const double moved = std::hypot(m.x - pressX_, m.y - pressY_);
+      if (moved < 3.0) pickAt((pressX_ - view_.x) / view_.w * renderW_, (pressY_ - view_.y) / view_.h * renderH_);
+    }
+    if (!ImGui::IsMouseDown(0) && !ImGui::IsMouseDown(1) && !ImGui::IsMouseDown(2)) dragPane_ = -1;
+    if (io.WantCaptureMouse) return;
+    const int pane = dragPane_ >= 0 ? dragPane_ : paneAt(panes_, m.x, m.y);
+    if (pane < 0) return;
+    if (pane != kPane3d) {
+      handleSliceMouse(pane, m);
+      return;
+    }
     for (int b = 0; b < 3; ++b)
-      if (ImGui::IsMouseClicked(b)) c.mouseDown(buttons[b], x, y, mods);
+      if (ImGui::IsMouseClicked(b)) {
+        c.mouseDown(buttons[b], x, y, mods);
+        dragPane_ = kPane3d;
+        pressX_ = m.x;
+        pressY_ = m.y;
+      }
     if (io.MouseDelta.x != 0 || io.MouseDelta.y != 0) c.mouseMove(x, y, mods);
     // Ctrl (or Alt) + wheel resizes the active lens.
     if (io.MouseWheel != 0) c.wheel(io.MouseWheel, Modifiers{mods.shift, mods.ctrl || mods.alt, mods.alt});
@@ -307,6 +414,17 @@ class Viewer {
     if (ImGui::IsKeyPressed(GLFW_KEY_L, false)) c.keyDown(io.KeyShift ? 'L' : 'l');
     if (ImGui::IsKeyReleased(GLFW_KEY_L)) c.keyUp('l');
     if (ImGui::IsKeyPressed(GLFW_KEY_H, false)) gui_.showUi = !gui_.showUi;
+    // Layouts: 1 3d, 2 slices, 3 quad; c: the cursor to what the mouse shows in the 3D view;
+    // o: the lens looks at the cursor (on / off).
+    if (ImGui::IsKeyPressed(GLFW_KEY_1, false)) gui_.slices.layout = Layout::ThreeD;
+    if (ImGui::IsKeyPressed(GLFW_KEY_2, false)) gui_.slices.layout = Layout::Slices;
+    if (ImGui::IsKeyPressed(GLFW_KEY_3, false)) gui_.slices.layout = Layout::Quad;
+    if (ImGui::IsKeyPressed(GLFW_KEY_C, false) && has3d_) {
+      const ImVec2 m = io.MousePos;
+      if (m.x >= view_.x && m.y >= view_.y && m.x < view_.x + view_.w && m.y < view_.y + view_.h)
+        pickAt((m.x - view_.x) / view_.w * renderW_, (m.y - view_.y) / view_.h * renderH_);
+    }
+    if (ImGui::IsKeyPressed(GLFW_KEY_O, false)) setLookHere(!gui_.slices.lookHere);
     if (gui_.resetViewRequested) {
       c.keyDown('r');
       gui_.resetViewRequested = false;
@@ -341,7 +459,94 @@ class Viewer {
       gui_.hands.last = std::move(f);
       gui_.hands.haveFrame = true;
     }
-    for (const auto& e : events) applyGesture(e);
+    bool lensMoved = false;
+    for (const auto& e : events) {
+      applyGesture(e);
+      lensMoved = lensMoved || e.type == gesture::EventType::Lens;
+    }
+    // The pointing finger drives the cursor too: the first visible sample under the lens centre
+    // (seen through the lens without its depth limit, which "look here" then sets again).
+    if (lensMoved && has3d_) {
+      ViewState& v = gui_.controller.state();
+      if (!v.lenses.empty()) {
+        LensState& l = v.lenses[std::size_t(std::clamp(v.activeLens, 0, int(v.lenses.size()) - 1))];
+        l.depthNear = l.depthFar = 0;
+        pickAt(l.x * renderW_, l.y * renderH_);
+      }
+    }
+  }
+
+  // "Look here" on or off; off gives the active lens its whole cone back.
+  void setLookHere(bool on) {
+    gui_.slices.lookHere = on;
+    ViewState& v = gui_.controller.state();
+    if (!on && !v.lenses.empty()) {
+      LensState& l = v.lenses[std::size_t(std::clamp(v.activeLens, 0, int(v.lenses.size()) - 1))];
+      l.depthNear = l.depthFar = 0;
+    }
+  }
+
+  // Restores a saved view (its input is the scene already loaded).
+  void applySession(const Session& s) {
+    gui_.edit.tf = s.tf;
+    gui_.bandVisible = s.bandVisible;
+    gui_.touchTf();
+    ViewState v = s.view;
+    v.layerCount = std::max(1, int(s.tf.bands.size()));
+    gui_.controller = Controller(ControllerParams{}, v);
+    gui_.projection = s.projection;
+    gui_.edit.settings = s.settings;
+    gui_.edit.progressive.quality = s.progressive.quality;
+    gui_.slices = s.slices;
+    ++gui_.cursorGeneration;
+  }
+
+  // The current view as a session (the render size is the 3D view's).
+  Session captureSession() const {
+    Session s;
+    std::error_code ec;
+    s.input = std::filesystem::absolute(scene_.source, ec);
+    if (ec) s.input = scene_.source;
+    s.frame = scene_.frame;
+    s.tf = gui_.edit.tf;
+    s.bandVisible = gui_.bandVisible;
+    s.bandVisible.resize(s.tf.bands.size(), 1);
+    s.view = gui_.controller.state();
+    s.projection = gui_.projection;
+    s.settings = gui_.edit.settings;
+    s.progressive = gui_.edit.progressive;
+    s.width = std::max(1, renderW_);
+    s.height = std::max(1, renderH_);
+    s.slices = gui_.slices;
+    return s;
+  }
+
+  void handleSessionRequests() {
+    if (gui_.sessionSaveRequested) {
+      gui_.sessionSaveRequested = false;
+      try {
+        saveSession(captureSession(), gui_.sessionPath);
+        gui_.message = "session saved to " + gui_.sessionPath;
+      } catch (const std::exception& e) {
+        gui_.message = e.what();
+      }
+    }
+    if (gui_.sessionLoadRequested) {
+      gui_.sessionLoadRequested = false;
+      try {
+        Session s = loadSession(gui_.sessionPath);
+        std::error_code ec;
+        if (!std::filesystem::equivalent(s.input, scene_.source, ec) || s.frame != scene_.frame) {
+          io::ReadOptions read = scene_.read;
+          read.frame = s.frame;
+          replaceScene(loadScene(s.input, "", read));
+        }
+        applySession(s);
+        gui_.message = "session " + gui_.sessionPath;
+      } catch (const std::exception& e) {
+        gui_.message = e.what();  // a bad session file must not close the viewer
+      }
+    }
   }
 
   // Gesture events -> the controller (the same mapping `layerlens render --replay` uses); the
@@ -375,6 +580,8 @@ class Viewer {
       ImGui::SameLine();
       if (ImGui::Button("screenshot (P)")) gui_.screenshotRequested = true;
     }
+    if (ImGui::CollapsingHeader("Slices and cursor", ImGuiTreeNodeFlags_DefaultOpen)) drawSlicesPanel(gui_);
+    if (ImGui::CollapsingHeader("Session")) drawSessionPanel(gui_);
     if (ImGui::CollapsingHeader("Statistics", ImGuiTreeNodeFlags_DefaultOpen)) drawStatisticsPanel(gui_);
     if (ImGui::CollapsingHeader("Hand tracking", ImGuiTreeNodeFlags_DefaultOpen)) drawHandsPanel(gui_);
     if (!gui_.message.empty()) ImGui::TextWrapped("%s", gui_.message.c_str());
@@ -386,17 +593,34 @@ class Viewer {
   void loadFrame(int frame) {
     try {
       Scene next = reloadFrame(scene_, frame);
-      worker_.reset();  // stops the render thread before the old volume goes
-      scene_ = std::move(next);
-      worker_ = std::make_unique<RenderWorker>(
-          std::make_unique<CpuFrameRenderer>(scene_.volume, opt_.threads, scene_.labelSampling));
-      bounds_ = scene_.volume->worldBounds();
-      gui_.touchTf();
+      replaceScene(std::move(next), false);
       gui_.message = "frame " + std::to_string(scene_.frame) + " of " + std::to_string(scene_.frames);
     } catch (const std::exception& e) {
       gui_.message = e.what();
     }
     frameSlider_ = scene_.frame;
+  }
+
+  // Shows another volume: restarts the render thread and the picker on it. resetLook: a new
+  // input also gets its own TF, window/level and cursor (a frame change keeps them).
+  void replaceScene(Scene next, bool resetLook = true) {
+    worker_.reset();  // stops the render thread before the old volume goes
+    scene_ = std::move(next);
+    gui_.scene = &scene_;
+    worker_ = std::make_unique<RenderWorker>(
+        std::make_unique<CpuFrameRenderer>(scene_.volume, opt_.threads, scene_.labelSampling));
+    picker_ = std::make_unique<CpuFrameRenderer>(scene_.volume, 1, scene_.labelSampling);
+    gui_.stats.renderer = worker_->rendererName();
+    bounds_ = scene_.volume->worldBounds();
+    if (resetLook) {
+      gui_.edit.tf = scene_.tf;
+      gui_.bandVisible.assign(scene_.tf.bands.size(), 1);
+      gui_.controller.setLayerCount(std::max(1, int(scene_.tf.bands.size())));
+      gui_.slices.wl = autoWindowLevel(scene_.histogram);
+      gui_.moveCursor(bounds_.center());
+    }
+    frameSlider_ = scene_.frame;
+    gui_.touchTf();
   }
 
   ViewerOptions opt_;
@@ -407,7 +631,14 @@ class Viewer {
   GuiState gui_;
   Box bounds_;
   ViewState lastView_;
-  Rect view_;
+  Rect view_;           // the 3D view's pane
+  PaneLayout panes_;
+  bool has3d_ = true;
+  int dragPane_ = -1;   // the pane a drag started in (-1: none)
+  float pressX_ = 0, pressY_ = 0;
+  RenderSnapshot lastSnap_;  // the last submitted view (cursor marker, lens footprint)
+  std::unique_ptr<SlicePanes> slices_ = std::make_unique<SlicePanes>();
+  std::unique_ptr<CpuFrameRenderer> picker_;  // the GUI thread's own renderer for clicks
   int renderW_ = 0, renderH_ = 0;
   std::uint64_t generation_ = 0;
   std::optional<ReplaySource> replay_;
@@ -420,7 +651,7 @@ class Viewer {
 
 }  // namespace
 
-int runViewer(const ViewerOptions& options, Scene scene) {
+int runViewer(const ViewerOptions& options, Scene scene, std::optional<Session> session) {
   Window window(options.width, options.height, options.vsync && options.exitAfterFrames == 0);
   if (!window.ok()) {
     std::fprintf(stderr,
@@ -428,7 +659,7 @@ int runViewer(const ViewerOptions& options, Scene scene) {
                  "xvfb-run)\n");
     return kExitNoDisplay;
   }
-  Viewer viewer(options, std::move(scene), window.get());
+  Viewer viewer(options, std::move(scene), window.get(), session);
   return viewer.run();
 }
 

@@ -275,12 +275,11 @@ void CpuRenderer::buildGradients() {
   gradientMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel, const RenderSettings& settings,
-                               Image& out, const RenderControl& control) {
-  auto t0 = std::chrono::steady_clock::now();
+// Everything a frame's rays need (the tiles and firstVisiblePoint alike) except the output.
+void CpuRenderer::prepareJob(const Camera& camera, const Mat4& worldFromModel, const RenderSettings& settings,
+                             detail::TileJob& job) {
   LL_CHECK(haveTf_);
   LL_CHECK(camera.width > 0 && camera.height > 0);
-  detail::TileJob job;
   job.frame = makeFrameParams(camera, worldFromModel, geometry_, settings, float(range_.max - range_.min),
                               baked_.source().opacityUnitVoxels);
   // Pre-integration applies to the plain TF only (the lens and label-aware sampling stay
@@ -325,6 +324,13 @@ FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel,
   }
   job.labels = labels_;
   job.labelAware = labels_.count > 0;
+}
+
+FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel, const RenderSettings& settings,
+                               Image& out, const RenderControl& control) {
+  auto t0 = std::chrono::steady_clock::now();
+  detail::TileJob job;
+  prepareJob(camera, worldFromModel, settings, job);
   const int rw = job.frame.renderWidth, rh = job.frame.renderHeight;
   const bool direct = rw == camera.width && rh == camera.height;
   if (out.width() != camera.width || out.height() != camera.height) out = Image(camera.width, camera.height);

@@ -18,6 +18,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,10 @@
 #include "transfer/transfer_function.hpp"
 
 namespace ll::render {
+
+namespace detail {
+struct TileJob;
+}
 
 enum class SimdLevel : int { Auto = -1, Scalar = 0, Avx2 = 1, Avx512 = 2 };
 const char* simdLevelName(SimdLevel s);
@@ -87,6 +92,13 @@ class CpuRenderer {
     return render(camera, Mat4::identity(), settings, out, control);
   }
 
+  // The first sample along the ray through full-resolution pixel (px, py) of `camera` whose
+  // classification (the TF, lenses and label-aware sampling exactly as render() applies them,
+  // without jitter) has a non-zero opacity: the point the user sees there, in the volume's own
+  // (model) frame, i.e. before worldFromModel. nullopt when the ray shows nothing.
+  std::optional<Vec3> firstVisiblePoint(const Camera& camera, const Mat4& worldFromModel,
+                                        const RenderSettings& settings, double px, double py);
+
   const Volume& volume() const { return *volume_; }
   const VolumeGeometry& geometry() const { return geometry_; }
   ValueRange valueRange() const { return range_; }
@@ -115,6 +127,8 @@ class CpuRenderer {
   const LabelBandsView& labelBands() const { return labels_; }
 
  private:
+  void prepareJob(const Camera& camera, const Mat4& worldFromModel, const RenderSettings& settings,
+                  detail::TileJob& job);
   void buildBricks();
   void classifyBricks();
   void buildGradients();

@@ -15,8 +15,7 @@ std::string CpuFrameRenderer::name() const {
                    : std::string("CPU ray caster");
 }
 
-bool CpuFrameRenderer::render(const RenderSnapshot& snap, int divisor, float stepScale,
-                              const std::atomic<bool>& cancel, Image& out, FrameStats& stats) {
+void CpuFrameRenderer::sync(const RenderSnapshot& snap) {
   if (!renderer_) {
     render::CpuRendererOptions o;
     o.threads = threads_;
@@ -42,6 +41,16 @@ bool CpuFrameRenderer::render(const RenderSnapshot& snap, int divisor, float ste
     tfGeneration_ = snap.tfGeneration;
   }
   renderer_->setLenses(snap.lenses);
+}
+
+std::optional<Vec3> CpuFrameRenderer::pick(const RenderSnapshot& snap, double px, double py) {
+  sync(snap);
+  return renderer_->firstVisiblePoint(snap.camera, snap.worldFromModel, snap.settings, px, py);
+}
+
+bool CpuFrameRenderer::render(const RenderSnapshot& snap, int divisor, float stepScale,
+                              const std::atomic<bool>& cancel, Image& out, FrameStats& stats) {
+  sync(snap);
   render::RenderSettings s = snap.settings;
   s.downsample = std::max(1, divisor);
   s.stepScale = stepScale;

@@ -3,6 +3,7 @@
 // tfGeneration changes, turns the snapshot's normalized lenses into pixel lenses, and maps the
 // pass ladder onto the renderer's progressive settings (downsample, stepScale) and cancellation.
 #include <memory>
+#include <optional>
 
 #include "app/viewer/core/frame_renderer.hpp"
 #include "render/cpu/cpu_renderer.hpp"
@@ -16,8 +17,15 @@ class CpuFrameRenderer : public FrameRenderer {
   bool render(const RenderSnapshot& snap, int divisor, float stepScale, const std::atomic<bool>& cancel, Image& out,
               FrameStats& stats) override;
   std::string name() const override;
+  // The first visible point (the volume's own world frame) under full-resolution pixel (px, py)
+  // of the snapshot's 3D view: render::CpuRenderer::firstVisiblePoint with this snapshot's TF,
+  // hidden layers and lenses. The GUI thread keeps its own instance for clicks (a renderer
+  // serves one thread).
+  std::optional<Vec3> pick(const RenderSnapshot& snap, double px, double py);
 
  private:
+  void sync(const RenderSnapshot& snap);  // renderer, TF and lenses up to date with snap
+
   std::shared_ptr<const Volume> volume_;
   int threads_;
   bool labelSampling_;

@@ -14,6 +14,7 @@ Scene loadScene(const std::filesystem::path& path, const std::string& tfSpec, co
   s.tfOrigin = std::move(in.tfOrigin);
   s.why = std::move(in.why);
   s.layered = in.layered;
+  s.modality = in.modality;
   // Layered inputs sample by label even under a non-disjoint --tf: the band borders are real.
   s.labelSampling = in.layered || in.labelSampling;
   s.initialLayer = in.initialLayer;

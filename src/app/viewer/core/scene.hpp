@@ -19,6 +19,7 @@ struct Scene {
   Histogram histogram;        // over the volume's value range, for the TF editor
   std::filesystem::path source;
   bool layered = false;       // a `layerlens mri` folder or layers.nii.gz with layers.json
+  scene::Modality modality = scene::Modality::Unknown;  // CT gets the HU window presets
   bool labelSampling = false; // label-aware sampling (layered volumes: disjoint bands)
   int initialLayer = 0;       // band shown in the lens at start (the innermost)
   std::string tfOrigin;       // where tf came from ("preset ct-head", "preset mri-layers (layers.json)", "automatic")

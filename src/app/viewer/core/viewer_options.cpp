@@ -15,8 +15,15 @@ std::optional<ViewerOptions> parseViewerOptions(int argc, const char* const* arg
   CLI::App app{"LayerLens viewer: look into a head CT or brain MRI through a lens", "layerlens view"};
   app.set_version_flag("--version", std::string("layerlens-viewer ") + ll::kVersion);
   app.add_option("INPUT", o.input,
-                 "Volume (NIfTI, NRRD, MHA, RAW, .inv3), DICOM folder, `layerlens mri` folder, or layers.nii.gz")
-      ->required();
+                 "Volume (NIfTI, NRRD, MHA, RAW, .inv3), DICOM folder, `layerlens mri` folder, or layers.nii.gz "
+                 "(optional with --session)");
+  app.add_option("--session", o.session, "Open a saved session (JSON: input, TF, lenses, camera, cursor, layout)")
+      ->check(CLI::ExistingFile);
+  std::string layout, convention;
+  app.add_option("--layout", layout, "Panes: " + choiceList(kLayoutNames) + " (3d; slices: axial, coronal, sagittal; "
+                                     "quad: the three slices and 3d)");
+  app.add_option("--convention", convention,
+                 "Slice orientation: " + choiceList(kConventionNames) + " (radiological: the patient's right on the left)");
   scene::ReadCliOptions read;
   scene::addReadOptions(app, read);
   app.add_option("--tf", o.tf,
@@ -51,6 +58,10 @@ std::optional<ViewerOptions> parseViewerOptions(int argc, const char* const* arg
   } catch (const CLI::ParseError& e) {
     throw InputError("command line", "", e.what());
   }
+  if (o.input.empty() && o.session.empty())
+    throw InputError("command line", "INPUT", "expected an input volume or --session FILE");
+  if (!layout.empty()) o.layout = parseName(kLayoutNames, layout, "--layout");
+  if (!convention.empty()) o.convention = parseName(kConventionNames, convention, "--convention");
   o.vsync = !noVsync;
   if (!size.empty()) {
     const scene::Size2 sz = scene::parseSize(size, "--size", 64, 16384);

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/viewer/core/slice_view.hpp"
 #include "gesture/leap_client.hpp"
 #include "io/volume_io.hpp"
 
@@ -27,6 +28,9 @@ struct ViewerOptions {
   std::vector<double> lens;           // initial lens X,Y,R in pixels of the view (as `render --lens`)
   bool hideUi = false;                // no panels (a clean image; the lens outline stays)
   bool vsync = true;
+  Layout layout = Layout::ThreeD;     // --layout 3d|slices|quad
+  Convention convention = Convention::Radiological;  // --convention radiological|neurological
+  std::filesystem::path session;      // --session FILE: open a saved view (its input replaces INPUT)
 };
 
 // Parses argv (argv[0] is the program). Returns nullopt after printing help or version (exit 0);

@@ -1,0 +1,280 @@
+#include "app/viewer/core/slice_view.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "lens/lens.hpp"
+#include "render/kernel/lens_classifier.hpp"
+#include "transfer/trapezoid.hpp"
+
+namespace ll::app {
+
+const char* sliceAxisName(SliceAxis a) {
+  switch (a) {
+    case SliceAxis::Axial: return "axial";
+    case SliceAxis::Coronal: return "coronal";
+    case SliceAxis::Sagittal: return "sagittal";
+  }
+  return "?";
+}
+
+PaneLayout layoutPanes(Layout layout, const PaneRect& v) {
+  PaneLayout l;
+  constexpr float gap = 1.f;
+  switch (layout) {
+    case Layout::ThreeD: l.pane[kPane3d] = v; break;
+    case Layout::Slices: {
+      const float w = std::max(1.f, (v.w - 2 * gap) / 3.f);
+      l.pane[int(SliceAxis::Axial)] = {v.x, v.y, w, v.h};
+      l.pane[int(SliceAxis::Coronal)] = {v.x + w + gap, v.y, w, v.h};
+      l.pane[int(SliceAxis::Sagittal)] = {v.x + 2 * (w + gap), v.y, w, v.h};
+      break;
+    }
+    case Layout::Quad: {
+      const float w = std::max(1.f, (v.w - gap) / 2.f), h = std::max(1.f, (v.h - gap) / 2.f);
+      l.pane[int(SliceAxis::Axial)] = {v.x, v.y, w, h};
+      l.pane[int(SliceAxis::Sagittal)] = {v.x + w + gap, v.y, w, h};
+      l.pane[int(SliceAxis::Coronal)] = {v.x, v.y + h + gap, w, h};
+      l.pane[kPane3d] = {v.x + w + gap, v.y + h + gap, w, h};
+      break;
+    }
+  }
+  return l;
+}
+
+int paneAt(const PaneLayout& l, double px, double py) {
+  for (int i = 0; i < 4; ++i)
+    if (l.pane[i].contains(px, py)) return i;
+  return -1;
+}
+
+SlicePlane slicePlane(SliceAxis axis, Convention c) {
+  SlicePlane p;
+  p.axis = axis;
+  // Radiological: the screen's right is the patient's left (-x); neurological: the patient's right.
+  const Vec3 lr = c == Convention::Radiological ? Vec3{-1, 0, 0} : Vec3{1, 0, 0};
+  switch (axis) {
+    case SliceAxis::Axial:
+      p.right = lr;
+      p.up = {0, 1, 0};  // anterior at the top
+      p.normal = {0, 0, 1};
+      p.normalAxis = 2;
+      break;
+    case SliceAxis::Coronal:
+      p.right = lr;
+      p.up = {0, 0, 1};
+      p.normal = {0, 1, 0};
+      p.normalAxis = 1;
+      break;
+    case SliceAxis::Sagittal:
+      p.right = {0, -1, 0};  // posterior on the right: the nose points left
+      p.up = {0, 0, 1};
+      p.normal = {1, 0, 0};
+      p.normalAxis = 0;
+      break;
+  }
+  return p;
+}
+
+char directionLetter(const Vec3& d) {
+  const double ax = std::fabs(d.x), ay = std::fabs(d.y), az = std::fabs(d.z);
+  if (ax >= ay && ax >= az) return d.x >= 0 ? 'R' : 'L';
+  if (ay >= az) return d.y >= 0 ? 'A' : 'P';
+  return d.z >= 0 ? 'S' : 'I';
+}
+
+EdgeLetters edgeLetters(const SlicePlane& p) {
+  return {directionLetter(-p.right), directionLetter(p.right), directionLetter(p.up), directionLetter(-p.up)};
+}
+
+namespace {
+// The box's extent along a world unit axis (the planes' axes are world axes).
+void extentAlong(const Box& b, const Vec3& axis, double& lo, double& hi) {
+  const double a = dot(b.lo, axis), c = dot(b.hi, axis);
+  lo = std::min(a, c);
+  hi = std::max(a, c);
+}
+}  // namespace
+
+SliceFrame sliceFrame(SliceAxis axis, Convention convention, const Box& bounds, const Vec3& cursor, const PaneRect& pane,
+                      double zoom) {
+  SliceFrame f;
+  f.plane = slicePlane(axis, convention);
+  f.pane = pane;
+  double u0, u1, v0, v1;
+  extentAlong(bounds, f.plane.right, u0, u1);
+  extentAlong(bounds, f.plane.up, v0, v1);
+  const double w = std::max(1.0, double(pane.w)), h = std::max(1.0, double(pane.h));
+  f.mmPerPixel = std::max((u1 - u0) / w, (v1 - v0) / h) / (zoom > 0 ? zoom : 1.0);
+  if (!(f.mmPerPixel > 0)) f.mmPerPixel = 1;
+  f.centreWorld = f.plane.right * (0.5 * (u0 + u1)) + f.plane.up * (0.5 * (v0 + v1)) +
+                  f.plane.normal * dot(cursor, f.plane.normal);
+  return f;
+}
+
+Vec3 SliceFrame::worldAt(double px, double py) const {
+  const double dx = px - (double(pane.x) + 0.5 * pane.w), dy = py - (double(pane.y) + 0.5 * pane.h);
+  return centreWorld + plane.right * (dx * mmPerPixel) - plane.up * (dy * mmPerPixel);
+}
+
+void SliceFrame::paneAt(const Vec3& world, double& px, double& py) const {
+  const Vec3 d = world - centreWorld;
+  px = double(pane.x) + 0.5 * pane.w + dot(d, plane.right) / mmPerPixel;
+  py = double(pane.y) + 0.5 * pane.h - dot(d, plane.up) / mmPerPixel;
+}
+
+double sliceStepMm(const Volume& volume, const SlicePlane& plane) {
+  const Vec3 dv = volume.voxelFromWorld().transformVector(plane.normal);  // voxels per mm along the normal
+  const double m = std::max({std::fabs(dv.x), std::fabs(dv.y), std::fabs(dv.z)});
+  return m > 0 ? 1.0 / m : 1.0;
+}
+
+WindowLevel autoWindowLevel(const Histogram& h) {
+  WindowLevel wl;
+  if (h.counts.size() < 2 || !(h.hi > h.lo)) {
+    wl.window = std::max(1e-6, h.hi - h.lo);
+    wl.level = 0.5 * (h.lo + h.hi);
+    return wl;
+  }
+  std::uint64_t total = 0;
+  for (std::size_t b = 1; b < h.counts.size(); ++b) total += h.counts[b];
+  double lo = h.lo, hi = h.hi;
+  if (total > 0) {
+    const double q1 = 0.01 * double(total), q99 = 0.99 * double(total);
+    std::uint64_t acc = 0;
+    bool haveLo = false;
+    for (std::size_t b = 1; b < h.counts.size(); ++b) {
+      acc += h.counts[b];
+      if (!haveLo && double(acc) >= q1) {
+        lo = h.lo + double(b) * h.binWidth();
+        haveLo = true;
+      }
+      if (double(acc) >= q99) {
+        hi = h.lo + double(b + 1) * h.binWidth();
+        break;
+      }
+    }
+  }
+  if (!(hi > lo)) hi = lo + h.binWidth();
+  wl.window = hi - lo;
+  wl.level = 0.5 * (lo + hi);
+  return wl;
+}
+
+float LensFootprint::weightAt(const Vec3& world) const {
+  if (!enabled) return 0.f;
+  const Vec3f shown = Vec3f(worldFromModel.transformPoint(world));
+  float w = 0.f;
+  for (int i = 0; i < lenses.count; ++i) w = std::max(w, render::lensWeightAtPoint(lenses.lenses[i], camera, shown));
+  return w;
+}
+
+int overlayBand(const TransferFunction& tf, float v) {
+  int best = -1;
+  float bestW = 0.f;
+  for (std::size_t j = 0; j < tf.bands.size(); ++j) {
+    const float w = trapezoidWeight(tf.bands[j].shape, v);
+    if (w > bestW) {
+      bestW = w;
+      best = int(j);
+    }
+  }
+  return best;
+}
+
+namespace {
+
+std::uint8_t toByte(double v) { return std::uint8_t(std::clamp(std::lround(v * 255.0), 0L, 255L)); }
+
+// Trilinear value at a continuous voxel position (clamped to the grid), and the nearest voxel's.
+struct VolumeProbe {
+  const Volume& v;
+  std::int64_t nx, ny, nz;
+  explicit VolumeProbe(const Volume& vol) : v(vol), nx(vol.dims().x), ny(vol.dims().y), nz(vol.dims().z) {}
+  bool inside(const Vec3& p) const {
+    return p.x >= -0.5 && p.y >= -0.5 && p.z >= -0.5 && p.x <= double(nx) - 0.5 && p.y <= double(ny) - 0.5 &&
+           p.z <= double(nz) - 0.5;
+  }
+  double trilinear(const Vec3& p) const {
+    const double x = std::clamp(p.x, 0.0, double(nx - 1)), y = std::clamp(p.y, 0.0, double(ny - 1)),
+                 z = std::clamp(p.z, 0.0, double(nz - 1));
+    const std::int64_t x0 = std::int64_t(x), y0 = std::int64_t(y), z0 = std::int64_t(z);
+    const std::int64_t x1 = std::min(x0 + 1, nx - 1), y1 = std::min(y0 + 1, ny - 1), z1 = std::min(z0 + 1, nz - 1);
+    const double fx = x - double(x0), fy = y - double(y0), fz = z - double(z0);
+    auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) { return v.valueAt(i, j, k); };
+    const double c00 = at(x0, y0, z0) + (at(x1, y0, z0) - at(x0, y0, z0)) * fx;
+    const double c10 = at(x0, y1, z0) + (at(x1, y1, z0) - at(x0, y1, z0)) * fx;
+    const double c01 = at(x0, y0, z1) + (at(x1, y0, z1) - at(x0, y0, z1)) * fx;
+    const double c11 = at(x0, y1, z1) + (at(x1, y1, z1) - at(x0, y1, z1)) * fx;
+    const double c0 = c00 + (c10 - c00) * fy, c1 = c01 + (c11 - c01) * fy;
+    return c0 + (c1 - c0) * fz;
+  }
+  double nearest(const Vec3& p) const {
+    const std::int64_t i = std::clamp<std::int64_t>(std::llround(p.x), 0, nx - 1);
+    const std::int64_t j = std::clamp<std::int64_t>(std::llround(p.y), 0, ny - 1);
+    const std::int64_t k = std::clamp<std::int64_t>(std::llround(p.z), 0, nz - 1);
+    return v.valueAt(i, j, k);
+  }
+};
+
+}  // namespace
+
+SliceImage renderSlice(const Volume& volume, const SlicePlane& plane, const Box& bounds, const Vec3& cursor,
+                       const SliceLook& look) {
+  SliceImage s;
+  s.plane = plane;
+  const Vec3 sp = volume.spacing();
+  s.texelMm = std::max(1e-3, std::min({sp.x, sp.y, sp.z}));
+  double u0, u1, v0, v1;
+  extentAlong(bounds, plane.right, u0, u1);
+  extentAlong(bounds, plane.up, v0, v1);
+  // Texel counts (clamped: a slice of a 1024^3 volume at its own spacing is 1024^2 texels).
+  const int w = std::clamp(int(std::ceil((u1 - u0) / s.texelMm)), 1, 4096);
+  const int h = std::clamp(int(std::ceil((v1 - v0) / s.texelMm)), 1, 4096);
+  s.originWorld = plane.right * u0 + plane.up * v1 + plane.normal * dot(cursor, plane.normal);
+  // The axes' signs: `right` may point to -x; u0 is then the most negative coordinate along it.
+  s.rgba = Image(w, h);
+  const Mat4 voxelFromWorld = volume.voxelFromWorld();
+  const VolumeProbe probe(volume);
+  const double lo = look.wl.level - 0.5 * look.wl.window, inv = 1.0 / std::max(1e-9, look.wl.window);
+  const bool overlay = look.tf && look.overlayOpacity > 0.f && !look.tf->bands.empty();
+  std::vector<std::uint8_t> inLens;
+  if (look.footprint.enabled) inLens.assign(std::size_t(w) * h, 0);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const Vec3 world = s.originWorld + plane.right * ((i + 0.5) * s.texelMm) - plane.up * ((j + 0.5) * s.texelMm);
+      const Vec3 p = voxelFromWorld.transformPoint(world);
+      Rgba8& px = s.rgba.at(i, j);
+      if (!probe.inside(p)) {
+        px = Rgba8{0, 0, 0, 0};
+        continue;
+      }
+      const double g = std::clamp((probe.trilinear(p) - lo) * inv, 0.0, 1.0);
+      double r = g, gr = g, b = g;
+      if (overlay) {
+        const int band = overlayBand(*look.tf, float(probe.nearest(p)));
+        const bool shown = band >= 0 && (!look.bandVisible || std::size_t(band) >= look.bandVisible->size() ||
+                                         (*look.bandVisible)[std::size_t(band)] != 0);
+        if (shown) {
+          const Trapezoid& c = look.tf->bands[std::size_t(band)].shape;
+          const double a = look.overlayOpacity;
+          r = (1 - a) * r + a * c.r;
+          gr = (1 - a) * gr + a * c.g;
+          b = (1 - a) * b + a * c.b;
+        }
+      }
+      px = Rgba8{toByte(r), toByte(gr), toByte(b), 255};
+      if (!inLens.empty()) inLens[std::size_t(j) * w + i] = look.footprint.weightAt(world) > 0.f ? 1 : 0;
+    }
+  // The footprint's outline: lens texels with a neighbour outside the lens.
+  if (!inLens.empty())
+    for (int j = 0; j < h; ++j)
+      for (int i = 0; i < w; ++i) {
+        if (!inLens[std::size_t(j) * w + i]) continue;
+        auto out = [&](int a, int b) { return a < 0 || b < 0 || a >= w || b >= h || !inLens[std::size_t(b) * w + a]; };
+        if (out(i - 1, j) || out(i + 1, j) || out(i, j - 1) || out(i, j + 1)) s.rgba.at(i, j) = Rgba8{255, 220, 40, 255};
+      }
+  return s;
+}
+
+}  // namespace ll::app
