@@ -50,10 +50,12 @@ class RenderWorker {
   bool waitIdle(double timeoutSeconds);
   WorkerStats stats() const;
   std::string rendererName() const { return renderer_->name(); }
+  // The resolution divisor of the last pass of a snapshot (1 at full quality): what
+  // `render --session` renders to match the viewer.
+  static int sharpestDivisor(const ProgressiveOptions& s);
 
  private:
   void loop();
-  static int sharpestDivisor(const ProgressiveOptions& s);
 
   std::unique_ptr<FrameRenderer> renderer_;
   mutable std::mutex mu_;
