@@ -19,6 +19,7 @@ PKGS=(
   libtbb-dev libxsimd-dev
   libboost-dev
   libglfw3-dev libimgui-dev libepoxy-dev
+  libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri mesa-utils
   pybind11-dev python3-dev python3-setuptools python3-wheel python3-pip python3-pytest

@@ -67,6 +67,10 @@ struct GuiState {
   bool sessionSaveRequested = false, sessionLoadRequested = false;
   std::string openRequested;      // a path to open (dialog, drop, recent list); empty: none
   std::vector<std::string> recent;  // most recent first
+  bool fileDialogOpen = false;
+  std::string dialogFolder;       // the folder the dialog lists
+  std::string dialogPath;         // the path field (a file or a folder to open)
+  std::string alert;              // a file that could not be opened: shown in the window until dismissed
 };
 
 }  // namespace ll::app

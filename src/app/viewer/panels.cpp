@@ -7,6 +7,10 @@
 
 #include "app/viewer/panels.hpp"
 
+#include <filesystem>
+
+#include "app/viewer/core/recent_files.hpp"
+
 namespace ll::app {
 
 void drawLayersPanel(GuiState& s) {
@@ -214,6 +218,81 @@ void drawSessionPanel(GuiState& s) {
   ImGui::SameLine();
   if (ImGui::Button("load session")) s.sessionLoadRequested = true;
   ImGui::TextDisabled("layerlens render --session FILE -o out.png renders this 3D view");
+}
+
+void drawFilePanel(GuiState& s) {
+  if (ImGui::Button("open... (drop a file on the window too)")) {
+    s.fileDialogOpen = true;
+    s.dialogPath = s.dialogFolder;
+  }
+  if (s.recent.empty()) return;
+  ImGui::TextDisabled("recent");
+  for (std::size_t i = 0; i < s.recent.size(); ++i) {
+    ImGui::PushID(int(i));
+    const std::string name = std::filesystem::path(s.recent[i]).filename().string();
+    if (ImGui::Selectable(name.c_str())) s.openRequested = s.recent[i];
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", s.recent[i].c_str());
+    ImGui::PopID();
+  }
+}
+
+void drawFileDialog(GuiState& s) {
+  if (!s.fileDialogOpen) return;
+  namespace fs = std::filesystem;
+  const ImVec2 disp = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowSize(ImVec2(std::min(640.f, disp.x * 0.9f), std::min(480.f, disp.y * 0.8f)), ImGuiCond_Appearing);
+  ImGui::SetNextWindowPos(ImVec2(disp.x * 0.5f, disp.y * 0.5f), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  if (!ImGui::Begin("Open a volume, a DICOM or `layerlens mri` folder, or a session", &s.fileDialogOpen)) {
+    ImGui::End();
+    return;
+  }
+  if (ImGui::Button("up")) {
+    s.dialogFolder = fs::path(s.dialogFolder).parent_path().string();
+    s.dialogPath = s.dialogFolder;
+  }
+  ImGui::SameLine();
+  ImGui::TextUnformatted(s.dialogFolder.c_str());
+  ImGui::BeginChild("entries", ImVec2(0, -2.2f * ImGui::GetFrameHeightWithSpacing()), true);
+  for (const FolderEntry& e : listFolder(s.dialogFolder)) {
+    const std::string label = e.folder ? e.name + "/" : e.name;
+    const std::string full = (fs::path(s.dialogFolder) / e.name).string();
+    if (ImGui::Selectable(label.c_str(), s.dialogPath == full, ImGuiSelectableFlags_AllowDoubleClick)) {
+      s.dialogPath = full;
+      if (ImGui::IsMouseDoubleClicked(0)) {
+        if (e.folder) {
+          s.dialogFolder = full;  // a DICOM or `layerlens mri` folder: select it and press open
+        } else {
+          s.openRequested = full;
+          s.fileDialogOpen = false;
+        }
+      }
+    }
+  }
+  ImGui::EndChild();
+  char buf[1024];
+  std::snprintf(buf, sizeof buf, "%s", s.dialogPath.c_str());
+  if (ImGui::InputText("path", buf, sizeof buf)) s.dialogPath = buf;
+  if (ImGui::Button("open") && !s.dialogPath.empty()) {
+    s.openRequested = s.dialogPath;
+    s.fileDialogOpen = false;
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("cancel")) s.fileDialogOpen = false;
+  ImGui::End();
+}
+
+void drawAlert(GuiState& s, float x0, float y0, float w) {
+  if (s.alert.empty()) return;
+  ImGui::SetNextWindowPos(ImVec2(x0 + 0.5f * w, y0 + 20.f), ImGuiCond_Always, ImVec2(0.5f, 0.f));
+  ImGui::SetNextWindowSize(ImVec2(std::min(560.f, w - 20.f), 0.f));
+  ImGui::PushStyleColor(ImGuiCol_WindowBg, ImVec4(0.55f, 0.08f, 0.08f, 0.95f));
+  ImGui::Begin("cannot open", nullptr,
+               ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove |
+                   ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings);
+  ImGui::TextWrapped("Cannot open this file:\n%s", s.alert.c_str());
+  if (ImGui::Button("OK")) s.alert.clear();
+  ImGui::End();
+  ImGui::PopStyleColor();
 }
 
 namespace {

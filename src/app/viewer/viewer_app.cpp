@@ -18,6 +18,8 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <fstream>
+#include <utility>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -33,6 +35,7 @@
 #include "app/viewer/panels.hpp"
 #include "app/viewer/screenshot.hpp"
 #include "app/viewer/slice_panes.hpp"
+#include "app/viewer/core/recent_files.hpp"
 #include "app/viewer/core/session.hpp"
 #include "app/viewer/core/slice_view.hpp"
 #include "render/kernel/lens_classifier.hpp"
@@ -126,6 +129,15 @@ class Viewer {
     gui_.slices.wl = autoWindowLevel(scene_.histogram);
     gui_.moveCursor(bounds_.center());
     if (session) applySession(*session);
+    gui_.recent = addRecentFile(readRecentFiles(recentFilesPath()), o.session.empty() ? scene_.source : o.session);
+    writeRecentFiles(gui_.recent, recentFilesPath());
+    std::error_code ec;
+    gui_.dialogFolder = std::filesystem::absolute(scene_.source, ec).parent_path().string();
+    // Files dropped on the window are opened by the GUI loop (the callback only queues the path).
+    glfwSetWindowUserPointer(win_, this);
+    glfwSetDropCallback(win_, [](GLFWwindow* w, int n, const char** paths) {
+      if (n > 0 && paths[0]) static_cast<Viewer*>(glfwGetWindowUserPointer(w))->gui_.openRequested = paths[0];
+    });
     if (!o.replay.empty()) {
       replay_.emplace(o.replay, o.replaySpeed, o.replayLoop);
       gui_.hands.source = "replay " + o.replay.filename().string();
@@ -171,7 +183,11 @@ class Viewer {
         handleKeys();
         handleHands(seconds(t0));
         handleSessionRequests();
+        if (frames == 1 && !opt_.drop.empty()) gui_.openRequested = opt_.drop.string();
+        if (!gui_.openRequested.empty()) openFile(std::exchange(gui_.openRequested, std::string()));
       }
+      drawFileDialog(gui_);
+      drawAlert(gui_, view_.x, view_.y, view_.w);
       if (gui_.showUi) drawPanels(vx, disp.y);
       if (has3d_) {
         drawOverlay(gui_, view_.x, view_.y, view_.w, view_.h);
@@ -486,6 +502,36 @@ class Viewer {
     }
   }
 
+  // A file from the dialog, a drop or the recent list: a session (JSON with the session format)
+  // or any input the resolver reads. A file that cannot be read leaves the view as it was and
+  // says why in the window (and on stderr); the viewer never exits on bad input.
+  void openFile(const std::string& path) {
+    try {
+      const std::filesystem::path p(path);
+      if (p.extension() == ".json" && isSessionFile(p)) {
+        gui_.sessionPath = path;
+        openSession(p);
+      } else {
+        replaceScene(loadScene(p, "", io::ReadOptions{}));
+        gui_.message = "opened " + path;
+      }
+      gui_.alert.clear();
+      gui_.recent = addRecentFile(gui_.recent, p);
+      writeRecentFiles(gui_.recent, recentFilesPath());
+    } catch (const std::exception& e) {
+      gui_.alert = e.what();
+      std::fprintf(stderr, "layerlens view: cannot open %s: %s\n", path.c_str(), e.what());
+    }
+  }
+
+  static bool isSessionFile(const std::filesystem::path& p) {
+    std::ifstream in(p);
+    std::string head(4096, '\0');
+    in.read(head.data(), std::streamsize(head.size()));
+    head.resize(std::size_t(in.gcount()));
+    return head.find("\"layerlens-session\"") != std::string::npos;
+  }
+
   // Restores a saved view (its input is the scene already loaded).
   void applySession(const Session& s) {
     gui_.edit.tf = s.tf;
@@ -534,19 +580,24 @@ class Viewer {
     if (gui_.sessionLoadRequested) {
       gui_.sessionLoadRequested = false;
       try {
-        Session s = loadSession(gui_.sessionPath);
-        std::error_code ec;
-        if (!std::filesystem::equivalent(s.input, scene_.source, ec) || s.frame != scene_.frame) {
-          io::ReadOptions read = scene_.read;
-          read.frame = s.frame;
-          replaceScene(loadScene(s.input, "", read));
-        }
-        applySession(s);
-        gui_.message = "session " + gui_.sessionPath;
+        openSession(gui_.sessionPath);
       } catch (const std::exception& e) {
-        gui_.message = e.what();  // a bad session file must not close the viewer
+        gui_.alert = e.what();  // a bad session file must not close the viewer
       }
     }
+  }
+
+  // A session: its input (when another than the one shown), then its view. Throws on bad input.
+  void openSession(const std::filesystem::path& file) {
+    Session s = loadSession(file);
+    std::error_code ec;
+    if (!std::filesystem::equivalent(s.input, scene_.source, ec) || s.frame != scene_.frame) {
+      io::ReadOptions read = scene_.read;
+      read.frame = s.frame;
+      replaceScene(loadScene(s.input, "", read));
+    }
+    applySession(s);
+    gui_.message = "session " + file.string();
   }
 
   // Gesture events -> the controller (the same mapping `layerlens render --replay` uses); the
@@ -566,6 +617,7 @@ class Viewer {
     ImGui::Text("%s", scene_.source.filename().string().c_str());
     ImGui::TextDisabled("TF: %s", scene_.tfOrigin.c_str());
     if (ImGui::IsItemHovered() && !scene_.why.empty()) ImGui::SetTooltip("%s", scene_.why.c_str());
+    if (ImGui::CollapsingHeader("File")) drawFilePanel(gui_);
     if (scene_.frames > 1) {
       // A 4-D input: one 3-D frame at a time; releasing the slider reads the chosen frame.
       ImGui::SliderInt("frame", &frameSlider_, 0, scene_.frames - 1);

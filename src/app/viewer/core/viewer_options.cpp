@@ -19,6 +19,9 @@ std::optional<ViewerOptions> parseViewerOptions(int argc, const char* const* arg
                  "(optional with --session)");
   app.add_option("--session", o.session, "Open a saved session (JSON: input, TF, lenses, camera, cursor, layout)")
       ->check(CLI::ExistingFile);
+  app.add_option("--drop", o.drop,
+                 "Open this file after the first frame as if it were dropped on the window (a file that cannot be "
+                 "read shows a message; the viewer keeps running)");
   std::string layout, convention;
   app.add_option("--layout", layout, "Panes: " + choiceList(kLayoutNames) + " (3d; slices: axial, coronal, sagittal; "
                                      "quad: the three slices and 3d)");

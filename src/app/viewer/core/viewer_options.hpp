@@ -31,6 +31,7 @@ struct ViewerOptions {
   Layout layout = Layout::ThreeD;     // --layout 3d|slices|quad
   Convention convention = Convention::Radiological;  // --convention radiological|neurological
   std::filesystem::path session;      // --session FILE: open a saved view (its input replaces INPUT)
+  std::filesystem::path drop;         // --drop FILE: handled as a file dropped on the window (tests, scripts)
 };
 
 // Parses argv (argv[0] is the program). Returns nullopt after printing help or version (exit 0);
