@@ -6,10 +6,18 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <atomic>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
+#include "app/viewer/core/cpu_frame_renderer.hpp"
+#include "app/viewer/core/render_worker.hpp"
+#include "app/viewer/core/scene.hpp"
+#include "app/viewer/core/session.hpp"
+#include "app/viewer/core/slice_view.hpp"
 #include "io/png.hpp"
+#include "io/volume_io.hpp"
 #include "support/run_cli.hpp"
 #include "support/test_data.hpp"
 
@@ -47,6 +55,69 @@ TEST(ViewCommand, MissingViewerIsExit2WithAMessage) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("viewer"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("not built"), std::string::npos) << r.out;
+}
+
+// A session saved from the viewer core renders through `layerlens render --session` into the
+// image the viewer's render thread makes for it (its sharp pass), pixel for pixel.
+TEST(RenderSession, ReproducesTheViewersImage) {
+  const fs::path dir = scratchDir() / "session";
+  fs::create_directories(dir);
+  // A phantom: a ball of value 200 in a 40^3 uint8 volume, 1.5 mm voxels.
+  Volume v(Dims{40, 40, 40}, VoxelType::UInt8, Mat4::identity());
+  Mat4 m = Mat4::identity();
+  for (int a = 0; a < 3; ++a) m.m[a][a] = 1.5;
+  v.setWorldFromVoxel(m);
+  for (int k = 0; k < 40; ++k)
+    for (int j = 0; j < 40; ++j)
+      for (int i = 0; i < 40; ++i)
+        v.dataAs<std::uint8_t>()[v.index(i, j, k)] =
+            std::uint8_t(std::hypot(i - 19.5, j - 21.0, k - 18.0) < 14.0 ? 200 - 3 * std::abs(i - 20) : 0);
+  const fs::path vol = dir / "ball.nii.gz";
+  io::writeVolume(v, vol);
+  app::Scene scene = app::loadScene(vol, "");
+  app::Session s;
+  s.input = vol;
+  s.tf = scene.tf;
+  s.bandVisible.assign(s.tf.bands.size(), 1);
+  s.view.layerCount = int(s.tf.bands.size());
+  s.view.camera.azimuthDeg = 35;
+  s.view.camera.elevationDeg = 20;
+  s.view.model.rotation = app::Quat::fromAxisAngle({0, 1, 0.5}, 0.4);
+  s.view.lenses[0].x = 0.4;
+  s.view.lenses[0].layer = int(s.tf.bands.size()) - 1;
+  s.width = 160;
+  s.height = 120;
+  const fs::path file = dir / "view.json";
+  app::saveSession(s, file);
+  const fs::path out = dir / "session.png";
+  CliResult r = runCli("render --session " + file.string() + " -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  Image cli = io::readPng(out);
+  // The viewer's path: the snapshot it submits, through its render thread's adapter.
+  app::RenderSnapshot snap = app::snapshotFor(app::loadSession(file), scene.volume->worldBounds());
+  snap.tfGeneration = 7;
+  app::CpuFrameRenderer renderer(scene.volume, 1, scene.labelSampling);
+  std::atomic<bool> cancel{false};
+  Image viewer;
+  app::FrameStats st;
+  ASSERT_TRUE(renderer.render(snap, app::RenderWorker::sharpestDivisor(snap.progressive), 1.f, cancel, viewer, st));
+  ASSERT_EQ(cli.width(), 160);
+  ASSERT_EQ(cli.height(), 120);
+  std::size_t lit = 0, differ = 0;
+  for (int y = 0; y < 120; ++y)
+    for (int x = 0; x < 160; ++x) {
+      const Rgba8 a = cli.at(x, y), b = viewer.at(x, y);
+      if (a.r || a.g || a.b) ++lit;
+      if (a.r != b.r || a.g != b.g || a.b != b.b || a.a != b.a) ++differ;
+    }
+  EXPECT_GT(lit, 1000u) << "the ball is not in the image";
+  EXPECT_EQ(differ, 0u);
+  // A bad session is one line and exit 2.
+  std::ofstream(dir / "bad.json") << "{\"format\": \"layerlens-session\", \"version\": 99}";
+  r = runCli("render --session " + (dir / "bad.json").string() + " -o " + (dir / "bad.png").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("version"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "bad.png"));
 }
 
 #ifdef LAYERLENS_HAVE_VIEWER
@@ -153,6 +224,82 @@ TEST(ViewerWindow, ReplayScreenshotShowsHeadAndLens) {
   EXPECT_LT(inside.redShare(), 0.08);
   EXPECT_GT(outside.redShare(), 0.15);
   EXPECT_GT(outside.redShare(), 4 * inside.redShare());
+}
+
+bool isCrosshair(const Rgba8& p) { return p.g > 180 && p.r < 140 && p.b < 170 && p.g - p.r > 80; }
+
+// The quad layout: the crosshair goes through the cursor in every slice pane (where the viewer
+// core's frames put it), and the 3D pane shows the head. The cursor starts at the volume's
+// centre; the panes are the hidden-UI window split in four.
+TEST(ViewerWindow, QuadLayoutCrosshairAtTheCursorInEveryPane) {
+  const fs::path ct = dataPath("ct/invesalius_cranium0051_head_ct_hu.nii.gz");
+  LL_REQUIRE_DATA(ct);
+  if (!displayPrefix()) GTEST_SKIP() << "no display: DISPLAY is unset and xvfb-run is not installed";
+  const fs::path out = scratchDir() / "quad.png";
+  CliResult r = runView(ct.string() + " --layout quad --screenshot " + out.string() +
+                        " --exit-after-frames 6 --size 801x601 --hide-ui --leap-url off");
+  if (r.code == 3) GTEST_SKIP() << "no window could be opened (no OpenGL 3.3 display): " << r.out;
+  ASSERT_EQ(r.code, 0) << r.out;
+  Image im = io::readPng(out);
+  Volume vol = io::readVolume(ct);
+  const Box b = vol.worldBounds();
+  const app::PaneLayout panes = app::layoutPanes(app::Layout::Quad, app::PaneRect{0, 0, 801, 601});
+  for (int a = 0; a < app::kSliceAxes; ++a) {
+    const app::SliceFrame f =
+        app::sliceFrame(app::SliceAxis(a), app::Convention::Radiological, b, b.center(), panes.pane[a]);
+    double cx, cy;
+    f.paneAt(b.center(), cx, cy);
+    // The vertical line: crosshair pixels in column floor(cx) (+-1) along the pane's height.
+    int vertical = 0, horizontal = 0;
+    for (int y = int(f.pane.y) + 30; y < int(f.pane.y + f.pane.h) - 30; ++y)
+      for (int dx = -1; dx <= 1; ++dx) vertical += isCrosshair(im.at(int(cx) + dx, y)) ? 1 : 0;
+    for (int x = int(f.pane.x) + 30; x < int(f.pane.x + f.pane.w) - 30; ++x)
+      for (int dy = -1; dy <= 1; ++dy) horizontal += isCrosshair(im.at(x, int(cy) + dy)) ? 1 : 0;
+    EXPECT_GT(vertical, 0.8 * (f.pane.h - 60)) << app::sliceAxisName(app::SliceAxis(a));
+    EXPECT_GT(horizontal, 0.8 * (f.pane.w - 60)) << app::sliceAxisName(app::SliceAxis(a));
+  }
+  // The slices show the head (lit pixels around the cursor), the 3D pane too.
+  const app::PaneRect& p3 = panes.pane[app::kPane3d];
+  Stats head = annulus(im, p3.x + 0.5 * p3.w, p3.y + 0.5 * p3.h, 0, 40);
+  EXPECT_GT(head.litShare(), 0.8);
+  const app::PaneRect& ax = panes.pane[int(app::SliceAxis::Axial)];
+  EXPECT_GT(annulus(im, ax.x + 0.5 * ax.w, ax.y + 0.5 * ax.h, 5, 60).litShare(), 0.8);
+}
+
+// A file that cannot be read, dropped on the window: a message, and the viewer keeps running
+// to the last frame (exit 0, the screenshot written), still showing the volume it had.
+TEST(ViewerWindow, BadDroppedFileShowsAMessageAndKeepsRunning) {
+  const fs::path ct = dataPath("ct/invesalius_cranium0051_head_ct_hu.nii.gz");
+  LL_REQUIRE_DATA(ct);
+  if (!displayPrefix()) GTEST_SKIP() << "no display: DISPLAY is unset and xvfb-run is not installed";
+  const fs::path dir = scratchDir();
+  const fs::path bad = dir / "dropped_bad.nii";
+  std::ofstream(bad) << "not a NIfTI file";
+  const fs::path out = dir / "dropped.png";
+  ::setenv("XDG_CONFIG_HOME", (dir / "xdg").c_str(), 1);
+  CliResult r = runView(ct.string() + " --drop " + bad.string() + " --screenshot " + out.string() +
+                        " --exit-after-frames 8 --size 640x480 --hide-ui --leap-url off");
+  ::unsetenv("XDG_CONFIG_HOME");
+  if (r.code == 3) GTEST_SKIP() << "no window could be opened (no OpenGL 3.3 display): " << r.out;
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("cannot open " + bad.string()), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("NIfTI"), std::string::npos) << r.out;
+  ASSERT_TRUE(fs::exists(out));
+  // The message box (dark red) is in the window, and the head is still shown under it.
+  Image im = io::readPng(out);
+  int red = 0;
+  for (int y = 0; y < 120; ++y)
+    for (int x = 0; x < im.width(); ++x) {
+      const Rgba8 p = im.at(x, y);
+      red += (p.r > 110 && p.r < 170 && p.g < 40 && p.b < 40) ? 1 : 0;
+    }
+  EXPECT_GT(red, 2000) << "no message box";
+  EXPECT_GT(annulus(im, 320, 300, 0, 50).litShare(), 0.8);
+  // The recent-files list got the volume that was opened, not the bad file.
+  std::ifstream recent(dir / "xdg" / "layerlens" / "recent-files.txt");
+  std::string first;
+  std::getline(recent, first);
+  EXPECT_EQ(fs::path(first).filename(), ct.filename());
 }
 
 #else
