@@ -19,6 +19,7 @@
 #include "gesture/recording.hpp"
 #include "core/error.hpp"
 #include "io/png.hpp"
+#include "video/movie.hpp"
 
 namespace ll::cli {
 
@@ -32,6 +33,9 @@ struct RenderArgs {
   std::string replay;       // a hand recording: render what it does to the view
   bool leftHanded = false;  // with --replay: swap the hands
   std::string session;      // a viewer session: its input and 3D view (replaces INPUT)
+  std::string movie;        // the turntable or replay as one MP4 instead of PNG frames
+  int movieFps = 30;
+  bool framesGiven = false;  // --frames on the command line (a movie defaults to kMovieFrames)
 };
 
 // Frame i of a turntable or replay: DIR/frame_0000.png, ...
@@ -40,6 +44,36 @@ std::filesystem::path framePath(const std::filesystem::path& dir, int i) {
   std::snprintf(name, sizeof name, "frame_%04d.png", i);
   return dir / name;
 }
+
+// A movie without --frames: 4 s at 30 fps.
+constexpr int kMovieFrames = 120;
+
+// Where the frames of a turntable or replay go: DIR/frame_0000.png, ... or one MP4 (--movie),
+// which is started at the first frame (its size) and appears only when finish() succeeds.
+class FrameSink {
+ public:
+  FrameSink(std::filesystem::path dir, std::filesystem::path movie, int fps)
+      : dir_(std::move(dir)), movie_(std::move(movie)), fps_(fps) {}
+  std::filesystem::path put(int i, const Image& img) {
+    if (movie_.empty()) {
+      std::filesystem::path p = framePath(dir_, i);
+      io::writePng(img, p);
+      return p;
+    }
+    if (!writer_) writer_ = std::make_unique<video::MovieWriter>(movie_, img.width(), img.height(), video::MovieOptions{fps_});
+    writer_->add(img);
+    return movie_;
+  }
+  void finish() {
+    if (writer_) writer_->finish();
+  }
+
+ private:
+  std::filesystem::path dir_, movie_;
+  int fps_;
+  std::unique_ptr<video::MovieWriter> writer_;
+};
+
 
 bool isPng(const std::filesystem::path& p) { return p.extension() == ".png" || p.extension() == ".PNG"; }
 
@@ -56,7 +90,7 @@ void report(const Context& ctx, const RenderArgs& a, const std::filesystem::path
 
 // The view states of the recorded session at N evenly spaced times, mapped to camera, model
 // pose and lenses exactly as the viewer maps them (app/viewer/core/view_mapping).
-int runReplay(const RenderArgs& a, const Context& ctx, RenderSetup& s, const std::filesystem::path& out) {
+int runReplay(const RenderArgs& a, const Context& ctx, RenderSetup& s, FrameSink& sink) {
   gesture::Recording rec = gesture::readRecording(a.replay);
   app::ReplayOptions opts;
   opts.initial.layerCount = int(s.tf.bands.size());
@@ -78,11 +112,11 @@ int runReplay(const RenderArgs& a, const Context& ctx, RenderSetup& s, const std
     app::RenderView rv = app::renderViewFor(states[i], bounds, w, h, proj, int(s.tf.bands.size()));
     s.renderer->setLenses(rv.lenses);
     render::FrameStats st = renderFrame(s, rv.camera, rv.worldFromModel, img);
-    std::filesystem::path p = framePath(out, int(i));
-    io::writePng(img, p);
+    std::filesystem::path p = sink.put(int(i), img);
     report(ctx, a, p, img, st, s);
     ctx.sinks().report("replay", double(i + 1) / double(states.size()));
   }
+  sink.finish();
   return 0;
 }
 
@@ -114,12 +148,22 @@ int runSession(const RenderArgs& a, const Context& ctx, const std::filesystem::p
   return 0;
 }
 
-int runRender(const RenderArgs& a, const Context& ctx) {
+int runRender(RenderArgs a, const Context& ctx) {
+  const bool movie = !a.movie.empty();
+  if (movie == !a.output.empty())
+    throw InputError("command line", "--output", "expected one of -o FILE.png|DIR and --movie FILE.mp4");
+  if (movie) {
+    if (!a.session.empty()) throw InputError(a.movie, "--movie", "expected no --session (a session is one image)");
+    if (!video::moviesAvailable())
+      throw InputError(a.movie, "--movie", "movies are " + video::movieEncoderDescription());
+    if (!a.framesGiven) a.frames = kMovieFrames;
+    if (a.frames < 2 && a.replay.empty()) throw InputError(a.movie, "--frames", "expected at least 2 frames for a movie");
+  }
   if (a.frames < 1 || a.frames > 100000) throw InputError("", "--frames", "expected 1..100000 frames");
   // -o is a file where one file is written, a folder where several are.
   const std::filesystem::path out(a.output);
-  const bool several = a.frames > 1 || !a.replay.empty();
-  if (!several && !isPng(out)) throw InputError(a.output, "--output", "expected a .png file for one image");
+  const bool several = (a.frames > 1 || !a.replay.empty()) && !movie;
+  if (!several && !movie && !isPng(out)) throw InputError(a.output, "--output", "expected a .png file for one image");
   if (several && isPng(out))
     throw InputError(a.output, "--output", "expected a folder for several frames (" + std::string(a.replay.empty() ? "--frames" : "--replay") +
                                                " writes DIR/frame_0000.png, ...)");
@@ -131,18 +175,21 @@ int runRender(const RenderArgs& a, const Context& ctx) {
   s.renderer->setProgress(ctx.sinks().progress);  // the gradient grid of a big volume
   if (several) std::filesystem::create_directories(out);
   Image img;
-  if (!a.replay.empty()) return runReplay(a, ctx, s, out);
+  FrameSink sink(out, a.movie, a.movieFps);
+  if (!a.replay.empty()) return runReplay(a, ctx, s, sink);
   if (a.frames > 1) ctx.sinks().report("turntable", 0.0);
   for (int i = 0; i < a.frames; ++i) {
     render::ViewSpec v = s.view;
     v.azimuthDeg += 360.0 * double(i) / double(a.frames);
     render::Camera cam = render::makeViewCamera(v, s.renderer->geometry());
     render::FrameStats st = renderFrame(s, cam, img);
-    std::filesystem::path p = a.frames == 1 ? out : framePath(out, i);
-    io::writePng(img, p);
+    std::filesystem::path p;
+    if (a.frames == 1 && !movie) io::writePng(img, p = out);
+    else p = sink.put(i, img);
     report(ctx, a, p, img, st, s);
     if (a.frames > 1) ctx.sinks().report("turntable", double(i + 1) / double(a.frames));
   }
+  sink.finish();
   return 0;
 }
 
@@ -153,8 +200,7 @@ void addRenderCommand(CLI::App& app, Context& ctx) {
   auto* sub = app.add_subcommand("render", "Direct volume rendering of a CT or MRI volume to PNG");
   addRenderOptions(*sub, args->r);
   sub->add_option("-o,--output", args->output,
-                  "Output: a .png file for one image; a folder for --frames N > 1 or --replay (frame_0000.png, ...)")
-      ->required();
+                  "Output: a .png file for one image; a folder for --frames N > 1 or --replay (frame_0000.png, ...)");
   sub->add_option("--frames", args->frames, "Turntable frames (360/N degrees apart)")->capture_default_str();
   sub->add_flag("--stats", args->stats, "Print frame statistics even with --quiet");
   sub->add_option("--replay", args->replay,
@@ -167,7 +213,14 @@ void addRenderCommand(CLI::App& app, Context& ctx) {
                   "A viewer session (JSON, saved by `layerlens view`): render its 3D view (input, TF, lenses, camera, "
                   "size) as the viewer shows it; no INPUT")
       ->check(CLI::ExistingFile);
-  sub->callback([args, &ctx] { ctx.run = [args, &ctx] { return runRender(*args, ctx); }; });
+  sub->add_option("--movie", args->movie,
+                  "Write the turntable (--frames, default " + std::to_string(kMovieFrames) +
+                      ") or the --replay as one MP4 instead of PNGs: " + video::movieEncoderDescription());
+  sub->add_option("--movie-fps", args->movieFps, "Frames per second of --movie")->capture_default_str();
+  sub->callback([args, sub, &ctx] {
+    args->framesGiven = sub->count("--frames") > 0;
+    ctx.run = [args, &ctx] { return runRender(*args, ctx); };
+  });
 }
 
 }  // namespace ll::cli
