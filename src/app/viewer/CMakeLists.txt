@@ -11,7 +11,7 @@ file(GLOB ll_viewer_core_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/
 add_library(ll_viewer_core STATIC ${ll_viewer_core_src})
 add_library(ll::viewer_core ALIAS ll_viewer_core)
 target_link_libraries(ll_viewer_core PUBLIC ll::scene ll::io ll::transfer ll::lens ll::render_cpu ll::controller
-                                            ll::gesture CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+                                            ll::gesture ll::video CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 
 string(TOUPPER "${LAYERLENS_VIEWER}" ll_viewer_mode)
 if(NOT ll_viewer_mode MATCHES "^(ON|OFF|AUTO)$")

@@ -71,6 +71,11 @@ struct GuiState {
   std::string dialogFolder;       // the folder the dialog lists
   std::string dialogPath;         // the path field (a file or a folder to open)
   std::string alert;              // a file that could not be opened: shown in the window until dismissed
+  // Movies (the Session panel): a turntable of the view or the hand replay, to an MP4.
+  std::string moviePath = "layerlens-movie.mp4";
+  int movieFrames = 120, movieFps = 30;
+  enum class MovieRequest { None, Turntable, Replay } movieRequested = MovieRequest::None;
+  bool haveReplay = false;        // a --replay recording is loaded (the replay movie is possible)
 };
 
 }  // namespace ll::app

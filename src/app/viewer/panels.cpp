@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "app/viewer/core/recent_files.hpp"
+#include "video/movie.hpp"
 
 namespace ll::app {
 
@@ -218,6 +219,17 @@ void drawSessionPanel(GuiState& s) {
   ImGui::SameLine();
   if (ImGui::Button("load session")) s.sessionLoadRequested = true;
   ImGui::TextDisabled("layerlens render --session FILE -o out.png renders this 3D view");
+  ImGui::Separator();
+  std::snprintf(buf, sizeof buf, "%s", s.moviePath.c_str());
+  if (ImGui::InputText("movie", buf, sizeof buf)) s.moviePath = buf;
+  ImGui::SliderInt("frames", &s.movieFrames, 2, 720);
+  ImGui::SliderInt("fps", &s.movieFps, 1, 60);
+  if (ImGui::Button("record turntable")) s.movieRequested = GuiState::MovieRequest::Turntable;
+  if (s.haveReplay) {
+    ImGui::SameLine();
+    if (ImGui::Button("record the hand replay")) s.movieRequested = GuiState::MovieRequest::Replay;
+  }
+  ImGui::TextDisabled("%s", video::movieEncoderDescription().c_str());
 }
 
 void drawFilePanel(GuiState& s) {

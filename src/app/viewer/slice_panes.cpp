@@ -2,9 +2,18 @@
 
 #include <imgui.h>
 
+#include <time.h>
+
 #include <cstdio>
 
 namespace ll::app {
+
+// CPU time of the calling thread (ms): the slices' cost, independent of what else the machine runs.
+double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
 
 SlicePanes::SlicePanes() {
   glGenTextures(kSliceAxes, tex_.data());
@@ -46,11 +55,14 @@ void SlicePanes::draw(const GuiState& s, const PaneLayout& layout, const LensFoo
     k.footprint = k.showFootprint ? footprintGeneration : 0;
     k.valid = true;
     if (!(k == key_[std::size_t(a)])) {
+      const double cpu0 = threadCpuMs();
       SliceLook look;
       look.wl = s.slices.wl;
       look.tf = &s.edit.tf;
       look.bandVisible = &s.bandVisible;
       look.overlayOpacity = s.slices.overlayOpacity;
+      look.valueLo = s.scene->histogram.lo;
+      look.valueHi = s.scene->histogram.hi;
       look.footprint = footprint;
       look.footprint.enabled = k.showFootprint;
       img_[std::size_t(a)] = renderSlice(vol, f.plane, bounds, s.slices.cursor, look);
@@ -60,6 +72,7 @@ void SlicePanes::draw(const GuiState& s, const PaneLayout& layout, const LensFoo
       glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, im.width(), im.height(), 0, GL_RGBA, GL_UNSIGNED_BYTE, im.data());
       key_[std::size_t(a)] = std::move(k);
       ++remakes_;
+      remakeCpuMs_ += threadCpuMs() - cpu0;
     }
     const SliceImage& si = img_[std::size_t(a)];
     const ImVec2 p0(pr.x, pr.y), p1(pr.x + pr.w, pr.y + pr.h);

@@ -14,6 +14,8 @@
 
 namespace ll::app {
 
+double threadCpuMs();  // CPU time of the calling thread, ms
+
 class SlicePanes {
  public:
   SlicePanes();  // needs a current GL context
@@ -28,6 +30,7 @@ class SlicePanes {
   SliceFrame frame(const GuiState& s, const PaneLayout& layout, SliceAxis axis) const;
   // Textures remade since the start (statistics).
   std::uint64_t remakes() const { return remakes_; }
+  double remakeCpuMs() const { return remakeCpuMs_; }  // GUI-thread CPU time spent remaking them
 
  private:
   struct Key {
@@ -44,6 +47,7 @@ class SlicePanes {
   std::array<SliceImage, kSliceAxes> img_{};
   std::array<Key, kSliceAxes> key_{};
   std::uint64_t remakes_ = 0;
+  double remakeCpuMs_ = 0;
 };
 
 }  // namespace ll::app

@@ -35,7 +35,9 @@
 #include "app/viewer/panels.hpp"
 #include "app/viewer/screenshot.hpp"
 #include "app/viewer/slice_panes.hpp"
+#include "app/viewer/core/movie_recorder.hpp"
 #include "app/viewer/core/recent_files.hpp"
+#include "app/controller/replay_session.hpp"
 #include "app/viewer/core/session.hpp"
 #include "app/viewer/core/slice_view.hpp"
 #include "render/kernel/lens_classifier.hpp"
@@ -129,6 +131,8 @@ class Viewer {
     gui_.slices.wl = autoWindowLevel(scene_.histogram);
     gui_.moveCursor(bounds_.center());
     if (session) applySession(*session);
+    if (o.lookHere) gui_.slices.lookHere = true;
+    gui_.haveReplay = !o.replay.empty();
     gui_.recent = addRecentFile(readRecentFiles(recentFilesPath()), o.session.empty() ? scene_.source : o.session);
     writeRecentFiles(gui_.recent, recentFilesPath());
     std::error_code ec;
@@ -185,6 +189,8 @@ class Viewer {
         handleSessionRequests();
         if (frames == 1 && !opt_.drop.empty()) gui_.openRequested = opt_.drop.string();
         if (!gui_.openRequested.empty()) openFile(std::exchange(gui_.openRequested, std::string()));
+        if (gui_.movieRequested != GuiState::MovieRequest::None) recordMovieNow();
+        if (opt_.sweepCursor) sweepCursor(frames);
       }
       drawFileDialog(gui_);
       drawAlert(gui_, view_.x, view_.y, view_.w);
@@ -242,12 +248,70 @@ class Viewer {
       gui_.stats.guiFrameMs = gui_.stats.guiFrameMs * 0.9 + frameS * 1e3 * 0.1;
       gui_.stats.guiFps = gui_.stats.guiFrameMs > 0 ? 1000.0 / gui_.stats.guiFrameMs : 0;
       gui_.stats.worker = worker_->stats();
+      if (opt_.printStats) {
+        frameMs_.push_back(frameS * 1e3);
+        const double cpu = threadCpuMs();
+        frameCpuMs_.push_back(cpu - lastCpuMs_);
+        lastCpuMs_ = cpu;
+      }
       if (finishing) break;
     }
+    if (opt_.printStats) printStats();
     return 0;
   }
 
  private:
+  // Frame statistics of the window (--print-stats), leaving out the first frames (start-up).
+  void printStats() const {
+    const std::size_t skip = std::min<std::size_t>(frameMs_.size() / 5, 30);
+    std::vector<double> ms(frameMs_.begin() + std::ptrdiff_t(skip), frameMs_.end());
+    if (ms.empty()) return;
+    double sum = 0;
+    for (double m : ms) sum += m;
+    std::sort(ms.begin(), ms.end());
+    const double p95 = ms[std::min(ms.size() - 1, std::size_t(0.95 * double(ms.size())))];
+    const WorkerStats w = worker_->stats();
+    double cpu = 0;
+    for (std::size_t i = skip; i < frameCpuMs_.size(); ++i) cpu += frameCpuMs_[i];
+    std::printf("gui thread: %.2f CPU ms per frame; slices: %.2f CPU ms per texture remade\n",
+                cpu / double(std::max<std::size_t>(1, frameCpuMs_.size() - skip)),
+                slices_->remakes() ? slices_->remakeCpuMs() / double(slices_->remakes()) : 0.0);
+    std::printf("window: %zu frames, mean %.1f ms (%.1f fps), 95th percentile %.1f ms (%.1f fps), worst %.1f ms; "
+                "slice textures remade %llu; 3D passes %llu done, %llu cancelled\n",
+                ms.size(), sum / double(ms.size()), 1000.0 * double(ms.size()) / sum, p95, 1000.0 / p95, ms.back(),
+                (unsigned long long)slices_->remakes(), (unsigned long long)w.framesDone,
+                (unsigned long long)w.passesCancelled);
+    std::fflush(stdout);
+  }
+
+  // --sweep-cursor: a Lissajous path through the middle 80 % of the volume's box, one step a
+  // frame, through the same call a slice drag makes.
+  void sweepCursor(std::int64_t frame) {
+    const double t = double(frame) * 0.05;
+    const Vec3 c = bounds_.center(), h = bounds_.size() * 0.4;
+    gui_.moveCursor(Vec3{c.x + h.x * std::sin(t), c.y + h.y * std::sin(1.3 * t + 0.5), c.z + h.z * std::sin(0.7 * t + 1.0)});
+  }
+
+  // The Movie panel's request, recorded now (the window waits: frames render at the view's size).
+  void recordMovieNow() {
+    const GuiState::MovieRequest what = std::exchange(gui_.movieRequested, GuiState::MovieRequest::None);
+    try {
+      std::vector<ViewState> states;
+      if (what == GuiState::MovieRequest::Replay && !opt_.replay.empty()) {
+        ReplayOptions ro;
+        ro.initial = gui_.controller.state();
+        states = replaySession(gesture::readRecording(opt_.replay), gui_.movieFrames, ro);
+      } else {
+        states = turntableStates(gui_.controller.state(), gui_.movieFrames);
+      }
+      recordMovie(gui_.moviePath, states, currentSnapshot(), gui_.projection, scene_.volume, scene_.labelSampling,
+                  std::max(2, renderW_), std::max(2, renderH_), gui_.movieFps, opt_.threads);
+      gui_.message = "movie " + gui_.moviePath + " (" + std::to_string(states.size()) + " frames)";
+    } catch (const std::exception& e) {
+      gui_.alert = e.what();
+    }
+  }
+
   struct Rect {
     float x = 0, y = 0, w = 1, h = 1;
   };
@@ -691,6 +755,8 @@ class Viewer {
   RenderSnapshot lastSnap_;  // the last submitted view (cursor marker, lens footprint)
   std::unique_ptr<SlicePanes> slices_ = std::make_unique<SlicePanes>();
   std::unique_ptr<CpuFrameRenderer> picker_;  // the GUI thread's own renderer for clicks
+  std::vector<double> frameMs_, frameCpuMs_;  // per window frame (--print-stats): wall, GUI-thread CPU
+  double lastCpuMs_ = 0;
   int renderW_ = 0, renderH_ = 0;
   std::uint64_t generation_ = 0;
   std::optional<ReplaySource> replay_;

@@ -186,36 +186,43 @@ namespace {
 
 std::uint8_t toByte(double v) { return std::uint8_t(std::clamp(std::lround(v * 255.0), 0L, 255L)); }
 
-// Trilinear value at a continuous voxel position (clamped to the grid), and the nearest voxel's.
-struct VolumeProbe {
-  const Volume& v;
-  std::int64_t nx, ny, nz;
-  explicit VolumeProbe(const Volume& vol) : v(vol), nx(vol.dims().x), ny(vol.dims().y), nz(vol.dims().z) {}
-  bool inside(const Vec3& p) const {
-    return p.x >= -0.5 && p.y >= -0.5 && p.z >= -0.5 && p.x <= double(nx) - 0.5 && p.y <= double(ny) - 0.5 &&
-           p.z <= double(nz) - 0.5;
+// The slice's texels in voxel space: texel (i, j) sits at p0 + di * i + dj * j (an affine map,
+// so no matrix product per texel). Typed access: one dispatch per slice, not per voxel.
+template <class T>
+void sampleSlice(const Volume& vol, Vec3 p0, Vec3 di, Vec3 dj, int w, int h, std::vector<float>& grey,
+                 std::vector<float>& nearest, std::vector<std::uint8_t>& inside) {
+  const T* d = static_cast<const T*>(vol.data());
+  const std::int64_t nx = vol.dims().x, ny = vol.dims().y, nz = vol.dims().z;
+  const double slope = vol.slope(), icpt = vol.intercept();
+  const double hx = double(nx) - 0.5, hy = double(ny) - 0.5, hz = double(nz) - 0.5;
+  auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) { return double(d[(k * ny + j) * nx + i]); };
+  for (int j = 0; j < h; ++j) {
+    Vec3 p = p0 + dj * double(j);
+    for (int i = 0; i < w; ++i, p = p + di) {
+      const std::size_t t = std::size_t(j) * std::size_t(w) + std::size_t(i);
+      if (!(p.x >= -0.5 && p.y >= -0.5 && p.z >= -0.5 && p.x <= hx && p.y <= hy && p.z <= hz)) {
+        inside[t] = 0;
+        continue;
+      }
+      inside[t] = 1;
+      const double x = std::clamp(p.x, 0.0, double(nx - 1)), y = std::clamp(p.y, 0.0, double(ny - 1)),
+                   z = std::clamp(p.z, 0.0, double(nz - 1));
+      const std::int64_t x0 = std::int64_t(x), y0 = std::int64_t(y), z0 = std::int64_t(z);
+      const std::int64_t x1 = std::min(x0 + 1, nx - 1), y1 = std::min(y0 + 1, ny - 1), z1 = std::min(z0 + 1, nz - 1);
+      const double fx = x - double(x0), fy = y - double(y0), fz = z - double(z0);
+      const double c00 = at(x0, y0, z0) + (at(x1, y0, z0) - at(x0, y0, z0)) * fx;
+      const double c10 = at(x0, y1, z0) + (at(x1, y1, z0) - at(x0, y1, z0)) * fx;
+      const double c01 = at(x0, y0, z1) + (at(x1, y0, z1) - at(x0, y0, z1)) * fx;
+      const double c11 = at(x0, y1, z1) + (at(x1, y1, z1) - at(x0, y1, z1)) * fx;
+      const double c0 = c00 + (c10 - c00) * fy, c1 = c01 + (c11 - c01) * fy;
+      grey[t] = float(slope * (c0 + (c1 - c0) * fz) + icpt);
+      const std::int64_t ri = std::clamp<std::int64_t>(std::llround(p.x), 0, nx - 1);
+      const std::int64_t rj = std::clamp<std::int64_t>(std::llround(p.y), 0, ny - 1);
+      const std::int64_t rk = std::clamp<std::int64_t>(std::llround(p.z), 0, nz - 1);
+      nearest[t] = float(slope * at(ri, rj, rk) + icpt);
+    }
   }
-  double trilinear(const Vec3& p) const {
-    const double x = std::clamp(p.x, 0.0, double(nx - 1)), y = std::clamp(p.y, 0.0, double(ny - 1)),
-                 z = std::clamp(p.z, 0.0, double(nz - 1));
-    const std::int64_t x0 = std::int64_t(x), y0 = std::int64_t(y), z0 = std::int64_t(z);
-    const std::int64_t x1 = std::min(x0 + 1, nx - 1), y1 = std::min(y0 + 1, ny - 1), z1 = std::min(z0 + 1, nz - 1);
-    const double fx = x - double(x0), fy = y - double(y0), fz = z - double(z0);
-    auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) { return v.valueAt(i, j, k); };
-    const double c00 = at(x0, y0, z0) + (at(x1, y0, z0) - at(x0, y0, z0)) * fx;
-    const double c10 = at(x0, y1, z0) + (at(x1, y1, z0) - at(x0, y1, z0)) * fx;
-    const double c01 = at(x0, y0, z1) + (at(x1, y0, z1) - at(x0, y0, z1)) * fx;
-    const double c11 = at(x0, y1, z1) + (at(x1, y1, z1) - at(x0, y1, z1)) * fx;
-    const double c0 = c00 + (c10 - c00) * fy, c1 = c01 + (c11 - c01) * fy;
-    return c0 + (c1 - c0) * fz;
-  }
-  double nearest(const Vec3& p) const {
-    const std::int64_t i = std::clamp<std::int64_t>(std::llround(p.x), 0, nx - 1);
-    const std::int64_t j = std::clamp<std::int64_t>(std::llround(p.y), 0, ny - 1);
-    const std::int64_t k = std::clamp<std::int64_t>(std::llround(p.z), 0, nz - 1);
-    return v.valueAt(i, j, k);
-  }
-};
+}
 
 }  // namespace
 
@@ -235,24 +242,48 @@ SliceImage renderSlice(const Volume& volume, const SlicePlane& plane, const Box&
   // The axes' signs: `right` may point to -x; u0 is then the most negative coordinate along it.
   s.rgba = Image(w, h);
   const Mat4 voxelFromWorld = volume.voxelFromWorld();
-  const VolumeProbe probe(volume);
+  // Texel (0, 0)'s centre and the steps to the next texel right and down, in voxel space.
+  const Vec3 w0 = s.originWorld + plane.right * (0.5 * s.texelMm) - plane.up * (0.5 * s.texelMm);
+  const Vec3 p0 = voxelFromWorld.transformPoint(w0);
+  const Vec3 di = voxelFromWorld.transformVector(plane.right * s.texelMm);
+  const Vec3 dj = voxelFromWorld.transformVector(-plane.up * s.texelMm);
+  const std::size_t n = std::size_t(w) * std::size_t(h);
+  std::vector<float> grey(n, 0.f), nearest(n, 0.f);
+  std::vector<std::uint8_t> inside(n, 0);
+  dispatchVoxelType(volume.type(), [&](auto tag) {
+    sampleSlice<decltype(tag)>(volume, p0, di, dj, w, h, grey, nearest, inside);
+  });
   const double lo = look.wl.level - 0.5 * look.wl.window, inv = 1.0 / std::max(1e-9, look.wl.window);
   const bool overlay = look.tf && look.overlayOpacity > 0.f && !look.tf->bands.empty();
+  // The overlay's band per value from a table over the value range (kBins steps: one per value
+  // of a 12-bit layered volume or a CT in HU), instead of every band's trapezoid per texel.
+  constexpr int kBins = 4096;
+  std::vector<std::int8_t> bandOf;
+  const double vlo = look.valueLo, vspan = look.valueHi - look.valueLo;
+  if (overlay && vspan > 0) {
+    bandOf.resize(kBins + 1);
+    for (int b = 0; b <= kBins; ++b) bandOf[std::size_t(b)] = std::int8_t(overlayBand(*look.tf, float(vlo + vspan * b / kBins)));
+  }
+  auto bandAt = [&](float v) {
+    if (bandOf.empty()) return overlayBand(*look.tf, v);
+    const double f = (double(v) - vlo) / vspan * kBins;
+    if (!(f >= -0.5) || f > kBins + 0.5) return overlayBand(*look.tf, v);
+    return int(bandOf[std::size_t(std::lround(std::clamp(f, 0.0, double(kBins))))]);
+  };
   std::vector<std::uint8_t> inLens;
-  if (look.footprint.enabled) inLens.assign(std::size_t(w) * h, 0);
+  if (look.footprint.enabled) inLens.assign(n, 0);
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i) {
-      const Vec3 world = s.originWorld + plane.right * ((i + 0.5) * s.texelMm) - plane.up * ((j + 0.5) * s.texelMm);
-      const Vec3 p = voxelFromWorld.transformPoint(world);
+      const std::size_t t = std::size_t(j) * std::size_t(w) + std::size_t(i);
       Rgba8& px = s.rgba.at(i, j);
-      if (!probe.inside(p)) {
+      if (!inside[t]) {
         px = Rgba8{0, 0, 0, 0};
         continue;
       }
-      const double g = std::clamp((probe.trilinear(p) - lo) * inv, 0.0, 1.0);
+      const double g = std::clamp((double(grey[t]) - lo) * inv, 0.0, 1.0);
       double r = g, gr = g, b = g;
       if (overlay) {
-        const int band = overlayBand(*look.tf, float(probe.nearest(p)));
+        const int band = bandAt(nearest[t]);
         const bool shown = band >= 0 && (!look.bandVisible || std::size_t(band) >= look.bandVisible->size() ||
                                          (*look.bandVisible)[std::size_t(band)] != 0);
         if (shown) {
@@ -264,7 +295,10 @@ SliceImage renderSlice(const Volume& volume, const SlicePlane& plane, const Box&
         }
       }
       px = Rgba8{toByte(r), toByte(gr), toByte(b), 255};
-      if (!inLens.empty()) inLens[std::size_t(j) * w + i] = look.footprint.weightAt(world) > 0.f ? 1 : 0;
+      if (!inLens.empty()) {
+        const Vec3 world = s.originWorld + plane.right * ((i + 0.5) * s.texelMm) - plane.up * ((j + 0.5) * s.texelMm);
+        inLens[t] = look.footprint.weightAt(world) > 0.f ? 1 : 0;
+      }
     }
   // The footprint's outline: lens texels with a neighbour outside the lens.
   if (!inLens.empty())

@@ -117,6 +117,7 @@ struct SliceLook {
   const TransferFunction* tf = nullptr;       // overlay colours: the band a voxel's value falls in
   const std::vector<std::uint8_t>* bandVisible = nullptr;  // hidden bands get no overlay
   float overlayOpacity = 0.35f;                // 0: no overlay
+  double valueLo = 0, valueHi = 0;             // the volume's value range (the overlay's band table; 0, 0: none)
   LensFootprint footprint;                     // outlined in yellow where enabled
 };
 

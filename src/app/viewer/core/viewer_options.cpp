@@ -22,6 +22,10 @@ std::optional<ViewerOptions> parseViewerOptions(int argc, const char* const* arg
   app.add_option("--drop", o.drop,
                  "Open this file after the first frame as if it were dropped on the window (a file that cannot be "
                  "read shows a message; the viewer keeps running)");
+  app.add_flag("--look-here", o.lookHere, "The active lens follows the cursor (its centre and depth range; key o)");
+  app.add_flag("--sweep-cursor", o.sweepCursor,
+               "Move the cursor through the volume every frame, as a mouse drag would (to measure the frame rate)");
+  app.add_flag("--print-stats", o.printStats, "Print the window's frame rate statistics when the viewer exits");
   std::string layout, convention;
   app.add_option("--layout", layout, "Panes: " + choiceList(kLayoutNames) + " (3d; slices: axial, coronal, sagittal; "
                                      "quad: the three slices and 3d)");

@@ -32,6 +32,9 @@ struct ViewerOptions {
   Convention convention = Convention::Radiological;  // --convention radiological|neurological
   std::filesystem::path session;      // --session FILE: open a saved view (its input replaces INPUT)
   std::filesystem::path drop;         // --drop FILE: handled as a file dropped on the window (tests, scripts)
+  bool lookHere = false;              // --look-here: the active lens follows the cursor from the start
+  bool sweepCursor = false;           // --sweep-cursor: the cursor moves every frame, as a drag would (benchmarks)
+  bool printStats = false;            // --print-stats: the window's frame statistics on stdout at exit
 };
 
 // Parses argv (argv[0] is the program). Returns nullopt after printing help or version (exit 0);
