@@ -215,7 +215,8 @@ void addRenderCommand(CLI::App& app, Context& ctx) {
       ->check(CLI::ExistingFile);
   sub->add_option("--movie", args->movie,
                   "Write the turntable (--frames, default " + std::to_string(kMovieFrames) +
-                      ") or the --replay as one MP4 instead of PNGs: " + video::movieEncoderDescription());
+                      ") or the --replay as one MP4 instead of PNGs (H.264 where FFmpeg has an encoder for it, "
+                      "else MPEG-4 part 2; needs LayerLens built with FFmpeg)");
   sub->add_option("--movie-fps", args->movieFps, "Frames per second of --movie")->capture_default_str();
   sub->callback([args, sub, &ctx] {
     args->framesGiven = sub->count("--frames") > 0;
