@@ -1,6 +1,7 @@
 // Slice panes, the cursor, picking, "look here" and sessions, without a window.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <fstream>
 
@@ -284,6 +285,60 @@ TEST(Session, BadFilesAreInputErrorsNamingTheField) {
   expectInputError(edit("\"activeLens\": 0", "\"activeLens\": 0, \"extra\": 1"), "extra");
   expectInputError(edit("\"layer\": 0,\n      \"mode\"", "\"layer\": 5,\n      \"mode\""), "lenses[0].layer");
   EXPECT_THROW(loadSession(ll::test::scratchDir() / "no_such_session.json"), InputError);
+}
+
+}  // namespace
+}  // namespace ll::app
+
+namespace ll::app {
+namespace {
+
+// A clip plane keeps x >= 2 mm of a cube (the volume's frame): seen from the front (the image's
+// right is the patient's left, -x), the image's left half shows the cube, its right half is
+// empty, on the plain path (scalar and, for 16-bit data, the packets fall back) and in a pick.
+TEST(ClipPlanes, CutTheRenderAndThePick) {
+  for (VoxelType type : {VoxelType::UInt8, VoxelType::Int16}) {
+    auto src = cubePhantom(32, 6, 25, 100);
+    auto v = std::make_shared<Volume>(src->dims(), type, src->worldFromVoxel());
+    for (std::int64_t i = 0; i < v->voxelCount(); ++i) {
+      if (type == VoxelType::UInt8) v->dataAs<std::uint8_t>()[i] = src->dataAs<std::uint8_t>()[i];
+      else v->dataAs<std::int16_t>()[i] = std::int16_t(src->dataAs<std::uint8_t>()[i]);
+    }
+    ViewState view;
+    view.lenses.clear();
+    render::RenderSettings settings;
+    settings.shading = false;
+    RenderSnapshot snap = snapshotFor(view, oneBand(50, 60, 255, 255), {1}, settings, ProgressiveOptions{},
+                                      render::Projection::Orthographic, v->worldBounds(), 200, 200);
+    snap.tfGeneration = 1;
+    CpuFrameRenderer r(v, 1, false);
+    std::atomic<bool> cancel{false};
+    Image full, cut;
+    FrameStats st;
+    ASSERT_TRUE(r.render(snap, 1, 1.f, cancel, full, st));
+    snap.settings.clip.planes[0] = render::ClipPlane{Vec3f{1.f, 0.f, 0.f}, 2.f};
+    snap.settings.clip.count = 1;
+    ASSERT_TRUE(r.render(snap, 1, 1.f, cancel, cut, st));
+    // 0.54 mm a pixel (the orthographic height frames the box's diagonal): the cube, x in
+    // [-19, 19] mm, spans about 65 .. 135 px; pixel 120 is at x = -10.7 mm, pixel 80 at +10.7.
+    const int y = 100;
+    EXPECT_GT(full.at(120, y).r, 100);
+    EXPECT_EQ(cut.at(120, y).r, 0) << "cut side still drawn";
+    EXPECT_GT(cut.at(80, y).r, 100);
+    EXPECT_EQ(cut.at(80, y).r, full.at(80, y).r) << "kept side changed";
+    // The pick on the cut side sees nothing; on the kept side it finds the front face.
+    EXPECT_FALSE(r.pick(snap, 120, y));
+    std::optional<Vec3> hit = r.pick(snap, 80, y);
+    ASSERT_TRUE(hit);
+    EXPECT_GT(hit->x, 2.0);
+    // Session round trip keeps the plane.
+    Session s = sampleSession();
+    s.settings.clip = snap.settings.clip;
+    Session back = parseSession(sessionToJson(s), "s.json");
+    ASSERT_EQ(back.settings.clip.count, 1);
+    EXPECT_EQ(back.settings.clip.planes[0].offset, 2.f);
+    EXPECT_EQ(back.settings.clip.planes[0].normal.x, 1.f);
+  }
 }
 
 }  // namespace

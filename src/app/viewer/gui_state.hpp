@@ -2,6 +2,7 @@
 // The GUI thread's state: its working copy of the render snapshot plus what only the GUI needs.
 // Panels edit it and call touch(); the main loop submits a copy to the render thread once per
 // frame when something changed.
+#include <array>
 #include <chrono>
 #include <string>
 #include <vector>
@@ -30,6 +31,15 @@ struct GuiStats {
   double guiFps = 0, guiFrameMs = 0;
   WorkerStats worker;
   std::string renderer;
+};
+
+// One clip plane's controls (the Rendering panel); the planes themselves go to edit.settings.clip.
+struct ClipUi {
+  bool on = false;
+  int axis = 0;          // 0 x (R-L), 1 y (A-P), 2 z (S-I), 3 normal to the view direction
+  bool flip = false;     // keep the other side
+  float position = 0;    // mm along the axis (view: from the volume's centre)
+  Vec3 viewNormal{0, 1, 0};  // axis 3: the view direction (model frame) when it was set
 };
 
 struct GuiState {
@@ -76,6 +86,8 @@ struct GuiState {
   int movieFrames = 120, movieFps = 30;
   enum class MovieRequest { None, Turntable, Replay } movieRequested = MovieRequest::None;
   bool haveReplay = false;        // a --replay recording is loaded (the replay movie is possible)
+  std::array<ClipUi, render::kMaxClipPlanes> clipUi{};
+  Vec3 viewDirectionModel{0, 1, 0};  // towards the eye, in the volume's frame (for "view" clip planes)
 };
 
 }  // namespace ll::app

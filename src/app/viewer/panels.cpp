@@ -127,6 +127,49 @@ void drawRenderingPanel(GuiState& s) {
     s.projection = render::Projection(proj);
     s.touch();
   }
+  // Clip planes (the volume's world frame, so they turn with the head): an axis-aligned plane at
+  // a position, or "view": normal to the current view direction through the volume's centre
+  // shifted by the position; flip keeps the other side.
+  if (ImGui::TreeNode("clip planes")) {
+    const Box b = s.scene->volume->worldBounds();
+    auto& cl = r.clip;
+    for (int i = 0; i < render::kMaxClipPlanes; ++i) {
+      ImGui::PushID(i);
+      ClipUi& u = s.clipUi[std::size_t(i)];
+      bool changed = ImGui::Checkbox("##on", &u.on);
+      ImGui::SameLine();
+      ImGui::SetNextItemWidth(110);
+      changed |= ImGui::Combo("##axis", &u.axis, "R-L (x)\0A-P (y)\0S-I (z)\0view\0");
+      ImGui::SameLine();
+      changed |= ImGui::Checkbox("flip", &u.flip);
+      ImGui::SameLine();
+      const int a = std::min(u.axis, 2);
+      const float lo = u.axis < 3 ? float(b.lo[a]) : -0.5f * float(length(b.size()));
+      const float hi = u.axis < 3 ? float(b.hi[a]) : 0.5f * float(length(b.size()));
+      ImGui::SetNextItemWidth(-1);
+      changed |= ImGui::SliderFloat("##pos", &u.position, lo, hi, "%.1f mm");
+      if (changed) {
+        if (u.axis == 3) u.viewNormal = s.viewDirectionModel;  // the plane faces the viewer as it is now
+        s.touch();
+      }
+      ImGui::PopID();
+    }
+    cl.count = 0;
+    for (const ClipUi& u : s.clipUi) {
+      if (!u.on) continue;
+      render::ClipPlane p;
+      Vec3 n = u.axis < 3 ? Vec3{u.axis == 0 ? 1.0 : 0.0, u.axis == 1 ? 1.0 : 0.0, u.axis == 2 ? 1.0 : 0.0} : u.viewNormal;
+      double off = u.axis < 3 ? double(u.position) : dot(n, b.center()) + double(u.position);
+      if (u.flip) {
+        n = -n;
+        off = -off;
+      }
+      p.normal = Vec3f(n);
+      p.offset = float(off);
+      cl.planes[cl.count++] = p;
+    }
+    ImGui::TreePop();
+  }
   float bg[3] = {r.background.r, r.background.g, r.background.b};
   if (ImGui::ColorEdit3("background", bg)) {
     r.background = Rgbaf{bg[0], bg[1], bg[2], 1.f};

@@ -340,6 +340,12 @@ class Viewer {
     gui_.edit.camera = snap.camera;
     lastView_ = gui_.controller.state();
     lastSnap_ = snap;
+    {
+      // Towards the eye in the volume's frame: what a "view" clip plane faces.
+      Mat4 modelFromWorld;
+      if (invert(snap.worldFromModel, modelFromWorld))
+        gui_.viewDirectionModel = normalize(modelFromWorld.transformVector(-Vec3(snap.camera.forward)));
+    }
     worker_->submit(std::move(snap));
     gui_.dirty = false;
   }
@@ -606,9 +612,32 @@ class Viewer {
     gui_.controller = Controller(ControllerParams{}, v);
     gui_.projection = s.projection;
     gui_.edit.settings = s.settings;
+    clipUiFrom(s.settings.clip);
     gui_.edit.progressive.quality = s.progressive.quality;
     gui_.slices = s.slices;
     ++gui_.cursorGeneration;
+  }
+
+  // The panel's clip controls for planes from a session: axis-aligned normals become that axis
+  // (flipped when negative), any other normal a "view" plane through the centre's offset.
+  void clipUiFrom(const render::ClipPlanes& c) {
+    gui_.clipUi = {};
+    for (int i = 0; i < c.count && i < render::kMaxClipPlanes; ++i) {
+      ClipUi& u = gui_.clipUi[std::size_t(i)];
+      const Vec3 n(c.planes[i].normal);
+      u.on = true;
+      u.axis = 3;
+      for (int a = 0; a < 3; ++a)
+        if (std::fabs(std::fabs(n[a]) - 1.0) < 1e-6) {
+          u.axis = a;
+          u.flip = n[a] < 0;
+          u.position = float(u.flip ? -c.planes[i].offset : c.planes[i].offset);
+        }
+      if (u.axis == 3) {
+        u.viewNormal = n;
+        u.position = float(double(c.planes[i].offset) - dot(n, bounds_.center()));
+      }
+    }
   }
 
   // The current view as a session (the render size is the 3D view's).

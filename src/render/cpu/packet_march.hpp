@@ -243,6 +243,8 @@ inline bool packetsApply(const TileJob& job) {
   const VolumeView& v = job.volume;
   const bool packed = job.frame.shading;
   if (!job.packets || job.useLens || job.labelAware || job.classifier.preintegrated) return false;
+  // Clip planes shorten rays in the kernel's clipToBox; the packets' own box clip has none: scalar march.
+  if (job.frame.clipCount > 0) return false;
   if (v.nx < 2 || v.ny < 2 || v.nz < 2) return false;
   // Indices are 32-bit lanes (gathers scale them by 2 or 8 bytes).
   if (double(v.nx) * double(v.ny) * double(v.nz) >= 2147483647.0) return false;

@@ -26,6 +26,10 @@ struct FrameParams {
   float earlyTermination = 0.99f;
   Vec3f lightModel{0.f, 0.f, 1.f};        // unit direction towards the headlight, model frame
   Rgbaf background{0.f, 0.f, 0.f, 1.f};
+  // Clip planes in voxel space: a point p (voxel coordinates) is kept when dot(n, p) >= d.
+  Vec3f clipNormalVoxel[kMaxClipPlanes];
+  float clipOffsetVoxel[kMaxClipPlanes] = {};
+  int clipCount = 0;
 };
 
 // Geometry of the volume as the kernel needs it (host side).
@@ -72,6 +76,17 @@ inline FrameParams makeFrameParams(const Camera& cam, const Mat4& worldFromModel
   f.gradientRefInv = (s.gradientRefFraction > 0.f && valueRange > 0.f) ? 1.f / (s.gradientRefFraction * valueRange) : 0.f;
   f.earlyTermination = s.earlyTermination;
   f.background = s.background;
+  // Clip planes, from the volume's world frame (n . x >= c) to voxel space: x = W p, so
+  // n . (W p) = (W^T n) . p; the offset is unchanged up to the translation, n . (W p) = n . (L p + t).
+  for (int i = 0; i < s.clip.count && i < kMaxClipPlanes; ++i) {
+    const Vec3 n(s.clip.planes[i].normal);
+    const Vec3 t = g.worldFromVoxel.transformPoint(Vec3{0, 0, 0});
+    Vec3 nv;
+    for (int c = 0; c < 3; ++c) nv[c] = dot(n, g.worldFromVoxel.column(c));
+    f.clipNormalVoxel[f.clipCount] = Vec3f(nv);
+    f.clipOffsetVoxel[f.clipCount] = float(double(s.clip.planes[i].offset) - dot(n, t));
+    ++f.clipCount;
+  }
   // Headlight: a directional light from the camera along its view direction (VTK's default).
   // Normals live in the model frame, so the light goes there: l_model = modelFromWorld * l.
   Mat4 modelFromWorld;
@@ -121,6 +136,25 @@ LL_HD_INLINE bool clipToBox(RayContext& r, Vec3f hi) {
   r.tEnter = t0;
   r.tExit = t1;
   return t1 >= t0;
+}
+
+// The box clip and then the frame's clip planes: each plane keeps one side of the ray, so the
+// span [tEnter, tExit] only shrinks (the march, skipping and packets see a shorter ray).
+LL_HD_INLINE bool clipToBox(RayContext& r, const FrameParams& f) {
+  if (!clipToBox(r, f.boxHi)) return false;
+  for (int i = 0; i < f.clipCount; ++i) {
+    // dot(n, o + t d) >= c  <=>  t * dn >= c - dot(n, o)
+    const float dn = dot(f.clipNormalVoxel[i], r.dirVoxel);
+    const float rest = f.clipOffsetVoxel[i] - dot(f.clipNormalVoxel[i], r.originVoxel);
+    if (dn == 0.f) {
+      if (rest > 0.f) return false;  // parallel to the plane, on the cut side
+      continue;
+    }
+    const float t = rest / dn;
+    if (dn > 0.f) r.tEnter = kmax(r.tEnter, t);
+    else r.tExit = kmin(r.tExit, t);
+  }
+  return r.tExit >= r.tEnter;
 }
 
 }  // namespace ll::render

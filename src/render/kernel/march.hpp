@@ -184,7 +184,7 @@ LL_HD inline Rgbaf renderPixel(const FrameParams& f, const Sampler& sampler, con
   RayContext ray = makeRay(f, x, y);
   RayResult r;
   r.color = Rgbaf{0.f, 0.f, 0.f, 0.f};
-  if (clipToBox(ray, f.boxHi)) r = marchRay(f, sampler, classifier, grid, ray);
+  if (clipToBox(ray, f)) r = marchRay(f, sampler, classifier, grid, ray);
   if (stats) *stats = r;
   return overBackground(r.color, f.background);
 }

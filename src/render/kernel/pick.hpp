@@ -13,7 +13,7 @@ namespace ll::render {
 template <class Sampler, class Classifier>
 LL_HD inline bool firstVisibleSample(const FrameParams& f, const Sampler& sampler, const Classifier& classifier,
                                      RayContext ray, float& tHit) {
-  if (!clipToBox(ray, f.boxHi)) return false;
+  if (!clipToBox(ray, f)) return false;
   auto perRay = classifier.forRay(ray);  // per-ray state (classify may update it)
   const float step = f.stepMm > 0.f ? f.stepMm : 0.5f;
   const int kEnd = int((ray.tExit - ray.tEnter) / step);

@@ -44,6 +44,19 @@ enum class GradientMode : int {
   OnTheFly = 1,     // central differences of the trilinear field per sample (6 more samples)
 };
 
+// A clip plane in the volume's own world frame (RAS+ mm, before the model pose, so it turns with
+// the head): points with dot(normal, p) >= offset are kept, the other side is cut away. Up to
+// kMaxClipPlanes at once; all of them apply (the kept region is the intersection).
+struct ClipPlane {
+  Vec3f normal{1.f, 0.f, 0.f};
+  float offset = 0.f;
+};
+inline constexpr int kMaxClipPlanes = 3;
+struct ClipPlanes {
+  ClipPlane planes[kMaxClipPlanes];
+  int count = 0;
+};
+
 struct RenderSettings {
   float stepVoxels = 0.5f;          // sample distance, in voxels of the smallest spacing
   float opacityUnitVoxels = 0.f;    // 0: the TF's own (default 1 voxel of the smallest spacing)
@@ -65,6 +78,7 @@ struct RenderSettings {
   // upscaled to the full size) and with stepVoxels * stepScale.
   int downsample = 1;
   float stepScale = 1.f;
+  ClipPlanes clip;  // none by default
 };
 
 // A cheaper version of `s` for interaction (view moving): half resolution, double step.

@@ -96,6 +96,14 @@ struct Reader {
   }
 };
 
+json clipJson(const render::ClipPlanes& c) {
+  json a = json::array();
+  for (int i = 0; i < c.count; ++i)
+    a.push_back({{"normal", json::array({c.planes[i].normal.x, c.planes[i].normal.y, c.planes[i].normal.z})},
+                 {"offset", c.planes[i].offset}});
+  return a;
+}
+
 constexpr NameEntry<render::Projection> kProjectionNames[] = {{"perspective", render::Projection::Perspective},
                                                               {"orthographic", render::Projection::Orthographic}};
 constexpr NameEntry<LensShape> kShapeNames[] = {{"circle", LensShape::Circle}, {"rect", LensShape::Rectangle}};
@@ -149,7 +157,8 @@ std::string sessionToJson(const Session& s) {
                  {"emptySpaceSkipping", r.emptySpaceSkipping},
                  {"preintegrated", r.preintegrated},
                  {"background", json::array({r.background.r, r.background.g, r.background.b, r.background.a})},
-                 {"quality", s.progressive.quality}};
+                 {"quality", s.progressive.quality},
+                 {"clipPlanes", clipJson(r.clip)}};
   const SliceState& sl = s.slices;
   j["slices"] = {{"layout", nameOf(kLayoutNames, sl.layout)},
                  {"convention", nameOf(kConventionNames, sl.convention)},
@@ -237,7 +246,8 @@ Session parseSession(const std::string& text, const std::filesystem::path& file)
   v.layerCount = std::max(1, bands);
   const json& r = rd.need(j, "render", "");
   rd.keys(r, {"width", "height", "stepVoxels", "opacityUnitVoxels", "shading", "phong", "gradientRefFraction",
-              "earlyTermination", "jitter", "emptySpaceSkipping", "preintegrated", "background", "quality"},
+              "earlyTermination", "jitter", "emptySpaceSkipping", "preintegrated", "background", "quality",
+              "clipPlanes"},
           "render.");
   s.width = rd.integer(r, "width", "render.", 1, 16384);
   s.height = rd.integer(r, "height", "render.", 1, 16384);
@@ -257,6 +267,18 @@ Session parseSession(const std::string& text, const std::filesystem::path& file)
     if (bg[std::size_t(i)] < 0 || bg[std::size_t(i)] > 1) rd.fail("render.background", "expected RGBA values in [0, 1]");
   st.background = Rgbaf{float(bg[0]), float(bg[1]), float(bg[2]), float(bg[3])};
   s.progressive.quality = float(rd.num(r, "quality", "render.", 0.0625, 1));
+  const json& clip = rd.need(r, "clipPlanes", "render.");
+  if (!clip.is_array() || clip.size() > std::size_t(render::kMaxClipPlanes))
+    rd.fail("render.clipPlanes", "expected an array of at most " + std::to_string(render::kMaxClipPlanes) + " planes");
+  for (std::size_t i = 0; i < clip.size(); ++i) {
+    const std::string p = "render.clipPlanes[" + std::to_string(i) + "].";
+    rd.keys(clip[i], {"normal", "offset"}, p);
+    const Vec3 n = rd.vec(clip[i], "normal", p);
+    if (std::fabs(length(n) - 1.0) > 1e-3) rd.fail(p + "normal", "expected a unit vector");
+    render::ClipPlane& cp = st.clip.planes[st.clip.count++];
+    cp.normal = Vec3f(n);
+    cp.offset = float(rd.num(clip[i], "offset", p, -1e7, 1e7));
+  }
   const json& sl = rd.need(j, "slices", "");
   rd.keys(sl, {"layout", "convention", "window", "level", "overlayOpacity", "showFootprint", "lookHere", "lookHereDepthMm",
                "cursor"},
