@@ -2,6 +2,7 @@
 // The GUI thread's state: its working copy of the render snapshot plus what only the GUI needs.
 // Panels edit it and call touch(); the main loop submits a copy to the render thread once per
 // frame when something changed.
+#include <array>
 #include <chrono>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "app/viewer/core/render_snapshot.hpp"
 #include "app/viewer/core/render_worker.hpp"
 #include "app/viewer/core/scene.hpp"
+#include "app/viewer/core/session.hpp"
 #include "gesture/hand_frame.hpp"
 #include "gesture/leap_client.hpp"
 
@@ -35,6 +37,15 @@ struct GuiStats {
   std::string renderer;
 };
 
+// One clip plane's controls (the Rendering panel); the planes themselves go to edit.settings.clip.
+struct ClipUi {
+  bool on = false;
+  int axis = 0;          // 0 x (R-L), 1 y (A-P), 2 z (S-I), 3 normal to the view direction
+  bool flip = false;     // keep the other side
+  float position = 0;    // mm along the axis (view: from the volume's centre)
+  Vec3 viewNormal{0, 1, 0};  // axis 3: the view direction (model frame) when it was set
+};
+
 struct GuiState {
   // The view (model pose, camera, lenses, layer) lives in the controller, shared with the CLI's
   // replay; the rest of the next snapshot (TF, settings) is edited here.
@@ -57,6 +68,30 @@ struct GuiState {
   bool resetViewRequested = false;
   HandStatus hands;
   GuiStats stats;
+
+  // Slice panes, cursor and layout (app/viewer/core/slice_view.hpp); panels edit them directly.
+  SliceState slices;
+  std::uint64_t cursorGeneration = 0;  // increases when the cursor moves (look here follows it)
+  void moveCursor(const Vec3& world) {
+    slices.cursor = world;
+    ++cursorGeneration;
+  }
+  // Files: the session path field, the open-file dialog and the recent files.
+  std::string sessionPath = "session.json";
+  bool sessionSaveRequested = false, sessionLoadRequested = false;
+  std::string openRequested;      // a path to open (dialog, drop, recent list); empty: none
+  std::vector<std::string> recent;  // most recent first
+  bool fileDialogOpen = false;
+  std::string dialogFolder;       // the folder the dialog lists
+  std::string dialogPath;         // the path field (a file or a folder to open)
+  std::string alert;              // a file that could not be opened: shown in the window until dismissed
+  // Movies (the Session panel): a turntable of the view or the hand replay, to an MP4.
+  std::string moviePath = "layerlens-movie.mp4";
+  int movieFrames = 120, movieFps = 30;
+  enum class MovieRequest { None, Turntable, Replay } movieRequested = MovieRequest::None;
+  bool haveReplay = false;        // a --replay recording is loaded (the replay movie is possible)
+  std::array<ClipUi, render::kMaxClipPlanes> clipUi{};
+  Vec3 viewDirectionModel{0, 1, 0};  // towards the eye, in the volume's frame (for "view" clip planes)
 };
 
 }  // namespace ll::app

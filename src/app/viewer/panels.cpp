@@ -7,6 +7,11 @@
 
 #include "app/viewer/panels.hpp"
 
+#include <filesystem>
+
+#include "app/viewer/core/recent_files.hpp"
+#include "video/movie.hpp"
+
 namespace ll::app {
 
 void drawLayersPanel(GuiState& s) {
@@ -122,6 +127,49 @@ void drawRenderingPanel(GuiState& s) {
     s.projection = render::Projection(proj);
     s.touch();
   }
+  // Clip planes (the volume's world frame, so they turn with the head): an axis-aligned plane at
+  // a position, or "view": normal to the current view direction through the volume's centre
+  // shifted by the position; flip keeps the other side.
+  if (ImGui::TreeNode("clip planes")) {
+    const Box b = s.scene->volume->worldBounds();
+    auto& cl = r.clip;
+    for (int i = 0; i < render::kMaxClipPlanes; ++i) {
+      ImGui::PushID(i);
+      ClipUi& u = s.clipUi[std::size_t(i)];
+      bool changed = ImGui::Checkbox("##on", &u.on);
+      ImGui::SameLine();
+      ImGui::SetNextItemWidth(110);
+      changed |= ImGui::Combo("##axis", &u.axis, "R-L (x)\0A-P (y)\0S-I (z)\0view\0");
+      ImGui::SameLine();
+      changed |= ImGui::Checkbox("flip", &u.flip);
+      ImGui::SameLine();
+      const int a = std::min(u.axis, 2);
+      const float lo = u.axis < 3 ? float(b.lo[a]) : -0.5f * float(length(b.size()));
+      const float hi = u.axis < 3 ? float(b.hi[a]) : 0.5f * float(length(b.size()));
+      ImGui::SetNextItemWidth(-1);
+      changed |= ImGui::SliderFloat("##pos", &u.position, lo, hi, "%.1f mm");
+      if (changed) {
+        if (u.axis == 3) u.viewNormal = s.viewDirectionModel;  // the plane faces the viewer as it is now
+        s.touch();
+      }
+      ImGui::PopID();
+    }
+    cl.count = 0;
+    for (const ClipUi& u : s.clipUi) {
+      if (!u.on) continue;
+      render::ClipPlane p;
+      Vec3 n = u.axis < 3 ? Vec3{u.axis == 0 ? 1.0 : 0.0, u.axis == 1 ? 1.0 : 0.0, u.axis == 2 ? 1.0 : 0.0} : u.viewNormal;
+      double off = u.axis < 3 ? double(u.position) : dot(n, b.center()) + double(u.position);
+      if (u.flip) {
+        n = -n;
+        off = -off;
+      }
+      p.normal = Vec3f(n);
+      p.offset = float(off);
+      cl.planes[cl.count++] = p;
+    }
+    ImGui::TreePop();
+  }
   float bg[3] = {r.background.r, r.background.g, r.background.b};
   if (ImGui::ColorEdit3("background", bg)) {
     r.background = Rgbaf{bg[0], bg[1], bg[2], 1.f};
@@ -163,6 +211,152 @@ void drawHandsPanel(GuiState& s) {
   ImGui::Text("left: %s   right: %s", h.leftPose.c_str(), h.rightPose.c_str());
   if (h.replayProgress > 0) ImGui::ProgressBar(float(h.replayProgress), ImVec2(-1, 0), "replay");
   ImGui::Checkbox("skeleton overlay", &s.showSkeleton);
+}
+
+void drawSlicesPanel(GuiState& s) {
+  SliceState& sl = s.slices;
+  int layout = int(sl.layout);
+  ImGui::Combo("layout (1 2 3)", &layout, "3d\0slices\0quad\0");
+  sl.layout = Layout(layout);
+  int conv = int(sl.convention);
+  ImGui::Combo("convention", &conv, "radiological (R on the left)\0neurological (R on the right)\0");
+  sl.convention = Convention(conv);
+  float window = float(sl.wl.window), level = float(sl.wl.level);
+  const Histogram& h = s.scene->histogram;
+  const float range = float(std::max(1e-6, h.hi - h.lo));
+  if (ImGui::DragFloat("window", &window, range / 500.f, range * 1e-4f, 4.f * range, "%.1f")) sl.wl.window = window;
+  if (ImGui::DragFloat("level", &level, range / 500.f, float(h.lo) - range, float(h.hi) + range, "%.1f")) sl.wl.level = level;
+  if (ImGui::Button("auto")) sl.wl = autoWindowLevel(h);
+  // The CT windows in HU (a CT is what holds Hounsfield values).
+  if (s.scene->modality == scene::Modality::Ct)
+    for (const WindowPreset& p : kCtWindowPresets) {
+      ImGui::SameLine();
+      if (ImGui::Button(p.name)) sl.wl = p.wl;
+    }
+  ImGui::SliderFloat("overlay opacity", &sl.overlayOpacity, 0.f, 1.f, "%.2f");
+  ImGui::Checkbox("lens footprint", &sl.showFootprint);
+  ImGui::SameLine();
+  bool look = sl.lookHere;
+  if (ImGui::Checkbox("look here (o)", &look)) {
+    sl.lookHere = look;
+    ViewState& v = s.controller.state();
+    if (!look && !v.lenses.empty()) {
+      LensState& l = v.lenses[std::size_t(std::clamp(v.activeLens, 0, int(v.lenses.size()) - 1))];
+      l.depthNear = l.depthFar = 0;  // the whole cone again
+    }
+  }
+  float depth = float(sl.lookHereDepthMm);
+  if (ImGui::SliderFloat("behind the cursor (mm)", &depth, 0.f, 100.f, "%.0f")) sl.lookHereDepthMm = depth;
+  // The cursor: world mm, voxel index and the value there.
+  const Volume& vol = *s.scene->volume;
+  const Vec3 c = sl.cursor;
+  const Vec3 ijk = vol.voxelFromWorld().transformPoint(c);
+  const long long i = std::llround(ijk.x), j = std::llround(ijk.y), k = std::llround(ijk.z);
+  ImGui::Text("cursor %.1f, %.1f, %.1f mm (RAS)", c.x, c.y, c.z);
+  if (i >= 0 && j >= 0 && k >= 0 && i < vol.dims().x && j < vol.dims().y && k < vol.dims().z) {
+    const double v = vol.valueAt(i, j, k);
+    const int band = overlayBand(s.edit.tf, float(v));
+    ImGui::Text("voxel %lld, %lld, %lld: %.6g %s", i, j, k, v,
+                band >= 0 ? s.edit.tf.bands[std::size_t(band)].name.c_str() : "");
+  }
+  ImGui::TextDisabled("slices: click/drag cursor, right drag window/level, wheel pages;\n3D: click puts the cursor on "
+                      "what it shows (c under the mouse)");
+}
+
+void drawSessionPanel(GuiState& s) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%s", s.sessionPath.c_str());
+  if (ImGui::InputText("file", buf, sizeof buf)) s.sessionPath = buf;
+  if (ImGui::Button("save session")) s.sessionSaveRequested = true;
+  ImGui::SameLine();
+  if (ImGui::Button("load session")) s.sessionLoadRequested = true;
+  ImGui::TextDisabled("layerlens render --session FILE -o out.png renders this 3D view");
+  ImGui::Separator();
+  std::snprintf(buf, sizeof buf, "%s", s.moviePath.c_str());
+  if (ImGui::InputText("movie", buf, sizeof buf)) s.moviePath = buf;
+  ImGui::SliderInt("frames", &s.movieFrames, 2, 720);
+  ImGui::SliderInt("fps", &s.movieFps, 1, 60);
+  if (ImGui::Button("record turntable")) s.movieRequested = GuiState::MovieRequest::Turntable;
+  if (s.haveReplay) {
+    ImGui::SameLine();
+    if (ImGui::Button("record the hand replay")) s.movieRequested = GuiState::MovieRequest::Replay;
+  }
+  ImGui::TextDisabled("%s", video::movieEncoderDescription().c_str());
+}
+
+void drawFilePanel(GuiState& s) {
+  if (ImGui::Button("open... (drop a file on the window too)")) {
+    s.fileDialogOpen = true;
+    s.dialogPath = s.dialogFolder;
+  }
+  if (s.recent.empty()) return;
+  ImGui::TextDisabled("recent");
+  for (std::size_t i = 0; i < s.recent.size(); ++i) {
+    ImGui::PushID(int(i));
+    const std::string name = std::filesystem::path(s.recent[i]).filename().string();
+    if (ImGui::Selectable(name.c_str())) s.openRequested = s.recent[i];
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", s.recent[i].c_str());
+    ImGui::PopID();
+  }
+}
+
+void drawFileDialog(GuiState& s) {
+  if (!s.fileDialogOpen) return;
+  namespace fs = std::filesystem;
+  const ImVec2 disp = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowSize(ImVec2(std::min(640.f, disp.x * 0.9f), std::min(480.f, disp.y * 0.8f)), ImGuiCond_Appearing);
+  ImGui::SetNextWindowPos(ImVec2(disp.x * 0.5f, disp.y * 0.5f), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+  if (!ImGui::Begin("Open a volume, a DICOM or `layerlens mri` folder, or a session", &s.fileDialogOpen)) {
+    ImGui::End();
+    return;
+  }
+  if (ImGui::Button("up")) {
+    s.dialogFolder = fs::path(s.dialogFolder).parent_path().string();
+    s.dialogPath = s.dialogFolder;
+  }
+  ImGui::SameLine();
+  ImGui::TextUnformatted(s.dialogFolder.c_str());
+  ImGui::BeginChild("entries", ImVec2(0, -2.2f * ImGui::GetFrameHeightWithSpacing()), true);
+  for (const FolderEntry& e : listFolder(s.dialogFolder)) {
+    const std::string label = e.folder ? e.name + "/" : e.name;
+    const std::string full = (fs::path(s.dialogFolder) / e.name).string();
+    if (ImGui::Selectable(label.c_str(), s.dialogPath == full, ImGuiSelectableFlags_AllowDoubleClick)) {
+      s.dialogPath = full;
+      if (ImGui::IsMouseDoubleClicked(0)) {
+        if (e.folder) {
+          s.dialogFolder = full;  // a DICOM or `layerlens mri` folder: select it and press open
+        } else {
+          s.openRequested = full;
+          s.fileDialogOpen = false;
+        }
+      }
+    }
+  }
+  ImGui::EndChild();
+  char buf[1024];
+  std::snprintf(buf, sizeof buf, "%s", s.dialogPath.c_str());
+  if (ImGui::InputText("path", buf, sizeof buf)) s.dialogPath = buf;
+  if (ImGui::Button("open") && !s.dialogPath.empty()) {
+    s.openRequested = s.dialogPath;
+    s.fileDialogOpen = false;
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("cancel")) s.fileDialogOpen = false;
+  ImGui::End();
+}
+
+void drawAlert(GuiState& s, float x0, float y0, float w) {
+  if (s.alert.empty()) return;
+  ImGui::SetNextWindowPos(ImVec2(x0 + 0.5f * w, y0 + 20.f), ImGuiCond_Always, ImVec2(0.5f, 0.f));
+  ImGui::SetNextWindowSize(ImVec2(std::min(560.f, w - 20.f), 0.f));
+  ImGui::PushStyleColor(ImGuiCol_WindowBg, ImVec4(0.55f, 0.08f, 0.08f, 0.95f));
+  ImGui::Begin("cannot open", nullptr,
+               ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove |
+                   ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings);
+  ImGui::TextWrapped("Cannot open this file:\n%s", s.alert.c_str());
+  if (ImGui::Button("OK")) s.alert.clear();
+  ImGui::End();
+  ImGui::PopStyleColor();
 }
 
 namespace {

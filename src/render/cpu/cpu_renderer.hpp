@@ -19,6 +19,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -114,6 +115,13 @@ class CpuRenderer final : public Renderer {
                     const RenderControl& control = {}) override;
   using Renderer::render;
 
+  // The first sample along the ray through full-resolution pixel (px, py) of `camera` whose
+  // classification (the TF, lenses and label-aware sampling exactly as render() applies them,
+  // without jitter) has a non-zero opacity: the point the user sees there, in the volume's own
+  // (model) frame, i.e. before worldFromModel. nullopt when the ray shows nothing.
+  std::optional<Vec3> firstVisiblePoint(const Camera& camera, const Mat4& worldFromModel,
+                                        const RenderSettings& settings, double px, double py);
+
   const Volume& volume() const override { return *volume_; }
   const VolumeGeometry& geometry() const override { return geometry_; }
   ValueRange valueRange() const override { return range_; }
@@ -160,6 +168,8 @@ class CpuRenderer final : public Renderer {
   const LabelBandsView& labelBands() const override { return labels_; }
 
  private:
+  bool prepareJob(const Camera& camera, const Mat4& worldFromModel, const RenderSettings& settings,
+                  detail::TileJob& job);
   void buildBricks();
   bool fineGridEnabled() const;
   void classifyBricks();

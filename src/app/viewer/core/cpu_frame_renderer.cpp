@@ -14,8 +14,7 @@ std::string CpuFrameRenderer::name() const {
   return renderer_ ? renderer_->description() : std::string("cpu");
 }
 
-bool CpuFrameRenderer::render(const RenderSnapshot& snap, int divisor, float stepScale,
-                              const std::atomic<bool>& cancel, Image& out, FrameStats& stats) {
+void CpuFrameRenderer::sync(const RenderSnapshot& snap) {
   if (!renderer_) {
     render::CpuRendererOptions o;
     o.threads = threads_;
@@ -42,6 +41,19 @@ bool CpuFrameRenderer::render(const RenderSnapshot& snap, int divisor, float ste
     tfGeneration_ = snap.tfGeneration;
   }
   renderer_->setLenses(snap.lenses);
+}
+
+std::optional<Vec3> CpuFrameRenderer::pick(const RenderSnapshot& snap, double px, double py) {
+  sync(snap);
+  // Picking is the CPU backend's scalar march (render/kernel/pick.hpp); renderer_ is always one here.
+  auto* cpu = dynamic_cast<render::CpuRenderer*>(renderer_.get());
+  if (!cpu) return std::nullopt;
+  return cpu->firstVisiblePoint(snap.camera, snap.worldFromModel, snap.settings, px, py);
+}
+
+bool CpuFrameRenderer::render(const RenderSnapshot& snap, int divisor, float stepScale,
+                              const std::atomic<bool>& cancel, Image& out, FrameStats& stats) {
+  sync(snap);
   render::RenderSettings s = snap.settings;
   s.downsample = std::max(1, divisor);
   s.stepScale = stepScale;

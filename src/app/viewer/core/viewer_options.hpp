@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/viewer/core/slice_view.hpp"
 #include "gesture/leap_client.hpp"
 #include "io/volume_io.hpp"
 #include "render/cpu/isa.hpp"
@@ -29,6 +30,13 @@ struct ViewerOptions {
   std::vector<double> lens;           // initial lens X,Y,R in pixels of the view (as `render --lens`)
   bool hideUi = false;                // no panels (a clean image; the lens outline stays)
   bool vsync = true;
+  Layout layout = Layout::ThreeD;     // --layout 3d|slices|quad
+  Convention convention = Convention::Radiological;  // --convention radiological|neurological
+  std::filesystem::path session;      // --session FILE: open a saved view (its input replaces INPUT)
+  std::filesystem::path drop;         // --drop FILE: handled as a file dropped on the window (tests, scripts)
+  bool lookHere = false;              // --look-here: the active lens follows the cursor from the start
+  bool sweepCursor = false;           // --sweep-cursor: the cursor moves every frame, as a drag would (benchmarks)
+  bool printStats = false;            // --print-stats: the window's frame statistics on stdout at exit
 };
 
 // Parses argv (argv[0] is the program). Returns nullopt after printing help or version (exit 0);
