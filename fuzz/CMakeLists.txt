@@ -1,17 +1,18 @@
-# libFuzzer targets (clang only): configure with -DCMAKE_CXX_COMPILER=clang++ -DLAYERLENS_FUZZ=ON
-# (scripts/fuzz.sh does it). Debian's ITK 5.2 headers refuse any compiler but GCC
-# (itk_compiler_detection.h: "Unsupported compiler"), so the targets link an ITK-free subset of
-# ll::io built from the same sources: the RAW sidecar parser, the .inv3 reader and the plist parser.
-set(ll_io_dir ${PROJECT_SOURCE_DIR}/src/io)
-add_library(ll_io_fuzz_subset STATIC ${ll_io_dir}/raw_io.cpp ${ll_io_dir}/file_type.cpp ${ll_io_dir}/plist.cpp
-                                     ${ll_io_dir}/inv3.cpp)
-find_package(LibArchive REQUIRED)
-target_link_libraries(ll_io_fuzz_subset PUBLIC ll::core PRIVATE nlohmann_json::nlohmann_json LibArchive::LibArchive ZLIB::ZLIB)
+# libFuzzer targets (clang only): scripts/fuzz.sh configures the whole project with clang,
+# -fsanitize=fuzzer-no-link,address,undefined and -DLAYERLENS_FUZZ=ON, and force-includes
+# itk_clang_compat.h so that the ITK code of ll::io and ll::mri compiles under clang (Debian's ITK
+# 5.2 headers refuse any compiler but GCC). Every fuzz_*.cpp is one target over the public entry
+# point a user's bytes reach; make_seeds writes the seed corpora at fuzz time.
 file(GLOB ll_fuzz_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
 foreach(src ${ll_fuzz_src})
   get_filename_component(n ${src} NAME_WE)
   add_executable(${n} ${src})
   target_compile_options(${n} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(${n} PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(${n} PRIVATE ll_io_fuzz_subset)
+  target_link_libraries(${n} PRIVATE ll::io ll::transfer ll::gesture ll::mri)
 endforeach()
+add_executable(make_seeds make_seeds.cpp)
+target_include_directories(make_seeds PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/downsample.hpp
+target_include_directories(make_seeds SYSTEM PRIVATE ${NIFTI2_INCLUDE_DIR})
+target_link_libraries(make_seeds PRIVATE ll::io ll::gesture nlohmann_json::nlohmann_json ${NIFTI2_LIBRARY} ${ZNZ_LIBRARY}
+                                         ZLIB::ZLIB)

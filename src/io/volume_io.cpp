@@ -118,7 +118,8 @@ void writeVolume(const Volume& volume, const fs::path& path) {
     // temporary folder next to the target, then rename into place.
     const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
     fs::create_directories(dir);
-    const fs::path tmpDir = dir / (".layerlens-tmp-" + std::to_string(::getpid()) + "-" + path.filename().string());
+    removeStaleTemporaries(dir);
+    const fs::path tmpDir = temporaryPathFor(dir / path.filename());
     fs::create_directories(tmpDir);
     try {
       writeWithItk(volume, tmpDir / path.filename(), ext == ".nrrd" ? ItkFormat::Nrrd : ItkFormat::Meta);

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "core/error.hpp"
+#include "mri/footprint.hpp"
 #include "mri/morphology.hpp"
 
 namespace ll::mri {
@@ -50,6 +51,7 @@ std::vector<ProgressStage> pipelineStages(const PipelineOptions& o, bool withFil
 
 PipelineResult runPipeline(const FloatGrid& input, const Mat4& worldFromVoxel, const PipelineOptions& o,
                            const Sinks& sinks) {
+  checkMemoryCap(pipelineFootprint(input.dims, o), o.memoryCap, "the MRI pipeline");
   using Clock = std::chrono::steady_clock;
   PipelineResult r;
   auto timed = [&](const char* stage, auto&& f) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/progress.hpp"
+#include "core/volume.hpp"
 #include "mri/bands.hpp"
 #include "mri/brain_extraction.hpp"
 #include "mri/n4_bias.hpp"
@@ -33,6 +34,8 @@ struct PipelineOptions {
   SegmentationOptions segmentation;
   BandSet bands;
   int threads = 0;
+  // runPipeline refuses a grid whose buffers (mri/footprint.hpp) would need more, before allocating.
+  std::uint64_t memoryCap = kDefaultMemoryCap;
 };
 
 struct StageTime {

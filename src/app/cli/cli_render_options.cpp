@@ -103,6 +103,7 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads, bool quiet) 
   co.gradients = ro.gradients;
   co.storage = parseName(render::kCudaVolumeStorageNames, o.cudaVolume, "--cuda-volume");
   const io::ReadOptions read = scene::toReadOptions(o.read);
+  ro.memoryCap = read.memoryCap;  // the renderer's tables count against --mem-cap-gib too
 
   auto t0 = std::chrono::steady_clock::now();
   r.input = scene::resolveInput(o.volume, read, o.tf);

@@ -70,6 +70,7 @@ int runMri(const MriArgs& a, const Context& ctx) {
   if (ctx.progress) ctx.progress->setPlan(mri::pipelineStages(o, true));
   sinks.report("read", 0.0);
   const io::ReadOptions ro = scene::toReadOptions(a.read);
+  o.memoryCap = ro.memoryCap;
   // Through the input resolver like every command: a file or a DICOM folder, frame N of a 4-D file.
   const scene::InputVolume in = scene::readInput(a.input, ro);
   if (const std::string note = in.frameNote(); !note.empty()) sinks.info(note);

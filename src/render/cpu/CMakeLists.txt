@@ -1,7 +1,7 @@
 # render/cpu: tiles on a oneTBB arena; the tile body is compiled once per instruction set and
 # chosen at run time (LAYERLENS_SIMD=AUTO: scalar, AVX2, AVX-512; AVX2: scalar and AVX2) or
 # scalar only (LAYERLENS_SIMD=SCALAR).
-add_library(ll_render_cpu cpu_renderer.cpp step_tables.cpp lens_tables.cpp tiles_scalar.cpp)
+add_library(ll_render_cpu cpu_renderer.cpp footprint.cpp step_tables.cpp lens_tables.cpp tiles_scalar.cpp)
 add_library(ll::render_cpu ALIAS ll_render_cpu)
 target_link_libraries(ll_render_cpu PUBLIC ll::render_kernel ll::transfer ll::lens TBB::tbb)
 if(LAYERLENS_SIMD MATCHES "^(AUTO|AVX2)$" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")

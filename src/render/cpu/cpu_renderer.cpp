@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "render/cpu/footprint.hpp"
 #include "render/cpu/tile_job.hpp"
 #include "render/kernel/volume_prep.hpp"
 
@@ -85,6 +86,9 @@ CpuRenderer::CpuRenderer(std::shared_ptr<const Volume> volume, const CpuRenderer
   arena_ = std::make_unique<Arena>(threads_);
   if (options_.brickSize < 2) options_.brickSize = 2;
   if (options_.tileSize < 4) options_.tileSize = 4;
+  const auto path = volume_->meta().find("path");
+  checkMemoryCap(cpuRendererFootprint(*volume_, options_), options_.memoryCap, "rendering",
+                 path == volume_->meta().end() ? std::string() : path->second);
   setSimdLevel(options_.simd);
   buildBricks();
 }

@@ -63,6 +63,9 @@ struct CpuRendererOptions {
                                     // powers of two only, else off)
   int tileSize = 16;                // pixels per tile edge
   bool packets = true;              // AVX2 / AVX-512: plain 16-bit frames in ray packets
+  // The most the volume and the renderer's own tables may take (render/cpu/footprint.hpp); the
+  // constructor throws InputError, before allocating them, when they would need more.
+  std::uint64_t memoryCap = kDefaultMemoryCap;
 };
 
 class CpuRenderer {

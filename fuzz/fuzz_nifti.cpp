@@ -1,0 +1,9 @@
+// libFuzzer target: readVolume on NIfTI-1 and NIfTI-2 single files (.nii): header, extensions, data.
+// Any bytes must give a Volume or an ll::Error, never a crash, a sanitizer report or an
+// allocation past the memory cap.
+#include "fuzz_file.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  ll::fuzz::readVolumeFrom(data, size, "x.nii", false);
+  return 0;
+}
