@@ -87,10 +87,10 @@ for t in "${targets[@]}"; do
   cov="$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$last")"
   ft="$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$last")"
   corp="$(sed -n 's/.* corp: \([0-9]*\).*/\1/p' <<<"$last")"
-  n="$(ls "$build/fuzz-artifacts/$t-"* 2>/dev/null | wc -l)"
+  n="$(find "$build/fuzz-artifacts" -name "$t-*" | wc -l)"
   printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$t" "$secs" "${execs:-?}" "${rate:-?}" "${cov:-?}" "${ft:-?}" "${corp:-?}" "$n" >>"$stats"
   if [ "$n" -gt 0 ]; then
-    echo "fuzz.sh: $t found a crash: $(ls "$build/fuzz-artifacts/$t-"*)" >&2
+    echo "fuzz.sh: $t found a crash: $(find "$build/fuzz-artifacts" -name "$t-*")" >&2
     found=1
   fi
 done

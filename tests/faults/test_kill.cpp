@@ -133,11 +133,12 @@ TEST(KillLoop, Mri) {
   const fs::path t1 = test::dataPath("mri/colin27_ch2_t1_1mm_head_with_skull.nii.gz");
   LL_REQUIRE_DATA(t1);
   const fs::path dir = test::scratchDir();
-  // Colin27 at 2 mm (91 x 109 x 91): the whole pipeline in a few seconds.
+  // Colin27 at 3 mm (61 x 73 x 61): the whole pipeline, extraction to outputs, in seconds (at
+  // 2 mm a run took 130 s on a 2-core machine shared by eight builds: the loop took 24 min).
   const Volume full = io::readVolume(t1);
-  io::writeVolume(test::downsampleByStride(full, 2), dir / "t1_2mm.nii.gz");
+  io::writeVolume(test::downsampleByStride(full, 3), dir / "t1_3mm.nii.gz");
   OutputChecker check;
-  const auto rep = test::killLoop(cli({"mri", (dir / "t1_2mm.nii.gz").string(), "-o", (dir / "layers").string(),
+  const auto rep = test::killLoop(cli({"mri", (dir / "t1_3mm.nii.gz").string(), "-o", (dir / "layers").string(),
                                        "--iterations", "4"}),
                                   dir / "layers", kKills, byRef(check));
   EXPECT_GE(rep.killed, kKills / 2) << "too few kills landed inside the run (" << rep.fullSeconds << " s)";
