@@ -77,7 +77,9 @@ for t in "${targets[@]}"; do
   log="$build/fuzz-$t.log"
   # libFuzzer exits non-zero on a finding; the artifacts below are the verdict.
   # shellcheck disable=SC2086
-  TMPDIR="$tmp" "$build/fuzz/$t" -max_total_time="$secs" -rss_limit_mb=1024 -max_len=65536 -timeout=25 \
+  # Leaks inside Debian's libraries (MetaIO leaves a buffer behind on a malformed .mha) are theirs:
+  # the suppressions of the ASan test build.
+  LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0" TMPDIR="$tmp" "$build/fuzz/$t" -max_total_time="$secs" -rss_limit_mb=1024 -max_len=65536 -timeout=25 \
     -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/$t-" ${LAYERLENS_FUZZ_FLAGS:-} "${dirs[@]}" \
     >"$log" 2>&1 || true
   grep -E "^(#[0-9]+.*DONE|Done|==.*ERROR|SUMMARY)" "$log" || true

@@ -146,7 +146,7 @@ LayersInfo parseLayersJson(const std::string& text, const std::filesystem::path&
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range (406) for a number past double's range
     throw InputError(file, "", std::string("malformed JSON: ") + e.what());
   }
   if (!j.is_object()) throw InputError(file, "", std::string("expected a JSON object, got ") + j.type_name());

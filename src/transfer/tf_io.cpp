@@ -243,7 +243,7 @@ TransferFunction parseTransferFunction(const std::string& text, const std::strin
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range (406) for a number past double's range
     throw InputError(file, "", std::string("malformed JSON: ") + e.what());
   }
   if (!root.is_object()) throw InputError(file, "", "expected a JSON object, got " + typeName(root));
