@@ -10,9 +10,9 @@
 #include <chrono>
 #include <cmath>
 #include <new>
-#include <sstream>
 
 #include "core/error.hpp"
+#include "core/memory_budget.hpp"
 #include "render/cpu/cpu_renderer.hpp"
 #include "render/cpu/tile_job.hpp"
 #include "render/kernel/volume_prep.hpp"
@@ -22,13 +22,6 @@ namespace ll::render {
 namespace {
 
 constexpr std::uint64_t kMiB = std::uint64_t(1) << 20;
-
-std::string mib(std::uint64_t bytes) {
-  std::ostringstream os;
-  os.precision(1);
-  os << std::fixed << double(bytes) / double(kMiB) << " MiB";
-  return os.str();
-}
 
 // Progress of the build per z slice, for volumes big enough to take seconds (256^3 and up; a
 // 256x256x108 CT takes under a second on two threads): smaller ones would only flash a bar.
@@ -116,15 +109,21 @@ void CpuRenderer::planMemory() {
   if (fineGridEnabled()) grids += blocks(options_.fineBrickSize) * (sizeof(BrickRange) + 1);
   const std::uint64_t fixed = grids + kRendererTableAllowance;
   const std::uint64_t volumeBytes = volume_->byteSize();
+  // A cap (--mem-cap-gib) covers the volume and the renderer's own data together; without one
+  // the renderer's data has defaultRendererBudget.
   const bool capped = options_.memoryCap > 0;
-  const std::uint64_t budget = capped ? options_.memoryCap : defaultRendererBudget(volumeBytes);
-  auto refuse = [&](const std::string& what, std::uint64_t need) {
-    throw InputError(volume_->meta().count("path") ? volume_->meta().at("path") : std::string("volume"),
-                     "--mem-cap-gib",
-                     "expected room for the renderer's " + what + ": it needs " + mib(need) + " (" +
-                         std::to_string(need) + " bytes), the cap is " + mib(budget));
+  const std::uint64_t budget = !capped ? defaultRendererBudget(volumeBytes)
+                               : options_.memoryCap > volumeBytes ? options_.memoryCap - volumeBytes
+                                                                  : 0;
+  auto refuse = [&](std::uint64_t gradientBytes) {
+    MemoryEstimate e{{{"volume", volumeBytes},
+                      {"gradients", gradientBytes},
+                      {"skipping grids", grids},
+                      {"tables", kRendererTableAllowance}}};
+    checkMemoryCap(e, options_.memoryCap, "rendering",
+                   volume_->meta().count("path") ? volume_->meta().at("path") : std::string());
   };
-  if (capped && fixed > budget) refuse("skipping grids and tables", fixed);
+  if (capped && fixed > budget) refuse(0);
   if (options_.gradients != GradientMode::Precomputed) {
     storage_ = GradientStorage::None;
     return;
@@ -133,7 +132,7 @@ void CpuRenderer::planMemory() {
   if (options_.gradientStorage != GradientStorage::Auto) {
     storage_ = options_.gradientStorage;
     const std::uint64_t need = fixed + gradientGridBytes(storage_, n);
-    if (capped && need > budget) refuse(std::string(gradientStorageName(storage_)) + " gradient grid", need);
+    if (capped && need > budget) refuse(gradientGridBytes(storage_, n));
     return;
   }
   storage_ = GradientStorage::None;
