@@ -6,6 +6,8 @@
 // refused.
 #include <itkGDCMSeriesFileNames.h>
 
+#include "io/dicom_scan.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -211,8 +213,12 @@ Volume readDicom(const fs::path& path, const ReadOptions& opt) {
   };
   std::error_code ec;
   if (!fs::is_directory(path, ec)) {
+    checkDicomElementLengths(path);
     addFile(where);
   } else {
+    // GDCM parses every file of the folder to group it; a corrupt element length must be caught first.
+    for (const auto& e : fs::directory_iterator(path, ec))
+      if (e.is_regular_file(ec)) checkDicomElementLengths(e.path());
     quietItkOutput();
     auto names = itk::GDCMSeriesFileNames::New();
     std::vector<std::string> uids;

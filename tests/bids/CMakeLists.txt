@@ -2,6 +2,9 @@
 # (BidsWorkflow.*: minutes, see docs/bids.md; select or skip them with ctest -R/-E BidsWorkflow).
 ll_add_test(ll_test_bids SOURCES test_bids.cpp LIBS ll::bids nlohmann_json::nlohmann_json)
 
+# Not in the sanitizer build: the Release suite runs them, and under ASan the pipelines they run
+# (three subjects, three times) would take most of CI's time.
+if(NOT LAYERLENS_SANITIZE)
 add_executable(ll_test_bids_workflow test_bids_workflow.cpp)
 target_link_libraries(ll_test_bids_workflow PRIVATE ll_test_support ll::bids ll::io nlohmann_json::nlohmann_json)
 target_compile_definitions(ll_test_bids_workflow PRIVATE LAYERLENS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -16,3 +19,4 @@ foreach(t Local Slurm Resume)
 endforeach()
 set_tests_properties(BidsWorkflow.Local PROPERTIES FIXTURES_SETUP bids_local)
 set_tests_properties(BidsWorkflow.Slurm BidsWorkflow.Resume PROPERTIES FIXTURES_REQUIRED bids_local)
+endif()

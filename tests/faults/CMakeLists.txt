@@ -7,3 +7,9 @@ target_link_libraries(ll_test_faults PRIVATE ll_test_support ll::io ll::mri ll::
 gtest_discover_tests(ll_test_faults DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "LAYERLENS_BIN_DIR=${PROJECT_BINARY_DIR}" TIMEOUT 600 LABELS faults)
 add_dependencies(ll_test_faults layerlens)
+target_compile_definitions(ll_test_faults PRIVATE LAYERLENS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The kill loops run the Release binary 20+ times per command; under the sanitizers (CI's second
+# pass) they would take most of CI's time and test the same files: they skip there.
+if(LAYERLENS_SANITIZE)
+  target_compile_definitions(ll_test_faults PRIVATE LAYERLENS_SANITIZED=1)
+endif()

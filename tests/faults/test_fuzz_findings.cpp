@@ -1,7 +1,11 @@
 // Regression tests of what the fuzz targets (fuzz/, docs/fuzzing.md) found.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "core/error.hpp"
+#include "io/volume_io.hpp"
+#include "support/test_data.hpp"
 #include "mri/outputs.hpp"
 #include "transfer/tf_io.hpp"
 
@@ -17,4 +21,22 @@ TEST(FuzzFindings, LayersJsonNumberOverflowIsAnInputError) {
 // The same JSON library call in the transfer-function reader.
 TEST(FuzzFindings, TransferFunctionNumberOverflowIsAnInputError) {
   EXPECT_THROW(parseTransferFunction("{\"bands\": [777777777777777777777E77777]}", "tf.json"), InputError);
+}
+
+// fuzz_dicom: an element declaring 1.5 GB in a 51 KB file made GDCM allocate the declared
+// length while ITK grouped the folder; io/dicom_scan.cpp now refuses it first, naming the tag.
+TEST(FuzzFindings, DicomElementLongerThanTheFileIsRefusedBeforeGdcm) {
+  const std::filesystem::path finding = std::filesystem::path(LAYERLENS_SOURCE_DIR) / "fuzz/findings/dicom_gdcm_huge_vl.dcm";
+  ASSERT_TRUE(std::filesystem::exists(finding)) << finding;
+  const std::filesystem::path dir = test::scratchDir() / "dicom";
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(finding, dir / "x.dcm", std::filesystem::copy_options::overwrite_existing);
+  for (const auto& p : {dir, dir / "x.dcm"}) {
+    try {
+      io::readVolume(p);
+      FAIL() << "expected an InputError for " << p;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("DICOM element ("), std::string::npos) << e.what();
+    }
+  }
 }

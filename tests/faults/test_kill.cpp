@@ -102,7 +102,14 @@ std::vector<std::string> cli(std::initializer_list<std::string> args) {
 
 }  // namespace
 
+#if defined(LAYERLENS_SANITIZED)
+#define LL_SKIP_KILL_LOOP() GTEST_SKIP() << "kill loops run in the Release suite (tests/faults/CMakeLists.txt)"
+#else
+#define LL_SKIP_KILL_LOOP() (void)0
+#endif
+
 TEST(KillLoop, Convert) {
+  LL_SKIP_KILL_LOOP();
   const fs::path ct = test::dataPath("ct/ge_hispeed_head_ct_tiltcorrected_hu.nii.gz");
   LL_REQUIRE_DATA(ct);
   const fs::path dir = test::scratchDir();
@@ -119,6 +126,7 @@ TEST(KillLoop, Convert) {
 }
 
 TEST(KillLoop, RenderTurntable) {
+  LL_SKIP_KILL_LOOP();
   const fs::path ct = test::dataPath("ct/ge_hispeed_head_ct_tiltcorrected_hu.nii.gz");
   LL_REQUIRE_DATA(ct);
   const fs::path dir = test::scratchDir();
@@ -133,6 +141,7 @@ TEST(KillLoop, RenderTurntable) {
 }
 
 TEST(KillLoop, Mri) {
+  LL_SKIP_KILL_LOOP();
   const fs::path t1 = test::dataPath("mri/colin27_ch2_t1_1mm_head_with_skull.nii.gz");
   LL_REQUIRE_DATA(t1);
   const fs::path dir = test::scratchDir();

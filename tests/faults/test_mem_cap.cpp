@@ -44,9 +44,10 @@ TEST(MemCap, RendererRefusesBeforeBuildingItsTables) {
     EXPECT_NE(std::string(e.what()).find("volume 524288 bytes"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("memory cap of 1.0 MiB"), std::string::npos) << e.what();
   }
-  // Room for all but the 8-byte records (2 MiB): the grid steps down to the compact one.
+  // Room for the grids (~0.3 MiB) and the compact gradients (1 MiB), not the records (2 MiB):
+  // the grid steps down to the compact one.
   const std::uint64_t records = render::gradientGridBytes(render::GradientStorage::Records, v->voxelCount());
-  o.memoryCap = v->byteSize() + render::kRendererTableAllowance + (2u << 20) + records - 1;
+  o.memoryCap = v->byteSize() + render::kRendererTableAllowance + records * 9 / 10;
   {
     render::CpuRenderer r(v, o);
     EXPECT_EQ(r.gradientStorage(), render::GradientStorage::Compact);

@@ -44,10 +44,11 @@ TEST(RendererMemory, BudgetIsTheVolumePlusSlackWithAFloor) {
 TEST(RendererMemory, AutoStorageStepsDownToWhatFitsTheCap) {
   auto vol = test::headPhantom(128, 128, 128);  // records 16 MiB, compact 8 MiB
   const std::int64_t n = vol->voxelCount();
-  // A cap the skipping grids and the records fit in, then only compact, then neither.
+  // A cap the skipping grids and the records fit in, then only compact, then neither (a cap
+  // covers the volume too).
   const std::uint64_t grids = 3 * kMiB;  // a little more than this volume's grids (2.4 MiB)
   auto storageFor = [&](std::uint64_t cap) {
-    CpuRenderer r(vol, {.threads = 1, .memoryCap = cap});
+    CpuRenderer r(vol, {.threads = 1, .memoryCap = cap ? cap + vol->byteSize() : 0});
     return r.gradientStorage();
   };
   EXPECT_EQ(storageFor(0), GradientStorage::Records);  // the default budget
