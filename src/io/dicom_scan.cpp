@@ -63,20 +63,18 @@ void checkDicomElementLengths(const std::filesystem::path& file) {
       sequence = len == 0xFFFFFFFFu;  // undefined length in implicit VR: a sequence (or pixel data)
     } else {
       if (!vrLike(char(h[4]), char(h[5]))) {
-        // No VR where explicit VR was declared: GDCM then reads the 4 bytes as an implicit-VR
-        // length (the fuzz finding's 1.5 GB); refuse that length too, else leave the file to GDCM.
+        // No VR where explicit VR was declared: GDCM then reads this element as implicit VR (a
+        // 32-bit length: the fuzz findings' 1.1 and 1.5 GB) and goes on; so does this walk.
         len = std::uint64_t(h[4] | (h[5] << 8) | (h[6] << 16)) | (std::uint64_t(h[7]) << 24);
-        if (len != 0xFFFFFFFFu && pos + 8 + len > size) refuse(group, element, len, pos + 8);
-        return;
-      }
-      if (longVr(char(h[4]), char(h[5]))) {
+        sequence = len == 0xFFFFFFFFu;
+      } else if (longVr(char(h[4]), char(h[5]))) {
         if (!readAt(pos + 8, h + 8, 4)) return;
         len = std::uint64_t(h[8] | (h[9] << 8) | (h[10] << 16)) | (std::uint64_t(h[11]) << 24);
         header = 12;
       } else {
         len = unsigned(h[6] | (h[7] << 8));
       }
-      sequence = h[4] == 'S' && h[5] == 'Q';
+      if (vrLike(char(h[4]), char(h[5]))) sequence = h[4] == 'S' && h[5] == 'Q';
     }
     // Pixel data past the end is left to the frame reader, which names the frames it expected
     // and both byte counts; encapsulated pixel data is not a list of elements: the walk ends.

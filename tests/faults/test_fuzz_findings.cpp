@@ -23,20 +23,25 @@ TEST(FuzzFindings, TransferFunctionNumberOverflowIsAnInputError) {
   EXPECT_THROW(parseTransferFunction("{\"bands\": [777777777777777777777E77777]}", "tf.json"), InputError);
 }
 
-// fuzz_dicom: an element declaring 1.5 GB in a 51 KB file made GDCM allocate the declared
-// length while ITK grouped the folder; io/dicom_scan.cpp now refuses it first, naming the tag.
+// fuzz_dicom: an element declaring 1.5 GB in a 51 KB file, and one declaring 1.1 GB behind an
+// element without a VR, made GDCM allocate the declared length while ITK grouped the folder;
+// io/dicom_scan.cpp now refuses them first, naming the tag.
 TEST(FuzzFindings, DicomElementLongerThanTheFileIsRefusedBeforeGdcm) {
-  const std::filesystem::path finding = std::filesystem::path(LAYERLENS_SOURCE_DIR) / "fuzz/findings/dicom_gdcm_huge_vl.dcm";
-  ASSERT_TRUE(std::filesystem::exists(finding)) << finding;
-  const std::filesystem::path dir = test::scratchDir() / "dicom";
-  std::filesystem::create_directories(dir);
-  std::filesystem::copy_file(finding, dir / "x.dcm", std::filesystem::copy_options::overwrite_existing);
-  for (const auto& p : {dir, dir / "x.dcm"}) {
-    try {
-      io::readVolume(p);
-      FAIL() << "expected an InputError for " << p;
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("DICOM element ("), std::string::npos) << e.what();
+  for (const char* name : {"dicom_gdcm_huge_vl.dcm", "dicom_gdcm_huge_vl_after_bad_vr.dcm"}) {
+    SCOPED_TRACE(name);
+    const std::filesystem::path finding = std::filesystem::path(LAYERLENS_SOURCE_DIR) / "fuzz/findings" / name;
+    ASSERT_TRUE(std::filesystem::exists(finding)) << finding;
+    const std::filesystem::path dir = test::scratchDir() / "dicom";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    std::filesystem::copy_file(finding, dir / "x.dcm");
+    for (const auto& p : {dir, dir / "x.dcm"}) {
+      try {
+        io::readVolume(p);
+        FAIL() << "expected an InputError for " << p;
+      } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("DICOM element ("), std::string::npos) << e.what();
+      }
     }
   }
 }
