@@ -1,5 +1,6 @@
 // NRRD and MetaImage through ITK (geometry and values exactly as the header says, LPS -> RAS).
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -22,7 +23,17 @@ void checkMetaImageSize(const std::filesystem::path& path) {
   std::vector<std::int64_t> dims;
   std::int64_t channels = 1, headerSize = 0;
   bool compressed = false;
+  int lineNo = 0;
   while (std::getline(f, line)) {
+    ++lineNo;
+    // The header is text up to ElementDataFile. MetaIO (ITK 5.2) reads past a buffer on some
+    // binary header lines (a heap overflow fuzz_metaimage found), so they are refused first.
+    for (unsigned char c : line)
+      if (c < 0x20 && c != '\t' && c != '\r') {
+        char what[96];
+        std::snprintf(what, sizeof what, "expected text lines 'Key = Value', found byte 0x%02X on line %d", c, lineNo);
+        throw InputError(path.string(), "MetaImage header", what);
+      }
     const auto eq = line.find('=');
     if (eq == std::string::npos) continue;
     auto trim = [](std::string t) {

@@ -45,3 +45,17 @@ TEST(FuzzFindings, DicomElementLongerThanTheFileIsRefusedBeforeGdcm) {
     }
   }
 }
+
+// fuzz_metaimage: a header line with control bytes (here the ElementDataFile name) made ITK 5.2's
+// MetaIO read past a heap buffer (strlen in MetaImage::ReadStream); such headers are refused first.
+TEST(FuzzFindings, MetaImageBinaryHeaderLineIsRefusedBeforeMetaIo) {
+  const std::filesystem::path finding =
+      std::filesystem::path(LAYERLENS_SOURCE_DIR) / "fuzz/findings/metaimage_binary_element_data_file.mha";
+  ASSERT_TRUE(std::filesystem::exists(finding)) << finding;
+  try {
+    io::readVolume(finding);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("MetaImage header"), std::string::npos) << e.what();
+  }
+}
