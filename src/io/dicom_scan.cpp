@@ -19,6 +19,11 @@ bool longVr(char a, char b) {
   return false;
 }
 
+// A little-endian 32-bit length.
+std::uint64_t le32(const unsigned char* p) {
+  return std::uint64_t(p[0]) | (std::uint64_t(p[1]) << 8) | (std::uint64_t(p[2]) << 16) | (std::uint64_t(p[3]) << 24);
+}
+
 bool vrLike(char a, char b) { return a >= 'A' && a <= 'Z' && b >= 'A' && b <= 'Z'; }
 
 }  // namespace
@@ -53,23 +58,23 @@ void checkDicomElementLengths(const std::filesystem::path& file) {
     std::uint64_t len = 0, header = 8;
     bool sequence = false;
     if (group == 0xFFFE) {  // item / delimiters: tag + 32-bit length; an item's elements follow
-      len = std::uint64_t(h[4] | (h[5] << 8) | (h[6] << 16)) | (std::uint64_t(h[7]) << 24);
+      len = le32(h + 4);
       pos += 8;
       if (element == 0xE000 && len != 0xFFFFFFFFu && pos + len > size) refuse(group, element, len, pos);
       continue;
     }
     if (group != 0x0002 && implicitVr) {
-      len = std::uint64_t(h[4] | (h[5] << 8) | (h[6] << 16)) | (std::uint64_t(h[7]) << 24);
+      len = le32(h + 4);
       sequence = len == 0xFFFFFFFFu;  // undefined length in implicit VR: a sequence (or pixel data)
     } else {
       if (!vrLike(char(h[4]), char(h[5]))) {
         // No VR where explicit VR was declared: GDCM then reads this element as implicit VR (a
         // 32-bit length: the fuzz findings' 1.1 and 1.5 GB) and goes on; so does this walk.
-        len = std::uint64_t(h[4] | (h[5] << 8) | (h[6] << 16)) | (std::uint64_t(h[7]) << 24);
+        len = le32(h + 4);
         sequence = len == 0xFFFFFFFFu;
       } else if (longVr(char(h[4]), char(h[5]))) {
         if (!readAt(pos + 8, h + 8, 4)) return;
-        len = std::uint64_t(h[8] | (h[9] << 8) | (h[10] << 16)) | (std::uint64_t(h[11]) << 24);
+        len = le32(h + 8);
         header = 12;
       } else {
         len = unsigned(h[6] | (h[7] << 8));
