@@ -2,6 +2,7 @@
 # (always built); the window test runs layerlens-viewer through `layerlens view` under a display
 # (skips without one) and `layerlens render --session` against the viewer core's render.
 ll_add_test(test_viewer_core SOURCES test_render_worker.cpp test_viewer_options.cpp test_slices_cursor.cpp
+            test_clip_tool.cpp
             LIBS ll::viewer_core)
 ll_add_test(test_viewer_window SOURCES test_viewer_window.cpp LIBS ll::io ll::viewer_core)
 add_dependencies(test_viewer_window layerlens)

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/controller/controller.hpp"
+#include "app/viewer/core/clip_tool.hpp"
 #include "app/viewer/core/render_snapshot.hpp"
 #include "app/viewer/core/render_worker.hpp"
 #include "app/viewer/core/scene.hpp"
@@ -35,15 +36,6 @@ struct GuiStats {
   double guiFps = 0, guiFrameMs = 0;
   WorkerStats worker;
   std::string renderer;
-};
-
-// One clip plane's controls (the Rendering panel); the planes themselves go to edit.settings.clip.
-struct ClipUi {
-  bool on = false;
-  int axis = 0;          // 0 x (R-L), 1 y (A-P), 2 z (S-I), 3 normal to the view direction
-  bool flip = false;     // keep the other side
-  float position = 0;    // mm along the axis (view: from the volume's centre)
-  Vec3 viewNormal{0, 1, 0};  // axis 3: the view direction (model frame) when it was set
 };
 
 struct GuiState {
@@ -90,8 +82,13 @@ struct GuiState {
   int movieFrames = 120, movieFps = 30;
   enum class MovieRequest { None, Turntable, Replay } movieRequested = MovieRequest::None;
   bool haveReplay = false;        // a --replay recording is loaded (the replay movie is possible)
-  std::array<ClipUi, render::kMaxClipPlanes> clipUi{};
-  Vec3 viewDirectionModel{0, 1, 0};  // towards the eye, in the volume's frame (for "view" clip planes)
+  // Clip planes: the panel's controls (edit.settings.clip is made from them) and the clip tool:
+  // while it is on, a left drag in the 3D view moves the active plane (shift + drag turns it).
+  ClipUis clipUi{};
+  bool clipTool = false;
+  int activeClip = 0;
+  bool clipDragging = false;         // a drag of the active plane is under way
+  Vec3 viewDirectionModel{0, 1, 0};  // towards the eye, in the volume's frame (a plane facing the view)
 };
 
 }  // namespace ll::app

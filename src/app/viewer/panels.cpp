@@ -128,46 +128,45 @@ void drawRenderingPanel(GuiState& s) {
     s.touch();
   }
   // Clip planes (the volume's world frame, so they turn with the head): an axis-aligned plane at
-  // a position, or "view": normal to the current view direction through the volume's centre
-  // shifted by the position; flip keeps the other side.
+  // a position, or a free plane (set facing the view, turned by a shift-drag with the clip tool)
+  // through the volume's centre shifted by the position; flip keeps the other side.
   if (ImGui::TreeNode("clip planes")) {
     const Box b = s.scene->volume->worldBounds();
-    auto& cl = r.clip;
+    bool changed = ImGui::Checkbox("drag in the 3D view (k)", &s.clipTool);
+    if (changed && s.clipTool)
+      startClipPlane(s.clipUi[std::size_t(std::clamp(s.activeClip, 0, render::kMaxClipPlanes - 1))],
+                     s.viewDirectionModel);
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("left drag moves the active plane along its normal, shift + left drag turns it");
     for (int i = 0; i < render::kMaxClipPlanes; ++i) {
       ImGui::PushID(i);
       ClipUi& u = s.clipUi[std::size_t(i)];
-      bool changed = ImGui::Checkbox("##on", &u.on);
+      changed |= ImGui::RadioButton("##active", &s.activeClip, i);
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("the plane the clip tool drags");
       ImGui::SameLine();
-      ImGui::SetNextItemWidth(110);
-      changed |= ImGui::Combo("##axis", &u.axis, "R-L (x)\0A-P (y)\0S-I (z)\0view\0");
+      changed |= ImGui::Checkbox("##on", &u.on);
+      ImGui::SameLine();
+      ImGui::SetNextItemWidth(90);
+      const int axisBefore = u.axis;
+      changed |= ImGui::Combo("##axis", &u.axis, "R-L (x)\0A-P (y)\0S-I (z)\0free\0");
+      ImGui::SameLine();
+      // "view" (or choosing free): a free plane facing the viewer as the view is now.
+      const bool face = ImGui::SmallButton("view");
+      if (face || (u.axis == 3 && axisBefore != 3)) {
+        u.axis = 3;
+        u.freeNormal = s.viewDirectionModel;
+        changed = true;
+      }
       ImGui::SameLine();
       changed |= ImGui::Checkbox("flip", &u.flip);
       ImGui::SameLine();
-      const int a = std::min(u.axis, 2);
-      const float lo = u.axis < 3 ? float(b.lo[a]) : -0.5f * float(length(b.size()));
-      const float hi = u.axis < 3 ? float(b.hi[a]) : 0.5f * float(length(b.size()));
+      float lo, hi;
+      clipPositionRange(u, b, lo, hi);
       ImGui::SetNextItemWidth(-1);
       changed |= ImGui::SliderFloat("##pos", &u.position, lo, hi, "%.1f mm");
-      if (changed) {
-        if (u.axis == 3) u.viewNormal = s.viewDirectionModel;  // the plane faces the viewer as it is now
-        s.touch();
-      }
       ImGui::PopID();
     }
-    cl.count = 0;
-    for (const ClipUi& u : s.clipUi) {
-      if (!u.on) continue;
-      render::ClipPlane p;
-      Vec3 n = u.axis < 3 ? Vec3{u.axis == 0 ? 1.0 : 0.0, u.axis == 1 ? 1.0 : 0.0, u.axis == 2 ? 1.0 : 0.0} : u.viewNormal;
-      double off = u.axis < 3 ? double(u.position) : dot(n, b.center()) + double(u.position);
-      if (u.flip) {
-        n = -n;
-        off = -off;
-      }
-      p.normal = Vec3f(n);
-      p.offset = float(off);
-      cl.planes[cl.count++] = p;
-    }
+    if (changed) s.touch();
     ImGui::TreePop();
   }
   float bg[3] = {r.background.r, r.background.g, r.background.b};

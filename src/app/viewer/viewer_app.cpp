@@ -111,14 +111,6 @@ class Viewer {
     initial.layer = initialLayer(o.layer);
     initial.camera = cameraFor(scene_.view);  // the default view every command starts from
     for (auto& l : initial.lenses) l.layer = initial.layer;
-    if (o.lens.size() == 3) {
-      // --lens is in pixels of the view (right of the panels), as `layerlens render --lens`.
-      const double vw = std::max(1.0, double(o.width) - (o.hideUi ? 0.0 : std::min(double(kPanelWidth), 0.5 * o.width)));
-      const double vh = std::max(1, o.height);
-      initial.lenses[0].x = o.lens[0] / vw;
-      initial.lenses[0].y = o.lens[1] / vh;
-      initial.lenses[0].radius = o.lens[2] / std::min(vw, vh);
-    }
     gui_.controller = Controller(ControllerParams{}, initial);
     gui_.showUi = !o.hideUi;
     worker_ = std::make_unique<RenderWorker>(
@@ -197,6 +189,7 @@ class Viewer {
       if (has3d_) {
         drawOverlay(gui_, view_.x, view_.y, view_.w, view_.h);
         drawCursorMarker();
+        drawClipOutline();
       }
       slices_->draw(gui_, panes_, footprint(), generation_);
 
@@ -207,6 +200,8 @@ class Viewer {
         renderH_ = rh;
         gui_.touch();
       }
+      if (!lensPlaced_ && has3d_) placeInitialLens();
+      gui_.edit.settings.clip = clipPlanesOf(gui_.clipUi, bounds_);
       if (gui_.slices.lookHere && has3d_)
         lookHere(gui_.controller.state(), bounds_, renderW_, renderH_, gui_.projection, gui_.slices.cursor,
                  gui_.slices.lookHereDepthMm);
@@ -315,6 +310,19 @@ class Viewer {
     float x = 0, y = 0, w = 1, h = 1;
   };
 
+  // --lens X,Y,R is in pixels of the 3D view's render image (the pane's own pixels, whatever the
+  // layout), as `layerlens render --lens` is in pixels of its image; the lens state keeps
+  // fractions of that image, so it is placed once the pane's size is known.
+  void placeInitialLens() {
+    lensPlaced_ = true;
+    ViewState& v = gui_.controller.state();
+    if (opt_.lens.size() != 3 || v.lenses.empty() || renderW_ <= 0 || renderH_ <= 0) return;
+    LensState& l = v.lenses[0];
+    l.x = opt_.lens[0] / double(renderW_);
+    l.y = opt_.lens[1] / double(renderH_);
+    l.radius = opt_.lens[2] / double(std::min(renderW_, renderH_));
+  }
+
   int initialLayer(const std::string& spec) const {
     if (spec.empty()) return scene_.initialLayer;
     int j = findBand(scene_.tf, spec);
@@ -413,6 +421,57 @@ class Viewer {
     }
   }
 
+  // The plane the clip tool drags: the active one, while the tool is on and that plane is.
+  ClipUi* activeClipPlane() {
+    if (!gui_.clipTool) return nullptr;
+    ClipUi& u = gui_.clipUi[std::size_t(std::clamp(gui_.activeClip, 0, render::kMaxClipPlanes - 1))];
+    return u.on ? &u : nullptr;
+  }
+
+  // `k` / the panel's box: the clip tool on or off (turned on, the active plane comes on).
+  void setClipTool(bool on) {
+    gui_.clipTool = on;
+    if (on && startClipPlane(gui_.clipUi[std::size_t(std::clamp(gui_.activeClip, 0, render::kMaxClipPlanes - 1))],
+                             gui_.viewDirectionModel))
+      gui_.touch();
+  }
+
+  // A clip-tool drag of (dx, dy) render pixels over the view the user sees (the last submitted
+  // one): along the plane's normal, or turning it with shift.
+  void dragClipPlane(double dx, double dy, bool turn) {
+    ClipUi* u = activeClipPlane();
+    if (!u || lastSnap_.camera.width <= 0) return;
+    const ClipDragView view{lastSnap_.camera, lastSnap_.worldFromModel};
+    if (turn) {
+      *u = clipUiOf(rotateClipPlane(view, clipPlaneOf(*u, bounds_), bounds_, dx, dy), bounds_);
+    } else {
+      moveClipUi(*u, clipDragOffsetMm(view, clipPlaneOf(*u, bounds_), bounds_, dx, dy), bounds_);
+    }
+    gui_.touch();
+  }
+
+  // The active plane's cut through the volume box, outlined in the 3D view while the clip tool
+  // is on (brighter while it is dragged).
+  void drawClipOutline() {
+    const ClipUi* u = activeClipPlane();
+    if (!u || lastSnap_.camera.width <= 0) return;
+    const std::vector<Vec3> poly = clipPlaneOutline(clipPlaneOf(*u, bounds_), bounds_);
+    std::vector<ImVec2> pts;
+    for (const Vec3& p : poly) {
+      float px, py, depth;
+      if (!render::projectToImage(lastSnap_.camera, Vec3f(lastSnap_.worldFromModel.transformPoint(p)), px, py, depth))
+        return;
+      pts.emplace_back(view_.x + px * view_.w / float(lastSnap_.camera.width),
+                       view_.y + py * view_.h / float(lastSnap_.camera.height));
+    }
+    if (pts.size() < 3) return;
+    ImDrawList* dl = ImGui::GetForegroundDrawList();
+    dl->PushClipRect(ImVec2(view_.x, view_.y), ImVec2(view_.x + view_.w, view_.y + view_.h), true);
+    const ImU32 col = gui_.clipDragging ? IM_COL32(90, 220, 255, 255) : IM_COL32(90, 220, 255, 150);
+    dl->AddPolyline(pts.data(), int(pts.size()), col, ImDrawFlags_Closed, gui_.clipDragging ? 2.5f : 1.5f);
+    dl->PopClipRect();
+  }
+
   // Something in the view state changed since the last submit (the controller has no change
   // flag; comparing the numbers catches every input path at once).
   bool viewChanged() const {
@@ -452,6 +511,7 @@ class Viewer {
     // Releases always reach the controller (a drag may end over a panel).
     for (int b = 0; b < 3; ++b)
       if (ImGui::IsMouseReleased(b)) c.mouseUp(buttons[b]);
+    if (ImGui::IsMouseReleased(0)) gui_.clipDragging = false;
     if (ImGui::IsMouseReleased(0) && dragPane_ == kPane3d && has3d_) {
       const double moved = std::hypot(m.x - pressX_, m.y - pressY_);
       if (moved < 3.0) pickAt((pressX_ - view_.x) / view_.w * renderW_, (pressY_ - view_.y) / view_.h * renderH_);
@@ -466,11 +526,19 @@ class Viewer {
     }
     for (int b = 0; b < 3; ++b)
       if (ImGui::IsMouseClicked(b)) {
-        c.mouseDown(buttons[b], x, y, mods);
         dragPane_ = kPane3d;
         pressX_ = m.x;
         pressY_ = m.y;
+        // With the clip tool on, the left button drags the active plane instead of the head.
+        if (b == 0 && activeClipPlane()) {
+          gui_.clipDragging = true;
+          continue;
+        }
+        c.mouseDown(buttons[b], x, y, mods);
       }
+    if (gui_.clipDragging && ImGui::IsMouseDown(0) && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0))
+      dragClipPlane(double(io.MouseDelta.x) * renderW_ / view_.w, double(io.MouseDelta.y) * renderH_ / view_.h,
+                    io.KeyShift);
     if (io.MouseDelta.x != 0 || io.MouseDelta.y != 0) c.mouseMove(x, y, mods);
     // Ctrl (or Alt) + wheel resizes the active lens.
     if (io.MouseWheel != 0) c.wheel(io.MouseWheel, Modifiers{mods.shift, mods.ctrl || mods.alt, mods.alt});
@@ -510,6 +578,7 @@ class Viewer {
         pickAt((m.x - view_.x) / view_.w * renderW_, (m.y - view_.y) / view_.h * renderH_);
     }
     if (ImGui::IsKeyPressed(GLFW_KEY_O, false)) setLookHere(!gui_.slices.lookHere);
+    if (ImGui::IsKeyPressed(GLFW_KEY_K, false)) setClipTool(!gui_.clipTool);
     if (gui_.resetViewRequested) {
       c.keyDown('r');
       gui_.resetViewRequested = false;
@@ -612,32 +681,12 @@ class Viewer {
     gui_.controller = Controller(ControllerParams{}, v);
     gui_.projection = s.projection;
     gui_.edit.settings = s.settings;
-    clipUiFrom(s.settings.clip);
+    gui_.clipUi = {};
+    for (int i = 0; i < s.settings.clip.count && i < render::kMaxClipPlanes; ++i)
+      gui_.clipUi[std::size_t(i)] = clipUiOf(s.settings.clip.planes[i], bounds_);
     gui_.edit.progressive.quality = s.progressive.quality;
     gui_.slices = s.slices;
     ++gui_.cursorGeneration;
-  }
-
-  // The panel's clip controls for planes from a session: axis-aligned normals become that axis
-  // (flipped when negative), any other normal a "view" plane through the centre's offset.
-  void clipUiFrom(const render::ClipPlanes& c) {
-    gui_.clipUi = {};
-    for (int i = 0; i < c.count && i < render::kMaxClipPlanes; ++i) {
-      ClipUi& u = gui_.clipUi[std::size_t(i)];
-      const Vec3 n(c.planes[i].normal);
-      u.on = true;
-      u.axis = 3;
-      for (int a = 0; a < 3; ++a)
-        if (std::fabs(std::fabs(n[a]) - 1.0) < 1e-6) {
-          u.axis = a;
-          u.flip = n[a] < 0;
-          u.position = float(u.flip ? -c.planes[i].offset : c.planes[i].offset);
-        }
-      if (u.axis == 3) {
-        u.viewNormal = n;
-        u.position = float(double(c.planes[i].offset) - dot(n, bounds_.center()));
-      }
-    }
   }
 
   // The current view as a session (the render size is the 3D view's).
@@ -787,6 +836,7 @@ class Viewer {
   std::vector<double> frameMs_, frameCpuMs_;  // per window frame (--print-stats): wall, GUI-thread CPU
   double lastCpuMs_ = 0;
   int renderW_ = 0, renderH_ = 0;
+  bool lensPlaced_ = false;  // --lens applied (it needs the 3D pane's size)
   std::uint64_t generation_ = 0;
   std::optional<ReplaySource> replay_;
   gesture::Recognizer recognizer_;

@@ -55,8 +55,8 @@ std::optional<ViewerOptions> parseViewerOptions(int argc, const char* const* arg
       ->capture_default_str();
   app.add_option("--layer", o.layer, "Initial layer inside the lens (band name or index)");
   std::string lens;
-  app.add_option("--lens", lens, "Initial lens X,Y,R in pixels of the view (right of the panels), as `render --lens`");
-  app.add_flag("--hide-ui", o.hideUi, "Start with the panels hidden (Tab toggles them)");
+  app.add_option("--lens", lens, "Initial lens X,Y,R in pixels of the 3D view's image (its pane in any layout), as `render --lens`");
+  app.add_flag("--hide-ui", o.hideUi, "Start with the panels hidden (key h toggles them)");
   bool noVsync = false;
   app.add_flag("--no-vsync", noVsync, "Do not wait for the display's refresh");
 

@@ -27,7 +27,7 @@ struct ViewerOptions {
   int threads = 0;                    // render threads (0 = all cores)
   render::SimdLevel isa = render::SimdLevel::Auto;  // --isa / LAYERLENS_ISA, resolved (render/cpu/isa.hpp)
   std::string layer;                  // initial layer (band name or index)
-  std::vector<double> lens;           // initial lens X,Y,R in pixels of the view (as `render --lens`)
+  std::vector<double> lens;           // initial lens X,Y,R in pixels of the 3D view's image (as `render --lens`)
   bool hideUi = false;                // no panels (a clean image; the lens outline stays)
   bool vsync = true;
   Layout layout = Layout::ThreeD;     // --layout 3d|slices|quad
