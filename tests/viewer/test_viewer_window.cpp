@@ -266,6 +266,68 @@ TEST(ViewerWindow, QuadLayoutCrosshairAtTheCursorInEveryPane) {
   EXPECT_GT(annulus(im, ax.x + 0.5 * ax.w, ax.y + 0.5 * ax.h, 5, 60).litShare(), 0.8);
 }
 
+// The lens outline's centre and radius, fitted to the outline pixels inside a rectangle (the
+// 3D pane: the slice panes draw lens footprints in the same yellow). A least-squares circle
+// (Kasa's algebraic fit: x^2 + y^2 + D x + E y + F = 0), not the pixels' mean: the outline's
+// anti-aliased pixels pass the colour test more often over the lit head than over the background.
+struct CircleFit {
+  double cx = 0, cy = 0, radius = 0, n = 0;
+};
+CircleFit fitOutline(const Image& im, const app::PaneRect& r) {
+  CircleFit f;
+  const int x0 = int(std::ceil(r.x)), y0 = int(std::ceil(r.y));
+  const int x1 = std::min(im.width(), int(r.x + r.w)), y1 = std::min(im.height(), int(r.y + r.h));
+  // Normal equations of the linear least-squares problem in (D, E, F).
+  double a[3][4] = {};
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x)
+      if (isOutline(im.at(x, y))) {
+        const double px = x + 0.5, py = y + 0.5, row[3] = {px, py, 1.0}, rhs = -(px * px + py * py);
+        for (int i = 0; i < 3; ++i) {
+          for (int j = 0; j < 3; ++j) a[i][j] += row[i] * row[j];
+          a[i][3] += row[i] * rhs;
+        }
+        ++f.n;
+      }
+  if (f.n < 3) return f;
+  for (int c = 0; c < 3; ++c)  // Gauss-Jordan (the matrix is symmetric positive definite)
+    for (int r2 = 0; r2 < 3; ++r2) {
+      if (r2 == c) continue;
+      const double k = a[r2][c] / a[c][c];
+      for (int j = 0; j < 4; ++j) a[r2][j] -= k * a[c][j];
+    }
+  const double D = a[0][3] / a[0][0], E = a[1][3] / a[1][1], F = a[2][3] / a[2][2];
+  f.cx = -0.5 * D;
+  f.cy = -0.5 * E;
+  f.radius = std::sqrt(std::max(0.0, f.cx * f.cx + f.cy * f.cy - F));
+  return f;
+}
+
+// --lens X,Y,R is in pixels of the 3D view's image in every layout: alone in the window and in
+// the quad layout's bottom-right pane, the outline sits at the pane's corner + (X, Y), radius R.
+TEST(ViewerWindow, LensPixelsAreThe3dPanesInEveryLayout) {
+  const fs::path ct = dataPath("ct/invesalius_cranium0051_head_ct_hu.nii.gz");
+  LL_REQUIRE_DATA(ct);
+  if (!displayPrefix()) GTEST_SKIP() << "no display: DISPLAY is unset and xvfb-run is not installed";
+  for (app::Layout layout : {app::Layout::ThreeD, app::Layout::Quad}) {
+    const std::string name = layout == app::Layout::Quad ? "quad" : "3d";
+    const fs::path out = scratchDir() / ("lens_" + name + ".png");
+    CliResult r = runView(ct.string() + " --layout " + name + " --lens 150,110,60 --screenshot " + out.string() +
+                          " --exit-after-frames 6 --size 640x480 --hide-ui --leap-url off");
+    if (r.code == 3) GTEST_SKIP() << "no window could be opened (no OpenGL 3.3 display): " << r.out;
+    ASSERT_EQ(r.code, 0) << r.out;
+    const Image im = io::readPng(out);
+    const app::PaneRect p3 = app::layoutPanes(layout, app::PaneRect{0, 0, 640, 480}).pane[app::kPane3d];
+    const CircleFit f = fitOutline(im, p3);
+    ASSERT_GT(f.n, 150) << name << ": no lens outline in the 3D pane";
+    std::printf("%s: pane at (%.1f, %.1f); lens at (%.1f, %.1f) r %.1f\n", name.c_str(), p3.x, p3.y, f.cx, f.cy,
+                f.radius);
+    EXPECT_NEAR(f.cx - p3.x, 150.0, 2.0) << name;
+    EXPECT_NEAR(f.cy - p3.y, 110.0, 2.0) << name;
+    EXPECT_NEAR(f.radius, 60.0, 2.5) << name;
+  }
+}
+
 // A file that cannot be read, dropped on the window: a message, and the viewer keeps running
 // to the last frame (exit 0, the screenshot written), still showing the volume it had.
 TEST(ViewerWindow, BadDroppedFileShowsAMessageAndKeepsRunning) {
