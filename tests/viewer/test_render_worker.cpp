@@ -59,6 +59,33 @@ RenderSnapshot snapshot(std::uint64_t gen, int coarse = 4, bool progressive = tr
   return s;
 }
 
+// A view that keeps moving (each snapshot closer to the one before than settleMs) gets coarse
+// passes only: no refinement is started for the cursor's next frame to cancel. Once it rests,
+// the last snapshot refines to the sharp pass.
+TEST(RenderWorker, AMovingViewStaysCoarseUntilItRests) {
+  std::vector<Call> log;
+  std::mutex mu;
+  RenderWorker w(std::make_unique<FakeRenderer>(0, &log, &mu));
+  for (std::uint64_t gen = 1; gen <= 5; ++gen) {
+    RenderSnapshot s = snapshot(gen, 4);
+    s.progressive.settleMs = 400;
+    w.submit(s);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_TRUE(w.waitIdle(10));
+  std::lock_guard lk(mu);
+  ASSERT_FALSE(log.empty());
+  for (const Call& c : log) {
+    EXPECT_TRUE(c.completed);
+    if (c.generation >= 2 && c.generation < 5) {
+      EXPECT_EQ(c.divisor, 4) << "generation " << c.generation;
+    }
+  }
+  EXPECT_EQ(log.back().generation, 5u);
+  EXPECT_EQ(log.back().divisor, 1);
+  EXPECT_EQ(w.stats().passesCancelled, 0u);
+}
+
 TEST(RenderWorker, ProgressiveLadderEndsSharp) {
   std::vector<Call> log;
   std::mutex mu;

@@ -79,8 +79,7 @@ void GlImageQuad::draw(int x, int y, int width, int height) const {
   if (!hasImage() || width <= 0 || height <= 0) return;
   glViewport(x, y, width, height);
   glDisable(GL_BLEND);
-  glDisable(GL_DEPTH_TEST);
-  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_DEPTH_TEST);  // the scissor is the caller's: a slice pane clips its image with it
   glUseProgram(program_);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, tex_);

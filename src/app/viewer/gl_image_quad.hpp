@@ -16,7 +16,8 @@ class GlImageQuad {
 
   void upload(const Image& image);
   bool hasImage() const { return w_ > 0; }
-  // Draws over the framebuffer rectangle (x, y from the bottom-left, in pixels).
+  // Draws over the framebuffer rectangle (x, y from the bottom-left, in pixels), opaque (no
+  // blending), inside the current scissor box when the scissor test is on.
   void draw(int x, int y, int width, int height) const;
 
  private:

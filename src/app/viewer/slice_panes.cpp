@@ -4,6 +4,8 @@
 
 #include <time.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace ll::app {
@@ -14,19 +16,6 @@ double threadCpuMs() {
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
 }
-
-SlicePanes::SlicePanes() {
-  glGenTextures(kSliceAxes, tex_.data());
-  for (GLuint t : tex_) {
-    glBindTexture(GL_TEXTURE_2D, t);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  }
-}
-
-SlicePanes::~SlicePanes() { glDeleteTextures(kSliceAxes, tex_.data()); }
 
 SliceFrame SlicePanes::frame(const GuiState& s, const PaneLayout& layout, SliceAxis axis) const {
   return sliceFrame(axis, s.slices.convention, s.scene->volume->worldBounds(), s.slices.cursor,
@@ -40,6 +29,7 @@ void SlicePanes::draw(const GuiState& s, const PaneLayout& layout, const LensFoo
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
   for (int a = 0; a < kSliceAxes; ++a) {
     const PaneRect& pr = layout.pane[a];
+    placed_[std::size_t(a)].shown = false;
     if (pr.w <= 0 || pr.h <= 0) continue;
     const SliceAxis axis = SliceAxis(a);
     const SliceFrame f = frame(s, layout, axis);
@@ -67,9 +57,7 @@ void SlicePanes::draw(const GuiState& s, const PaneLayout& layout, const LensFoo
       look.footprint.enabled = k.showFootprint;
       img_[std::size_t(a)] = renderSlice(vol, f.plane, bounds, s.slices.cursor, look);
       const Image& im = img_[std::size_t(a)].rgba;
-      glBindTexture(GL_TEXTURE_2D, tex_[std::size_t(a)]);
-      glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, im.width(), im.height(), 0, GL_RGBA, GL_UNSIGNED_BYTE, im.data());
+      quad_[std::size_t(a)].upload(im);
       key_[std::size_t(a)] = std::move(k);
       ++remakes_;
       remakeCpuMs_ += threadCpuMs() - cpu0;
@@ -77,15 +65,13 @@ void SlicePanes::draw(const GuiState& s, const PaneLayout& layout, const LensFoo
     const SliceImage& si = img_[std::size_t(a)];
     const ImVec2 p0(pr.x, pr.y), p1(pr.x + pr.w, pr.y + pr.h);
     dl->PushClipRect(p0, p1, true);
-    dl->AddRectFilled(p0, p1, IM_COL32(0, 0, 0, 255));
-    // The texture's world corners, on the pane.
+    // The texture's world corners, on the pane (drawImages draws it there).
     double x0, y0, x1, y1;
     f.paneAt(si.originWorld, x0, y0);
     const Vec3 far = si.originWorld + si.plane.right * (si.texelMm * si.rgba.width()) -
                      si.plane.up * (si.texelMm * si.rgba.height());
     f.paneAt(far, x1, y1);
-    dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(tex_[std::size_t(a)])),
-                 ImVec2(float(x0), float(y0)), ImVec2(float(x1), float(y1)));
+    placed_[std::size_t(a)] = Placed{true, pr, x0, y0, x1, y1};
     // Crosshair through the cursor.
     double cx, cy;
     f.paneAt(s.slices.cursor, cx, cy);
@@ -112,6 +98,24 @@ void SlicePanes::draw(const GuiState& s, const PaneLayout& layout, const LensFoo
     dl->AddText(ImVec2(pr.x + 6, pr.y + pr.h - fs - 4), IM_COL32(200, 200, 200, 255), title);
     dl->PopClipRect();
   }
+}
+
+void SlicePanes::drawImages(int fbh, float sx, float sy) const {
+  glEnable(GL_SCISSOR_TEST);
+  glClearColor(0.f, 0.f, 0.f, 1.f);  // outside the volume: black
+  for (int a = 0; a < kSliceAxes; ++a) {
+    const Placed& p = placed_[std::size_t(a)];
+    if (!p.shown) continue;
+    const int px = int(std::lround(p.pane.x * sx)), pw = int(std::lround((p.pane.x + p.pane.w) * sx)) - px;
+    const int py = int(std::lround(fbh - (p.pane.y + p.pane.h) * sy)),
+              ph = int(std::lround(fbh - p.pane.y * sy)) - py;
+    glScissor(px, py, std::max(0, pw), std::max(0, ph));
+    glClear(GL_COLOR_BUFFER_BIT);
+    const int ix = int(std::lround(p.x0 * sx)), iw = int(std::lround(p.x1 * sx)) - ix;
+    const int iy = int(std::lround(fbh - p.y1 * sy)), ih = int(std::lround(fbh - p.y0 * sy)) - iy;
+    quad_[std::size_t(a)].draw(ix, iy, iw, ih);
+  }
+  glDisable(GL_SCISSOR_TEST);
 }
 
 }  // namespace ll::app

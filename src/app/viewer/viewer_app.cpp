@@ -34,6 +34,7 @@
 #include "app/viewer/panels.hpp"
 #include "app/viewer/screenshot.hpp"
 #include "app/viewer/slice_panes.hpp"
+#include "app/viewer/thread_cpu.hpp"
 #include "app/viewer/core/movie_recorder.hpp"
 #include "app/viewer/core/recent_files.hpp"
 #include "app/controller/replay_session.hpp"
@@ -113,8 +114,11 @@ class Viewer {
     for (auto& l : initial.lenses) l.layer = initial.layer;
     gui_.controller = Controller(ControllerParams{}, initial);
     gui_.showUi = !o.hideUi;
+    // While the cursor, the lens or the head keeps moving, the 3D view stays coarse: a refinement
+    // pass would be cancelled by the next frame's snapshot and only take the GUI thread's cores.
+    gui_.edit.progressive.settleMs = 100.f;
     worker_ = std::make_unique<RenderWorker>(
-        std::make_unique<CpuFrameRenderer>(scene_.volume, o.threads, o.isa, scene_.labelSampling));
+        std::make_unique<CpuFrameRenderer>(scene_.volume, o.threads, o.isa, scene_.labelSampling, false));
     gui_.stats.renderer = worker_->rendererName();
     picker_ = std::make_unique<CpuFrameRenderer>(scene_.volume, 1, o.isa, scene_.labelSampling);
     gui_.slices.layout = o.layout;
@@ -215,6 +219,7 @@ class Viewer {
       glClear(GL_COLOR_BUFFER_BIT);
       if (has3d_)
         quad_.draw(int(std::lround(view_.x * sx)), int(std::lround(fbh - (view_.y + view_.h) * sy)), rw, rh);
+      slices_->drawImages(fbh, sx, sy);
       glViewport(0, 0, fbw, fbh);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
@@ -247,6 +252,10 @@ class Viewer {
         const double cpu = threadCpuMs();
         frameCpuMs_.push_back(cpu - lastCpuMs_);
         lastCpuMs_ = cpu;
+        if (frameMs_.size() == statsSkip()) {
+          cpuAtSkip_ = threadCpuByRole();
+          busyMsAtSkip_ = worker_->stats().busyMs;
+        }
       }
       if (finishing) break;
     }
@@ -256,8 +265,13 @@ class Viewer {
 
  private:
   // Frame statistics of the window (--print-stats), leaving out the first frames (start-up).
+  // Frames left out of the statistics: the first fifth of --exit-after-frames, at most 30.
+  std::size_t statsSkip() const {
+    return opt_.exitAfterFrames > 0 ? std::min<std::size_t>(std::size_t(opt_.exitAfterFrames) / 5, 30) : 30;
+  }
+
   void printStats() const {
-    const std::size_t skip = std::min<std::size_t>(frameMs_.size() / 5, 30);
+    const std::size_t skip = std::min(statsSkip(), frameMs_.size());
     std::vector<double> ms(frameMs_.begin() + std::ptrdiff_t(skip), frameMs_.end());
     if (ms.empty()) return;
     double sum = 0;
@@ -275,6 +289,14 @@ class Viewer {
                 ms.size(), sum / double(ms.size()), 1000.0 * double(ms.size()) / sum, p95, 1000.0 / p95, ms.back(),
                 (unsigned long long)slices_->remakes(), (unsigned long long)w.framesDone,
                 (unsigned long long)w.passesCancelled);
+    // CPU per frame by thread role (from /proc: 10 ms ticks, so over many frames), and the render
+    // thread's pass time per window frame.
+    const ThreadCpuMs now = threadCpuByRole();
+    const double frames = double(ms.size());
+    std::printf("cpu ms per frame: gui thread %.1f, render threads %.1f, llvmpipe %.1f; render passes %.1f wall ms per "
+                "frame\n",
+                (now.gui - cpuAtSkip_.gui) / frames, (now.render - cpuAtSkip_.render) / frames,
+                (now.gl - cpuAtSkip_.gl) / frames, (w.busyMs - busyMsAtSkip_) / frames);
     std::fflush(stdout);
   }
 
@@ -802,7 +824,7 @@ class Viewer {
     scene_ = std::move(next);
     gui_.scene = &scene_;
     worker_ = std::make_unique<RenderWorker>(
-        std::make_unique<CpuFrameRenderer>(scene_.volume, opt_.threads, opt_.isa, scene_.labelSampling));
+        std::make_unique<CpuFrameRenderer>(scene_.volume, opt_.threads, opt_.isa, scene_.labelSampling, false));
     picker_ = std::make_unique<CpuFrameRenderer>(scene_.volume, 1, opt_.isa, scene_.labelSampling);
     gui_.stats.renderer = worker_->rendererName();
     bounds_ = scene_.volume->worldBounds();
@@ -835,6 +857,8 @@ class Viewer {
   std::unique_ptr<CpuFrameRenderer> picker_;  // the GUI thread's own renderer for clicks
   std::vector<double> frameMs_, frameCpuMs_;  // per window frame (--print-stats): wall, GUI-thread CPU
   double lastCpuMs_ = 0;
+  ThreadCpuMs cpuAtSkip_;     // thread CPU and render time when the statistics start
+  double busyMsAtSkip_ = 0;
   int renderW_ = 0, renderH_ = 0;
   bool lensPlaced_ = false;  // --lens applied (it needs the 3D pane's size)
   std::uint64_t generation_ = 0;

@@ -7,8 +7,12 @@
 namespace ll::app {
 
 CpuFrameRenderer::CpuFrameRenderer(std::shared_ptr<const Volume> volume, int threads, render::SimdLevel isa,
-                                   bool labelSampling)
-    : volume_(std::move(volume)), threads_(threads), isa_(isa), labelSampling_(labelSampling) {}
+                                   bool labelSampling, bool fullSizeImages)
+    : volume_(std::move(volume)),
+      threads_(threads),
+      isa_(isa),
+      labelSampling_(labelSampling),
+      fullSizeImages_(fullSizeImages) {}
 
 std::string CpuFrameRenderer::name() const {
   return renderer_ ? renderer_->description() : std::string("cpu");
@@ -59,7 +63,27 @@ bool CpuFrameRenderer::render(const RenderSnapshot& snap, int divisor, float ste
   s.stepScale = stepScale;
   render::RenderControl control;
   control.cancel = &cancel;
-  render::FrameStats st = renderer_->render(snap.camera, snap.worldFromModel, s, out, control);
+  render::Camera camera = snap.camera;
+  if (!fullSizeImages_ && divisor > 1) {
+    // A small camera instead of the renderer's downsample, so no CPU upscale and a texture
+    // 1/d^2 the size; the lenses' pixels shrink with it. The rounded size changes the aspect by
+    // at most half a coarse pixel over the image, which a moving view does not show.
+    const float d = float(divisor);
+    camera.width = std::max(1, int(std::lround(float(snap.camera.width) / d)));
+    camera.height = std::max(1, int(std::lround(float(snap.camera.height) / d)));
+    LensSet lenses = snap.lenses;
+    for (int i = 0; i < lenses.count; ++i) {
+      Lens& l = lenses.lenses[i];
+      l.cx /= d;
+      l.cy /= d;
+      l.radius /= d;
+      l.corner /= d;
+      l.soft /= d;
+    }
+    renderer_->setLenses(lenses);
+    s.downsample = 1;
+  }
+  render::FrameStats st = renderer_->render(camera, snap.worldFromModel, s, out, control);
   stats.ms = st.ms;
   stats.samples = st.samples;
   return !st.cancelled && !cancel.load();

@@ -14,7 +14,11 @@ class CpuFrameRenderer : public FrameRenderer {
  public:
   // labelSampling: label-aware sampling of a layered volume (by the TF's disjoint bands).
   // isa: the instruction set, as resolveIsa() returned it (Auto: resolved again on the render thread).
-  CpuFrameRenderer(std::shared_ptr<const Volume> volume, int threads, render::SimdLevel isa, bool labelSampling);
+  // fullSizeImages: every pass comes back at the camera's full size (the renderer upscales a
+  // coarse pass on the CPU: what a PNG or a movie needs); false: a pass at divisor d comes back
+  // at about 1/d of the size, for a window whose GPU magnifies the texture for nothing.
+  CpuFrameRenderer(std::shared_ptr<const Volume> volume, int threads, render::SimdLevel isa, bool labelSampling,
+                   bool fullSizeImages = true);
   bool render(const RenderSnapshot& snap, int divisor, float stepScale, const std::atomic<bool>& cancel, Image& out,
               FrameStats& stats) override;
   std::string name() const override;
@@ -31,6 +35,7 @@ class CpuFrameRenderer : public FrameRenderer {
   int threads_;
   render::SimdLevel isa_;
   bool labelSampling_;
+  bool fullSizeImages_;
   std::unique_ptr<render::Renderer> renderer_;  // created on the render thread
   std::uint64_t tfGeneration_ = ~std::uint64_t(0);
   std::vector<std::uint8_t> bandVisible_;

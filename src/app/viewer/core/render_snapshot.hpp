@@ -20,6 +20,11 @@ struct ProgressiveOptions {
   int coarseFactor = 4;
   float coarseStepScale = 2.f;
   float quality = 1.f;  // resolution scale of the sharpest pass (1, 0.5, 0.25)
+  // A view that keeps moving stays coarse: when a snapshot came less than settleMs after the one
+  // before it, its refinement waits until settleMs have passed without a newer one (0: refine at
+  // once). Refinement passes started between frames of a drag are cancelled anyway; their
+  // cores are the GUI thread's.
+  float settleMs = 0.f;
 };
 
 struct RenderSnapshot {

@@ -31,6 +31,9 @@ int RenderWorker::sharpestDivisor(const ProgressiveOptions& s) {
 void RenderWorker::submit(RenderSnapshot snap) {
   {
     std::lock_guard lk(mu_);
+    const auto now = std::chrono::steady_clock::now();
+    submitGapMs_ = hasSubmitted_ ? std::chrono::duration<double, std::milli>(now - submittedAt_).count() : 1e30;
+    submittedAt_ = now;
     submitted_ = snap.generation;
     hasSubmitted_ = true;
     pending_ = std::move(snap);
@@ -65,10 +68,16 @@ WorkerStats RenderWorker::stats() const {
 void RenderWorker::loop() {
   std::optional<RenderSnapshot> current;
   int divisor = 0;  // 0: nothing left to do for `current`
+  std::optional<std::chrono::steady_clock::time_point> settleUntil;  // a moving view's refinement waits
   std::unique_lock lk(mu_);
   for (;;) {
     wake_.wait(lk, [&] { return stop_ || pending_ || divisor > 0; });
     if (stop_) return;
+    if (!pending_ && settleUntil) {
+      wake_.wait_until(lk, *settleUntil, [&] { return stop_ || pending_.has_value(); });
+      if (stop_) return;
+    }
+    settleUntil.reset();
     bool refinement = true;
     if (pending_) {
       current = std::move(pending_);
@@ -92,6 +101,7 @@ void RenderWorker::loop() {
 
     lk.lock();
     renderingRefinement_ = false;
+    stats_.busyMs += frame.stats.ms;
     if (!ok) {
       ++stats_.passesCancelled;
       divisor = 0;  // a newer snapshot is pending; it starts its own ladder
@@ -108,6 +118,10 @@ void RenderWorker::loop() {
       divisor = 0;
     } else {
       divisor = std::max(sharp, divisor / 2);
+      const double settle = double(current->progressive.settleMs);
+      if (!refinement && settle > 0 && submitGapMs_ < settle)
+        settleUntil = submittedAt_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                         std::chrono::duration<double, std::milli>(settle));
     }
     finished_ = std::move(frame);
     doneCv_.notify_all();

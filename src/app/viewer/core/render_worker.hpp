@@ -4,7 +4,9 @@
 // refinement: every new snapshot is first rendered at 1/coarseFactor resolution, then, while no
 // newer snapshot arrives, at half that divisor, down to the sharpest pass. A refinement pass is
 // cancelled when a newer snapshot arrives; the coarse pass never is, so a view that keeps moving
-// still shows coarse frames.
+// still shows coarse frames, and with ProgressiveOptions::settleMs a view that keeps moving gets
+// no refinement passes until it rests.
+#include <chrono>
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -32,6 +34,7 @@ struct WorkerStats {
   double lastSharpMs = 0;            // last completed sharpest pass
   double samplesPerSecond = 0;       // of the last completed pass
   int lastDivisor = 0;
+  double busyMs = 0;                 // wall time of every pass, cancelled ones included
 };
 
 class RenderWorker {
@@ -68,6 +71,8 @@ class RenderWorker {
   bool stop_ = false;
   std::atomic<bool> cancel_{false};
   bool renderingRefinement_ = false;
+  std::chrono::steady_clock::time_point submittedAt_{};  // the newest submit
+  double submitGapMs_ = 1e30;     // between the newest submit and the one before it
   WorkerStats stats_;
   std::thread thread_;
 };

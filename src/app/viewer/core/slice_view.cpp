@@ -184,7 +184,8 @@ int overlayBand(const TransferFunction& tf, float v) {
 
 namespace {
 
-std::uint8_t toByte(double v) { return std::uint8_t(std::clamp(std::lround(v * 255.0), 0L, 255L)); }
+// v in [0, 1] (grey and overlay colours are); the +0.5 rounds without a libm call per channel.
+std::uint8_t toByte(double v) { return std::uint8_t(std::clamp(int(v * 255.0 + 0.5), 0, 255)); }
 
 // The slice's texels in voxel space: texel (i, j) sits at p0 + di * i + dj * j (an affine map,
 // so no matrix product per texel). Typed access: one dispatch per slice, not per voxel.
@@ -216,12 +217,50 @@ void sampleSlice(const Volume& vol, Vec3 p0, Vec3 di, Vec3 dj, int w, int h, std
       const double c11 = at(x0, y1, z1) + (at(x1, y1, z1) - at(x0, y1, z1)) * fx;
       const double c0 = c00 + (c10 - c00) * fy, c1 = c01 + (c11 - c01) * fy;
       grey[t] = float(slope * (c0 + (c1 - c0) * fz) + icpt);
-      const std::int64_t ri = std::clamp<std::int64_t>(std::llround(p.x), 0, nx - 1);
-      const std::int64_t rj = std::clamp<std::int64_t>(std::llround(p.y), 0, ny - 1);
-      const std::int64_t rk = std::clamp<std::int64_t>(std::llround(p.z), 0, nz - 1);
+      // Nearest voxel: floor(x + 0.5) is llround for x >= -0.5, without the libm call per texel.
+      const std::int64_t ri = std::clamp<std::int64_t>(std::int64_t(std::floor(p.x + 0.5)), 0, nx - 1);
+      const std::int64_t rj = std::clamp<std::int64_t>(std::int64_t(std::floor(p.y + 0.5)), 0, ny - 1);
+      const std::int64_t rk = std::clamp<std::int64_t>(std::int64_t(std::floor(p.z + 0.5)), 0, nz - 1);
       nearest[t] = float(slope * at(ri, rj, rk) + icpt);
     }
   }
+}
+
+// Which texels lie in a lens's region. Each lens's region (the cone through its window, cut by
+// its depth slab) is convex, and so is its cut with the slice's plane: when the four corner
+// texels of a block are inside, every texel between them is. So the lens test runs on a grid of
+// block corners kBlock texels apart and texel by texel only in blocks the region's edge
+// crosses (a region thinner than a block between its corners is missed: a few mm, smaller
+// than any lens).
+std::vector<std::uint8_t> footprintMask(const LensFootprint& fp, const SliceImage& s, int w, int h) {
+  constexpr int kBlock = 4;
+  std::vector<std::uint8_t> mask(std::size_t(w) * std::size_t(h), 0);
+  auto inside = [&](int i, int j) {
+    const Vec3 world = s.originWorld + s.plane.right * ((i + 0.5) * s.texelMm) - s.plane.up * ((j + 0.5) * s.texelMm);
+    return fp.weightAt(world) > 0.f;
+  };
+  // Grid point k sits on texel min(k * kBlock, size - 1); block k spans grid points k and k + 1.
+  const int gw = (w - 1 + kBlock - 1) / kBlock + 1, gh = (h - 1 + kBlock - 1) / kBlock + 1;
+  auto gx = [&](int k) { return std::min(k * kBlock, w - 1); };
+  auto gy = [&](int k) { return std::min(k * kBlock, h - 1); };
+  std::vector<std::uint8_t> grid(std::size_t(gw) * std::size_t(gh));
+  for (int kj = 0; kj < gh; ++kj)
+    for (int ki = 0; ki < gw; ++ki) grid[std::size_t(kj) * gw + ki] = inside(gx(ki), gy(kj)) ? 1 : 0;
+  auto at = [&](int ki, int kj) { return grid[std::size_t(kj) * gw + ki]; };
+  for (int kj = 0; kj + 1 < std::max(2, gh); ++kj)
+    for (int ki = 0; ki + 1 < std::max(2, gw); ++ki) {
+      const int ki1 = std::min(ki + 1, gw - 1), kj1 = std::min(kj + 1, gh - 1);
+      const int i0 = gx(ki), i1 = gx(ki1), j0 = gy(kj), j1 = gy(kj1);
+      const std::uint8_t a = at(ki, kj);
+      if (a == at(ki1, kj) && a == at(ki, kj1) && a == at(ki1, kj1)) {
+        if (a)
+          for (int j = j0; j <= j1; ++j) std::fill_n(mask.begin() + std::ptrdiff_t(std::size_t(j) * w + i0), i1 - i0 + 1, 1);
+        continue;
+      }
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i) mask[std::size_t(j) * w + i] = inside(i, j) ? 1 : 0;
+    }
+  return mask;
 }
 
 }  // namespace
@@ -271,7 +310,7 @@ SliceImage renderSlice(const Volume& volume, const SlicePlane& plane, const Box&
     return int(bandOf[std::size_t(std::lround(std::clamp(f, 0.0, double(kBins))))]);
   };
   std::vector<std::uint8_t> inLens;
-  if (look.footprint.enabled) inLens.assign(n, 0);
+  if (look.footprint.enabled) inLens = footprintMask(look.footprint, s, w, h);
   for (int j = 0; j < h; ++j)
     for (int i = 0; i < w; ++i) {
       const std::size_t t = std::size_t(j) * std::size_t(w) + std::size_t(i);
@@ -295,10 +334,6 @@ SliceImage renderSlice(const Volume& volume, const SlicePlane& plane, const Box&
         }
       }
       px = Rgba8{toByte(r), toByte(gr), toByte(b), 255};
-      if (!inLens.empty()) {
-        const Vec3 world = s.originWorld + plane.right * ((i + 0.5) * s.texelMm) - plane.up * ((j + 0.5) * s.texelMm);
-        inLens[t] = look.footprint.weightAt(world) > 0.f ? 1 : 0;
-      }
     }
   // The footprint's outline: lens texels with a neighbour outside the lens.
   if (!inLens.empty())
