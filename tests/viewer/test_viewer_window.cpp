@@ -328,6 +328,48 @@ TEST(ViewerWindow, LensPixelsAreThe3dPanesInEveryLayout) {
   }
 }
 
+bool isClipOutline(const Rgba8& p) { return p.b > 150 && p.g > 120 && p.r < 130 && p.b - p.r > 60; }
+
+// The clip tool (--clip-drag: key k and a drag, scripted): the plane comes on facing the view
+// through the head's centre, cutting away the near half, and its outline (the plane's cut
+// through the volume box, cyan) is drawn over the 3D view around the head. Dragging up pushes
+// the plane away from the viewer: under perspective its outline shrinks.
+TEST(ViewerWindow, ClipToolDragPushesThePlaneAway) {
+  const fs::path ct = dataPath("ct/invesalius_cranium0051_head_ct_hu.nii.gz");
+  LL_REQUIRE_DATA(ct);
+  if (!displayPrefix()) GTEST_SKIP() << "no display: DISPLAY is unset and xvfb-run is not installed";
+  int width[2] = {0, 0};
+  for (int i = 0; i < 2; ++i) {
+    const std::string dy = i == 0 ? "0" : "-60";
+    const fs::path out = scratchDir() / ("clip" + dy + ".png");
+    CliResult r = runView(ct.string() + " --clip-drag 0," + dy + " --screenshot " + out.string() +
+                          " --exit-after-frames 6 --size 640x480 --hide-ui --leap-url off");
+    if (r.code == 3) GTEST_SKIP() << "no window could be opened (no OpenGL 3.3 display): " << r.out;
+    ASSERT_EQ(r.code, 0) << r.out;
+    const Image im = io::readPng(out);
+    int n = 0, x0 = im.width(), x1 = 0, y0 = im.height(), y1 = 0;
+    for (int y = 0; y < im.height(); ++y)
+      for (int x = 0; x < im.width(); ++x)
+        if (isClipOutline(im.at(x, y))) {
+          ++n;
+          x0 = std::min(x0, x);
+          x1 = std::max(x1, x);
+          y0 = std::min(y0, y);
+          y1 = std::max(y1, y);
+        }
+    std::printf("drag 0,%s: clip outline %d pixels over x %d..%d, y %d..%d\n", dy.c_str(), n, x0, x1, y0, y1);
+    ASSERT_GT(n, 300) << "no clip plane outline";
+    // The box's cut facing the viewer: a rectangle around the view's middle.
+    EXPECT_GT(x1 - x0, 150);
+    EXPECT_GT(y1 - y0, 150);
+    EXPECT_LT(x0, 320);
+    EXPECT_GT(x1, 320);
+    EXPECT_GT(annulus(im, 320, 240, 0, 40).litShare(), 0.5) << "the head behind the plane is gone";
+    width[i] = x1 - x0;
+  }
+  EXPECT_LT(width[1], width[0] - 4) << "the dragged plane did not move away";
+}
+
 // A file that cannot be read, dropped on the window: a message, and the viewer keeps running
 // to the last frame (exit 0, the screenshot written), still showing the volume it had.
 TEST(ViewerWindow, BadDroppedFileShowsAMessageAndKeepsRunning) {

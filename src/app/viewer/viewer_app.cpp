@@ -183,6 +183,10 @@ class Viewer {
         handleHands(seconds(t0));
         handleSessionRequests();
         if (frames == 1 && !opt_.drop.empty()) gui_.openRequested = opt_.drop.string();
+        if (frames == 1 && opt_.clipDrag.size() == 2 && has3d_) {
+          setClipTool(true);
+          dragClipPlane(opt_.clipDrag[0], opt_.clipDrag[1], false);
+        }
         if (!gui_.openRequested.empty()) openFile(std::exchange(gui_.openRequested, std::string()));
         if (gui_.movieRequested != GuiState::MovieRequest::None) recordMovieNow();
         if (opt_.sweepCursor) sweepCursor(frames);
@@ -489,7 +493,7 @@ class Viewer {
     if (pts.size() < 3) return;
     ImDrawList* dl = ImGui::GetForegroundDrawList();
     dl->PushClipRect(ImVec2(view_.x, view_.y), ImVec2(view_.x + view_.w, view_.y + view_.h), true);
-    const ImU32 col = gui_.clipDragging ? IM_COL32(90, 220, 255, 255) : IM_COL32(90, 220, 255, 150);
+    const ImU32 col = gui_.clipDragging ? IM_COL32(90, 220, 255, 255) : IM_COL32(90, 220, 255, 220);
     dl->AddPolyline(pts.data(), int(pts.size()), col, ImDrawFlags_Closed, gui_.clipDragging ? 2.5f : 1.5f);
     dl->PopClipRect();
   }

@@ -24,6 +24,10 @@ std::optional<ViewerOptions> parseViewerOptions(int argc, const char* const* arg
                  "Open this file after the first frame as if it were dropped on the window (a file that cannot be "
                  "read shows a message; the viewer keeps running)");
   app.add_flag("--look-here", o.lookHere, "The active lens follows the cursor (its centre and depth range; key o)");
+  std::string clipDrag;
+  app.add_option("--clip-drag", clipDrag,
+                 "DX,DY: after the first frame turn the clip tool on (key k) and drag its plane by DX,DY pixels of the "
+                 "3D view's image, as a mouse drag would (scripts, tests)");
   app.add_flag("--sweep-cursor", o.sweepCursor,
                "Move the cursor through the volume every frame, as a mouse drag would (to measure the frame rate)");
   app.add_flag("--print-stats", o.printStats, "Print the window's frame rate statistics when the viewer exits");
@@ -86,6 +90,7 @@ std::optional<ViewerOptions> parseViewerOptions(int argc, const char* const* arg
     if (o.lens[0] < 0 || o.lens[1] < 0 || !(o.lens[2] > 0))
       throw InputError("command line", "--lens", "expected X,Y >= 0 and R > 0 pixels, got '" + lens + "'");
   }
+  if (!clipDrag.empty()) o.clipDrag = scene::parseNumberList(clipDrag, "--clip-drag", "DX,DY in pixels", 2, 2);
   o.read = scene::toReadOptions(read);
   // Resolved here, not on the render thread, so that an ISA the CPU lacks is a start-up error.
   o.isa = render::resolveIsa(parseName(render::kSimdLevelNames, isa, "--isa"));

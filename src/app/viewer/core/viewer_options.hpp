@@ -34,6 +34,7 @@ struct ViewerOptions {
   Convention convention = Convention::Radiological;  // --convention radiological|neurological
   std::filesystem::path session;      // --session FILE: open a saved view (its input replaces INPUT)
   std::filesystem::path drop;         // --drop FILE: handled as a file dropped on the window (tests, scripts)
+  std::vector<double> clipDrag;       // --clip-drag DX,DY: the clip tool's drag after the first frame (scripts, tests)
   bool lookHere = false;              // --look-here: the active lens follows the cursor from the start
   bool sweepCursor = false;           // --sweep-cursor: the cursor moves every frame, as a drag would (benchmarks)
   bool printStats = false;            // --print-stats: the window's frame statistics on stdout at exit
