@@ -109,6 +109,67 @@ TEST(SliceView, LayoutsSplitTheView) {
   EXPECT_EQ(paneAt(s, 1200, 400), int(SliceAxis::Sagittal));
 }
 
+// Grey values between two voxel planes: the linear mix of the planes around the cursor's depth,
+// texel by texel, for each pane and both conventions: on an axis-aligned grid, on one turned by
+// 90 degrees about z (texels are voxels along other axes: the voxel-plane path), and on one with
+// 4 mm slices (half-voxel steps along z: the general trilinear path).
+TEST(SliceView, GreyValuesInterpolateBetweenVoxelPlanes) {
+  constexpr int n = 8;
+  auto value = [](int i, int j, int k) { return float(i + 10 * j + 100 * k); };
+  enum Grid { Plain, Turned, ThickSlices };
+  auto make = [&](Grid g) {
+    Mat4 m = Mat4::identity();
+    for (int a = 0; a < 3; ++a) m.m[a][a] = 2.0;
+    if (g == ThickSlices) m.m[2][2] = 4.0;
+    if (g == Turned) {  // voxel i runs along +y, voxel j along -x
+      m.m[0][0] = 0;
+      m.m[1][1] = 0;
+      m.m[1][0] = 2.0;
+      m.m[0][1] = -2.0;
+    }
+    auto v = std::make_shared<Volume>(Dims{n, n, n}, VoxelType::Float32, m);
+    float* d = v->dataAs<float>();
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) d[v->index(i, j, k)] = value(i, j, k);
+    return v;
+  };
+  SliceLook look;
+  look.wl = {1000, 500};  // 0 black, 1000 white
+  look.overlayOpacity = 0;
+  for (Grid g : {Plain, Turned, ThickSlices}) {
+    auto v = make(g);
+    const Box b = v->worldBounds();
+    const Mat4 vfw = v->voxelFromWorld();
+    for (int a = 0; a < kSliceAxes; ++a)
+      for (Convention c : {Convention::Radiological, Convention::Neurological}) {
+        // The cursor a quarter of the way between two voxel planes.
+        const Vec3 cursor = b.center() + slicePlane(SliceAxis(a), c).normal * 0.5;
+        const SliceImage im = renderSlice(*v, slicePlane(SliceAxis(a), c), b, cursor, look);
+        for (int tj = 0; tj < im.rgba.height(); ++tj)
+          for (int ti = 0; ti < im.rgba.width(); ++ti) {
+            const Vec3 w = im.originWorld + im.plane.right * ((ti + 0.5) * im.texelMm) -
+                           im.plane.up * ((tj + 0.5) * im.texelMm);
+            Vec3 p = vfw.transformPoint(w);
+            if (p.x < -0.5 || p.y < -0.5 || p.z < -0.5 || p.x > n - 0.5 || p.y > n - 0.5 || p.z > n - 0.5) continue;
+            for (int q = 0; q < 3; ++q) p[q] = std::clamp(p[q], 0.0, double(n - 1));
+            const int i0 = int(std::floor(p.x)), j0 = int(std::floor(p.y)), k0 = int(std::floor(p.z));
+            const double fx = p.x - i0, fy = p.y - j0, fz = p.z - k0;
+            auto at = [&](int i, int j, int k) {
+              return double(value(std::min(i, n - 1), std::min(j, n - 1), std::min(k, n - 1)));
+            };
+            double expected = 0;
+            for (int dk = 0; dk < 2; ++dk)
+              for (int dj = 0; dj < 2; ++dj)
+                for (int di = 0; di < 2; ++di)
+                  expected += (di ? fx : 1 - fx) * (dj ? fy : 1 - fy) * (dk ? fz : 1 - fz) * at(i0 + di, j0 + dj, k0 + dk);
+            EXPECT_NEAR(im.rgba.at(ti, tj).r, expected / 1000.0 * 255.0, 0.51)
+                << "grid " << int(g) << " " << sliceAxisName(SliceAxis(a)) << " texel " << ti << "," << tj;
+          }
+      }
+  }
+}
+
 // The overlay sits on the voxels of its band, and the patient's right is on the image's left
 // in the radiological convention.
 TEST(SliceView, OverlayOnTheRightVoxelsAndSides) {

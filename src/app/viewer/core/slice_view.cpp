@@ -189,6 +189,61 @@ std::uint8_t toByte(double v) { return std::uint8_t(std::clamp(int(v * 255.0 + 0
 
 // The slice's texels in voxel space: texel (i, j) sits at p0 + di * i + dj * j (an affine map,
 // so no matrix product per texel). Typed access: one dispatch per slice, not per voxel.
+// The voxel axis a step runs along when it is exactly one voxel along one axis (+1 or -1), else -1.
+int unitAxis(const Vec3& d, int& sign) {
+  for (int a = 0; a < 3; ++a) {
+    const Vec3 e{a == 0 ? 1.0 : 0.0, a == 1 ? 1.0 : 0.0, a == 2 ? 1.0 : 0.0};
+    for (int sg : {1, -1})
+      if (length(d - e * double(sg)) < 1e-9) {
+        sign = sg;
+        return a;
+      }
+  }
+  return -1;
+}
+
+// The common case of sampleSlice: a volume on the world's axes with the slice's texel its voxel
+// (an axis-aligned scan at its smallest spacing, isotropic in the plane). Texel centres then sit on
+// voxel centres in the plane, so the trilinear sample is the linear one between the two voxel
+// planes around the cursor's depth: 2 loads a texel instead of 8. Returns false when the
+// slice is not such a one (sampleSlice does it).
+template <class T>
+bool sampleVoxelPlane(const Volume& vol, Vec3 p0, Vec3 di, Vec3 dj, int w, int h, std::vector<float>& grey,
+                      std::vector<float>& nearest, std::vector<std::uint8_t>& inside) {
+  int si = 0, sj = 0;
+  const int ai = unitAxis(di, si), aj = unitAxis(dj, sj);
+  if (ai < 0 || aj < 0 || ai == aj) return false;
+  const int an = 3 - ai - aj;
+  if (std::fabs(p0[ai] - std::round(p0[ai])) > 1e-6 || std::fabs(p0[aj] - std::round(p0[aj])) > 1e-6) return false;
+  const std::int64_t n[3] = {vol.dims().x, vol.dims().y, vol.dims().z};
+  const std::int64_t stride[3] = {1, n[0], n[0] * n[1]};
+  const double c = p0[an];
+  const bool depthInside = c >= -0.5 && c <= double(n[an]) - 0.5;
+  const double cz = std::clamp(c, 0.0, double(n[an] - 1));
+  const std::int64_t z0 = std::int64_t(cz), z1 = std::min(z0 + 1, n[an] - 1), zr = std::clamp<std::int64_t>(std::int64_t(std::floor(c + 0.5)), 0, n[an] - 1);
+  const double fz = cz - double(z0);
+  const T* d = static_cast<const T*>(vol.data());
+  const double slope = vol.slope(), icpt = vol.intercept();
+  const std::int64_t i0 = std::int64_t(std::llround(p0[ai])), j0 = std::int64_t(std::llround(p0[aj]));
+  for (int j = 0; j < h; ++j) {
+    const std::int64_t vj = j0 + std::int64_t(sj) * j;
+    for (int i = 0; i < w; ++i) {
+      const std::size_t t = std::size_t(j) * std::size_t(w) + std::size_t(i);
+      const std::int64_t vi = i0 + std::int64_t(si) * i;
+      if (!depthInside || vi < 0 || vj < 0 || vi >= n[ai] || vj >= n[aj]) {
+        inside[t] = 0;
+        continue;
+      }
+      inside[t] = 1;
+      const std::int64_t base = vi * stride[ai] + vj * stride[aj];
+      const double a = double(d[base + z0 * stride[an]]), b = double(d[base + z1 * stride[an]]);
+      grey[t] = float(slope * (a + (b - a) * fz) + icpt);
+      nearest[t] = float(slope * double(d[base + zr * stride[an]]) + icpt);
+    }
+  }
+  return true;
+}
+
 template <class T>
 void sampleSlice(const Volume& vol, Vec3 p0, Vec3 di, Vec3 dj, int w, int h, std::vector<float>& grey,
                  std::vector<float>& nearest, std::vector<std::uint8_t>& inside) {
@@ -290,7 +345,9 @@ SliceImage renderSlice(const Volume& volume, const SlicePlane& plane, const Box&
   std::vector<float> grey(n, 0.f), nearest(n, 0.f);
   std::vector<std::uint8_t> inside(n, 0);
   dispatchVoxelType(volume.type(), [&](auto tag) {
-    sampleSlice<decltype(tag)>(volume, p0, di, dj, w, h, grey, nearest, inside);
+    using T = decltype(tag);
+    if (!sampleVoxelPlane<T>(volume, p0, di, dj, w, h, grey, nearest, inside))
+      sampleSlice<T>(volume, p0, di, dj, w, h, grey, nearest, inside);
   });
   const double lo = look.wl.level - 0.5 * look.wl.window, inv = 1.0 / std::max(1e-9, look.wl.window);
   const bool overlay = look.tf && look.overlayOpacity > 0.f && !look.tf->bands.empty();
