@@ -18,7 +18,7 @@ std::optional<ViewerOptions> parse(std::vector<const char*> args) {
 TEST(ViewerOptions, ParsesEverything) {
   auto o = parse({"head.nii.gz", "--size", "640x480", "--exit-after-frames", "12", "--screenshot", "s.png",
                   "--lens", "160,360,48", "--layer", "bone", "--hide-ui", "--replay-speed", "4", "--frame", "2",
-                  "--leap-url", "off"});
+                  "--leap-url", "off", "--clip-drag", "12,-30"});
   ASSERT_TRUE(o);
   EXPECT_EQ(o->input, "head.nii.gz");
   EXPECT_EQ(o->width, 640);
@@ -33,6 +33,8 @@ TEST(ViewerOptions, ParsesEverything) {
   EXPECT_EQ(o->layer, "bone");
   EXPECT_TRUE(o->hideUi);
   EXPECT_DOUBLE_EQ(o->replaySpeed, 4);
+  ASSERT_EQ(o->clipDrag.size(), 2u);
+  EXPECT_DOUBLE_EQ(o->clipDrag[1], -30);
 }
 
 // --isa is resolved at start-up (render/cpu/isa.hpp), so a bad one is an InputError there and
@@ -51,6 +53,8 @@ TEST(ViewerOptions, BadInputIsAnInputError) {
   EXPECT_THROW(parse({"x", "--lens", "-2,5,10"}), InputError);    // centre left of the view
   EXPECT_THROW(parse({"x", "--lens", "2,5"}), InputError);        // X,Y,R
   EXPECT_THROW(parse({"x", "--frame", "-1"}), InputError);
+  EXPECT_THROW(parse({"x", "--clip-drag", "4"}), InputError);     // DX,DY
+  EXPECT_THROW(parse({"x", "--clip-drag", "4,up"}), InputError);
   EXPECT_THROW(parse({"x", "--leap", "ws://x"}), InputError);     // the option is --leap-url
   EXPECT_THROW(parse({"x", "--exit-after-frames", "-1"}), InputError);
   EXPECT_THROW(parse({"x", "--replay", "/no/such/file.json"}), InputError);
