@@ -268,12 +268,12 @@ class Viewer {
   }
 
  private:
-  // Frame statistics of the window (--print-stats), leaving out the first frames (start-up).
-  // Frames left out of the statistics: the first fifth of --exit-after-frames, at most 30.
+  // Frames left out of the statistics (start-up): the first fifth of --exit-after-frames, at most 30.
   std::size_t statsSkip() const {
     return opt_.exitAfterFrames > 0 ? std::min<std::size_t>(std::size_t(opt_.exitAfterFrames) / 5, 30) : 30;
   }
 
+  // Frame statistics of the window (--print-stats), leaving out the first statsSkip() frames.
   void printStats() const {
     const std::size_t skip = std::min(statsSkip(), frameMs_.size());
     std::vector<double> ms(frameMs_.begin() + std::ptrdiff_t(skip), frameMs_.end());
