@@ -97,7 +97,8 @@ Vec3 clipPlaneAnchor(const render::ClipPlane& p, const Box& b) {
   return c - n * (dot(n, c) - double(p.offset));
 }
 
-double clipDragOffsetMm(const ClipDragView& v, const render::ClipPlane& plane, const Box& b, double dx, double dy) {
+double clipDragOffsetMm(const ClipDragView& v, const render::ClipPlane& plane, const Box& b, double dx,
+                        double dy) {
   const Vec3 n = normalize(Vec3(plane.normal));
   const Vec3 a = clipPlaneAnchor(plane, b);
   // The normal's screen direction: the anchor and a point a little along the normal, projected
@@ -124,8 +125,8 @@ void moveClipUi(ClipUi& u, double mm, const Box& b) {
   u.position = std::clamp(float(double(u.position) + (u.flip ? -mm : mm)), lo, hi);
 }
 
-render::ClipPlane rotateClipPlane(const ClipDragView& v, const render::ClipPlane& plane, const Box& b, double dx,
-                                  double dy, double degPerPixel) {
+render::ClipPlane rotateClipPlane(const ClipDragView& v, const render::ClipPlane& plane, const Box& b,
+                                  double dx, double dy, double degPerPixel) {
   Mat4 modelFromWorld;
   if (!invert(v.worldFromModel, modelFromWorld)) return plane;
   // The view's axes in the volume frame (screen y runs down, camera.up runs up).
@@ -149,7 +150,9 @@ std::vector<Vec3> clipPlaneOutline(const render::ClipPlane& plane, const Box& b)
   const double off = double(plane.offset);
   // The plane's crossings of the box's 12 edges.
   std::vector<Vec3> pts;
-  const auto corner = [&](int i) { return Vec3{(i & 1) ? b.hi.x : b.lo.x, (i & 2) ? b.hi.y : b.lo.y, (i & 4) ? b.hi.z : b.lo.z}; };
+  const auto corner = [&](int i) {
+    return Vec3{(i & 1) ? b.hi.x : b.lo.x, (i & 2) ? b.hi.y : b.lo.y, (i & 4) ? b.hi.z : b.lo.z};
+  };
   for (int i = 0; i < 8; ++i)
     for (int bit = 1; bit < 8; bit <<= 1) {
       if (i & bit) continue;

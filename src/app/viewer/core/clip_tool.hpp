@@ -20,9 +20,9 @@ namespace ll::app {
 // One plane's controls in the Rendering panel.
 struct ClipUi {
   bool on = false;
-  int axis = 0;          // 0 x (R-L), 1 y (A-P), 2 z (S-I), 3 free (normal freeNormal)
-  bool flip = false;     // keep the other side
-  float position = 0;    // mm along the axis (free: from the volume's centre along freeNormal)
+  int axis = 0;              // 0 x (R-L), 1 y (A-P), 2 z (S-I), 3 free (normal freeNormal)
+  bool flip = false;         // keep the other side
+  float position = 0;        // mm along the axis (free: from the volume's centre along freeNormal)
   Vec3 freeNormal{0, 1, 0};  // axis 3: the plane's normal (volume frame, unit)
 };
 using ClipUis = std::array<ClipUi, render::kMaxClipPlanes>;
@@ -56,16 +56,16 @@ Vec3 clipPlaneAnchor(const render::ClipPlane& p, const Box& volumeBounds);
 // pixels one mm of the normal covers there, so the plane follows the mouse. When the normal
 // points (nearly) along the view, its screen direction means nothing: then dragging up pushes
 // the plane away from the viewer, at the anchor depth's mm per pixel.
-double clipDragOffsetMm(const ClipDragView& view, const render::ClipPlane& plane, const Box& volumeBounds, double dx,
-                        double dy);
+double clipDragOffsetMm(const ClipDragView& view, const render::ClipPlane& plane, const Box& volumeBounds,
+                        double dx, double dy);
 // Moves the controls' plane by mm along its normal (the position clamped to its range).
 void moveClipUi(ClipUi& u, double mm, const Box& volumeBounds);
 
 // Mouse motion -> the plane turned about its anchor: dx about the view's up axis, dy about the
 // view's right axis (the plane's normal follows the mouse as a trackball would), degPerPixel a
 // pixel. The result is a free plane through the same anchor.
-render::ClipPlane rotateClipPlane(const ClipDragView& view, const render::ClipPlane& plane, const Box& volumeBounds,
-                                  double dx, double dy, double degPerPixel = 0.4);
+render::ClipPlane rotateClipPlane(const ClipDragView& view, const render::ClipPlane& plane,
+                                  const Box& volumeBounds, double dx, double dy, double degPerPixel = 0.4);
 
 // The plane's cut through the box (volume frame): the corners of the convex polygon in order
 // around the normal, 3 to 6 of them; empty when the plane misses the box.
