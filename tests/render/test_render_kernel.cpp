@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "phantoms.hpp"
+#include "render/common/skip_flags.hpp"
 #include "render/common/step_tables.hpp"
 #include "render/kernel/camera_setup.hpp"
 #include "render/kernel/classifier.hpp"
@@ -79,6 +80,34 @@ TEST(RenderKernel, EarlyTerminationStopsAtThreshold) {
   // a' = 1 - 0.5^0.4 = 0.2421; 1 - 0.7579^k >= 0.99 first at k = 17.
   EXPECT_EQ(r.samples, 17u);
   EXPECT_GE(r.color.a, 0.99f);
+}
+
+// The fine blocks' one-label bit (the ray packets' label-aware shortcut): a range has one label
+// only when every value in it takes the same first matching band, gaps and overlaps included.
+TEST(RenderKernel, OneLabelRangesFollowTheFirstMatchingBand) {
+  LabelBandsView b;
+  b.lo[0] = 1.f, b.hi[0] = 1892.f;     // CSF
+  b.lo[1] = 1900.f, b.hi[1] = 3013.f;  // GM
+  b.lo[2] = 3020.f, b.hi[2] = 4095.f;  // WM
+  b.lo[3] = 2500.f, b.hi[3] = 5000.f;  // overlaps GM and WM: only its own part above 4095 is label 4
+  b.count = 4;
+  for (bool exact : {true, false}) {
+    EXPECT_TRUE(oneLabelOver(b, 0.f, 0.f, exact));          // background
+    EXPECT_FALSE(oneLabelOver(b, 0.f, 1.f, exact));         // background and CSF
+    EXPECT_TRUE(oneLabelOver(b, 2.f, 1890.f, exact));       // all CSF
+    EXPECT_TRUE(oneLabelOver(b, 1893.f, 1899.f, exact));    // inside the CSF|GM gap: label 0 throughout
+    EXPECT_FALSE(oneLabelOver(b, 1890.f, 1895.f, exact));   // CSF and the gap
+    EXPECT_FALSE(oneLabelOver(b, 1890.f, 1950.f, exact));   // CSF, gap, GM
+    EXPECT_TRUE(oneLabelOver(b, 2600.f, 3000.f, exact));    // GM (band 4 also holds it, but GM comes first)
+    EXPECT_FALSE(oneLabelOver(b, 4000.f, 4100.f, exact));   // WM, then band 4
+    EXPECT_TRUE(oneLabelOver(b, 4100.f, 4900.f, exact));    // band 4 alone
+    EXPECT_FALSE(oneLabelOver(b, 3000.f, 3020.f, exact));   // GM, gap, WM
+  }
+  // At a band's very end: exact values are inside it; rescaled ones keep a margin (no shortcut).
+  EXPECT_TRUE(oneLabelOver(b, 1.f, 1892.f, true));
+  EXPECT_FALSE(oneLabelOver(b, 1.f, 1892.f, false));
+  b.count = 0;
+  EXPECT_TRUE(oneLabelOver(b, -1000.f, 1000.f, false));  // no bands: label 0 everywhere
 }
 
 TEST(RenderKernel, OpacityRangeQueryIsConservative) {

@@ -81,7 +81,8 @@ void LensTables::preparePackets(const LensSet& set, const StepTables& context, c
   if (!wordsDirty_ && wordsCount_ == n && wordsFade_ == set.contextFade && words_.size() == fineRanges.size()) return;
   const std::vector<std::uint8_t>& c = faded ? fineOf(context_) : contextFine;
   words_.assign(fineRanges.size(), 0);
-  for (std::size_t i = 0; i < words_.size(); ++i) words_[i] = c[i];
+  for (std::size_t i = 0; i < words_.size(); ++i)
+    words_[i] = std::uint32_t(c[i] & 7) | ((contextFine[i] & kFineOneLabel) ? kWordOneLabel : 0u);
   for (int l = 0; l < n; ++l) {
     const std::vector<std::uint8_t>& f = fineOf(lens_[l]);
     for (std::size_t i = 0; i < words_.size(); ++i) words_[i] |= std::uint32_t(f[i]) << (3 * (l + 1));

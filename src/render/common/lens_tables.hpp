@@ -21,14 +21,17 @@ class LensTables {
  public:
   // Forget every table (the TF changed).
   void invalidate();
+  // Rebuild the fine words on the next preparePackets (the context's kFineOneLabel bits changed).
+  void invalidateWords() { wordsDirty_ = true; }
   // Builds what `set` needs for a frame with this step exponent. context: the renderer's
   // step-corrected context tables and brick flags (used as they are when contextFade == 1).
   void prepare(const LensSet& set, const BakedTf& baked, float exponent, const StepTables& context,
                const std::vector<std::uint8_t>& contextBricks, const std::vector<BrickRange>& ranges);
   // What the CPU's ray packets need besides the classifier (after prepare): every table the set
   // uses in one binary16 array (table 0 the context, table 1 + l lens l; halfTables()), and per
-  // fine block one word with each table's three skip bits at bit 3t (fineWords(); empty
-  // without a fine level). contextFine: the renderer's fine flags of the context table.
+  // fine block one word with each table's three skip bits at bit 3t and contextFine's
+  // kFineOneLabel bit as kWordOneLabel (fineWords(); empty without a fine level). contextFine:
+  // the renderer's fine flags of the context table.
   void preparePackets(const LensSet& set, const StepTables& context, const std::vector<std::uint8_t>& contextFine,
                       const std::vector<BrickRange>& fineRanges, const SkipLevels& levels);
   const std::uint16_t* halfTables() const { return half_.empty() ? nullptr : half_.data(); }

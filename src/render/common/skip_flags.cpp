@@ -1,6 +1,7 @@
 #include "render/common/skip_flags.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace ll::render {
 
@@ -41,6 +42,20 @@ std::vector<std::uint8_t> fineSkipFlags(const std::vector<BrickRange>& fineRange
         out[i] = std::uint8_t((own ? 1 : 0) | (brick ? 2 : 0) | (co ? 4 : 0));
       }
   return out;
+}
+
+bool oneLabelOver(const LabelBandsView& bands, float lo, float hi, bool exact) {
+  const float slack = exact ? 0.f : 4.f * 1.2e-7f * std::max({1.f, std::fabs(lo), std::fabs(hi)});
+  const float a = lo - slack, b = hi + slack;
+  const int n = std::min(bands.count, LabelBandsView::kMax);
+  for (int j = 0; j < n; ++j) {
+    const bool touches = bands.lo[j] <= b && bands.hi[j] >= a;
+    if (!touches) continue;
+    // The first band that any value of [a, b] falls in: it must hold all of them, since an
+    // earlier band holds none and a value outside it would take a later band or none.
+    return bands.lo[j] <= a && bands.hi[j] >= b;
+  }
+  return true;  // no band: label 0 throughout
 }
 
 }  // namespace ll::render

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "render/kernel/classifier.hpp"
+#include "render/kernel/lanes.hpp"
 #include "render/kernel/skip_grid.hpp"
 
 namespace ll::render {
@@ -29,5 +30,14 @@ std::vector<std::uint8_t> coarseSkipFlags(const std::vector<std::uint8_t>& brick
 std::vector<std::uint8_t> fineSkipFlags(const std::vector<BrickRange>& fineRanges, const OpacityRangeView& range,
                                         const std::vector<std::uint8_t>& bricks,
                                         const std::vector<std::uint8_t>& coarse, const SkipLevels& s);
+
+// True when every value in [lo, hi] has the same label under `bands` (LabelBandsView::labelOf:
+// the first band that holds it, 0 for none): a fine block with such a range has one label at
+// all 8 corners of every cell its samples read, so the label-aware value is the plain trilinear
+// one there (the ray packets' kFineOneLabel bit). exact: the volume's values are used as
+// stored (slope 1, intercept 0), so the range's ends are the very values the packets compare;
+// otherwise the test keeps a few float ulps from the band ends (the packets rescale in float,
+// the ranges come from doubles).
+bool oneLabelOver(const LabelBandsView& bands, float lo, float hi, bool exact);
 
 }  // namespace ll::render

@@ -141,6 +141,30 @@ void CpuRenderer::classifyBricks() {
     fineFlags_ = fineSkipFlags(fineRanges_, range, brickVisible_, coarseFlags_, levels);
     fineFlags_.resize(fineFlags_.size() + 3, 0);
   }
+  oneLabelValid_ = false;
+}
+
+// Sets the fine flags' kFineOneLabel bit for the current label bands (when they changed since
+// the bits were made): the ray packets take the plain trilinear value where every lane's block
+// has one label, skipping the label-aware rule's per-corner work.
+void CpuRenderer::markOneLabelBlocks() {
+  if (labels_.count == 0 || fineFlags_.empty()) return;
+  auto same = [](const LabelBandsView& a, const LabelBandsView& b) {
+    if (a.count != b.count) return false;
+    for (int j = 0; j < LabelBandsView::kMax; ++j)
+      if (a.lo[j] != b.lo[j] || a.hi[j] != b.hi[j]) return false;
+    return true;
+  };
+  if (oneLabelValid_ && same(oneLabelFor_, labels_)) return;
+  const VolumeView v = volume_->view();
+  const bool exact = v.slope == 1.f && v.intercept == 0.f;
+  for (std::size_t i = 0; i < fineRanges_.size(); ++i) {
+    const bool one = oneLabelOver(labels_, fineRanges_[i].lo, fineRanges_[i].hi, exact);
+    fineFlags_[i] = std::uint8_t((fineFlags_[i] & ~kFineOneLabel) | (one ? kFineOneLabel : 0));
+  }
+  oneLabelFor_ = labels_;
+  oneLabelValid_ = true;
+  lensTables_.invalidateWords();
 }
 
 std::size_t CpuRenderer::memoryBytes() const { return std::size_t(volume_->byteSize() + ownMemoryBytes()); }
@@ -215,6 +239,7 @@ bool CpuRenderer::prepareJob(const Camera& camera, const Mat4& worldFromModel, c
       for (int j = 0; j < 3; ++j) job.modelGradFromVoxelGrad.m[i][j] = float(inv.m[j][i]);
   }
   const bool buildGridAfterFrame = fillGradients(job);
+  markOneLabelBlocks();
   job.grid = SkipGridView{brickRanges_.data(), brickVisible_.data(), bx_, by_, bz_, options_.brickSize,
                           1.f / float(options_.brickSize)};
   if (!coarseFlags_.empty()) {

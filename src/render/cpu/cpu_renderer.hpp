@@ -173,6 +173,7 @@ class CpuRenderer final : public Renderer {
   void buildBricks();
   bool fineGridEnabled() const;
   void classifyBricks();
+  void markOneLabelBlocks();
   SkipLevels skipLevels() const;
   // Gradient grid (the memory parts of the renderer; cpu_renderer_memory.cpp).
   void planMemory();
@@ -200,6 +201,8 @@ class CpuRenderer final : public Renderer {
   int cbx_ = 0, cby_ = 0, cbz_ = 0;
   std::vector<BrickRange> fineRanges_;     // options_.fineBrickSize blocks (empty when off)
   std::vector<std::uint8_t> fineFlags_;    // three levels per fine block, + 3 bytes of padding
+  LabelBandsView oneLabelFor_;             // the bands fineFlags_' kFineOneLabel bits were made for
+  bool oneLabelValid_ = false;
   int fbx_ = 0, fby_ = 0, fbz_ = 0;
   GradientStorage storage_ = GradientStorage::None;
   // Written by the build (maybe on buildThread_) before gradientsReady_ is set; read by frames after.

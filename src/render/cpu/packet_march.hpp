@@ -132,6 +132,7 @@ struct VecLane {
   static F sqrt(F v) { return vsqrt(v); }
   static F abs(F v) { return v < 0.f ? -v : v; }
   static bool all(VI m) { return laneBits(m) == (1u << kLanes) - 1u; }
+  static bool any(VI m) { return laneBits(m) != 0; }
   static F pow(F x, float p) {  // kpow per lane: repeated squaring for the usual integral powers
     const int n0 = int(p);
     if (float(n0) == p && n0 >= 0 && n0 <= 256) {
@@ -353,9 +354,10 @@ inline void gatherCorners(const T* data, VI base, int oy, int oz, VF v[8]) {
 }
 
 // trilinearRecords4 in lanes: per x side, lerp in y then z; then in x. Returns the record's
-// three gradient components (scaled) and, when wanted, its 4th (the value minus valueOffset).
+// three gradient components (scaled) and, when wanted, its 4th (the value minus valueOffset)
+// and the 8 corners' 4th components (corners[i], i = x + 2y + 4z; needs w).
 inline void interpolateRecords(const GradientGridView& gr, VI base, int oy, int oz, VF fx, VF fy, VF fz, VF& gx, VF& gy,
-                               VF& gz, VF* w) {
+                               VF& gz, VF* w, VF* corners = nullptr) {
   VF m[2][4];
   for (int side = 0; side < 2; ++side) {
     const VI b = base + side;
@@ -373,6 +375,12 @@ inline void interpolateRecords(const GradientGridView& gr, VI base, int oy, int 
     m[side][1] = yz(lo00, lo10, lo01, lo11, true);
     m[side][2] = yz(hi00, hi10, hi01, hi11, false);
     if (w) m[side][3] = yz(hi00, hi10, hi01, hi11, true);
+    if (corners) {
+      corners[side] = high16(hi00, true);
+      corners[side + 2] = high16(hi10, true);
+      corners[side + 4] = high16(hi01, true);
+      corners[side + 6] = high16(hi11, true);
+    }
   }
   gx = vlerp(m[0][0], m[1][0], fx) * gr.scale;
   gy = vlerp(m[0][1], m[1][1], fx) * gr.scale;
@@ -512,12 +520,17 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     // lane in an empty fine block jumps to the exit of the largest empty block around it
     // instead of sampling this round. The bricks' ranges have a 1-voxel border and the fine
     // blocks' cover exactly the voxels their points interpolate from (cpu_renderer.cpp,
-    // kFineBorder), so the jumped samples have zero opacity. Pre-integrated frames skip bricks
-    // and coarse blocks only, as the scalar march: a sample's segment starts at the previous
-    // sample, so both must take the same samples.
+    // kFineBorder), so the jumped samples have zero opacity. Pre-integrated frames jump over
+    // empty bricks and coarse blocks only, as the scalar march: a sample's segment starts at the
+    // previous sample, so both must take the same samples there. In an empty fine block of a
+    // visible brick they take the block's first sample (its segment comes from outside) and its
+    // last (its value is the next segment's front) and leave out those between: their segments
+    // lie inside the block's empty range, zero opacity in the scalar march too.
     VI act = k <= kEnd;
     const VF t = t0 + toF(k) * f.stepMm;
     const VF rx = ox + dx * t, ry = oy_ + dy * t, rz = oz_ + dz * t;
+    VI flags{};  // the fine blocks' skip (and label) bits, when skipping
+    VI kNext = k + 1;  // each lane's sample after this one (pre-integrated frames may leave some out)
     if (skip) {
       // (Bounded so the block indices fit an int even for a degenerate ray: an out-of-range
       // float-to-int conversion gives INT_MIN, which the clamps below would not catch.)
@@ -526,25 +539,37 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
       const VI fj = vmini(toI(py * grid.invFineSize), splati(grid.fby - 1));
       const VI fk = vmini(toI(pz * grid.invFineSize), splati(grid.fbz - 1));
       const VI fine = (fk * grid.fby + fj) * grid.fbx + fi;
-      const VI flags = kLens ? gatherWords(job.lensFineWords, fine) : gatherBytes(grid.fineFlags, fine);
+      flags = kLens ? gatherWords(job.lensFineWords, fine) : gatherBytes(grid.fineFlags, fine);
       const VI brickEmpty = (flags & (skipMask << 1)) == 0, coarseEmpty = (flags & (skipMask << 2)) == 0;
       const VI empty = act & (kPreint ? brickEmpty : (flags & skipMask) == 0);
-      if (laneBits(empty)) {
-        const VF g = coarseEmpty ? splat(C) : (brickEmpty ? splat(B) : splat(F));
-        const VF ig = coarseEmpty ? splat(grid.invCoarseSize) : (brickEmpty ? splat(grid.invBrickSize) : splat(grid.invFineSize));
-        // exitDistance() of that block.
+      // The first sample past the block of size g around the sample (exitDistance(); at least
+      // the next sample, at most past the ray's end).
+      auto firstPast = [&](VF g, VF ig) {
         const VF lx = toF(toI(px * ig)) * g, ly = toF(toI(py * ig)) * g, lz = toF(toI(pz * ig)) * g;
         const VF tx = idx_ > 0.f ? (lx + g - ox) * idx_ : (idx_ < 0.f ? (lx - ox) * idx_ : 3.0e38f);
         const VF ty = idy > 0.f ? (ly + g - oy_) * idy : (idy < 0.f ? (ly - oy_) * idy : 3.0e38f);
         const VF tz = idz > 0.f ? (lz + g - oz_) * idz : (idz < 0.f ? (lz - oz_) * idz : 3.0e38f);
         const VF tb = vmin(tx, vmin(ty, tz));
-        // The first sample past the block (at least the next one; at most past the ray's end).
-        VI kn = toI(vceil(vmin((tb - t0) / f.stepMm, splat(2.0e9f))));
-        kn = vmini(vmaxi(kn, k + 1), kEnd + 1);
+        const VI kn = toI(vceil(vmin((tb - t0) / f.stepMm, splat(2.0e9f))));
+        return vmini(vmaxi(kn, k + 1), kEnd + 1);
+      };
+      if (laneBits(empty)) {
+        const VF g = coarseEmpty ? splat(C) : (brickEmpty ? splat(B) : splat(F));
+        const VF ig = coarseEmpty ? splat(grid.invCoarseSize) : (brickEmpty ? splat(grid.invBrickSize) : splat(grid.invFineSize));
+        const VI kn = firstPast(g, ig);
         skippedLanes += empty ? kn - k : 0;
         k = empty ? kn : k;
         act &= ~empty;
         if (!laneBits(act)) continue;  // every lane jumped: no sampling this round
+      }
+      if constexpr (kPreint) {
+        const VI fineEmpty = act & ((flags & skipMask) == 0);
+        if (laneBits(fineEmpty)) {
+          const VI last = firstPast(splat(F), splat(grid.invFineSize)) - 1;  // the block's last sample
+          const VI jump = fineEmpty & (last > k + 1);
+          skippedLanes += jump ? last - k - 1 : 0;
+          kNext = jump ? last : kNext;
+        }
       }
     }
     const unsigned actBits = laneBits(act);
@@ -556,20 +581,47 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     const VI base = (kk * ny + j) * nx + i;
 
     VF value, gx{}, gy{}, gz{};
+    bool haveGradient = false;
     if constexpr (kValue == PacketValue::Records) {
       prefetchRecords(gr, ox, oy_, oz_, dx, dy, dz, t + f.stepMm, nx, ny, nz);
       VF w;
       interpolateRecords(gr, base, oy, oz, fx, fy, fz, gx, gy, gz, &w);
       value = (w + gr.valueOffset) * slope + intercept;
+      haveGradient = true;
+    } else if constexpr (kValue == PacketValue::Labeled) {
+      // Where every active lane's fine block has one label (kFineOneLabel: inside a tissue or the
+      // background), the label-aware value is the trilinear one: no per-corner label work. (Only
+      // with skipping on: the bits come with the skip flags.)
+      const VI oneLabel = (flags & (kLens ? VI{} + int(kWordOneLabel) : VI{} + int(kFineOneLabel))) != 0;
+      const bool one = skip && VecLane::all(oneLabel | ~act);
+      VF v[8];
+      if (f.shading && gr.hasValue) {
+        // Shaded: the records hold each corner's value beside its gradient, so one set of
+        // gathers gives both (the volume's own corners would be a second set; the gathers, not
+        // the label arithmetic, are most of a sample's time).
+        prefetchRecords(gr, ox, oy_, oz_, dx, dy, dz, t + f.stepMm, nx, ny, nz);
+        VF w;
+        interpolateRecords(gr, base, oy, oz, fx, fy, fz, gx, gy, gz, &w, one ? nullptr : v);
+        haveGradient = true;
+        if (one) {
+          value = (w + gr.valueOffset) * slope + intercept;
+        } else {
+          for (auto& c : v) c = (c + gr.valueOffset) * slope + intercept;
+          value = labeledValueLane<VecLane>(job.labels, v, fx, fy, fz);
+        }
+      } else {
+        gatherCorners(data, base, oy, oz, v);
+        if (one) {
+          value = trilinearLane(v, fx, fy, fz) * slope + intercept;
+        } else {
+          for (auto& c : v) c = c * slope + intercept;
+          value = labeledValueLane<VecLane>(job.labels, v, fx, fy, fz);
+        }
+      }
     } else {
       VF v[8];
       gatherCorners(data, base, oy, oz, v);
-      if constexpr (kValue == PacketValue::Labeled) {
-        for (auto& c : v) c = c * slope + intercept;
-        value = labeledValueLane<VecLane>(job.labels, v, fx, fy, fz);
-      } else {
-        value = trilinearLane(v, fx, fy, fz) * slope + intercept;
-      }
+      value = trilinearLane(v, fx, fy, fz) * slope + intercept;
     }
 
     // Classification from the binary16 copies of the tables: one 8-byte entry per lookup.
@@ -580,28 +632,25 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
       prevT = act ? t : prevT;
       c = lookupPreintLane<VecLane>(HalfFetch{table, VI{}}, front, value, tf.lo, tfScale, tf.preintSize);
     } else {
-      c = lookupLane<VecLane>(HalfFetch{table, VI{}}, value, tf.lo, tfScale, tf.size);
       if constexpr (kLens) {
-        for (int s = 0; s < kMaxLenses; ++s) {
-          const VI in = act & ~((t < lt0[s]) | (t > lt1[s]));
-          if (!laneBits(in)) continue;
-          const RgbaL<VF> l = lookupLane<VecLane>(HalfFetch{table, tabOff[s]}, value, tf.lo, tfScale, tf.size);
-          c = applyLensLane<VecLane>(c, l, lw[s], t, lt0[s], lt1[s]);
-        }
+        auto lookup = [&](VI off) { return lookupLane<VecLane>(HalfFetch{table, off}, value, tf.lo, tfScale, tf.size); };
+        c = classifyLensesLane<VecLane>(lookup, kMaxLenses, tabOff, lw, lt0, lt1, t, act);
+      } else {
+        c = lookupLane<VecLane>(HalfFetch{table, VI{}}, value, tf.lo, tfScale, tf.size);
       }
     }
     const VI vis = act & (c.a > 0.f);
     const unsigned visBits = laneBits(vis);
-    if (!visBits) { k -= act; continue; }
+    if (!visBits) { k = act ? kNext : k; continue; }
     c.a = vis ? c.a : 0.f;
     if (f.shading) {
       shaded += std::uint64_t(__builtin_popcount(visBits));
-      if constexpr (kValue != PacketValue::Records) interpolateRecords(gr, base, oy, oz, fx, fy, fz, gx, gy, gz, nullptr);
+      if (!haveGradient) interpolateRecords(gr, base, oy, oz, fx, fy, fz, gx, gy, gz, nullptr);
       shadePhongLane<VecLane>(f, c, gx, gy, gz);
     }
     compositeLane(acc, c);
     done |= laneBits(act & (acc.a >= f.earlyTermination));
-    k -= act;  // act is -1 on active lanes: k + 1
+    k = act ? kNext : k;
   }
   st.samples += samples;
   for (int l = 0; l < kLanes; ++l) st.skipped += std::uint64_t(skippedLanes[l]);

@@ -13,7 +13,7 @@
 //   static F toF(I); static I toI(F);       (truncation, as int(float))
 //   static F sqrt(F); static F abs(F);
 //   static F pow(F x, float p);              kpow per lane
-//   static bool all(M m);                    every lane's mask set (a branch for the whole packet)
+//   static bool all(M m), any(M m);          every / some lane's mask set (a branch for the packet)
 // Comparisons give a bool (scalar) or an integer mask vector (lanes); both select with `?:`.
 //
 // Loads stay outside: the functions here take the 8 corner values, the table entries etc. that
@@ -38,6 +38,7 @@ struct ScalarLane {
   LL_HD_INLINE static F abs(F v) { return fabsf(v); }
   LL_HD_INLINE static F pow(F x, float p) { return kpow(x, p); }
   LL_HD_INLINE static bool all(bool m) { return m; }
+  LL_HD_INLINE static bool any(bool m) { return m; }
 };
 
 // A straight (not premultiplied) colour per lane.
@@ -221,17 +222,37 @@ LL_HD_INLINE RgbaL<typename L::F> mixSamplesLane(const RgbaL<typename L::F>& a, 
                   pos ? (wa * a.b + wb * b.b) * inv : lerpLane(a.b, b.b, w), pos ? al : L::splat(0.f)};
 }
 
-// One lens over the classification so far (LensClassifier::classify): where the sample is in
-// the lens's slab [t0, t1], the lens table's colour l replaces s (weight 1) or is mixed in.
-template <class L>
-LL_HD_INLINE RgbaL<typename L::F> applyLensLane(const RgbaL<typename L::F>& s, const RgbaL<typename L::F>& l,
-                                                typename L::F w, typename L::F t, typename L::F t0, typename L::F t1) {
+// The lenses over the context (LensClassifier::PerRay::classify), for n lens slots of a ray:
+// slot s covers the samples with t in [t0[s], t1[s]] with weight w[s] and reads table tab[s]
+// (0 is the context's); `lookup(tab)` classifies the sample by that table per lane. Later
+// lenses lie on top, c = mix(c, lens, w) (mixSamplesLane): a lens of weight 1 replaces what came before it,
+// so one lookup, at the per-lane table of the last such lens the sample is in (the context
+// where none), stands for everything below it, and only the later lenses of weight < 1 (a soft
+// border) look up their own table and mix. `act`: the lanes that need a result.
+template <class L, class Lookup, class M>
+LL_HD_INLINE RgbaL<typename L::F> classifyLensesLane(const Lookup& lookup, int n, const typename L::I* tab,
+                                                     const typename L::F* w, const typename L::F* t0,
+                                                     const typename L::F* t1, typename L::F t, M act) {
   using F = typename L::F;
-  const RgbaL<F> m = mixSamplesLane<L>(s, l, w);
-  const auto full = w >= 1.f;
-  const auto in = !(t < t0 || t > t1);
-  return RgbaL<F>{in ? (full ? l.r : m.r) : s.r, in ? (full ? l.g : m.g) : s.g, in ? (full ? l.b : m.b) : s.b,
-                  in ? (full ? l.a : m.a) : s.a};
+  using I = typename L::I;
+  I top = L::splati(0), lastFull = L::splati(-1);
+  bool anyIn = false;
+  for (int s = 0; s < n; ++s) {
+    const M in = act & !(t < t0[s] || t > t1[s]);
+    anyIn = anyIn || L::any(in);
+    const M full = in & (w[s] >= 1.f);
+    top = full ? tab[s] : top;
+    lastFull = full ? L::splati(s) : lastFull;
+  }
+  RgbaL<F> c = lookup(top);
+  if (!anyIn) return c;
+  for (int s = 0; s < n; ++s) {
+    const M part = act & !(t < t0[s] || t > t1[s]) & (w[s] < 1.f) & (lastFull < s);
+    if (!L::any(part)) continue;
+    const RgbaL<F> m = mixSamplesLane<L>(c, lookup(tab[s]), w[s]);
+    c = RgbaL<F>{part ? m.r : c.r, part ? m.g : c.g, part ? m.b : c.b, part ? m.a : c.a};
+  }
+  return c;
 }
 
 // Phong with a headlight (shading.hpp says why each term), on the TF colour c with the

@@ -8,6 +8,7 @@
 // ray-parameter interval of its depth slab. Per sample, classify() starts from the context table
 // and lays each lens's table over it with the lens's weight (later lenses on top):
 //     c = context(v);  for each lens l with w_l > 0 (and t in its slab):  c = mix(c, inside_l(v), w_l)
+// (mix with w_l = 1 is inside_l(v) itself, so classifyLensesLane looks up only the top table.)
 // The tables are the step-corrected bakes of the context TF and of lensTransferFunction() (the TF
 // with the other bands' opacities scaled): the same evaluateTrapezoids and the same correction as
 // the plain path, so there is one copy of the classification math. A ray outside every lens
@@ -55,19 +56,17 @@ struct LensClassifier {
     bool contextContributes = true;        // some sample of the ray is classified (partly) by context
     bool insideContributes[kMaxLenses];
 
-    // (applyLensLane, lanes.hpp: the ray packets compose the lenses with the same code.)
+    // (classifyLensesLane, lanes.hpp: the ray packets compose the lenses with the same code.)
     LL_HD_INLINE Rgbaf classify(float v, float tMm) const {
-      const TfTableView& ct = c->context.table;
-      Rgbaf s = lookupTable(ct, ct.entries, v, ct.scale());
-      for (int i = 0; i < n; ++i) {
-        if (tMm < t0[i] || tMm > t1[i]) continue;
-        const TfTableView& lt = c->inside[idx[i]].table;
-        const Rgbaf l = lookupTable(lt, lt.entries, v, lt.scale());
-        const RgbaL<float> m = applyLensLane<ScalarLane>(RgbaL<float>{s.r, s.g, s.b, s.a}, RgbaL<float>{l.r, l.g, l.b, l.a},
-                                                         w[i], tMm, t0[i], t1[i]);
-        s = Rgbaf{m.r, m.g, m.b, m.a};
-      }
-      return s;
+      int tab[kMaxLenses];
+      for (int i = 0; i < n; ++i) tab[i] = idx[i] + 1;
+      auto lookup = [&](int table) {
+        const TfTableView& tv = table == 0 ? c->context.table : c->inside[table - 1].table;
+        const Rgbaf l = lookupTable(tv, tv.entries, v, tv.scale());
+        return RgbaL<float>{l.r, l.g, l.b, l.a};
+      };
+      const RgbaL<float> s = classifyLensesLane<ScalarLane>(lookup, n, tab, w, t0, t1, tMm, true);
+      return Rgbaf{s.r, s.g, s.b, s.a};
     }
     LL_HD_INLINE bool regionVisible(int brick, float lo, float hi) const {
       if (contextContributes && c->context.visible(brick, lo, hi)) return true;

@@ -14,6 +14,11 @@
 
 namespace ll::render {
 
+// Fine flags' label bit, and the same bit in the lens tables' fine words (LensTables::fineWords,
+// whose low bits are three per table).
+constexpr std::uint8_t kFineOneLabel = 8;
+constexpr std::uint32_t kWordOneLabel = 1u << 31;
+
 struct BrickRange {
   float lo, hi;  // real values (rescaled), over the brick and its border voxels
 };
@@ -37,8 +42,9 @@ struct SkipGridView {
   // blocks of fineSize voxels (a power of two that divides brickSize, itself a power of two),
   // x fastest, one byte each: bit 0 = the block is visible (its range, over exactly the voxels
   // its points interpolate from, can be non-zero under the context TF), bit 1 = its brick's
-  // `visible`, bit 2 = its coarse block's "some brick visible". 3 bytes of padding follow the
-  // last (32-bit gathers).
+  // `visible`, bit 2 = its coarse block's "some brick visible"; on a label-aware frame bit 3
+  // (kFineOneLabel) = every value of its range has the same label (skip_flags.hpp, oneLabelOver).
+  // 3 bytes of padding follow the last (32-bit gathers).
   const std::uint8_t* fineFlags = nullptr;
   int fbx = 0, fby = 0, fbz = 0;
   int fineSize = 2;
