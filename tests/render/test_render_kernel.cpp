@@ -110,6 +110,27 @@ TEST(RenderKernel, OneLabelRangesFollowTheFirstMatchingBand) {
   EXPECT_TRUE(oneLabelOver(b, -1000.f, 1000.f, false));  // no bands: label 0 everywhere
 }
 
+// The pre-integrated frames' neighbourhood ranges: each block's range widened by its 26
+// neighbours' (a block's face, edge and corner neighbours count; two blocks away does not).
+TEST(RenderKernel, NeighbourRangesCoverTheTwentySixNeighbours) {
+  const int n = 4;
+  std::vector<BrickRange> r(std::size_t(n) * n * n, BrickRange{0.f, 0.f});
+  auto at = [&](int x, int y, int z) -> BrickRange& { return r[(std::size_t(z) * n + y) * n + x]; };
+  at(1, 1, 1) = BrickRange{-5.f, 7.f};
+  at(3, 3, 0) = BrickRange{2.f, 9.f};
+  const std::vector<BrickRange> w = neighbourRanges(r, n, n, n);
+  auto wat = [&](int x, int y, int z) { return w[(std::size_t(z) * n + y) * n + x]; };
+  EXPECT_EQ(wat(0, 0, 0).lo, -5.f);  // corner neighbour of (1,1,1)
+  EXPECT_EQ(wat(0, 0, 0).hi, 7.f);
+  EXPECT_EQ(wat(2, 2, 2).lo, -5.f);
+  EXPECT_EQ(wat(3, 1, 1).lo, 0.f);   // two blocks away in x
+  EXPECT_EQ(wat(2, 2, 1).hi, 9.f);   // beside both
+  EXPECT_EQ(wat(2, 2, 1).lo, -5.f);
+  EXPECT_EQ(wat(3, 3, 0).hi, 9.f);   // itself, at the grid's corner
+  EXPECT_EQ(wat(1, 3, 3).hi, 0.f);
+  EXPECT_EQ(wat(2, 3, 1).hi, 9.f);
+}
+
 TEST(RenderKernel, OpacityRangeQueryIsConservative) {
   BakedTf baked(test::oneBand(100, 110, 120, 130, 1, 1, 1, 1), 0.f, 255.f, BakeOptions{256});
   auto prefix = opacityPrefix(baked.view().entries, 256);

@@ -44,6 +44,32 @@ std::vector<std::uint8_t> fineSkipFlags(const std::vector<BrickRange>& fineRange
   return out;
 }
 
+std::vector<BrickRange> neighbourRanges(const std::vector<BrickRange>& fineRanges, int fbx, int fby, int fbz) {
+  // Separable: the 3-wide min / max along x, then y, then z.
+  std::vector<BrickRange> a = fineRanges, b(fineRanges.size());
+  const std::ptrdiff_t stride[3] = {1, fbx, std::ptrdiff_t(fbx) * fby};
+  const int n[3] = {fbx, fby, fbz};
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int z = 0; z < fbz; ++z)
+      for (int y = 0; y < fby; ++y)
+        for (int x = 0; x < fbx; ++x) {
+          const int c[3] = {x, y, z};
+          const std::size_t i = (std::size_t(z) * fby + y) * fbx + x;
+          BrickRange r = a[i];
+          for (int d = -1; d <= 1; d += 2) {
+            const int q = c[axis] + d;
+            if (q < 0 || q >= n[axis]) continue;
+            const BrickRange& o = a[std::size_t(std::ptrdiff_t(i) + d * stride[axis])];
+            r.lo = std::min(r.lo, o.lo);
+            r.hi = std::max(r.hi, o.hi);
+          }
+          b[i] = r;
+        }
+    std::swap(a, b);
+  }
+  return a;
+}
+
 bool oneLabelOver(const LabelBandsView& bands, float lo, float hi, bool exact) {
   const float slack = exact ? 0.f : 4.f * 1.2e-7f * std::max({1.f, std::fabs(lo), std::fabs(hi)});
   const float a = lo - slack, b = hi + slack;

@@ -38,6 +38,10 @@ std::vector<std::uint8_t> fineSkipFlags(const std::vector<BrickRange>& fineRange
 // stored (slope 1, intercept 0), so the range's ends are the very values the packets compare;
 // otherwise the test keeps a few float ulps from the band ends (the packets rescale in float,
 // the ranges come from doubles).
+// Each fine block's range widened by its 26 neighbours' (the union of the 3x3x3 blocks around
+// it, clamped at the grid's faces): the values any two consecutive samples near it can take.
+std::vector<BrickRange> neighbourRanges(const std::vector<BrickRange>& fineRanges, int fbx, int fby, int fbz);
+
 bool oneLabelOver(const LabelBandsView& bands, float lo, float hi, bool exact);
 
 }  // namespace ll::render

@@ -142,6 +142,22 @@ void CpuRenderer::classifyBricks() {
     fineFlags_.resize(fineFlags_.size() + 3, 0);
   }
   oneLabelValid_ = false;
+  neighboursValid_ = false;
+}
+
+// Sets the fine flags' kFineNeighboursEmpty bit (pre-integrated frames: packet_march.hpp jumps
+// over such blocks), once per TF.
+void CpuRenderer::markNeighboursEmptyBlocks() {
+  if (neighboursValid_ || fineFlags_.empty()) return;
+  TfTableView v = baked_.view();
+  std::vector<std::int32_t> prefix = opacityPrefix(v.entries, v.size);
+  OpacityRangeView range{prefix.data(), v.size, v.lo, v.hi};
+  const std::vector<BrickRange> wide = neighbourRanges(fineRanges_, fbx_, fby_, fbz_);
+  for (std::size_t i = 0; i < wide.size(); ++i) {
+    const bool empty = !range.any(wide[i].lo, wide[i].hi);
+    fineFlags_[i] = std::uint8_t((fineFlags_[i] & ~kFineNeighboursEmpty) | (empty ? kFineNeighboursEmpty : 0));
+  }
+  neighboursValid_ = true;
 }
 
 // Sets the fine flags' kFineOneLabel bit for the current label bands (when they changed since
@@ -240,6 +256,7 @@ bool CpuRenderer::prepareJob(const Camera& camera, const Mat4& worldFromModel, c
   }
   const bool buildGridAfterFrame = fillGradients(job);
   markOneLabelBlocks();
+  if (preint) markNeighboursEmptyBlocks();
   job.grid = SkipGridView{brickRanges_.data(), brickVisible_.data(), bx_, by_, bz_, options_.brickSize,
                           1.f / float(options_.brickSize)};
   if (!coarseFlags_.empty()) {

@@ -521,11 +521,14 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     // instead of sampling this round. The bricks' ranges have a 1-voxel border and the fine
     // blocks' cover exactly the voxels their points interpolate from (cpu_renderer.cpp,
     // kFineBorder), so the jumped samples have zero opacity. Pre-integrated frames jump over
-    // empty bricks and coarse blocks only, as the scalar march: a sample's segment starts at the
-    // previous sample, so both must take the same samples there. In an empty fine block of a
-    // visible brick they take the block's first sample (its segment comes from outside) and its
-    // last (its value is the next segment's front) and leave out those between: their segments
-    // lie inside the block's empty range, zero opacity in the scalar march too.
+    // empty bricks and coarse blocks as the scalar march does (a sample's segment starts at the
+    // previous sample, so both must take the same samples there) and over fine blocks whose
+    // neighbourhood is empty (kFineNeighboursEmpty: the segments into, inside and out of the
+    // block are transparent, in the scalar march too; the sample after the jump, whose front is
+    // then its own value, gets zero opacity either way). In another empty fine block they take
+    // the block's first sample (its segment comes from outside) and its last (its value is the
+    // next segment's front) and leave out those between, whose segments lie inside the block's
+    // empty range.
     VI act = k <= kEnd;
     const VF t = t0 + toF(k) * f.stepMm;
     const VF rx = ox + dx * t, ry = oy_ + dy * t, rz = oz_ + dz * t;
@@ -541,7 +544,7 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
       const VI fine = (fk * grid.fby + fj) * grid.fbx + fi;
       flags = kLens ? gatherWords(job.lensFineWords, fine) : gatherBytes(grid.fineFlags, fine);
       const VI brickEmpty = (flags & (skipMask << 1)) == 0, coarseEmpty = (flags & (skipMask << 2)) == 0;
-      const VI empty = act & (kPreint ? brickEmpty : (flags & skipMask) == 0);
+      const VI empty = act & (kPreint ? brickEmpty | ((flags & kFineNeighboursEmpty) != 0) : (flags & skipMask) == 0);
       // The first sample past the block of size g around the sample (exitDistance(); at least
       // the next sample, at most past the ray's end).
       auto firstPast = [&](VF g, VF ig) {

@@ -17,6 +17,10 @@ namespace ll::render {
 // Fine flags' label bit, and the same bit in the lens tables' fine words (LensTables::fineWords,
 // whose low bits are three per table).
 constexpr std::uint8_t kFineOneLabel = 8;
+// Fine flags' bit 4, on pre-integrated frames: the range of the block and its 26 neighbours
+// together has zero opacity, so every segment that ends in the block (its front sample lies in
+// the block or a neighbour, half a voxel back) and the segment after it are transparent.
+constexpr std::uint8_t kFineNeighboursEmpty = 16;
 constexpr std::uint32_t kWordOneLabel = 1u << 31;
 
 struct BrickRange {
@@ -43,7 +47,8 @@ struct SkipGridView {
   // x fastest, one byte each: bit 0 = the block is visible (its range, over exactly the voxels
   // its points interpolate from, can be non-zero under the context TF), bit 1 = its brick's
   // `visible`, bit 2 = its coarse block's "some brick visible"; on a label-aware frame bit 3
-  // (kFineOneLabel) = every value of its range has the same label (skip_flags.hpp, oneLabelOver).
+  // (kFineOneLabel) = every value of its range has the same label (skip_flags.hpp, oneLabelOver);
+  // on a pre-integrated frame bit 4 (kFineNeighboursEmpty).
   // 3 bytes of padding follow the last (32-bit gathers).
   const std::uint8_t* fineFlags = nullptr;
   int fbx = 0, fby = 0, fbz = 0;
