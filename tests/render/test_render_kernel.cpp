@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "phantoms.hpp"
+#include "render/common/skip_flags.hpp"
 #include "render/common/step_tables.hpp"
 #include "render/kernel/camera_setup.hpp"
 #include "render/kernel/classifier.hpp"
@@ -79,6 +80,55 @@ TEST(RenderKernel, EarlyTerminationStopsAtThreshold) {
   // a' = 1 - 0.5^0.4 = 0.2421; 1 - 0.7579^k >= 0.99 first at k = 17.
   EXPECT_EQ(r.samples, 17u);
   EXPECT_GE(r.color.a, 0.99f);
+}
+
+// The fine blocks' one-label bit (the ray packets' label-aware shortcut): a range has one label
+// only when every value in it takes the same first matching band, gaps and overlaps included.
+TEST(RenderKernel, OneLabelRangesFollowTheFirstMatchingBand) {
+  LabelBandsView b;
+  b.lo[0] = 1.f, b.hi[0] = 1892.f;     // CSF
+  b.lo[1] = 1900.f, b.hi[1] = 3013.f;  // GM
+  b.lo[2] = 3020.f, b.hi[2] = 4095.f;  // WM
+  b.lo[3] = 2500.f, b.hi[3] = 5000.f;  // overlaps GM and WM: only its own part above 4095 is label 4
+  b.count = 4;
+  for (bool exact : {true, false}) {
+    EXPECT_TRUE(oneLabelOver(b, 0.f, 0.f, exact));          // background
+    EXPECT_FALSE(oneLabelOver(b, 0.f, 1.f, exact));         // background and CSF
+    EXPECT_TRUE(oneLabelOver(b, 2.f, 1890.f, exact));       // all CSF
+    EXPECT_TRUE(oneLabelOver(b, 1893.f, 1899.f, exact));    // inside the CSF|GM gap: label 0 throughout
+    EXPECT_FALSE(oneLabelOver(b, 1890.f, 1895.f, exact));   // CSF and the gap
+    EXPECT_FALSE(oneLabelOver(b, 1890.f, 1950.f, exact));   // CSF, gap, GM
+    EXPECT_TRUE(oneLabelOver(b, 2600.f, 3000.f, exact));    // GM (band 4 also holds it, but GM comes first)
+    EXPECT_FALSE(oneLabelOver(b, 4000.f, 4100.f, exact));   // WM, then band 4
+    EXPECT_TRUE(oneLabelOver(b, 4100.f, 4900.f, exact));    // band 4 alone
+    EXPECT_FALSE(oneLabelOver(b, 3000.f, 3020.f, exact));   // GM, gap, WM
+  }
+  // At a band's very end: exact values are inside it; rescaled ones keep a margin (no shortcut).
+  EXPECT_TRUE(oneLabelOver(b, 1.f, 1892.f, true));
+  EXPECT_FALSE(oneLabelOver(b, 1.f, 1892.f, false));
+  b.count = 0;
+  EXPECT_TRUE(oneLabelOver(b, -1000.f, 1000.f, false));  // no bands: label 0 everywhere
+}
+
+// The pre-integrated frames' neighbourhood ranges: each block's range widened by its 26
+// neighbours' (a block's face, edge and corner neighbours count; two blocks away does not).
+TEST(RenderKernel, NeighbourRangesCoverTheTwentySixNeighbours) {
+  const int n = 4;
+  std::vector<BrickRange> r(std::size_t(n) * n * n, BrickRange{0.f, 0.f});
+  auto at = [&](int x, int y, int z) -> BrickRange& { return r[(std::size_t(z) * n + y) * n + x]; };
+  at(1, 1, 1) = BrickRange{-5.f, 7.f};
+  at(3, 3, 0) = BrickRange{2.f, 9.f};
+  const std::vector<BrickRange> w = neighbourRanges(r, n, n, n);
+  auto wat = [&](int x, int y, int z) { return w[(std::size_t(z) * n + y) * n + x]; };
+  EXPECT_EQ(wat(0, 0, 0).lo, -5.f);  // corner neighbour of (1,1,1)
+  EXPECT_EQ(wat(0, 0, 0).hi, 7.f);
+  EXPECT_EQ(wat(2, 2, 2).lo, -5.f);
+  EXPECT_EQ(wat(3, 1, 1).lo, 0.f);   // two blocks away in x
+  EXPECT_EQ(wat(2, 2, 1).hi, 9.f);   // beside both
+  EXPECT_EQ(wat(2, 2, 1).lo, -5.f);
+  EXPECT_EQ(wat(3, 3, 0).hi, 9.f);   // itself, at the grid's corner
+  EXPECT_EQ(wat(1, 3, 3).hi, 0.f);
+  EXPECT_EQ(wat(2, 3, 1).hi, 9.f);
 }
 
 TEST(RenderKernel, OpacityRangeQueryIsConservative) {
