@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # ThreadSanitizer run of the threaded parts: the live hand stream against the fault-injecting
-# service (ll_test_leap), the controller (ll_test_controller) and the viewer core's render worker
-# (test_viewer_core). Builds only those test targets into build-tsan/ (or $LAYERLENS_BUILD) and
+# service (ll_test_leap), the controller (ll_test_controller), the viewer core's render worker
+# (test_viewer_core, a fake renderer) and all of them together with the real CPU renderer and its
+# TBB threads (ll_test_viewer_threads: hand stream, GUI loop, render worker, picks; a 64^3
+# phantom at 64 x 64). Builds only those test targets into build-tsan/ (or $LAYERLENS_BUILD) and
 # runs them with halt_on_error: any race report fails the run.
 # Viewer GUI, CUDA, Python and benchmarks are off: they are not what races here, and the build
 # time of the sanitized tree is what CI pays for.
@@ -22,12 +24,13 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}
   -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread -DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread \
   -DLAYERLENS_SANITIZE=OFF -DLAYERLENS_BENCH=OFF -DLAYERLENS_CUDA=OFF -DLAYERLENS_VIEWER=OFF \
   -DLAYERLENS_PYTHON=OFF -DLAYERLENS_SIMD=AVX2 "$@" >/dev/null
-targets=(ll_test_leap ll_test_controller test_viewer_core)
+targets=(ll_test_leap ll_test_controller test_viewer_core ll_test_viewer_threads)
 cmake --build "$build" -j "$jobs" --target "${targets[@]}"
 export LAYERLENS_DATA="${LAYERLENS_DATA:-$root/../shared/data}"
-# No suppressions: these tests run no TBB or ITK threads (the render worker's tests use a fake
-# renderer), and Boost.Asio/Beast are header-only, so TSan sees all of their synchronization.
+# No suppressions: Boost.Asio/Beast are header-only and oneTBB's synchronization is in its
+# headers and its atomics (std::atomic, futexes), so TSan sees all of it; ITK's threads do not run
+# here (the renderer does not use ITK).
 export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}"
 cd "$build"
 # ctest runs the tests one process each (gtest_discover_tests), like the other builds.
-ctest --output-on-failure -j "$jobs" -R '^(LiveLoopback|LeapFaults|Controller|ReplaySession|ViewState|RenderWorker|ViewerOptions|ViewMapping)\.'
+ctest --output-on-failure -j "$jobs" -R '^(LiveLoopback|LeapFaults|Controller|ReplaySession|ViewState|RenderWorker|ViewerOptions|ViewMapping|ViewerThreads)\.'

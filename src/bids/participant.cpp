@@ -1,7 +1,7 @@
 #include "bids/participant.hpp"
 
 #include <fstream>
-#include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -111,22 +111,12 @@ bool present(const fs::path& p) {
   return fs::exists(p, ec);
 }
 
-// Temporaries of this scan's files that a killed run left (core/atomic_file.hpp names them
-// ".tmp-<n>-<file>"): they would look like images to a glob for *.nii.gz.
-void removeTemporaries(const fs::path& root, const std::vector<OutputFile>& outputs) {
-  std::error_code ec;
-  std::map<fs::path, std::vector<std::string>> byDir;
-  for (const auto& o : outputs)
-    byDir[(root / o.relPath).parent_path()].push_back(fs::path(o.relPath).filename());
-  for (const auto& [dir, names] : byDir)
-    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-      const std::string n = it->path().filename().string();
-      if (n.rfind(".tmp-", 0) != 0) continue;
-      for (const auto& want : names)
-        if (n.size() > want.size() && n.compare(n.size() - want.size(), want.size(), want) == 0 &&
-            n[n.size() - want.size() - 1] == '-')
-          fs::remove(it->path(), ec);
-    }
+// The temporaries a killed run left in this scan's folders (core/atomic_file.hpp): a rerun that
+// skips complete files (--skip-existing) writes nothing there that would clear them.
+void removeTemporaries(const fs::path& root, const T1wScan& scan) {
+  std::set<fs::path> dirs{errorRecord(root, scan).parent_path()};
+  for (const auto& o : scanOutputs(scan)) dirs.insert((root / o.relPath).parent_path());
+  for (const auto& d : dirs) removeStaleTemporaries(d);
 }
 
 // Files every participant job writes at the root: identical content, written atomically, so
@@ -139,15 +129,17 @@ void writeRootFiles(const fs::path& bidsRoot, const fs::path& root) {
 }
 
 void runScan(const T1wScan& scan, const fs::path& root, const ParticipantOptions& po, const Sinks& sinks) {
-  const std::vector<OutputFile> outputs = scanOutputs(scan);
-  removeTemporaries(root, outputs);
   auto wanted = [&](const std::string& rel) { return !po.skipExisting || !present(root / rel); };
 
   mri::PipelineOptions o;
   o.threads = po.threads;
   o.extraction.fractionalThreshold = po.frac;
+  o.bias = po.bias;
+  o.memoryCap = po.memoryCap;
+  io::ReadOptions ro;
+  ro.memoryCap = po.memoryCap;
   // Read as `layerlens mri` does, so that the derivatives are its outputs voxel for voxel.
-  const scene::InputVolume in = scene::readInput(scan.path);
+  const scene::InputVolume in = scene::readInput(scan.path, ro);
   const Volume& input = *in.volume;
   mri::checkMriInput(input, scan.path.string(), sinks);
   const mri::PipelineResult r = mri::runPipeline(mri::toFloatGrid(input), input.worldFromVoxel(), o, sinks);
@@ -219,6 +211,7 @@ ParticipantResult runParticipants(const fs::path& bidsRoot, const fs::path& outp
     const bool complete = std::all_of(outputs.begin(), outputs.end(),
                                       [&](const OutputFile& f) { return present(root / f.relPath); });
     std::error_code ec;
+    removeTemporaries(root, scan);
     if (po.skipExisting && complete) {
       st.state = ScanStatus::State::Skipped;
       sinks.info(scan.relPath + ": derivatives present, skipped");

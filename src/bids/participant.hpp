@@ -20,6 +20,8 @@
 
 #include "bids/dataset.hpp"
 #include "core/progress.hpp"
+#include "core/volume.hpp"
+#include "mri/pipeline.hpp"
 
 namespace ll::bids {
 
@@ -30,6 +32,10 @@ struct ParticipantOptions {
   double frac = 0.5;          // brain extraction's fractional threshold (layerlens mri -f)
   int threads = 0;            // 0: all cores
   bool skipExisting = false;  // write only the files that are missing; a complete scan is skipped
+  mri::BiasMethod bias = mri::PipelineOptions{}.bias;  // layerlens mri --bias
+  // --mem-cap-gib: the T1's read and the pipeline's buffers (mri/footprint.hpp); a scan over it
+  // fails (recorded like any other failure) before anything is allocated.
+  std::uint64_t memoryCap = kDefaultMemoryCap;
 };
 
 // One output file of a scan, relative to the derivative root.
@@ -64,8 +70,8 @@ struct ParticipantResult {
 
 // Runs the pipeline on each scan and writes its derivatives atomically. A scan that fails (its
 // T1 cannot be read, the pipeline rejects it) is recorded (errorRecord, the message) and the
-// others go on; a scan that succeeds removes its old error record and any temporaries a killed
-// run left behind. `bidsRoot`: the source dataset (for dataset_description.json's links).
+// others go on; a scan that succeeds removes its old error record. Every scan's folders are
+// cleared of the temporaries a killed run left behind (core/atomic_file.hpp), skipped scans too. `bidsRoot`: the source dataset (for dataset_description.json's links).
 ParticipantResult runParticipants(const std::filesystem::path& bidsRoot,
                                   const std::filesystem::path& outputDir, const std::vector<T1wScan>& scans,
                                   const ParticipantOptions& options, const Sinks& sinks = {});

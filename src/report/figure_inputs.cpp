@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "core/error.hpp"
 #include "io/volume_io.hpp"
 #include "mri/bands.hpp"
 #include "mri/outputs.hpp"
@@ -16,12 +17,22 @@ namespace ll::report {
 
 namespace fs = std::filesystem;
 
-FigureScan readFigureCt(const fs::path& path, const Sinks& sinks) {
+namespace {
+
+io::ReadOptions readOptions(std::uint64_t memoryCap) {
+  io::ReadOptions ro;
+  if (memoryCap > 0) ro.memoryCap = memoryCap;
+  return ro;
+}
+
+}  // namespace
+
+FigureScan readFigureCt(const fs::path& path, std::uint64_t memoryCap, const Sinks& sinks) {
   FigureScan ct;
   sinks.info("reading " + path.string());
   ct.source = path.string();
   // Fig. 6 needs the ct-head bands (bone, muscle, skin) whatever the default would be.
-  const scene::ResolvedInput in = scene::resolveInput(path, {}, "ct-head");
+  const scene::ResolvedInput in = scene::resolveInput(path, readOptions(memoryCap), "ct-head");
   if (in.modality != scene::Modality::Ct)
     sinks.warn(path.string() + " does not look like a CT in Hounsfield units; Fig. 6 uses ct-head anyway");
   ct.volume = in.volume;
@@ -29,11 +40,13 @@ FigureScan readFigureCt(const fs::path& path, const Sinks& sinks) {
   return ct;
 }
 
-LayeredScan readFigureMri(const fs::path& path, const fs::path& labels, int threads, const Sinks& sinks) {
+LayeredScan readFigureMri(const fs::path& path, const fs::path& labels, int threads, std::uint64_t memoryCap,
+                          const Sinks& sinks) {
   LayeredScan m;
   sinks.info("reading " + path.string());
   m.source = path.string();
-  const scene::InputVolume in = scene::readInput(path);
+  const io::ReadOptions ro = readOptions(memoryCap);
+  const scene::InputVolume in = scene::readInput(path, ro);
   const fs::path p = in.volumePath;
   const std::optional<mri::LayersInfo> layers = labels.empty() ? in.layers : std::nullopt;
   const Volume& v = *in.volume;
@@ -41,7 +54,7 @@ LayeredScan readFigureMri(const fs::path& path, const fs::path& labels, int thre
   m.tf = loadTransferFunction("mri-layers");
   m.layered = true;
   if (!labels.empty()) {
-    m.volume = std::make_shared<const Volume>(mri::layerByLabels(v, io::readVolume(labels), bands));
+    m.volume = std::make_shared<const Volume>(mri::layerByLabels(v, io::readVolume(labels, ro), bands));
     m.how = "layered volume: the intensities of " + p.filename().string() + " band-remapped by the labels of " +
             labels.filename().string() + " (no segmentation run)";
   } else if (layers) {
@@ -57,12 +70,15 @@ LayeredScan readFigureMri(const fs::path& path, const fs::path& labels, int thre
       const auto t0 = std::chrono::steady_clock::now();
       mri::PipelineOptions po;
       po.threads = threads;
+      po.memoryCap = ro.memoryCap;
       m.volume = std::make_shared<const Volume>(mri::layerT1(v, po, sinks));
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.1f s",
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       m.how = "T1 " + p.filename().string() + " layered by the MRI pipeline (" + buf + ")";
     } catch (const std::exception& e) {
+      // Over the memory cap: refused like every other read, not hidden behind the fallback.
+      if (const auto* ie = dynamic_cast<const InputError*>(&e); ie && ie->field() == "memory") throw;
       sinks.warn(std::string("the MRI pipeline failed (") + e.what() + "); showing the T1 with mri-t1 instead");
       m.volume = in.volume;
       m.tf = resolveUnits(loadTransferFunction("mri-t1"), *m.volume);

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/error.hpp"
+#include "core/memory_budget.hpp"
 #include "io/png.hpp"
 #include "lens/lens_outline.hpp"
 #include "lens/lens_tf.hpp"
@@ -16,7 +17,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct Scene {
-  render::CpuRenderer* renderer;
+  render::Renderer* renderer;
   render::ViewSpec view;
   render::RenderSettings settings;
 };
@@ -48,26 +49,52 @@ render::ViewSpec sized(render::ViewSpec v, int size) {
   return v;
 }
 
+// The pictures writeFigures keeps until the contact sheet is written, and the sheet: rows of
+// up to 4 square cells of `size` (Fig. 6, Fig. 7, the sampling comparison of a layered MRI).
+std::uint64_t pictureBytes(int size, bool layered) {
+  const SheetStyle st;
+  const std::uint64_t s = std::uint64_t(size), rows = layered ? 3 : 2, cells = layered ? 10 : 8;
+  const std::uint64_t sheet = (4 * s + 5 * std::uint64_t(st.gap)) * (rows * s + (rows + 1) * std::uint64_t(st.gap));
+  return (cells * s * s + sheet) * sizeof(Rgba8);
+}
+
 }  // namespace
 
 FiguresResult writeFigures(const FigureScan& ct, const LayeredScan& mri, const FiguresOptions& o,
                            const fs::path& outDir, const Sinks& sinks) {
   LL_CHECK(ct.volume && mri.volume);
   LL_CHECK(o.size > 0 && o.lensR > 0);
-  fs::create_directories(outDir);
   const int S = o.size;
   Lens base;
   base.cx = float(o.lensX * S);
   base.cy = float(o.lensY * S);
   base.radius = float(o.lensR * S);
   base.soft = 0.02f * float(S);
-  Album album{outDir, sinks, {}, {}};
+  // The cap covers what is held at once: both scans, the pictures, and the renderer at work with
+  // its own data. Both renderers are made (their memory plans checked) before the first picture
+  // is written, so a refusal leaves nothing behind; the CT's is released before the MRI's first
+  // frame builds its gradients, so each plan gets the cap less the other scan and the pictures.
+  const std::uint64_t pictures = pictureBytes(S, mri.layered);
+  const std::uint64_t ctBytes = ct.volume->byteSize(), mriBytes = mri.volume->byteSize();
+  const bool capped = o.memoryCap > 0;
+  if (capped)
+    checkMemoryCap({{{"CT volume", ctBytes}, {"MRI volume", mriBytes}, {"pictures", pictures}}}, o.memoryCap,
+                   "the figures");
+  // (At least 1 byte: a renderer's cap of 0 would mean its default budget.)
+  auto capLess = [&](std::uint64_t held) { return capped ? std::max<std::uint64_t>(1, o.memoryCap - held) : 0; };
   render::CpuRendererOptions ro;
   ro.threads = o.threads;
+  ro.memoryCap = capLess(ctBytes + pictures);
+  std::unique_ptr<render::Renderer> mriRenderer = std::make_unique<render::CpuRenderer>(mri.volume, ro);
+  // The MRI renderer's skipping grids stay while the CT renders.
+  ro.memoryCap = capLess(std::uint64_t(mriRenderer->memoryBytes()) + pictures);
+  std::unique_ptr<render::Renderer> ctRenderer = std::make_unique<render::CpuRenderer>(ct.volume, ro);
+  fs::create_directories(outDir);
+  Album album{outDir, sinks, {}, {}};
 
   // ---- Fig. 6: CT
   {
-    render::CpuRenderer r(ct.volume, ro);
+    render::Renderer& r = *ctRenderer;
     r.setTransferFunction(ct.tf);
     Scene sc{&r, sized(o.ctView, S), {}};
     std::vector<Image> row;
@@ -88,10 +115,11 @@ FiguresResult writeFigures(const FigureScan& ct, const LayeredScan& mri, const F
                 "Fig. 6(d): CT, the full head (ct-head: skin, muscle, bone)", row);
     album.rows.push_back(std::move(row));
   }
+  ctRenderer.reset();
 
   // ---- Fig. 7: MRI
   {
-    render::CpuRenderer r(mri.volume, ro);
+    render::Renderer& r = *mriRenderer;
     r.setTransferFunction(mri.tf);
     if (mri.layered) r.setLabelBands(mri.labelBands);
     Scene sc{&r, sized(o.mriView, S), {}};

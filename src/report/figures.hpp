@@ -43,6 +43,10 @@ struct FiguresOptions {
   double lensX = 0.5, lensY = 0.42, lensR = 0.22;  // lens centre and radius, fractions of `size`
   bool outline = true;                             // draw the lens ring (lens_outline.hpp)
   int threads = 0;                                 // renderer threads (0: all cores)
+  // --mem-cap-gib (bytes): both scans, the pictures and each renderer's own data (its memory
+  // plan, render/cpu/cpu_renderer_memory.cpp) within it, checked before the first picture is
+  // written. 0: none given; the renderers keep their default budget, as `layerlens render`'s do.
+  std::uint64_t memoryCap = 0;
 };
 
 struct FiguresResult {
@@ -51,7 +55,8 @@ struct FiguresResult {
 };
 
 // Renders and writes everything into outDir (created). Throws InputError when the CT's TF has no
-// band named bone, muscle or skin. Each file is written atomically; sinks.info names each one.
+// band named bone, muscle or skin, or when the scans, pictures and renderers need more than
+// a memoryCap (naming the figure; nothing is written then). Each file is written atomically; sinks.info names each one.
 FiguresResult writeFigures(const FigureScan& ct, const LayeredScan& mri, const FiguresOptions& options,
                            const std::filesystem::path& outDir, const Sinks& sinks = {});
 

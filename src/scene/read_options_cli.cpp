@@ -27,7 +27,16 @@ void addReadOptions(CLI::App& sub, ReadCliOptions& o) {
   sub.add_flag("--dicom-no-resample", o.dicomNoResample,
                "Refuse gantry-tilted/unevenly spaced series instead of resampling")
       ->group(g);
-  sub.add_option("--mem-cap-gib", o.memCapGiB, "Refuse volumes larger than this (GiB; default 8)")->group(g);
+  addMemoryCapOption(sub, o.memCapGiB);
+}
+
+void addMemoryCapOption(CLI::App& sub, double& memCapGiB) {
+  sub.add_option("--mem-cap-gib", memCapGiB, "Refuse volumes larger than this (GiB; default 8)")->group("Reading");
+}
+
+std::uint64_t memoryCapBytes(double memCapGiB) {
+  if (memCapGiB < 0 || !std::isfinite(memCapGiB)) throw InputError("", "--mem-cap-gib", "expected a size in GiB > 0");
+  return memCapGiB > 0 ? std::uint64_t(memCapGiB * double(1ull << 30)) : kDefaultMemoryCap;
 }
 
 io::ReadOptions toReadOptions(const ReadCliOptions& o) {
@@ -36,8 +45,7 @@ io::ReadOptions toReadOptions(const ReadCliOptions& o) {
     opt.raw = io::parseRawGeometry(o.rawDims, o.rawType, o.rawSpacing, o.bigEndian, o.headerBytes);
   opt.dicomSeries = o.dicomSeries;
   opt.dicomRefuseResample = o.dicomNoResample;
-  if (o.memCapGiB < 0 || !std::isfinite(o.memCapGiB)) throw InputError("", "--mem-cap-gib", "expected a size in GiB > 0");
-  if (o.memCapGiB > 0) opt.memoryCap = std::uint64_t(o.memCapGiB * double(1ull << 30));
+  opt.memoryCap = memoryCapBytes(o.memCapGiB);
   if (o.frame < 0) throw InputError("", "--frame", "expected a frame index >= 0");
   opt.frame = o.frame;
   return opt;

@@ -1,6 +1,6 @@
 #pragma once
 // The read options of every command that reads a volume (`info`, `convert`, `render`, `bench`,
-// `tf show --volume`, the viewer; `figures`, `mri` and `eval` may adopt them), declared once:
+// `tf show --volume`, `mri`, the viewer), declared once:
 //   --raw-dims/--raw-type/--raw-spacing/--big-endian/--header-bytes   headerless RAW geometry
 //   --dicom-series UID|INDEX, --dicom-no-resample                     DICOM series choice, tilt
 //   --mem-cap-gib G                                                   refuse larger volumes
@@ -27,6 +27,12 @@ struct ReadCliOptions {
 
 // Adds the options to `sub` in the group "Reading".
 void addReadOptions(CLI::App& sub, ReadCliOptions& o);
+// --mem-cap-gib alone, for the commands whose inputs are files of known formats read without the
+// other options (`figures`, `eval`, `bids`): the same option, help and check as addReadOptions'.
+void addMemoryCapOption(CLI::App& sub, double& memCapGiB);
+// The cap in bytes (0 GiB: the default, kDefaultMemoryCap). Throws ll::InputError for a negative
+// or non-finite size.
+std::uint64_t memoryCapBytes(double memCapGiB);
 // Throws ll::InputError for malformed RAW geometry or a bad memory cap.
 io::ReadOptions toReadOptions(const ReadCliOptions& o);
 

@@ -72,7 +72,8 @@ int countTemporaries(const fs::path& dir) {
 }
 
 KillReport killLoop(const std::vector<std::string>& argv, const fs::path& outDir, int kills,
-                    const std::function<void(const fs::path&)>& check) {
+                    const std::function<void(const fs::path&)>& check,
+                    const std::function<void(const fs::path&)>& setup) {
   KillReport rep;
   const char* env = std::getenv("LAYERLENS_KILL_SEED");
   rep.seed = env && *env ? unsigned(std::strtoul(env, nullptr, 10)) : std::random_device{}();
@@ -80,14 +81,18 @@ KillReport killLoop(const std::vector<std::string>& argv, const fs::path& outDir
   std::mt19937 rng(rep.seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
 
-  fs::remove_all(outDir);
+  auto fresh = [&] {
+    fs::remove_all(outDir);
+    if (setup) setup(outDir);
+  };
+  fresh();
   const auto t0 = std::chrono::steady_clock::now();
   const int st = runAndMaybeKill(argv, -1);
   rep.fullSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << "the uninterrupted run failed, status " << st;
   check(outDir);
   // The kills land on what earlier kills left: every run is also a rerun over a killed one.
-  fs::remove_all(outDir);
+  fresh();
   for (int i = 0; i < kills; ++i) {
     const double at = rep.fullSeconds * (double(i) + u(rng)) / double(kills);
     const int s = runAndMaybeKill(argv, at);

@@ -28,7 +28,11 @@ int countTemporaries(const std::filesystem::path& dir);
 // check(dir) is called after every kill and after the final rerun; it fails the test (gtest
 // ADD_FAILURE) for any output present but incomplete. The seed comes from LAYERLENS_KILL_SEED
 // when set (to replay a failure), else from std::random_device; it is printed.
+// setup(outDir), when given, runs after outDir is emptied (before the first run and before the
+// kills): the inputs a command expects in its output folder (`bids ... group` reads the
+// participant level's derivatives there).
 KillReport killLoop(const std::vector<std::string>& argv, const std::filesystem::path& outDir, int kills,
-                    const std::function<void(const std::filesystem::path&)>& check);
+                    const std::function<void(const std::filesystem::path&)>& check,
+                    const std::function<void(const std::filesystem::path&)>& setup = {});
 
 }  // namespace ll::test

@@ -1,18 +1,20 @@
-// SIGKILL at random moments (issue 19, item 2): `layerlens mri`, `convert` and a `render`
-// turntable are killed at 20 points spread over their run time; after every kill, each output
+// SIGKILL at random moments (issue 19, item 2): `layerlens mri`, `convert`, a `render`
+// turntable and `bids` (participant and group level) are killed at 20 points spread over their
+// run time; after every kill, each output
 // file present must be complete (it reads back with the io readers or the PNG decoder, with the
 // dims of an uninterrupted run), the only other files are LayerLens' named temporaries, and at
 // the end a rerun completes and leaves no temporary behind (core/atomic_file.hpp).
-// Adding a command is one killLoop call with its argv and a check of its outputs (`layerlens
-// bids`: its output folder, and the volumes and JSON it writes).
+// Adding a command is one killLoop call with its argv and a check of its outputs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
+#include "bids/participant.hpp"
 #include "core/error.hpp"
 #include "io/png.hpp"
 #include "io/volume_io.hpp"
@@ -42,27 +44,27 @@ std::string dimsOf(const Dims& d) {
   return std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
 }
 
+// FNV-1a over bytes: the content fingerprint of the exact checks.
+std::uint64_t fnv(const void* data, std::size_t n, std::uint64_t h = 1469598103934665603ull) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
 // Every output present reads back completely; volumes of a name have the dims of the first
-// (uninterrupted) run's, PNGs its size. Returns what it read, name -> "dims" / "WxH" / "json".
+// (uninterrupted) run's, PNGs its size. Exact (for commands whose results do not vary from run
+// to run): the same voxels, pixels and text, and JSON with the same keys (sidecars hold
+// timings). Text files (TSV, HTML, .bidsignore, ...) must end with a newline, TSV rows have the
+// header's cell count, HTML ends with </html>. Records what it read, name -> fingerprint.
 class OutputChecker {
  public:
+  explicit OutputChecker(bool exact = false) : exact_(exact) {}
   void operator()(const fs::path& dir) {
     for (const fs::path& p : test::outputFiles(dir)) {
       const std::string name = fs::relative(p, dir).string();
       std::string what;
       try {
-        const std::string ext = p.extension().string();
-        if (ext == ".png") {
-          const Image img = io::readPng(p);
-          what = std::to_string(img.width()) + "x" + std::to_string(img.height());
-        } else if (p.filename() == "layers.json") {
-          mri::parseLayersJson(slurp(p), p);
-          what = "layers.json";
-        } else if (ext == ".json") {
-          what = nlohmann::json::parse(slurp(p)).is_object() ? "json" : "not an object";
-        } else {
-          what = dimsOf(io::readVolume(p).dims());
-        }
+        what = read(p);
       } catch (const std::exception& e) {
         ADD_FAILURE() << name << " is present but incomplete: " << e.what();
         continue;
@@ -78,6 +80,52 @@ class OutputChecker {
   int checked() const { return checked_; }
 
  private:
+  std::string read(const fs::path& p) const {
+    const std::string ext = p.extension().string();
+    if (ext == ".png") {
+      const Image img = io::readPng(p);
+      return hashed(std::to_string(img.width()) + "x" + std::to_string(img.height()),
+                    fnv(img.data(), img.pixelCount() * sizeof(Rgba8)));
+    }
+    if (p.filename() == "layers.json") {
+      mri::parseLayersJson(slurp(p), p);
+      return "layers.json";
+    }
+    if (ext == ".json") {
+      const auto j = nlohmann::json::parse(slurp(p));
+      if (!j.is_object()) throw std::runtime_error("not a JSON object");
+      std::string keys = "json";
+      if (exact_)
+        for (const auto& [k, v] : j.items()) keys.append(" ").append(k);
+      return keys;
+    }
+    if (ext == ".gz" || ext == ".nii" || ext == ".nrrd" || ext == ".mha") {
+      const Volume v = io::readVolume(p);
+      return hashed(dimsOf(v.dims()), fnv(v.data(), v.byteSize()));
+    }
+    const std::string text = slurp(p);
+    if (text.empty() || text.back() != '\n') throw std::runtime_error("text without its last newline");
+    if (ext == ".tsv") {
+      std::istringstream in(text);
+      std::string line;
+      std::size_t cells = 0;
+      for (int row = 0; std::getline(in, line); ++row) {
+        const std::size_t n = std::size_t(std::count(line.begin(), line.end(), '\t')) + 1;
+        if (row == 0) cells = n;
+        else if (n != cells) throw std::runtime_error("a row of " + std::to_string(n) + " cells, the header has " +
+                                                      std::to_string(cells));
+      }
+    }
+    if (ext == ".html" && text.find("</html>") == std::string::npos) throw std::runtime_error("no </html>");
+    return hashed("text", fnv(text.data(), text.size()));
+  }
+  // "what", or "what <hash>" when exact.
+  std::string hashed(std::string what, std::uint64_t hash) const {
+    if (exact_) what.append(" ").append(std::to_string(hash));
+    return what;
+  }
+
+  bool exact_;
   std::map<std::string, std::string> seen_;
   int checked_ = 0;
 };
@@ -181,4 +229,50 @@ TEST(AtomicFile, StaleTemporaryOfAKilledWriterIsCleanedByTheNextWrite) {
   EXPECT_TRUE(fs::exists(mine)) << "a running process's temporary stays";
   EXPECT_EQ(slurp(dir / "z.txt"), "done");
   EXPECT_EQ(removeStaleTemporaries(dir), 0u);
+}
+
+// A one-subject BIDS dataset: Colin27 at 4 mm (46 x 55 x 46) as sub-01, the in-loop bias field
+// (N4 took 21 of a run's 37 s on the busy 2-core machine; in-loop 7 s in all). Participant level
+// (7 images, 7 sidecars, the QC picture, the root files), then the group level over those
+// derivatives (group_volumes.tsv, group_report.html). Both give the same bytes every run, so the
+// checks are exact: after the kills the files present and the final rerun are the
+// uninterrupted run's, voxel for voxel.
+TEST(KillLoop, Bids) {
+  LL_SKIP_KILL_LOOP();
+  const fs::path t1 = test::dataPath("mri/colin27_ch2_t1_1mm_head_with_skull.nii.gz");
+  LL_REQUIRE_DATA(t1);
+  const fs::path dir = test::scratchDir();
+  const fs::path ds = dir / "bids";
+  fs::create_directories(ds / "sub-01/anat");
+  std::ofstream(ds / "dataset_description.json") << R"({"Name": "kill loop", "BIDSVersion": "1.8.0"})" << "\n";
+  io::writeVolume(test::downsampleByStride(io::readVolume(t1), 4), ds / "sub-01/anat/sub-01_T1w.nii.gz");
+  const fs::path out = dir / "out";
+  const fs::path root = out / bids::kPipelineName;
+
+  OutputChecker check(true);
+  auto rep = test::killLoop(cli({"bids", ds.string(), out.string(), "participant", "--bias", "inloop"}), out, kKills,
+                            byRef(check));
+  EXPECT_GE(rep.killed, kMinInside) << "too few kills landed inside the run (" << rep.fullSeconds << " s)";
+  const auto scans = bids::findT1wScans(ds);
+  ASSERT_EQ(scans.size(), 1u);
+  const auto outputs = bids::scanOutputs(scans[0]);
+  for (const auto& f : outputs) EXPECT_TRUE(fs::is_regular_file(root / f.relPath)) << f.relPath;
+  EXPECT_FALSE(fs::exists(root / "logs")) << "no scan failed, so no error record";
+  // The scan's files and the root's dataset_description.json, dseg.tsv and .bidsignore.
+  EXPECT_EQ(test::outputFiles(out).size(), outputs.size() + 3);
+  EXPECT_EQ(check.names(), outputs.size() + 3);
+
+  // The group level over a copy of those derivatives, killed the same way.
+  const fs::path participant = dir / "participant";
+  fs::rename(out, participant);
+  auto copyParticipant = [&](const fs::path& o) { fs::copy(participant, o, fs::copy_options::recursive); };
+  rep = test::killLoop(cli({"bids", ds.string(), out.string(), "group"}), out, kKills, byRef(check), copyParticipant);
+  EXPECT_GE(rep.killed, kMinInside) << "too few kills landed inside the run (" << rep.fullSeconds << " s)";
+  EXPECT_TRUE(fs::is_regular_file(root / "group_volumes.tsv"));
+  EXPECT_TRUE(fs::is_regular_file(root / "group_report.html"));
+  EXPECT_EQ(test::outputFiles(out).size(), outputs.size() + 5);
+  EXPECT_EQ(check.names(), outputs.size() + 5);
+  EXPECT_NE(slurp(root / "group_volumes.tsv").find("sub-01\tn/a\tsub-01/anat/sub-01_T1w.nii.gz\tdone\t"),
+            std::string::npos)
+      << slurp(root / "group_volumes.tsv");
 }

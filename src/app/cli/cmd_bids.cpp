@@ -8,6 +8,7 @@
 #include "bids/group.hpp"
 #include "bids/participant.hpp"
 #include "core/error.hpp"
+#include "scene/read_options_cli.hpp"
 
 namespace ll::cli {
 namespace {
@@ -16,12 +17,18 @@ struct BidsArgs {
   std::string bidsDir, outDir, level;
   std::vector<std::string> participants, sessions;
   bool skipExisting = false, list = false;
-  double frac = 0.5;
+  std::string bias = mri::biasMethodName(mri::PipelineOptions{}.bias);
+  double frac = 0.5, memCapGiB = 0;
   int threads = -1;
 };
 
 int runBids(const BidsArgs& a, const Context& ctx) {
   const Sinks sinks = ctx.sinks();
+  bids::ParticipantOptions o;
+  o.memoryCap = scene::memoryCapBytes(a.memCapGiB);
+  const auto bias = mri::parseBiasMethod(a.bias);
+  if (!bias) throw InputError("", "--bias", "expected one of inloop, n4, both, none; got '" + a.bias + "'");
+  o.bias = *bias;
   const std::vector<bids::T1wScan> scans = bids::findT1wScans(a.bidsDir, {a.participants, a.sessions});
   if (a.list) {
     for (const std::string& label : bids::participantLabels(scans)) std::printf("%s\n", label.c_str());
@@ -31,7 +38,6 @@ int runBids(const BidsArgs& a, const Context& ctx) {
     bids::runGroup(a.bidsDir, a.outDir, scans, sinks);
     return 0;
   }
-  bids::ParticipantOptions o;
   o.frac = a.frac;
   o.threads = a.threads >= 0 ? a.threads : ctx.threads;
   o.skipExisting = a.skipExisting;
@@ -69,6 +75,9 @@ void addBidsCommand(CLI::App& app, Context& ctx) {
                 "Write only missing derivatives; skip scans that are complete");
   sub->add_option("--frac", a->frac, "Brain extraction's fractional threshold (layerlens mri -f)")
       ->capture_default_str();
+  sub->add_option("--bias", a->bias, "Bias field: n4, inloop, both, none (layerlens mri --bias)")
+      ->capture_default_str();
+  scene::addMemoryCapOption(*sub, a->memCapGiB);
   sub->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   sub->add_flag(
       "--list-participants", a->list,

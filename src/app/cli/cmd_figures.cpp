@@ -8,6 +8,7 @@
 #include "app/cli/commands.hpp"
 #include "core/error.hpp"
 #include "scene/parse.hpp"
+#include "scene/read_options_cli.hpp"
 #include "core/names.hpp"
 #include "report/figure_inputs.hpp"
 #include "report/figures.hpp"
@@ -25,6 +26,7 @@ struct FiguresArgs {
   double ctElevation = 10, mriElevation = 20, ctAzimuth = -25, mriAzimuth = -20;
   std::string lensFrac = "0.5,0.42,0.22";
   bool noOutline = false;
+  double memCapGiB = 0;
 };
 
 // The view names of every command (the table beside the enum, render/kernel/camera_setup.hpp).
@@ -46,6 +48,7 @@ int runFigures(const FiguresArgs& a, const Context& ctx) {
   o.mriView = {viewOf(a.mriView, "--mri-view"), a.mriAzimuth, a.mriElevation};
   o.outline = !a.noOutline;
   o.threads = ctx.threads;
+  o.memoryCap = a.memCapGiB != 0 ? scene::memoryCapBytes(a.memCapGiB) : 0;  // 0: none given
   // Every input is checked before the first figure is written, so a wrong path does not leave
   // half a page behind.
   for (auto [path, field] :
@@ -53,8 +56,8 @@ int runFigures(const FiguresArgs& a, const Context& ctx) {
     if (!path->empty() && !fs::exists(*path)) throw InputError(*path, field, "no such file or folder");
   // "layerlens figures: ..." lines and the progress bar through the run's reporter.
   const Sinks sinks = ctx.sinks();
-  const report::FigureScan ct = report::readFigureCt(a.ct, sinks);
-  const report::LayeredScan mri = report::readFigureMri(a.mri, a.labels, ctx.threads, sinks);
+  const report::FigureScan ct = report::readFigureCt(a.ct, o.memoryCap, sinks);
+  const report::LayeredScan mri = report::readFigureMri(a.mri, a.labels, ctx.threads, o.memoryCap, sinks);
   sinks.info(mri.how);
   report::writeFigures(ct, mri, o, a.out, sinks);
   return 0;
@@ -82,6 +85,7 @@ void addFiguresCommand(CLI::App& app, Context& ctx) {
   sub->add_option("--lens-at", a->lensFrac, "Lens X,Y,R as fractions of the image size")
       ->capture_default_str();
   sub->add_flag("--no-outline", a->noOutline, "Do not draw the lens outline");
+  scene::addMemoryCapOption(*sub, a->memCapGiB);
   sub->callback([a, &ctx] { ctx.run = [a, &ctx] { return runFigures(*a, ctx); }; });
 }
 
