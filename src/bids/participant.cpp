@@ -86,7 +86,12 @@ std::string sidecarText(const T1wScan& s, const Mapping& m, const mri::PipelineR
     j["Type"] = "Brain";
   } else if (kind == "preproc") {
     j["SkullStripped"] = false;
-    j["Description"] = "T1w divided by its N4 bias field";
+    switch (o.bias) {
+      case mri::BiasMethod::None: j["Description"] = "T1w without bias correction"; break;
+      case mri::BiasMethod::N4: j["Description"] = "T1w divided by its N4 bias field"; break;
+      case mri::BiasMethod::InLoop: j["Description"] = "T1w divided by the bias field of the segmentation"; break;
+      case mri::BiasMethod::Both: j["Description"] = "T1w divided by its N4 bias field and the segmentation's"; break;
+    }
   } else if (kind == "dseg") {
     j["Description"] = "Tissue classes (dseg.tsv): 1 CSF, 2 GM, 3 WM";
   } else if (kind.rfind("probseg", 0) == 0) {

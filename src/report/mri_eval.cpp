@@ -7,9 +7,11 @@
 #include <cstdio>
 
 #include "core/error.hpp"
+#include "core/memory_budget.hpp"
 #include "io/png.hpp"
 #include "io/volume_io.hpp"
 #include "mri/brain_extraction.hpp"
+#include "mri/footprint.hpp"
 #include "mri/metrics.hpp"
 #include "mri/morphology.hpp"
 #include "mri/qc_image.hpp"
@@ -73,6 +75,7 @@ class Runner {
 
   void run(const EvalCase& c, mri::BiasMethod bias, const std::string& tag) {
     if (!c.title.empty()) sinks_.info(c.title + tag);
+    held_ = 0;
     Measured m;
     if (c.kind == "skullstrip")
       skullstrip(c, m);
@@ -100,11 +103,22 @@ class Runner {
  private:
   void emit(const EvalRow& r) const { sinks_.info("  " + r.metric + " = " + r.measured); }
 
+  // The cap less what the case holds already, less `besides` (at least 1: a cap of 0 is none).
+  std::uint64_t capLeft(std::uint64_t besides = 0) const {
+    const std::uint64_t used = held_ + besides;
+    return o_.memoryCap > used ? o_.memoryCap - used : 1;
+  }
+
+  // Each volume of a case is read within what the ones before it left of the cap.
   Volume read(const EvalCase& c, const std::string& role) const {
     const fs::path p = o_.data / c.files.at(role);
     if (!fs::exists(p))
       throw InputError(p.string(), "", "missing evaluation file (is --data the shared data folder?)");
-    return io::readVolume(p);
+    io::ReadOptions ro;
+    ro.memoryCap = capLeft();
+    Volume v = io::readVolume(p, ro);
+    held_ += v.byteSize();
+    return v;
   }
   std::string fileName(const EvalCase& c, const std::string& role) const {
     return fs::path(c.files.at(role)).filename().string();
@@ -120,16 +134,24 @@ class Runner {
     return p;
   }
 
-  mri::PipelineOptions pipelineOptions(mri::BiasMethod bias) const {
+  // input: the volume the pipeline runs on, which its footprint counts (the case's other volumes
+  // take their share of the cap).
+  mri::PipelineOptions pipelineOptions(mri::BiasMethod bias, const Volume& input) const {
     mri::PipelineOptions po;
     po.threads = o_.threads;
     po.bias = bias;
+    po.memoryCap = held_ > input.byteSize() ? capLeft() + input.byteSize() : o_.memoryCap;
     return po;
   }
 
   void skullstrip(const EvalCase& c, Measured& m) const {
     const Volume head = read(c, "head");
-    mri::BrainExtractionOptions eo = mri::PipelineOptions{}.extraction;
+    // Extraction is the pipeline's first stage: its footprint (without a bias stage) bounds it.
+    mri::PipelineOptions bound = pipelineOptions(mri::BiasMethod::None, head);
+    checkMemoryCap(mri::pipelineFootprint(head.dims(), bound), bound.memoryCap,
+                   "brain extraction (bounded by the MRI pipeline's footprint)",
+                   fileName(c, "head"));
+    mri::BrainExtractionOptions eo = bound.extraction;
     eo.threads = o_.threads;
     mri::FloatGrid g = mri::toFloatGrid(head);
     for (auto& x : g.v)
@@ -162,7 +184,7 @@ class Runner {
   }
 
   mri::PipelineResult segmentOn(const Volume& brain, const mri::MaskGrid& mask, mri::BiasMethod bias) const {
-    mri::PipelineOptions po = pipelineOptions(bias);
+    mri::PipelineOptions po = pipelineOptions(bias, brain);
     po.mask = mask;
     return mri::runPipeline(mri::toFloatGrid(brain), brain.worldFromVoxel(), po, sinks_);
   }
@@ -229,7 +251,7 @@ class Runner {
     const std::string load0 = loadAverage();
     const double cpu0 = processCpuSeconds();
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r = mri::runPipeline(mri::toFloatGrid(head), head.worldFromVoxel(), pipelineOptions(bias), sinks_);
+    const auto r = mri::runPipeline(mri::toFloatGrid(head), head.worldFromVoxel(), pipelineOptions(bias, head), sinks_);
     m.number["wall_seconds"] = seconds(t0);
     m.number["cpu_seconds"] = processCpuSeconds() - cpu0;
     m.stages = r.times;
@@ -240,6 +262,7 @@ class Runner {
   const EvalOptions& o_;
   EvalTable& table_;
   const Sinks& sinks_;
+  mutable std::uint64_t held_ = 0;  // bytes of the volumes the current case has read
 };
 
 }  // namespace

@@ -18,10 +18,15 @@ struct EvalOptions {
   std::filesystem::path out = "eval-mri";  // QC pictures
   int threads = 0;                         // 0: all cores
   std::optional<mri::BiasMethod> bias;     // for suites without bias_methods (default: the pipeline's)
+  // --mem-cap-gib: what one case holds at once (its volumes, then the pipeline's buffers,
+  // mri/footprint.hpp) within it; a case over it is refused (InputError naming the figure)
+  // before the allocation that would pass it.
+  std::uint64_t memoryCap = kDefaultMemoryCap;
 };
 
 // Runs one suite, or "all" (spec.all in order), appending rows to `table`. Throws InputError for
-// an unknown suite name or a missing / unreadable data file (naming the file).
+// an unknown suite name, a missing / unreadable data file (naming the file) or a case over the
+// memory cap.
 void runEval(const EvalSpec& spec, const std::string& suite, const EvalOptions& options, EvalTable& table,
              const Sinks& sinks = {});
 

@@ -31,7 +31,7 @@ void addReadOptions(CLI::App& sub, ReadCliOptions& o) {
 }
 
 void addMemoryCapOption(CLI::App& sub, double& memCapGiB) {
-  sub.add_option("--mem-cap-gib", memCapGiB, "Refuse volumes larger than this (GiB; default 8)")->group("Reading");
+  sub.add_option("--mem-cap-gib", memCapGiB, "Refuse work whose volumes and buffers need more than this (GiB; default 8)")->group("Reading");
 }
 
 std::uint64_t memoryCapBytes(double memCapGiB) {

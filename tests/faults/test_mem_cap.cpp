@@ -4,14 +4,16 @@
 // exit 2 and the figure it would need.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 
 #include "core/error.hpp"
 #include "io/volume_io.hpp"
 #include "mri/footprint.hpp"
 #include "mri/grid.hpp"
 #include "mri/pipeline.hpp"
-#include "render/cpu/cpu_renderer.hpp"
 #include "render/cpu/cpu_renderer.hpp"
 #include "support/run_cli.hpp"
 #include "support/test_data.hpp"
@@ -26,8 +28,41 @@ std::string gib(double bytes) {
   return s;
 }
 
-
 const char* kMni = "groundtruth/tissue/mni152_2mm_fast/MNI152_T1_2mm_Brain.nii.gz";
+
+// Concentric shells on an n^3 int16 grid (1 mm voxels): values[0] outside radius fractions[0]
+// of the half-width, values[1] out to fractions[1], ..., the last value at the centre.
+std::string shells(const std::filesystem::path& file, int n, std::vector<double> fractions, std::vector<int> values) {
+  Volume v({n, n, n}, VoxelType::Int16);
+  auto* d = static_cast<std::int16_t*>(v.data());
+  const double c = 0.5 * (n - 1);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double r = std::sqrt((i - c) * (i - c) + (j - c) * (j - c) + (k - c) * (k - c)) / (0.5 * n);
+        std::size_t s = 0;
+        while (s < fractions.size() && r <= fractions[s]) ++s;
+        d[v.index(i, j, k)] = std::int16_t(values[s]);
+      }
+  io::writeVolume(v, file);
+  return file.string();
+}
+
+// A head CT in HU (air, skin, bone, brain) and a layered MRI (background, CSF, GM, WM in the
+// 12-bit bands of `layerlens mri`), 48^3 each (221 KiB).
+std::string ctPhantom(const std::filesystem::path& dir) {
+  return shells(dir / "ct.nii.gz", 48, {0.95, 0.85, 0.75}, {-1000, 40, 1200, 35});
+}
+std::string layeredPhantom(const std::filesystem::path& dir) {
+  return shells(dir / "layers.nii.gz", 48, {0.9, 0.8, 0.6}, {0, 1000, 2500, 3500});
+}
+
+std::string bidsDataset(const std::filesystem::path& dir, const std::filesystem::path& t1) {
+  std::filesystem::create_directories(dir / "bids/sub-01/anat");
+  std::ofstream(dir / "bids/dataset_description.json") << R"({"Name": "cap", "BIDSVersion": "1.8.0"})";
+  std::filesystem::create_symlink(t1, dir / "bids/sub-01/anat/sub-01_T1w.nii.gz");
+  return (dir / "bids").string();
+}
 
 }  // namespace
 
@@ -86,7 +121,10 @@ TEST(MemCap, EveryCommandRefusesOverTheCapWithExit2AndTheFigure) {
   const std::string in = path.string();
   const std::string tiny = gib(double(v.byteSize()) / 4);
   const std::string roomy = gib(double(v.byteSize()) * 1.5);
-  const std::string out = (test::scratchDir() / "out").string();
+  const std::filesystem::path dir = test::scratchDir();
+  const std::string out = (dir / "out").string();
+  const std::string ct = ctPhantom(dir), bids = bidsDataset(dir, path);
+  const std::string data = test::dataPath("").string();
   struct Case {
     std::string args, expect;
   };
@@ -99,6 +137,11 @@ TEST(MemCap, EveryCommandRefusesOverTheCapWithExit2AndTheFigure) {
       {"bench " + in + " --frames 1 --mem-cap-gib " + roomy, "rendering needs "},
       {"mri " + in + " -o " + out + " --mem-cap-gib " + tiny, "memory cap"},
       {"mri " + in + " -o " + out + " --mem-cap-gib " + roomy, "the MRI pipeline needs "},
+      {"figures --ct " + ct + " --mri " + in + " -o " + out + " --mem-cap-gib " + tiny, "memory cap"},
+      // A T1 over the cap for the pipeline is refused, not shown unlayered.
+      {"figures --ct " + ct + " --mri " + in + " -o " + out + " --mem-cap-gib " + roomy, "the MRI pipeline needs "},
+      {"bids " + bids + " " + out + " participant --mem-cap-gib " + tiny, "memory cap"},
+      {"bids " + bids + " " + out + " participant --mem-cap-gib " + roomy, "the MRI pipeline needs "},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.args);
@@ -108,4 +151,65 @@ TEST(MemCap, EveryCommandRefusesOverTheCapWithExit2AndTheFigure) {
     EXPECT_NE(r.out.find(" needs "), std::string::npos) << "the figure it would need: " << r.out;
     EXPECT_FALSE(std::filesystem::exists(out + ".nii.gz") || std::filesystem::exists(out + ".png")) << "nothing written";
   }
+}
+
+// figures: both scans, the pictures and the renderers within the cap, checked before the first
+// picture is written.
+TEST(MemCap, FiguresRefuseBeforeTheFirstPicture) {
+  const std::filesystem::path dir = test::scratchDir();
+  const std::string ct = ctPhantom(dir), mri = layeredPhantom(dir);
+  const double volumes = 2.0 * 48 * 48 * 48 * 2;
+  const std::string out = (dir / "figs").string();
+  auto run = [&](double capBytes, const std::string& size) {
+    return test::runCli("figures --ct " + ct + " --mri " + mri + " -o " + out + " --size " + size +
+                        " --mem-cap-gib " + gib(capBytes));
+  };
+  // 512 x 512: ten pictures and the contact sheet (2088 x 1568) are 22.5 MiB.
+  auto r = run(volumes + (1 << 20), "512");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("the figures needs 22.9 MiB (CT volume 221184 bytes + MRI volume 221184 bytes + pictures "
+                       "22.5 MiB), over the memory cap of 1.4 MiB"),
+            std::string::npos)
+      << r.out;
+  // Room for the pictures, not for a renderer's tables (16 MiB).
+  r = run(volumes + 30.0 * (1 << 20), "512");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("rendering needs "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("tables 16.0 MiB"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(out)) << "nothing written";
+  // Within the cap: every picture (64 x 64), the sheet and the page.
+  r = run(volumes + 64.0 * (1 << 20), "64");
+  EXPECT_EQ(r.code, 0) << r.out;
+  int pngs = 0;
+  for (const auto& e : std::filesystem::directory_iterator(out)) pngs += e.path().extension() == ".png";
+  EXPECT_EQ(pngs, 11);
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(out) / "index.html"));
+}
+
+// eval: each case's volumes and its pipeline run within the cap (the shared reference scans).
+TEST(MemCap, EvalRefusesACaseOverTheCap) {
+  const auto head = test::dataPath("groundtruth/skullstrip/mni152_t1_2mm_head.nii.gz");
+  const auto colin = test::dataPath("mri/colin27_ch2_t1_1mm_head_with_skull.nii.gz");
+  LL_REQUIRE_DATA(head);
+  LL_REQUIRE_DATA(colin);
+  const std::string data = test::dataPath("").string();
+  const std::string out = (test::scratchDir() / "eval").string();
+  const std::uint64_t headBytes = io::readVolume(head).byteSize(), colinBytes = io::readVolume(colin).byteSize();
+  struct Case {
+    std::string args, expect;
+  };
+  const std::vector<Case> cases = {
+      {"eval skullstrip --mem-cap-gib " + gib(double(headBytes) / 2), "memory cap"},
+      {"eval skullstrip --mem-cap-gib " + gib(double(headBytes) * 1.5),
+       "brain extraction (bounded by the MRI pipeline's footprint) needs "},
+      {"eval speed --mem-cap-gib " + gib(double(colinBytes) * 1.5), "the MRI pipeline needs "},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args);
+    const auto r = test::runCli(c.args + " --data " + data + " -o " + out);
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find(c.expect), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(" needs "), std::string::npos) << "the figure it would need: " << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out)) << "no QC picture";
 }

@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "report/eval_spec.hpp"
 #include "report/mri_eval.hpp"
+#include "scene/read_options_cli.hpp"
 
 namespace ll::cli {
 namespace {
@@ -21,6 +22,7 @@ namespace {
 struct EvalArgs {
   std::string what = "all", data, out = "eval-mri", bias, spec;
   int threads = -1;
+  double memCapGiB = 0;
 };
 
 int runEval(const EvalArgs& a, const Context& ctx) {
@@ -28,6 +30,7 @@ int runEval(const EvalArgs& a, const Context& ctx) {
   o.data = a.data;
   o.out = a.out;
   o.threads = a.threads >= 0 ? a.threads : ctx.threads;
+  o.memoryCap = scene::memoryCapBytes(a.memCapGiB);
   if (!a.bias.empty()) {
     o.bias = mri::parseBiasMethod(a.bias);
     if (!o.bias) throw InputError("", "--bias", "expected inloop, n4, both or none");
@@ -61,6 +64,7 @@ void addEvalCommand(CLI::App& app, Context& ctx) {
   sub->add_option("-o,--output,--out", a->out, "Folder for the QC pictures")->capture_default_str();
   sub->add_option("--bias", a->bias, "Bias method for skullstrip/tissue/speed (default: the pipeline's)");
   sub->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  scene::addMemoryCapOption(*sub, a->memCapGiB);
   sub->callback([a, &ctx] { ctx.run = [a, &ctx] { return runEval(*a, ctx); }; });
 }
 
