@@ -27,10 +27,10 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}
 targets=(ll_test_leap ll_test_controller test_viewer_core ll_test_viewer_threads)
 cmake --build "$build" -j "$jobs" --target "${targets[@]}"
 export LAYERLENS_DATA="${LAYERLENS_DATA:-$root/../shared/data}"
-# No suppressions: Boost.Asio/Beast are header-only and oneTBB's synchronization is in its
-# headers and its atomics (std::atomic, futexes), so TSan sees all of it; ITK's threads do not run
-# here (the renderer does not use ITK).
-export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}"
+# scripts/tsan.supp: what TSan cannot judge in Debian's uninstrumented oneTBB (the reasons are in
+# the file). history_size=7: the longest access history, so that the other side of a report has
+# its stack (and a suppression can see it ran on a TBB thread).
+export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:history_size=7:suppressions=$root/scripts/tsan.supp}"
 cd "$build"
 # ctest runs the tests one process each (gtest_discover_tests), like the other builds.
 ctest --output-on-failure -j "$jobs" -R '^(LiveLoopback|LeapFaults|Controller|ReplaySession|ViewState|RenderWorker|ViewerOptions|ViewMapping|ViewerThreads)\.'

@@ -35,4 +35,13 @@ KillReport killLoop(const std::vector<std::string>& argv, const std::filesystem:
                     const std::function<void(const std::filesystem::path&)>& check,
                     const std::function<void(const std::filesystem::path&)>& setup = {});
 
+// Kills aimed at writes, which a command's pipeline leaves little time for: `kills` runs over
+// what is in outDir, each SIGKILLed as soon as a temporary of an output not hit before appears
+// (polled every millisecond; only outputs whose name ends with `suffix`), check(outDir) after
+// each; stops early when a run completes first. Then a rerun must complete, as in killLoop.
+// killed: the runs killed while writing.
+KillReport killAtWrites(const std::vector<std::string>& argv, const std::filesystem::path& outDir, int kills,
+                        const std::function<void(const std::filesystem::path&)>& check,
+                        const std::string& suffix = "");
+
 }  // namespace ll::test

@@ -233,8 +233,8 @@ TEST(AtomicFile, StaleTemporaryOfAKilledWriterIsCleanedByTheNextWrite) {
 
 // A one-subject BIDS dataset: Colin27 at 4 mm (46 x 55 x 46) as sub-01, the in-loop bias field
 // (N4 took 21 of a run's 37 s on the busy 2-core machine; in-loop 7 s in all). Participant level
-// (7 images, 7 sidecars, the QC picture, the root files), then the group level over those
-// derivatives (group_volumes.tsv, group_report.html). Both give the same bytes every run, so the
+// (7 images, 7 sidecars, the QC picture, the root files) at 20 random moments and 3 times while
+// writing, then the group level over those derivatives (group_volumes.tsv, group_report.html). Both give the same bytes every run, so the
 // checks are exact: after the kills the files present and the final rerun are the
 // uninterrupted run's, voxel for voxel.
 TEST(KillLoop, Bids) {
@@ -253,6 +253,12 @@ TEST(KillLoop, Bids) {
   auto rep = test::killLoop(cli({"bids", ds.string(), out.string(), "participant", "--bias", "inloop"}), out, kKills,
                             byRef(check));
   EXPECT_GE(rep.killed, kMinInside) << "too few kills landed inside the run (" << rep.fullSeconds << " s)";
+  // The writes are ~1 % of a run (0.3 of 25 s on the busy machine): few of those kills land in
+  // one. These runs are killed as soon as a temporary of an image not hit before shows up (the
+  // root files, written first, are too small to be seen).
+  const auto writes = test::killAtWrites(cli({"bids", ds.string(), out.string(), "participant", "--bias", "inloop"}),
+                                         out, 3, byRef(check), ".nii.gz");
+  EXPECT_GE(writes.killed, 1) << "no run was killed while writing";
   const auto scans = bids::findT1wScans(ds);
   ASSERT_EQ(scans.size(), 1u);
   const auto outputs = bids::scanOutputs(scans[0]);

@@ -4,8 +4,8 @@
 //     tests/gesture (a real recording with malformed messages and a service restart mixed in);
 //   - this thread as the GUI loop: takeFrames -> recognizer -> controller, mouse drags that turn
 //     the model, a TF edit now and then, a snapshot submitted every iteration, finished frames
-//     taken, and picks under the lens on the GUI's own renderer (as the viewer's pointing finger
-//     does);
+//     taken, and picks on the GUI's own renderer (under the lens when it moves, as the viewer's
+//     pointing finger does, and clicks at the middle of the view);
 //   - the render worker's thread with the real CPU renderer (app::CpuFrameRenderer, TBB's worker
 //     threads and the SIMD tiles) on a 64^3 CT phantom at 64 x 64.
 // The numbers asserted are the stream's counts, the frames the worker finished and the last
@@ -29,7 +29,7 @@
 #include "gesture/recognizer.hpp"
 #include "render/cpu/isa.hpp"
 #include "support/test_data.hpp"
-#include "transfer/tf_io.hpp"
+#include "transfer/transfer_function.hpp"
 
 using namespace ll;
 using Clock = std::chrono::steady_clock;
@@ -48,6 +48,18 @@ std::shared_ptr<const Volume> headPhantom(int n) {
         d[v.index(i, j, k)] = std::int16_t(r > 0.95 ? -1000 : r > 0.85 ? 40 : r > 0.75 ? 1200 : 35);
       }
   return std::make_shared<const Volume>(std::move(v));
+}
+
+// Skin, muscle (the brain of the phantom) and bone, in HU, as ct-head has them (made here: the
+// TSan build stages no presets).
+TransferFunction headTf() {
+  TransferFunction tf;
+  tf.name = "phantom";
+  tf.bands = {{"skin", {-300, -100, 20, 38, 0.9f, 0.7f, 0.6f, 0.15f}},
+              {"muscle", {30, 34, 60, 100, 0.8f, 0.3f, 0.3f, 0.3f}},
+              {"bone", {300, 700, 2000, 3000, 1.f, 1.f, 0.9f, 0.9f}}};
+  validateTransferFunction(tf);
+  return tf;
 }
 
 std::vector<std::string> recordingMessages(const std::string& name) {
@@ -92,7 +104,7 @@ TEST(ViewerThreads, HandStreamControllerAndRenderWorkerWithTheCpuRenderer) {
 
   const auto volume = headPhantom(64);
   const Box bounds = volume->worldBounds();
-  TransferFunction tf = resolveUnits(loadTransferFunction("ct-head"), *volume);
+  TransferFunction tf = headTf();
   const render::SimdLevel isa = render::resolveIsa(render::SimdLevel::Auto);
   app::RenderWorker worker(std::make_unique<app::CpuFrameRenderer>(volume, 2, isa, false));
   app::CpuFrameRenderer picker(volume, 1, isa, false);  // the GUI thread's own, for clicks
@@ -108,10 +120,10 @@ TEST(ViewerThreads, HandStreamControllerAndRenderWorkerWithTheCpuRenderer) {
   progressive.coarseFactor = 2;
 
   std::uint64_t generation = 0, tfGeneration = 1;
-  long framesTaken = 0, events = 0, picks = 0, hits = 0, rendered = 0;
+  long framesTaken = 0, events = 0, lensPicks = 0, picks = 0, hits = 0, rendered = 0;
   client.start();
   const auto deadline = Clock::now() + std::chrono::seconds(60);
-  bool mouseDown = false;
+  bool mouseDown = false, streamDone = false;
   for (int it = 0; Clock::now() < deadline; ++it) {
     std::vector<gesture::GestureEvent> ev;
     for (const auto& f : client.takeFrames()) {
@@ -135,21 +147,33 @@ TEST(ViewerThreads, HandStreamControllerAndRenderWorkerWithTheCpuRenderer) {
                                                 render::Projection::Perspective, bounds, 64, 64);
     snap.generation = ++generation;
     snap.tfGeneration = tfGeneration;
-    if (lensMoved) {
+    if (lensMoved) {  // the pointing finger moves the cursor to what is under the lens
       const app::LensState& l = controller.state().lenses.at(0);
+      ++lensPicks;
+      (void)picker.pick(snap, l.x * 64, l.y * 64);
+    }
+    if (it % 25 == 0) {  // a click at the middle of the view: the model turns about its centre
       ++picks;
-      hits += picker.pick(snap, l.x * 64, l.y * 64).has_value();
+      hits += picker.pick(snap, 32, 32).has_value();
     }
     worker.submit(std::move(snap));
     if (auto f = worker.takeFrame()) ++rendered;
-    if (service.scriptsDone() == 2 && client.stats().frames == long(good.size()) && framesTaken == client.stats().frames)
-      break;
+    // The stream is over: stopped at once (the service then holds the connection open silently,
+    // and the client's idle timeout would reconnect). The loop goes on until the worker has
+    // rendered passes of several snapshots while new ones kept coming (passes are slow under
+    // TSan: ~0.5 s each at 64 x 64).
+    if (!streamDone && service.scriptsDone() == 2 && client.stats().frames == long(good.size()) &&
+        framesTaken == client.stats().frames) {
+      client.stop();
+      streamDone = true;
+    }
+    if (streamDone && worker.stats().framesDone >= 8) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(4));  // a GUI frame
   }
   controller.mouseUp(app::MouseButton::Left);
-  ASSERT_TRUE(worker.waitIdle(30)) << "the render worker did not finish the last snapshot";
+  client.stop();  // (idempotent)
+  ASSERT_TRUE(worker.waitIdle(60)) << "the render worker did not finish the last snapshot";
   const auto last = worker.takeFrame();
-  client.stop();
 
   const gesture::LeapClientStats st = client.stats();
   EXPECT_EQ(st.frames, long(good.size())) << st.lastError;
@@ -158,13 +182,14 @@ TEST(ViewerThreads, HandStreamControllerAndRenderWorkerWithTheCpuRenderer) {
   EXPECT_EQ(st.connects, 2);  // the restart: one reconnection
   EXPECT_EQ(framesTaken, st.frames);
   EXPECT_GE(events, 100) << "the pointing hand's lens events";
+  EXPECT_GT(lensPicks, 0);
   EXPECT_GT(picks, 0);
-  EXPECT_GT(hits, 0) << "picks while the lens is over the phantom find its surface";
+  EXPECT_EQ(hits, picks) << "a click at the middle of the view finds the phantom's surface";
   EXPECT_TRUE(finite(controller.state()));
   EXPECT_NE(controller.state().model.rotation.w, 1.0) << "the mouse turned the model";
 
   const app::WorkerStats ws = worker.stats();
-  EXPECT_GT(ws.framesDone, 0u);
+  EXPECT_GE(ws.framesDone, 8u);
   ASSERT_TRUE(last) << "the sharpest pass of the last snapshot";
   EXPECT_EQ(last->generation, generation);
   EXPECT_TRUE(last->sharpest);
@@ -181,8 +206,8 @@ TEST(ViewerThreads, HandStreamControllerAndRenderWorkerWithTheCpuRenderer) {
     }
   // The head's bounding sphere fills the view height (zoom 1): the head itself about a fifth.
   EXPECT_GT(covered, 64 * 64 / 8) << "the head covers a good part of the picture";
-  std::printf("viewer threads: %ld hand frames, %ld events, %ld picks, %llu snapshots, %ld frames taken, %llu passes "
-              "done, %llu cancelled\n",
-              framesTaken, events, picks, (unsigned long long)generation, rendered,
+  std::printf("viewer threads: %ld hand frames, %ld events, %ld + %ld picks, %llu snapshots, %ld frames taken, %llu "
+              "passes done, %llu cancelled\n",
+              framesTaken, events, lensPicks, picks, (unsigned long long)generation, rendered,
               (unsigned long long)ws.framesDone, (unsigned long long)ws.passesCancelled);
 }
