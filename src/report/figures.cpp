@@ -81,7 +81,9 @@ FiguresResult writeFigures(const FigureScan& ct, const LayeredScan& mri, const F
     checkMemoryCap({{{"CT volume", ctBytes}, {"MRI volume", mriBytes}, {"pictures", pictures}}}, o.memoryCap,
                    "the figures");
   // (At least 1 byte: a renderer's cap of 0 would mean its default budget.)
-  auto capLess = [&](std::uint64_t held) { return capped ? std::max<std::uint64_t>(1, o.memoryCap - held) : 0; };
+  auto capLess = [&](std::uint64_t held) -> std::uint64_t {
+    return !capped ? 0 : o.memoryCap > held ? o.memoryCap - held : 1;
+  };
   render::CpuRendererOptions ro;
   ro.threads = o.threads;
   ro.memoryCap = capLess(ctBytes + pictures);
