@@ -137,7 +137,10 @@ TEST(ViewerThreads, HandStreamControllerAndRenderWorkerWithTheCpuRenderer) {
     }
     events += long(ev.size());
     // The mouse turns the model while the hand moves the lens.
-    if (!mouseDown) controller.mouseDown(app::MouseButton::Left, 0.5, 0.5), mouseDown = true;
+    if (!mouseDown) {
+      controller.mouseDown(app::MouseButton::Left, 0.5, 0.5);
+      mouseDown = true;
+    }
     controller.mouseMove(0.5 + 0.2 * std::sin(it * 0.05), 0.5 + 0.1 * std::cos(it * 0.05));
     if (it % 40 == 39) {  // a TF edit: the render thread re-bakes
       tf.bands[0].shape.opacity = tf.bands[0].shape.opacity > 0.5f ? 0.3f : 0.6f;
