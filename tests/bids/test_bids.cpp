@@ -265,6 +265,9 @@ TEST(BidsCli, BadInputExit2AndUnreadableT1) {
   r = test::runCli("-q bids " + args + " participant --frac 1.5");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--frac"), std::string::npos) << r.out;
+  r = test::runCli("-q bids " + args + " participant --bias sideways");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--bias"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(d / "out" / kPipelineName / "logs")) << "a bad option is not a failed scan";
   r = test::runCli("-q bids " + args + " participant --participant-label sub-07");
   EXPECT_EQ(r.code, 2) << r.out;

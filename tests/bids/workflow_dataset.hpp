@@ -17,6 +17,7 @@
 
 #include "bids/dataset.hpp"
 #include "bids/participant.hpp"
+#include "core/atomic_file.hpp"
 #include "io/volume_io.hpp"
 #include "support/run_cli.hpp"
 #include "support/test_data.hpp"
@@ -100,7 +101,7 @@ inline void checkDerivatives(const fs::path& ds, const fs::path& out) {
   for (fs::recursive_directory_iterator it(root), end; it != end; ++it) {
     const std::string rel = fs::relative(it->path(), root).generic_string();
     const std::string name = it->path().filename().string();
-    EXPECT_NE(name.rfind(".tmp-", 0), 0u) << "temporary left: " << rel;
+    EXPECT_FALSE(isTemporary(it->path())) << "temporary left: " << rel;
     if (it->is_directory() || ignore.ignored(rel, false)) continue;
     if (rel == "dataset_description.json" || rel == "dseg.tsv" || rel == ".bidsignore") continue;
     const auto e = bids::parseEntities(name);
