@@ -11,6 +11,11 @@ foreach(src ${ll_fuzz_src})
   target_link_options(${n} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(${n} PRIVATE ll::io ll::transfer ll::gesture ll::mri)
 endforeach()
+# Sessions are the viewer's: session.cpp is compiled in alone, with the controller's view mapping
+# it uses (ll::viewer_core pulls in the CPU renderer, whose _Float16 tables clang 14 cannot compile
+# for x86).
+target_sources(fuzz_session PRIVATE ${PROJECT_SOURCE_DIR}/src/app/viewer/core/session.cpp)
+target_link_libraries(fuzz_session PRIVATE ll::controller nlohmann_json::nlohmann_json)
 add_executable(make_seeds make_seeds.cpp)
 target_include_directories(make_seeds PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/downsample.hpp
 target_include_directories(make_seeds SYSTEM PRIVATE ${NIFTI2_INCLUDE_DIR})

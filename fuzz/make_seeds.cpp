@@ -1,7 +1,7 @@
 // Writes the seed corpora of the volume and recording fuzz targets into OUT/<target>/, made at
 // fuzz time (scripts/fuzz.sh) so that no scan is copied into the repository:
 //   - each scan in DATA (LAYERLENS_DATA) that a target reads, downsampled by a stride to at most
-//     ~12 voxels an axis (its header, geometry and voxel type kept) and written uncompressed by
+//     ~6 voxels an axis (its header, geometry and voxel type kept) and written uncompressed by
 //     our own writers (.nii, NIfTI-2 .nii through nifti_clib, .nrrd, .mha);
 //   - small phantoms of every voxel type, so seeds exist without the data;
 //   - the recordings in DATA/leap cut to their first frames, in their own format and as JSON lines.
@@ -54,7 +54,9 @@ void cutRecording(const fs::path& in, const fs::path& out) {
   nlohmann::json doc = nlohmann::json::parse(ss.str(), nullptr, false);
   if (doc.is_discarded() || !doc.contains("frames") || !doc["frames"].is_array()) return;
   auto& fr = doc["frames"];
+  // At most 4 frames and 12 kB (below fuzz.sh's -max_len of the JSON readers: a longer seed would be cut).
   if (fr.size() > 4) fr.erase(fr.begin() + 4, fr.end());
+  while (fr.size() > 1 && doc.dump().size() > 12000) fr.erase(fr.end() - 1);
   std::ofstream(out / in.filename()) << doc.dump();
   const auto rec = ll::gesture::parseRecording(doc.dump(), in.string());
   std::ofstream jl(out / (in.stem().string() + ".jsonl"));
@@ -83,7 +85,7 @@ int main(int argc, char** argv) {
                            "ct/ge_hispeed_head_ct_tiltcorrected_hu.nii.gz"}) {
     try {
       const ll::Volume v = ll::io::readVolume(data / scan);
-      writeAll(ll::test::downsampleByStride(v, ll::test::strideForAxis(v, 12)), out, fs::path(scan).stem().stem().string());
+      writeAll(ll::test::downsampleByStride(v, ll::test::strideForAxis(v, 6)), out, fs::path(scan).stem().stem().string());
     } catch (const ll::Error& e) {
       std::cerr << "make_seeds: skipping " << scan << ": " << e.what() << "\n";
     }

@@ -11,6 +11,15 @@ namespace ll::io {
 
 namespace {
 
+// The VRs of PS3.5 Table 6.2-1 (GDCM refuses any other in the file meta information).
+bool knownVr(char a, char b) {
+  static const char* kVrs[] = {"AE", "AS", "AT", "CS", "DA", "DS", "DT", "FD", "FL", "IS", "LO", "LT", "OB", "OD", "OF", "OL", "OV",
+                               "OW", "PN", "SH", "SL", "SQ", "SS", "ST", "SV", "TM", "UC", "UI", "UL", "UN", "UR", "US", "UT", "UV"};
+  for (const char* v : kVrs)
+    if (v[0] == a && v[1] == b) return true;
+  return false;
+}
+
 // VRs whose explicit-VR header has 2 reserved bytes and a 32-bit length (PS3.5 Table 7.1-1).
 bool longVr(char a, char b) {
   static const char* kLong[] = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ", "SV", "UC", "UN", "UR", "UT", "UV"};
@@ -24,7 +33,10 @@ std::uint64_t le32(const unsigned char* p) {
   return std::uint64_t(p[0]) | (std::uint64_t(p[1]) << 8) | (std::uint64_t(p[2]) << 16) | (std::uint64_t(p[3]) << 24);
 }
 
+// Two capitals: read as a VR (an unknown one as a short VR: a 16-bit length).
 bool vrLike(char a, char b) { return a >= 'A' && a <= 'Z' && b >= 'A' && b <= 'Z'; }
+
+constexpr std::uint64_t kUndefined = 0xFFFFFFFFu;
 
 }  // namespace
 
@@ -38,65 +50,146 @@ void checkDicomElementLengths(const std::filesystem::path& file) {
     in.seekg(std::streamoff(pos));
     return bool(in.read(reinterpret_cast<char*>(buf), std::streamsize(n)));
   };
-  unsigned char magic[4];
-  std::uint64_t pos = 0;
-  if (readAt(128, magic, 4) && magic[0] == 'D' && magic[1] == 'I' && magic[2] == 'C' && magic[3] == 'M') pos = 132;
-  else return;  // no preamble: not a file this walk can trust to be DICOM
-  bool implicitVr = false;
-  auto refuse = [&](unsigned group, unsigned element, std::uint64_t len, std::uint64_t at) {
+  auto tagName = [](unsigned group, unsigned element) {
     char tag[32];
     std::snprintf(tag, sizeof tag, "DICOM element (%04X,%04X)", group, element);
-    throw InputError(file.string(), tag,
+    return std::string(tag);
+  };
+  auto refuse = [&](unsigned group, unsigned element, std::uint64_t len, std::uint64_t at) {
+    throw InputError(file.string(), tagName(group, element),
                      "declares " + std::to_string(len) + " bytes but the file has " +
                          std::to_string(size > at ? size - at : 0) + " left: the file is truncated or corrupt");
   };
-  // At most this many elements: enough for any header, bounded for a crafted file.
-  for (int count = 0; count < 100000 && pos + 8 <= size; ++count) {
-    unsigned char h[12];
-    if (!readAt(pos, h, 8)) return;
+  // The file meta information (group 0002) as GDCM parses it (gdcmFileMetaInformation.cxx):
+  // it asserts, and Debian's GDCM keeps asserts, so the process aborts, on a sequence, an
+  // undefined length or a truncated element there, and on a file that ends inside or right after
+  // the group. PS3.10 7.1 makes the group explicit VR little endian, elements of known VRs.
+  auto badMeta = [&](unsigned group, unsigned element, const std::string& what) {
+    throw InputError(file.string(), group == 0 && element == 0 ? std::string("DICOM file meta information") : tagName(group, element),
+                     "expected " + what + " (the file meta information, group 0002, is corrupt)");
+  };
+
+  // Where the data set starts and how GDCM will read the start of the file.
+  unsigned char h[12];
+  std::uint64_t pos = 0;
+  bool inMeta = false, implicitMeta = false, implicitVr = false, tsKnown = false;
+  // GDCM's own test for "a VR here" (VR::GetVRType): a known VR, or "??", its name for INVALID.
+  auto vrOrInvalid = [](const unsigned char* p) {
+    return knownVr(char(p[0]), char(p[1])) || (p[0] == '?' && p[1] == '?');
+  };
+  if (readAt(128, h, 4) && h[0] == 'D' && h[1] == 'I' && h[2] == 'C' && h[3] == 'M') {
+    pos = 132;
+    inMeta = true;  // GDCM reads group 0002 first, explicit VR
+  } else {
+    // No preamble: GDCM guesses from the first element (FileMetaInformation::ReadCompat, in its
+    // order of tests); so does this walk, and leaves what GDCM refuses or reads big endian to GDCM.
+    if (!readAt(0, h, 8)) return;
     const unsigned group = unsigned(h[0] | (h[1] << 8)), element = unsigned(h[2] | (h[3] << 8));
+    if (group == 0x0002) {
+      inMeta = true;
+      implicitMeta = !knownVr(char(h[4]), char(h[5]));
+    } else if (group == 0x0008) {
+      implicitVr = !vrOrInvalid(h + 4);
+      tsKnown = true;
+    } else if (group == 0x0800) {
+      return;  // ACR-NEMA big endian
+    } else if (element == 0x0010) {
+      implicitVr = !vrOrInvalid(h + 4);
+      tsKnown = true;
+    } else if (vrOrInvalid(h + 4)) {
+      if (group > 0xFF || element > 0xFF) return;  // GDCM reads it big endian
+      tsKnown = true;
+    } else if (group == 0 && element == 0 && le32(h + 4) == 4) {
+      implicitVr = tsKnown = true;  // a (0000,0000) element first: GDCM reads the rest implicit
+    } else {
+      return;  // GDCM finds no DICOM here
+    }
+  }
+
+  // At most this many elements: enough for any header, bounded for a crafted file.
+  for (int count = 0; count < 100000; ++count) {
+    if (pos + 4 > size) {
+      if (inMeta) badMeta(0, 0, "a data set after the file meta information, the file ends");
+      return;
+    }
+    if (!readAt(pos, h, 4)) return;
+    const unsigned group = unsigned(h[0] | (h[1] << 8)), element = unsigned(h[2] | (h[3] << 8));
+    if (inMeta && group != 0x0002) {
+      inMeta = false;
+      // No transfer syntax in the meta information: GDCM guesses from the first element.
+      if (!tsKnown && readAt(pos, h, 8)) implicitVr = !vrOrInvalid(h + 4);
+    }
     std::uint64_t len = 0, header = 8;
     bool sequence = false;
+    if (inMeta) {
+      // Every element of the group whole, with a known VR, no sequence, no undefined length.
+      if (!readAt(pos, h, 8)) badMeta(group, element, "a whole element, the file ends");
+      if (implicitMeta) {
+        len = le32(h + 4);
+        if (len == kUndefined) badMeta(group, element, "a defined length");
+      } else {
+        const char a = char(h[4]), b = char(h[5]);
+        if (!knownVr(a, b)) badMeta(group, element, "an explicit VR");
+        if (a == 'S' && b == 'Q') badMeta(group, element, "no sequence");
+        if (longVr(a, b)) {
+          if (!readAt(pos + 8, h + 8, 4)) badMeta(group, element, "a whole element, the file ends");
+          len = le32(h + 8);
+          header = 12;
+          if (len == kUndefined) badMeta(group, element, "a defined length");
+        } else {
+          len = unsigned(h[6] | (h[7] << 8));
+        }
+      }
+      if (pos + header + len > size) refuse(group, element, len, pos + header);
+      if (element == 0x0010 && len > 0 && len < 128) {  // transfer syntax of the data set
+        std::string ts(std::size_t(len), '\0');
+        if (!readAt(pos + header, reinterpret_cast<unsigned char*>(ts.data()), ts.size())) return;
+        while (!ts.empty() && (ts.back() == '\0' || ts.back() == ' ')) ts.pop_back();
+        // Explicit VR big endian (retired) and deflated data sets are not followed.
+        if (ts == "1.2.840.10008.1.2.2" || ts == "1.2.840.10008.1.2.1.99") return;
+        implicitVr = ts == "1.2.840.10008.1.2";
+        tsKnown = true;
+      }
+      pos += header + len;
+      continue;
+    }
+    if (!readAt(pos, h, 8)) return;
     if (group == 0xFFFE) {  // item / delimiters: tag + 32-bit length; an item's elements follow
       len = le32(h + 4);
       pos += 8;
-      if (element == 0xE000 && len != 0xFFFFFFFFu && pos + len > size) refuse(group, element, len, pos);
+      if (element == 0xE000 && len != kUndefined && pos + len > size) refuse(group, element, len, pos);
       continue;
     }
-    if (group != 0x0002 && implicitVr) {
+    if (implicitVr) {
       len = le32(h + 4);
-      sequence = len == 0xFFFFFFFFu;  // undefined length in implicit VR: a sequence (or pixel data)
-    } else {
-      if (!vrLike(char(h[4]), char(h[5]))) {
-        // No VR where explicit VR was declared: GDCM then reads this element as implicit VR (a
-        // 32-bit length: the fuzz findings' 1.1 and 1.5 GB) and goes on; so does this walk.
-        len = le32(h + 4);
-        sequence = len == 0xFFFFFFFFu;
-      } else if (longVr(char(h[4]), char(h[5]))) {
-        if (!readAt(pos + 8, h + 8, 4)) return;
-        len = le32(h + 8);
-        header = 12;
-      } else {
-        len = unsigned(h[6] | (h[7] << 8));
+      sequence = len == kUndefined;  // undefined length in implicit VR: a sequence (or pixel data)
+    } else if (!vrLike(char(h[4]), char(h[5]))) {
+      // No VR where explicit VR was declared. GDCM's fallbacks read such an element as implicit
+      // VR (a 32-bit length after the tag: the fuzz findings' 1.1 and 1.5 GB), and "??", its
+      // name for an invalid VR, also as a long VR (a 32-bit length after 2 reserved bytes: 3.9 GB
+      // in a 14-byte finding); either length past the end is refused; the walk goes on implicit.
+      len = le32(h + 4);
+      if (h[4] == '?' && h[5] == '?' && readAt(pos + 8, h + 8, 4)) {
+        const std::uint64_t longLen = le32(h + 8);
+        if (longLen != kUndefined && pos + 12 + longLen > size) refuse(group, element, longLen, pos + 12);
       }
-      if (vrLike(char(h[4]), char(h[5]))) sequence = h[4] == 'S' && h[5] == 'Q';
+      sequence = len == kUndefined;
+    } else if (longVr(char(h[4]), char(h[5]))) {
+      if (!readAt(pos + 8, h + 8, 4)) return;
+      len = le32(h + 8);
+      header = 12;
+      sequence = h[4] == 'S' && h[5] == 'Q';
+    } else {
+      len = unsigned(h[6] | (h[7] << 8));
     }
     // Pixel data past the end is left to the frame reader, which names the frames it expected
     // and both byte counts; encapsulated pixel data is not a list of elements: the walk ends.
     // Elements after whole pixel data are walked on (GDCM reads them too).
-    if (group == 0x7FE0 && element == 0x0010 && (len == 0xFFFFFFFFu || pos + header + len > size)) return;
-    if (len != 0xFFFFFFFFu && pos + header + len > size) refuse(group, element, len, pos + header);
-    if (group == 0x0002 && element == 0x0010 && len > 0 && len < 128) {  // transfer syntax
-      std::string ts(std::size_t(len), '\0');
-      if (!readAt(pos + header, reinterpret_cast<unsigned char*>(ts.data()), ts.size())) return;
-      while (!ts.empty() && (ts.back() == '\0' || ts.back() == ' ')) ts.pop_back();
-      // Explicit VR big endian (retired) and deflated data sets are not followed.
-      if (ts == "1.2.840.10008.1.2.2" || ts == "1.2.840.10008.1.2.1.99") return;
-      implicitVr = ts == "1.2.840.10008.1.2";
-    }
+    if (group == 0x7FE0 && element == 0x0010 && (len == kUndefined || pos + header + len > size)) return;
+    if (len != kUndefined && pos + header + len > size) refuse(group, element, len, pos + header);
     pos += header;
     // A sequence's items are walked in place (their elements are checked like the others).
-    if (!sequence && len != 0xFFFFFFFFu) pos += len;
+    if (!sequence && len != kUndefined) pos += len;
   }
 }
 

@@ -1,15 +1,18 @@
 #pragma once
-// A cheap walk over a DICOM file's data elements before GDCM parses it: an element that declares
-// more bytes than the file holds is refused with an InputError naming the tag. GDCM allocates the
-// declared length before it reads (a corrupt length of 1.5 GB found by fuzz_dicom made it try),
-// so the check has to come first. GDCM has no option to bound that allocation; hence this walk.
+// A cheap walk over a DICOM file's data elements before GDCM parses it. GDCM allocates an
+// element's declared length before it reads (a corrupt length of 1.5 GB found by fuzz_dicom made
+// it try), and Debian builds it with asserts, which abort the process on a corrupt file meta
+// information (group 0002). GDCM has no option to bound that allocation or to turn the asserts
+// into errors; hence this walk, which follows the file the way GDCM will.
 #include <filesystem>
 
 namespace ll::io {
 
-// Throws InputError(file, "DICOM element (gggg,eeee)", ...) for a declared length past the end of
-// the file. Files that are not DICOM, or parts it cannot follow (big-endian or deflated transfer
-// syntaxes, encapsulated pixel data), are left to GDCM.
+// Throws InputError(file, "DICOM element (gggg,eeee)" or "DICOM file meta information", ...) for
+// a declared length past the end of the file, and for a group 0002 that GDCM would assert on (a
+// sequence, an undefined length or an unknown VR in it, a file ending inside or right after it).
+// Files GDCM would not read as DICOM, and parts this walk cannot follow (big-endian or deflated
+// transfer syntaxes, encapsulated pixel data), are left to GDCM.
 void checkDicomElementLengths(const std::filesystem::path& file);
 
 }  // namespace ll::io

@@ -1,5 +1,6 @@
 // NRRD and MetaImage through ITK (geometry and values exactly as the header says, LPS -> RAS).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -15,51 +16,91 @@ namespace ll::io::detail {
 
 namespace {
 
-// MetaIO prints "data not read completely" and returns a short read instead of failing, so the
-// size of uncompressed MetaImage data is checked here first, from the header's own keys.
-void checkMetaImageSize(const std::filesystem::path& path) {
+// ITK 5.2's MetaIO trusts its header: it reads NDims values for every array-valued key (NDims^2
+// for TransformMatrix) into fixed arrays, allocates CompressedDataSize bytes before reading them,
+// and prints "data not read completely" and returns a short read instead of failing. So the header
+// MetaIO will read (every line up to ElementDataFile, where it stops too) is checked here first:
+// text lines, NDims in MetaIO's own range, DimSize, ElementNumberOfChannels and ElementType as the
+// format defines them, and the declared data (uncompressed size, or CompressedDataSize) within the
+// data file. Hand-written, because MetaIO offers no validating parse; fuzz_metaimage found each.
+void checkMetaImageHeader(const std::filesystem::path& path, std::uint64_t memoryCap) {
+  const std::string file = path.string();
   std::ifstream f(path, std::ios::binary);
   std::string line, dataFile, type;
   std::vector<std::int64_t> dims;
-  std::int64_t channels = 1, headerSize = 0;
+  std::int64_t nDims = -1, channels = 1, headerSize = 0, compressedSize = -1;
   bool compressed = false;
   int lineNo = 0;
+  // A whole number in [lo, hi] as the value of `key` ("3", "3.0"; MetaIO reads numbers as double).
+  auto whole = [&](const std::string& key, const std::string& val, double lo, double hi, const char* what) {
+    std::istringstream vs(val);
+    double d = 0;
+    std::string rest;
+    if (!(vs >> d) || (vs >> rest) || !(d >= lo && d <= hi) || d != std::floor(d))
+      throw InputError(file, key, std::string("expected ") + what + ", got '" + val + "'");
+    return std::int64_t(d);
+  };
   while (std::getline(f, line)) {
     ++lineNo;
-    // The header is text up to ElementDataFile. MetaIO (ITK 5.2) reads past a buffer on some
-    // binary header lines (a heap overflow fuzz_metaimage found), so they are refused first.
+    // The header is text: MetaIO (ITK 5.2) reads past a buffer on some binary header lines (a
+    // heap overflow fuzz_metaimage found).
     for (unsigned char c : line)
       if (c < 0x20 && c != '\t' && c != '\r') {
         char what[96];
         std::snprintf(what, sizeof what, "expected text lines 'Key = Value', found byte 0x%02X on line %d", c, lineNo);
-        throw InputError(path.string(), "MetaImage header", what);
+        throw InputError(file, "MetaImage header", what);
       }
-    const auto eq = line.find('=');
+    const auto eq = line.find_first_of("=:");  // MetaIO's key ends at either
     if (eq == std::string::npos) continue;
     auto trim = [](std::string t) {
       const auto b = t.find_first_not_of(" \t\r"), e = t.find_last_not_of(" \t\r");
       return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
     };
     const std::string key = trim(line.substr(0, eq)), val = trim(line.substr(eq + 1));
-    std::istringstream vs(val);
-    if (key == "DimSize") { std::int64_t d; while (vs >> d) dims.push_back(d); }
-    else if (key == "ElementType") type = val;
-    else if (key == "ElementNumberOfChannels") vs >> channels;
-    else if (key == "CompressedData") compressed = val == "True" || val == "true";
-    else if (key == "HeaderSize") vs >> headerSize;
-    else if (key == "ElementDataFile") { dataFile = val; break; }
+    if (key == "NDims") {
+      // MetaIO keeps at most 10 dimensions (its MetaObject arrays); LayerLens reads 2 to 4 (below).
+      nDims = whole(key, val, 1, 10, "a whole number of dimensions from 1 to 10");
+    } else if (key == "DimSize") {
+      if (nDims < 0) throw InputError(file, key, "expected NDims before DimSize");
+      std::istringstream vs(val);
+      std::string tok;
+      while (vs >> tok) dims.push_back(whole(key, tok, 1, 9.2e18, "NDims positive whole sizes"));
+      if (std::int64_t(dims.size()) != nDims)
+        throw InputError(file, key, "expected " + std::to_string(nDims) + " sizes (NDims), got " + std::to_string(dims.size()));
+    } else if (key == "ElementType") {
+      type = val;
+    } else if (key == "ElementNumberOfChannels") {
+      channels = whole(key, val, 1, 1 << 16, "a whole number of channels from 1 to 65536");
+    } else if (key == "CompressedData") {
+      compressed = val == "True" || val == "true";
+    } else if (key == "CompressedDataSize") {
+      compressedSize = whole(key, val, 0, 9.2e18, "a whole number of bytes");
+    } else if (key == "HeaderSize") {
+      headerSize = whole(key, val, -1, 9.2e18, "-1 (data at the end of the file) or a whole number of bytes");
+    } else if (key == "ElementDataFile") {
+      dataFile = val;
+      break;
+    }
   }
-  if (compressed || dataFile.empty() || dims.empty() || headerSize < 0) return;  // ITK checks the rest
+  if (dataFile.empty() || dims.empty()) return;  // not an image MetaIO can read: ITK says so
   static const std::map<std::string, std::uint64_t> sizes = {
       {"MET_UCHAR", 1}, {"MET_CHAR", 1}, {"MET_SHORT", 2}, {"MET_USHORT", 2}, {"MET_INT", 4}, {"MET_UINT", 4},
       {"MET_LONG", 4}, {"MET_ULONG", 4}, {"MET_LONG_LONG", 8}, {"MET_ULONG_LONG", 8}, {"MET_FLOAT", 4}, {"MET_DOUBLE", 8}};
   auto it = sizes.find(type);
-  if (it == sizes.end()) return;
-  std::uint64_t need = it->second * std::uint64_t(std::max<std::int64_t>(channels, 1));
+  if (it == sizes.end()) {
+    std::string list;
+    for (const auto& [name, bytes] : sizes) list += (list.empty() ? "" : ", ") + name;
+    throw InputError(file, "ElementType", "expected one of " + list + ", got '" + type + "'");
+  }
+  // dims x channels x type, refused past the memory cap before MetaIO sizes a buffer from it.
+  std::uint64_t need = it->second * std::uint64_t(channels);
   for (std::int64_t d : dims) {
-    if (d <= 0 || need > (std::uint64_t(1) << 62) / std::uint64_t(d)) return;
+    if (need > memoryCap / std::uint64_t(d))
+      throw InputError(file, "DimSize", "the image (DimSize x ElementNumberOfChannels x ElementType) is over the memory cap of " +
+                                            std::to_string(memoryCap) + " bytes");
     need *= std::uint64_t(d);
   }
+  if (dataFile.find('%') != std::string::npos || dataFile.rfind("LIST", 0) == 0) return;  // slice lists: ITK
   std::filesystem::path data;
   std::uint64_t have = 0;
   std::error_code ec;
@@ -71,11 +112,17 @@ void checkMetaImageSize(const std::filesystem::path& path) {
     if (ec) return;
     have = total > std::uint64_t(pos) ? total - std::uint64_t(pos) : 0;
   } else {
-    if (dataFile.find('%') != std::string::npos || dataFile.rfind("LIST", 0) == 0) return;  // slice lists: ITK
     data = path.parent_path() / dataFile;
     const auto total = std::filesystem::file_size(data, ec);
     if (ec) throw InputError(data.string(), "ElementDataFile", "expected a readable data file: " + ec.message());
-    have = total > std::uint64_t(headerSize) ? total - std::uint64_t(headerSize) : 0;
+    have = total > std::uint64_t(std::max<std::int64_t>(headerSize, 0)) ? total - std::uint64_t(std::max<std::int64_t>(headerSize, 0)) : 0;
+  }
+  if (compressed) {
+    // MetaIO allocates CompressedDataSize bytes and reads them; without the key it takes the rest of the file.
+    if (compressedSize > 0 && std::uint64_t(compressedSize) > have)
+      throw InputError(data.string(), "CompressedDataSize", "declares " + std::to_string(compressedSize) + " bytes, the file holds " +
+                                                                std::to_string(have) + " (truncated?)");
+    return;  // the inflated size is zlib's to check
   }
   if (have < need)
     throw InputError(data.string(), "ElementDataFile", "expected " + std::to_string(need) + " bytes (DimSize x ElementType), the file holds " +
@@ -86,7 +133,7 @@ void checkMetaImageSize(const std::filesystem::path& path) {
 
 Volume readItkFile(const std::filesystem::path& path, const std::string& format, const ReadOptions& opt) {
   const std::string file = path.string();
-  if (format != "nrrd") checkMetaImageSize(path);
+  if (format != "nrrd") checkMetaImageHeader(path, opt.memoryCap);
   ItkRead r = readWithItk(path, format == "nrrd" ? ItkFormat::Nrrd : ItkFormat::Meta, opt.memoryCap, opt.frame);
   Volume& v = r.volume;
   if (r.frames > 0) {

@@ -177,7 +177,7 @@ Session parseSession(const std::string& text, const std::filesystem::path& file)
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range (406) for a number past double's range
     throw InputError(file.string(), "", std::string("expected JSON: ") + e.what());
   }
   rd.keys(j, {"format", "version", "input", "frame", "tf", "bandVisible", "model", "camera", "lenses", "activeLens", "layer",

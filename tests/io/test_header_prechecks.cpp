@@ -1,0 +1,193 @@
+// The checks that run before Debian's GDCM and ITK MetaIO parse a file (io/dicom_scan.cpp,
+// io/itk_file_reader.cpp): what those libraries would abort on, allocate without bound or loop on
+// is refused with an InputError naming the field; well-formed files pass untouched.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/error.hpp"
+#include "io/dicom_scan.hpp"
+#include "io/volume_io.hpp"
+#include "support/test_data.hpp"
+
+using namespace ll;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Little-endian DICOM bytes, element by element.
+struct DicomBytes {
+  std::string b;
+  void tag(unsigned g, unsigned e) {
+    u16(g);
+    u16(e);
+  }
+  void u16(unsigned v) {
+    b += char(v & 0xFF);
+    b += char((v >> 8) & 0xFF);
+  }
+  void u32(std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) b += char((v >> (8 * i)) & 0xFF);
+  }
+  void shortVr(unsigned g, unsigned e, const char* vr, const std::string& value) {
+    tag(g, e);
+    b += vr;
+    u16(unsigned(value.size()));
+    b += value;
+  }
+  void longVr(unsigned g, unsigned e, const char* vr, std::uint32_t len, const std::string& value) {
+    tag(g, e);
+    b += vr;
+    u16(0);
+    u32(len);
+    b += value;
+  }
+  static DicomBytes preamble() {
+    DicomBytes d;
+    d.b.assign(128, '\0');
+    d.b += "DICM";
+    return d;
+  }
+  // (0002,0000) group length and (0002,0010) explicit VR little endian.
+  void meta() {
+    const std::string ts("1.2.840.10008.1.2.1\0", 20);
+    shortVr(0x0002, 0x0000, "UL", std::string("\x1c\0\0\0", 4));
+    shortVr(0x0002, 0x0010, "UI", ts);
+  }
+  void dataSet() {
+    shortVr(0x0008, 0x0060, "CS", "CT");
+    shortVr(0x0028, 0x0010, "US", std::string("\x02\0", 2));
+  }
+};
+
+fs::path write(const std::string& bytes, const std::string& name) {
+  const fs::path p = test::scratchDir() / name;
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes;
+  return p;
+}
+
+// The InputError's field, or "" when none was thrown.
+std::string refusedField(const fs::path& p) {
+  try {
+    io::checkDicomElementLengths(p);
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), p.string());
+    return e.field();
+  }
+  return "";
+}
+
+std::string readField(const fs::path& p) {
+  try {
+    io::readVolume(p);
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected"), std::string::npos) << e.what();
+    return e.field();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(DicomPrecheck, WellFormedFilesPass) {
+  DicomBytes d = DicomBytes::preamble();
+  d.meta();
+  d.dataSet();
+  EXPECT_EQ(refusedField(write(d.b, "ok.dcm")), "");
+  // Without a preamble (a bare data set, as GDCM reads it too), and a file that is not DICOM.
+  DicomBytes bare;
+  bare.dataSet();
+  EXPECT_EQ(refusedField(write(bare.b, "bare.dcm")), "");
+  EXPECT_EQ(refusedField(write("README: these are the scans of one patient\n", "README")), "");
+}
+
+// Debian's GDCM asserts (the process aborts) on these file meta informations.
+TEST(DicomPrecheck, CorruptFileMetaInformationIsRefused) {
+  {  // the file ends right after group 0002
+    DicomBytes d = DicomBytes::preamble();
+    d.meta();
+    EXPECT_EQ(refusedField(write(d.b, "meta_only.dcm")), "DICOM file meta information");
+  }
+  {  // a sequence in group 0002
+    DicomBytes d = DicomBytes::preamble();
+    d.meta();
+    d.longVr(0x0002, 0x0001, "SQ", 0, "");
+    d.dataSet();
+    EXPECT_EQ(refusedField(write(d.b, "meta_sq.dcm")), "DICOM element (0002,0001)");
+  }
+  {  // an undefined length in group 0002
+    DicomBytes d = DicomBytes::preamble();
+    d.meta();
+    d.longVr(0x0002, 0x0001, "OB", 0xFFFFFFFFu, "");
+    d.dataSet();
+    EXPECT_EQ(refusedField(write(d.b, "meta_undefined.dcm")), "DICOM element (0002,0001)");
+  }
+  {  // no VR in group 0002
+    DicomBytes d = DicomBytes::preamble();
+    d.meta();
+    d.shortVr(0x0002, 0x0012, "zz", "1.2");
+    d.dataSet();
+    EXPECT_EQ(refusedField(write(d.b, "meta_no_vr.dcm")), "DICOM element (0002,0012)");
+  }
+  {  // an element of group 0002 cut by the end of the file
+    DicomBytes d = DicomBytes::preamble();
+    d.meta();
+    d.tag(0x0002, 0x0012);
+    d.b += "U";
+    EXPECT_EQ(refusedField(write(d.b, "meta_cut.dcm")), "DICOM element (0002,0012)");
+  }
+  {  // a length past the end in group 0002
+    DicomBytes d = DicomBytes::preamble();
+    d.meta();
+    d.longVr(0x0002, 0x0001, "OB", 1u << 30, "xx");
+    EXPECT_EQ(refusedField(write(d.b, "meta_long.dcm")), "DICOM element (0002,0001)");
+  }
+}
+
+// Files without a preamble are walked as GDCM guesses them (FileMetaInformation::ReadCompat).
+TEST(DicomPrecheck, LengthsPastTheEndWithoutPreambleAreRefused) {
+  DicomBytes d;
+  d.dataSet();
+  d.longVr(0x0008, 0x1030, "UT", 1u << 31, "Head");
+  EXPECT_EQ(refusedField(write(d.b, "bare_long.dcm")), "DICOM element (0008,1030)");
+  // "??" is GDCM's name for an invalid VR: read with a 32-bit length after 2 reserved bytes.
+  DicomBytes q;
+  q.longVr(0x000A, 0x0000, "??", 0xE5EA0000u, "");
+  EXPECT_EQ(refusedField(write(q.b, "bare_invalid_vr.dcm")), "DICOM element (000A,0000)");
+}
+
+TEST(MetaImagePrecheck, WellFormedHeaderReads) {
+  const std::string header = "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementSpacing = 1 1 2\nElementType = MET_UCHAR\n"
+                             "ElementDataFile = LOCAL\n";
+  const Volume v = io::readVolume(write(header + std::string(8, '\x07'), "ok.mha"));
+  EXPECT_EQ(v.dims().z, 2);
+  EXPECT_EQ(v.dataAs<std::uint8_t>()[7], 7);
+}
+
+TEST(MetaImagePrecheck, BadHeaderFieldsAreRefusedBeforeMetaIo) {
+  auto mha = [](const std::string& nd, const std::string& dims, const std::string& type, const std::string& extra) {
+    return "ObjectType = Image\nNDims = " + nd + "\nDimSize = " + dims + "\nElementType = " + type + "\n" + extra +
+           "ElementDataFile = LOCAL\n" + std::string(64, '\0');
+  };
+  // MetaIO reads NDims values for every array key: 10^15 dimensions looped for minutes (a fuzz finding).
+  EXPECT_EQ(readField(write(mha("1000000000000001 2.5", "5 4 3", "MET_USHORT", ""), "nd_huge.mha")), "NDims");
+  EXPECT_EQ(readField(write(mha("11", "2 2 2", "MET_UCHAR", ""), "nd_11.mha")), "NDims");
+  EXPECT_EQ(readField(write(mha("0", "2 2 2", "MET_UCHAR", ""), "nd_0.mha")), "NDims");
+  EXPECT_EQ(readField(write(mha("3", "2 2", "MET_UCHAR", ""), "dims_short.mha")), "DimSize");
+  EXPECT_EQ(readField(write(mha("3", "2 0 2", "MET_UCHAR", ""), "dims_zero.mha")), "DimSize");
+  EXPECT_EQ(readField(write(mha("3", "2 -2 2", "MET_UCHAR", ""), "dims_neg.mha")), "DimSize");
+  EXPECT_EQ(readField(write(mha("3", "100000 100000 100000", "MET_UCHAR", ""), "dims_cap.mha")), "DimSize");
+  EXPECT_EQ(readField(write(mha("3", "2 2 2", "MET_QUATERNION", ""), "type.mha")), "ElementType");
+  EXPECT_EQ(readField(write(mha("3", "2 2 2", "MET_UCHAR", "ElementNumberOfChannels = 0\n"), "ch0.mha")),
+            "ElementNumberOfChannels");
+  EXPECT_EQ(readField(write(mha("3", "2 2 2", "MET_UCHAR", "ElementNumberOfChannels = 1e9\n"), "ch_huge.mha")),
+            "ElementNumberOfChannels");
+  // MetaIO allocates CompressedDataSize bytes before reading them.
+  EXPECT_EQ(readField(write(mha("3", "2 2 2", "MET_UCHAR", "CompressedData = True\nCompressedDataSize = 4000000000\n"), "csize.mha")),
+            "CompressedDataSize");
+  // Uncompressed data shorter than DimSize x ElementType.
+  EXPECT_EQ(readField(write(mha("3", "8 8 8", "MET_SHORT", ""), "short_data.mha")), "ElementDataFile");
+}
