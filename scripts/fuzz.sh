@@ -43,10 +43,12 @@ mkdir -p "$seeds" "$build/fuzz-artifacts"
 # The seed maker must not trip the sanitizers' leak check on ITK's singletons.
 ASAN_OPTIONS=detect_leaks=0 "$build/fuzz/make_seeds" "$seeds" "$data"
 mkdir -p "$seeds/fuzz_dicom" "$seeds/fuzz_tf_json"
-for f in "$data"/dicom/pydicom_single_slices/*.dcm; do [ -f "$f" ] && cp "$f" "$seeds/fuzz_dicom/"; done
-# One slice of a real CT series, cut to the fuzzer's input size (the pixel data is the tail).
+# The pydicom slices (explicit and implicit VR, big endian) and one slice of a real CT series, their
+# pixel data cropped to 8 x 8 by pydicom (fuzz/shrink_dicom.py: the headers are what the DICOM
+# path parses; kB-sized inputs keep fuzz_dicom fast).
 first_ct="$(ls "$data"/dicom/ct_head_ge_gantry_tilt/*.dcm 2>/dev/null | head -1 || true)"
-[ -n "$first_ct" ] && head -c 60000 "$first_ct" >"$seeds/fuzz_dicom/ge_ct_cut.dcm"
+dicoms=("$data"/dicom/pydicom_single_slices/*.dcm ${first_ct:+"$first_ct"})
+[ -f "${dicoms[0]}" ] && /usr/bin/python3 "$root/fuzz/shrink_dicom.py" "$seeds/fuzz_dicom" "${dicoms[@]}"
 cp "$root"/presets/*.json "$seeds/fuzz_tf_json/"
 mkdir -p "$seeds/fuzz_raw_sidecar" "$seeds/fuzz_inv3"
 printf '%s' '{"dims": [64, 64, 93], "type": "int16", "endianness": "little", "spacing": [3.2, 3.2, 1.5]}' \
@@ -79,7 +81,15 @@ for t in "${targets[@]}"; do
   # shellcheck disable=SC2086
   # Leaks inside Debian's libraries (MetaIO leaves a buffer behind on a malformed .mha) are theirs:
   # the suppressions of the ASan test build.
-  LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0" TMPDIR="$tmp" "$build/fuzz/$t" -max_total_time="$secs" -rss_limit_mb=1024 -max_len=65536 -timeout=25 \
+  # The longest input: what the format's interesting part needs (headers and a few voxels, a few
+  # frames, a small archive). Longer inputs only make each execution slower.
+  case "$t" in
+    fuzz_dicom) max_len=8192 ;;
+    fuzz_nifti | fuzz_nrrd | fuzz_metaimage) max_len=4096 ;;
+    fuzz_inv3) max_len=65536 ;;
+    *) max_len=16384 ;;  # the JSON readers
+  esac
+  LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0" TMPDIR="$tmp" "$build/fuzz/$t" -max_total_time="$secs" -rss_limit_mb=1024 -max_len="$max_len" -timeout=25 \
     -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/$t-" ${LAYERLENS_FUZZ_FLAGS:-} "${dirs[@]}" \
     >"$log" 2>&1 || true
   grep -E "^(#[0-9]+.*DONE|Done|==.*ERROR|SUMMARY)" "$log" || true

@@ -72,7 +72,14 @@ void checkDicomElementLengths(const std::filesystem::path& file) {
   // Where the data set starts and how GDCM will read the start of the file.
   unsigned char h[12];
   std::uint64_t pos = 0;
-  bool inMeta = false, implicitMeta = false, implicitVr = false, tsKnown = false;
+  bool inMeta = false, implicitMeta = false, implicitVr = false, tsKnown = false, bigEndian = false;
+  std::uint64_t dataStart = 0;  // where the data set begins (after group 0002)
+  // The data set's numbers in its byte order (group 0002 is always little endian).
+  auto u16 = [&](const unsigned char* p) { return bigEndian ? unsigned(p[1] | (p[0] << 8)) : unsigned(p[0] | (p[1] << 8)); };
+  auto u32 = [&](const unsigned char* p) {
+    return bigEndian ? (std::uint64_t(p[3]) | (std::uint64_t(p[2]) << 8) | (std::uint64_t(p[1]) << 16) | (std::uint64_t(p[0]) << 24))
+                     : le32(p);
+  };
   // GDCM's own test for "a VR here" (VR::GetVRType): a known VR, or "??", its name for INVALID.
   auto vrOrInvalid = [](const unsigned char* p) {
     return knownVr(char(p[0]), char(p[1])) || (p[0] == '?' && p[1] == '?');
@@ -83,8 +90,16 @@ void checkDicomElementLengths(const std::filesystem::path& file) {
   } else {
     // No preamble: GDCM guesses from the first element (FileMetaInformation::ReadCompat, in its
     // order of tests); so does this walk, and leaves what GDCM refuses or reads big endian to GDCM.
-    if (!readAt(0, h, 8)) return;
+    if (!readAt(0, h, 4)) return;  // GDCM: "Cannot read very first tag"
     const unsigned group = unsigned(h[0] | (h[1] << 8)), element = unsigned(h[2] | (h[3] << 8));
+    if (!readAt(0, h, 8)) {
+      // A tag GDCM takes as the start of a data set, cut by the end of the file: GDCM reads on
+      // past the end and asserts on its stream (gdcmReader.cxx); the others it refuses itself.
+      if (group == 0x0002 || group == 0x0008 || group == 0x0800 || element == 0x0010)
+        throw InputError(file.string(), tagName(group, element),
+                         "expected a whole element, the file ends after " + std::to_string(size) + " bytes");
+      return;
+    }
     if (group == 0x0002) {
       inMeta = true;
       implicitMeta = !knownVr(char(h[4]), char(h[5]));
@@ -92,12 +107,13 @@ void checkDicomElementLengths(const std::filesystem::path& file) {
       implicitVr = !vrOrInvalid(h + 4);
       tsKnown = true;
     } else if (group == 0x0800) {
-      return;  // ACR-NEMA big endian
+      if (!vrOrInvalid(h + 4)) return;  // implicit big endian (ACR-NEMA): GDCM refuses it
+      bigEndian = tsKnown = true;
     } else if (element == 0x0010) {
       implicitVr = !vrOrInvalid(h + 4);
       tsKnown = true;
     } else if (vrOrInvalid(h + 4)) {
-      if (group > 0xFF || element > 0xFF) return;  // GDCM reads it big endian
+      bigEndian = group > 0xFF || element > 0xFF;  // GDCM's guess of the byte order
       tsKnown = true;
     } else if (group == 0 && element == 0 && le32(h + 4) == 4) {
       implicitVr = tsKnown = true;  // a (0000,0000) element first: GDCM reads the rest implicit
@@ -113,12 +129,13 @@ void checkDicomElementLengths(const std::filesystem::path& file) {
       return;
     }
     if (!readAt(pos, h, 4)) return;
-    const unsigned group = unsigned(h[0] | (h[1] << 8)), element = unsigned(h[2] | (h[3] << 8));
-    if (inMeta && group != 0x0002) {
+    if (inMeta && unsigned(h[0] | (h[1] << 8)) != 0x0002) {
       inMeta = false;
+      dataStart = pos;
       // No transfer syntax in the meta information: GDCM guesses from the first element.
       if (!tsKnown && readAt(pos, h, 8)) implicitVr = !vrOrInvalid(h + 4);
     }
+    const unsigned group = inMeta ? unsigned(h[0] | (h[1] << 8)) : u16(h), element = inMeta ? unsigned(h[2] | (h[3] << 8)) : u16(h + 2);
     std::uint64_t len = 0, header = 8;
     bool sequence = false;
     if (inMeta) {
@@ -145,9 +162,9 @@ void checkDicomElementLengths(const std::filesystem::path& file) {
         std::string ts(std::size_t(len), '\0');
         if (!readAt(pos + header, reinterpret_cast<unsigned char*>(ts.data()), ts.size())) return;
         while (!ts.empty() && (ts.back() == '\0' || ts.back() == ' ')) ts.pop_back();
-        // Explicit VR big endian (retired) and deflated data sets are not followed.
-        if (ts == "1.2.840.10008.1.2.2" || ts == "1.2.840.10008.1.2.1.99") return;
+        if (ts == "1.2.840.10008.1.2.1.99") return;  // a deflated data set is not followed
         implicitVr = ts == "1.2.840.10008.1.2";
+        bigEndian = ts == "1.2.840.10008.1.2.2";  // explicit VR big endian (retired)
         tsKnown = true;
       }
       pos += header + len;
@@ -155,32 +172,39 @@ void checkDicomElementLengths(const std::filesystem::path& file) {
     }
     if (!readAt(pos, h, 8)) return;
     if (group == 0xFFFE) {  // item / delimiters: tag + 32-bit length; an item's elements follow
-      len = le32(h + 4);
+      len = u32(h + 4);
       pos += 8;
       if (element == 0xE000 && len != kUndefined && pos + len > size) refuse(group, element, len, pos);
       continue;
     }
     if (implicitVr) {
-      len = le32(h + 4);
+      len = u32(h + 4);
       sequence = len == kUndefined;  // undefined length in implicit VR: a sequence (or pixel data)
     } else if (!vrLike(char(h[4]), char(h[5]))) {
+      if (bigEndian) {
+        // GDCM's fallback for a VR it cannot read re-reads the whole data set as little endian,
+        // explicit where a VR is and implicit where none is; so does this walk.
+        bigEndian = false;
+        pos = dataStart;
+        continue;
+      }
       // No VR where explicit VR was declared. GDCM's fallbacks read such an element as implicit
       // VR (a 32-bit length after the tag: the fuzz findings' 1.1 and 1.5 GB), and "??", its
       // name for an invalid VR, also as a long VR (a 32-bit length after 2 reserved bytes: 3.9 GB
       // in a 14-byte finding); either length past the end is refused; the walk goes on implicit.
-      len = le32(h + 4);
+      len = u32(h + 4);
       if (h[4] == '?' && h[5] == '?' && readAt(pos + 8, h + 8, 4)) {
-        const std::uint64_t longLen = le32(h + 8);
+        const std::uint64_t longLen = u32(h + 8);
         if (longLen != kUndefined && pos + 12 + longLen > size) refuse(group, element, longLen, pos + 12);
       }
       sequence = len == kUndefined;
     } else if (longVr(char(h[4]), char(h[5]))) {
       if (!readAt(pos + 8, h + 8, 4)) return;
-      len = le32(h + 8);
+      len = u32(h + 8);
       header = 12;
       sequence = h[4] == 'S' && h[5] == 'Q';
     } else {
-      len = unsigned(h[6] | (h[7] << 8));
+      len = u16(h + 6);
     }
     // Pixel data past the end is left to the frame reader, which names the frames it expected
     // and both byte counts; encapsulated pixel data is not a list of elements: the walk ends.

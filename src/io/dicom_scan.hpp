@@ -11,8 +11,10 @@ namespace ll::io {
 // Throws InputError(file, "DICOM element (gggg,eeee)" or "DICOM file meta information", ...) for
 // a declared length past the end of the file, and for a group 0002 that GDCM would assert on (a
 // sequence, an undefined length or an unknown VR in it, a file ending inside or right after it).
-// Files GDCM would not read as DICOM, and parts this walk cannot follow (big-endian or deflated
-// transfer syntaxes, encapsulated pixel data), are left to GDCM.
+// Little and big endian, explicit and implicit VR, with or without a preamble, as GDCM guesses
+// them, including its re-reading of a data set with an unreadable VR as mixed little endian.
+// Files GDCM would not read as DICOM, and parts this walk cannot follow (a deflated data set,
+// encapsulated pixel data), are left to GDCM.
 void checkDicomElementLengths(const std::filesystem::path& file);
 
 }  // namespace ll::io

@@ -94,10 +94,15 @@ void checkMetaImageHeader(const std::filesystem::path& path, std::uint64_t memor
   }
   // dims x channels x type, refused past the memory cap before MetaIO sizes a buffer from it.
   std::uint64_t need = it->second * std::uint64_t(channels);
+  double needed = double(need);  // the figure for the message, without overflow
+  for (std::int64_t d : dims) needed *= double(d);
   for (std::int64_t d : dims) {
-    if (need > memoryCap / std::uint64_t(d))
-      throw InputError(file, "DimSize", "the image (DimSize x ElementNumberOfChannels x ElementType) is over the memory cap of " +
-                                            std::to_string(memoryCap) + " bytes");
+    if (need > memoryCap / std::uint64_t(d)) {
+      char what[160];
+      std::snprintf(what, sizeof what, "expected an image within the memory cap of %llu bytes (--mem-cap-gib), "
+                    "DimSize x ElementNumberOfChannels x ElementType is %.4g bytes", (unsigned long long)memoryCap, needed);
+      throw InputError(file, "DimSize", what);
+    }
     need *= std::uint64_t(d);
   }
   if (dataFile.find('%') != std::string::npos || dataFile.rfind("LIST", 0) == 0) return;  // slice lists: ITK
@@ -120,8 +125,8 @@ void checkMetaImageHeader(const std::filesystem::path& path, std::uint64_t memor
   if (compressed) {
     // MetaIO allocates CompressedDataSize bytes and reads them; without the key it takes the rest of the file.
     if (compressedSize > 0 && std::uint64_t(compressedSize) > have)
-      throw InputError(data.string(), "CompressedDataSize", "declares " + std::to_string(compressedSize) + " bytes, the file holds " +
-                                                                std::to_string(have) + " (truncated?)");
+      throw InputError(data.string(), "CompressedDataSize", "expected at most the " + std::to_string(have) +
+                                                                " bytes the file holds, got " + std::to_string(compressedSize) + " (truncated?)");
     return;  // the inflated size is zlib's to check
   }
   if (have < need)

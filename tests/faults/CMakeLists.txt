@@ -3,7 +3,8 @@
 # command (test_mem_cap.cpp). ctest label "faults" (`ctest -L faults`); CI runs them with the rest.
 # (ll_add_test's discovery properties, plus the label.)
 add_executable(ll_test_faults test_kill.cpp test_mem_cap.cpp test_fuzz_findings.cpp kill_loop.cpp)
-target_link_libraries(ll_test_faults PRIVATE ll_test_support ll::io ll::mri ll::render_cpu ll::transfer nlohmann_json::nlohmann_json)
+target_link_libraries(ll_test_faults PRIVATE ll_test_support ll::io ll::mri ll::render_cpu ll::transfer ll::viewer_core
+                                     nlohmann_json::nlohmann_json)
 gtest_discover_tests(ll_test_faults DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "LAYERLENS_BIN_DIR=${PROJECT_BINARY_DIR}" TIMEOUT 600 LABELS faults)
 add_dependencies(ll_test_faults layerlens)

@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
+#include "app/viewer/core/session.hpp"
 #include "core/error.hpp"
 #include "io/volume_io.hpp"
 #include "support/test_data.hpp"
@@ -10,6 +13,22 @@
 #include "transfer/tf_io.hpp"
 
 using namespace ll;
+
+namespace {
+
+std::filesystem::path finding(const char* name) { return std::filesystem::path(LAYERLENS_SOURCE_DIR) / "fuzz/findings" / name; }
+
+// readVolume(path) must throw an InputError naming `field`.
+void expectRefused(const std::filesystem::path& p, const std::string& field) {
+  try {
+    io::readVolume(p);
+    FAIL() << "expected an InputError for " << p;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), field) << e.what();
+  }
+}
+
+}  // namespace
 
 // fuzz_layers_json: a number past double's range made nlohmann-json throw out_of_range (406),
 // which the parser did not catch: the CLI died of an uncaught exception instead of exit 2.
@@ -58,4 +77,38 @@ TEST(FuzzFindings, MetaImageBinaryHeaderLineIsRefusedBeforeMetaIo) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("MetaImage header"), std::string::npos) << e.what();
   }
+}
+
+// fuzz_dicom: 14 bytes without a preamble, an element with GDCM's invalid VR "??" declaring 3.9 GB
+// (a 32-bit length after 2 reserved bytes, as GDCM reads it): GDCM allocated it while ITK grouped
+// the folder. The walk now follows files without a preamble as GDCM guesses them.
+TEST(FuzzFindings, DicomWithoutPreambleAndInvalidVrIsRefusedBeforeGdcm) {
+  const std::filesystem::path f = finding("dicom_no_preamble_invalid_vr_huge_vl.dcm");
+  ASSERT_TRUE(std::filesystem::exists(f)) << f;
+  const std::filesystem::path dir = test::scratchDir() / "dicom_no_preamble";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(f, dir / "x.dcm");
+  expectRefused(dir, "DICOM element (000A,0000)");
+  expectRefused(dir / "x.dcm", "DICOM element (000A,0000)");
+}
+
+// fuzz_metaimage: "NDims = 1000000000000001 2.5" made MetaIO read 10^15 values for DimSize (the
+// run's 25 s timeout); NDims is now checked (1 to 10, MetaIO's limit) before MetaIO reads.
+TEST(FuzzFindings, MetaImageHugeNDimsIsRefusedBeforeMetaIo) {
+  const std::filesystem::path f = finding("metaimage_huge_ndims.mha");
+  ASSERT_TRUE(std::filesystem::exists(f)) << f;
+  expectRefused(f, "NDims");
+}
+
+// fuzz_session: a number past double's range (1e33333333333) made nlohmann-json throw
+// out_of_range, which the session reader did not catch (the viewer and `render --session` died).
+TEST(FuzzFindings, SessionNumberOverflowIsAnInputError) {
+  const std::filesystem::path f = finding("session_number_overflow.json");
+  ASSERT_TRUE(std::filesystem::exists(f)) << f;
+  std::ifstream in(f, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_THROW(app::parseSession(text.str(), f), InputError);
+  EXPECT_THROW(app::loadSession(f), InputError);
 }
