@@ -5,7 +5,7 @@
 # in the repository), the small hand-made ones in fuzz/corpus/<target>/, and what earlier runs
 # found ($build/fuzz-corpus/<target>, kept between runs).
 # Usage: scripts/fuzz.sh [SECONDS] [TARGET...]    (default: every target, one after the other)
-#   build folder: $LAYERLENS_FUZZ_BUILD or build-fuzz; figures of each run: $build/fuzz-stats.tsv
+#   build folder: $LAYERLENS_FUZZ_BUILD or build-fuzz; figures of each run: $LAYERLENS_FUZZ_STATS or $build/fuzz-stats.tsv
 #   extra libFuzzer flags: $LAYERLENS_FUZZ_FLAGS (e.g. "-runs=1000000")
 # Exits 1 when a target finds a crash (the input is in $build/fuzz-artifacts/).
 set -euo pipefail
@@ -67,7 +67,7 @@ head -c 16 /dev/zero >"$tmp/p/matrix.dat"
 tar -C "$tmp" -czf "$seeds/fuzz_inv3/small.inv3" p
 cp "$tmp/p/main.plist" "$seeds/fuzz_inv3/main.plist"
 
-stats="$build/fuzz-stats.tsv"
+stats="${LAYERLENS_FUZZ_STATS:-$build/fuzz-stats.tsv}"
 printf 'target\tseconds\texecutions\texec_per_s\tcov\tft\tcorpus\tfindings\n' >"$stats"
 found=0
 for t in "${targets[@]}"; do

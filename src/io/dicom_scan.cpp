@@ -177,10 +177,9 @@ void checkDicomElementLengths(const std::filesystem::path& file) {
       if (element == 0xE000 && len != kUndefined && pos + len > size) refuse(group, element, len, pos);
       continue;
     }
-    if (implicitVr) {
-      len = u32(h + 4);
-      sequence = len == kUndefined;  // undefined length in implicit VR: a sequence (or pixel data)
-    } else if (!vrLike(char(h[4]), char(h[5]))) {
+    if (!implicitVr && !knownVr(char(h[4]), char(h[5]))) {
+      // An unknown VR (GDCM's INVALID, which it reads like a long VR: 2 reserved bytes and a
+      // 32-bit length; a mutated "DS" declared 892 MB of ASCII digits) or no VR at all.
       if (bigEndian) {
         // GDCM's fallback for a VR it cannot read re-reads the whole data set as little endian,
         // explicit where a VR is and implicit where none is; so does this walk.
@@ -188,15 +187,18 @@ void checkDicomElementLengths(const std::filesystem::path& file) {
         pos = dataStart;
         continue;
       }
-      // No VR where explicit VR was declared. GDCM's fallbacks read such an element as implicit
-      // VR (a 32-bit length after the tag: the fuzz findings' 1.1 and 1.5 GB), and "??", its
-      // name for an invalid VR, also as a long VR (a 32-bit length after 2 reserved bytes: 3.9 GB
-      // in a 14-byte finding); either length past the end is refused; the walk goes on implicit.
-      len = u32(h + 4);
-      if (h[4] == '?' && h[5] == '?' && readAt(pos + 8, h + 8, 4)) {
+      if (readAt(pos + 8, h + 8, 4)) {
         const std::uint64_t longLen = u32(h + 8);
         if (longLen != kUndefined && pos + 12 + longLen > size) refuse(group, element, longLen, pos + 12);
       }
+    }
+    if (implicitVr) {
+      len = u32(h + 4);
+      sequence = len == kUndefined;  // undefined length in implicit VR: a sequence (or pixel data)
+    } else if (!vrLike(char(h[4]), char(h[5]))) {
+      // No VR where explicit VR was declared: GDCM's fallbacks then read the element as implicit
+      // VR (a 32-bit length after the tag: the fuzz findings' 1.1 and 1.5 GB); so does the walk.
+      len = u32(h + 4);
       sequence = len == kUndefined;
     } else if (longVr(char(h[4]), char(h[5]))) {
       if (!readAt(pos + 8, h + 8, 4)) return;
@@ -204,7 +206,7 @@ void checkDicomElementLengths(const std::filesystem::path& file) {
       header = 12;
       sequence = h[4] == 'S' && h[5] == 'Q';
     } else {
-      len = u16(h + 6);
+      len = u16(h + 6);  // a short VR, or two capitals GDCM does not know, as before
     }
     // Pixel data past the end is left to the frame reader, which names the frames it expected
     // and both byte counts; encapsulated pixel data is not a list of elements: the walk ends.

@@ -42,27 +42,32 @@ TEST(FuzzFindings, TransferFunctionNumberOverflowIsAnInputError) {
   EXPECT_THROW(parseTransferFunction("{\"bands\": [777777777777777777777E77777]}", "tf.json"), InputError);
 }
 
-// fuzz_dicom: an element declaring 1.5 GB in a 51 KB file, and one declaring 1.1 GB behind an
-// element without a VR, made GDCM allocate the declared length while ITK grouped the folder;
-// io/dicom_scan.cpp now refuses them first, naming the tag.
-TEST(FuzzFindings, DicomElementLongerThanTheFileIsRefusedBeforeGdcm) {
-  for (const char* name : {"dicom_gdcm_huge_vl.dcm", "dicom_gdcm_huge_vl_after_bad_vr.dcm"}) {
+// fuzz_dicom, every finding in fuzz/findings/dicom_*.dcm: GDCM allocated a corrupt length (1.5 GB
+// in a 51 kB file; 1.1 GB behind an element without a VR; 3.9 GB behind GDCM's invalid VR "??" in
+// 14 bytes without a preamble; 3.4 GB in its little-endian re-read of a big-endian file; 892 MB
+// behind an unknown VR, read as a long one) or asserted (a file cut inside its first element)
+// while ITK grouped the folder. io/dicom_scan.cpp refuses each first, naming the element.
+TEST(FuzzFindings, DicomFindingsAreRefusedBeforeGdcm) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(LAYERLENS_SOURCE_DIR) / "fuzz/findings")) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("dicom_", 0) != 0) continue;
     SCOPED_TRACE(name);
-    const std::filesystem::path finding = std::filesystem::path(LAYERLENS_SOURCE_DIR) / "fuzz/findings" / name;
-    ASSERT_TRUE(std::filesystem::exists(finding)) << finding;
-    const std::filesystem::path dir = test::scratchDir() / "dicom";
+    ++n;
+    const std::filesystem::path dir = test::scratchDir() / ("dicom_" + std::to_string(n));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
-    std::filesystem::copy_file(finding, dir / "x.dcm");
+    std::filesystem::copy_file(e.path(), dir / "x.dcm");
     for (const auto& p : {dir, dir / "x.dcm"}) {
       try {
         io::readVolume(p);
         FAIL() << "expected an InputError for " << p;
-      } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("DICOM element ("), std::string::npos) << e.what();
+      } catch (const InputError& err) {
+        EXPECT_EQ(err.field().rfind("DICOM element (", 0), 0u) << err.what();
       }
     }
   }
+  EXPECT_GE(n, 6);
 }
 
 // fuzz_metaimage: a header line with control bytes (here the ElementDataFile name) made ITK 5.2's
@@ -77,20 +82,6 @@ TEST(FuzzFindings, MetaImageBinaryHeaderLineIsRefusedBeforeMetaIo) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("MetaImage header"), std::string::npos) << e.what();
   }
-}
-
-// fuzz_dicom: 14 bytes without a preamble, an element with GDCM's invalid VR "??" declaring 3.9 GB
-// (a 32-bit length after 2 reserved bytes, as GDCM reads it): GDCM allocated it while ITK grouped
-// the folder. The walk now follows files without a preamble as GDCM guesses them.
-TEST(FuzzFindings, DicomWithoutPreambleAndInvalidVrIsRefusedBeforeGdcm) {
-  const std::filesystem::path f = finding("dicom_no_preamble_invalid_vr_huge_vl.dcm");
-  ASSERT_TRUE(std::filesystem::exists(f)) << f;
-  const std::filesystem::path dir = test::scratchDir() / "dicom_no_preamble";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  std::filesystem::copy_file(f, dir / "x.dcm");
-  expectRefused(dir, "DICOM element (000A,0000)");
-  expectRefused(dir / "x.dcm", "DICOM element (000A,0000)");
 }
 
 // fuzz_metaimage: "NDims = 1000000000000001 2.5" made MetaIO read 10^15 values for DimSize (the

@@ -159,6 +159,19 @@ TEST(DicomPrecheck, LengthsPastTheEndWithoutPreambleAreRefused) {
   EXPECT_EQ(refusedField(write(q.b, "bare_invalid_vr.dcm")), "DICOM element (000A,0000)");
 }
 
+// GDCM reads an unknown VR like a long one (2 reserved bytes, a 32-bit length): "ES" followed by
+// ASCII digits declared 892 MB in a fuzz finding.
+TEST(DicomPrecheck, UnknownVrIsCheckedAsALongVr) {
+  DicomBytes d = DicomBytes::preamble();
+  d.meta();
+  d.dataSet();
+  d.tag(0x0020, 0x0032);
+  d.b += "ES";
+  d.u16(4);
+  d.b += "-125.0\\-123.5";
+  EXPECT_EQ(refusedField(write(d.b, "unknown_vr.dcm")), "DICOM element (0020,0032)");
+}
+
 TEST(MetaImagePrecheck, WellFormedHeaderReads) {
   const std::string header = "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementSpacing = 1 1 2\nElementType = MET_UCHAR\n"
                              "ElementDataFile = LOCAL\n";
