@@ -102,18 +102,11 @@ for t in "${targets[@]}"; do
   n="$(find "$build/fuzz-artifacts" -name "$t-*" | wc -l)"
   printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$t" "$secs" "${execs:-?}" "${rate:-?}" "${cov:-?}" "${ft:-?}" "${corp:-?}" "$n" >>"$stats"
   if [ "$n" -gt 0 ]; then
-    # Targets in LAYERLENS_FUZZ_REPORT_ONLY report their findings without failing the run: CI sets
-    # it for the readers whose open findings lie inside Debian's GDCM and ITK MetaIO (asserts and
-    # corrupt lengths allocated before reading; docs/fuzzing.md). Every other target's finding fails.
-    if [[ " ${LAYERLENS_FUZZ_REPORT_ONLY:-} " == *" $t "* ]]; then
-      echo "fuzz.sh: $t: a finding (reported, not failing: see docs/fuzzing.md): $(find "$build/fuzz-artifacts" -name "$t-*")" >&2
-      grep -E "^==[0-9]+==.*ERROR|^SUMMARY|Assertion|: Assertion" "$log" | head -3 >&2 || true
-    else
-      echo "fuzz.sh: $t found a crash: $(find "$build/fuzz-artifacts" -name "$t-*")" >&2
-      found=1
-    fi
+    echo "fuzz.sh: $t found a crash: $(find "$build/fuzz-artifacts" -name "$t-*")" >&2
+    grep -E "^==[0-9]+==.*ERROR|^SUMMARY|Assertion" "$log" | head -3 >&2 || true
+    found=1
   fi
 done
 column -t -s $'\t' "$stats"
-[ "$found" -eq 0 ] && echo "fuzz.sh: no findings that fail the run"
+[ "$found" -eq 0 ] && echo "fuzz.sh: no findings"
 exit "$found"

@@ -170,7 +170,13 @@ void checkDicomElementLengths(const std::filesystem::path& file) {
       pos += header + len;
       continue;
     }
-    if (!readAt(pos, h, 8)) return;
+    // An element header cut by the end of the file (a tag, maybe a VR, no whole length): GDCM
+    // reads on past the end and asserts ("Should not happen" in its element readers).
+    auto cut = [&]() {
+      throw InputError(file.string(), tagName(group, element),
+                       "expected a whole element, the file ends " + std::to_string(size - pos) + " bytes into it");
+    };
+    if (!readAt(pos, h, 8)) cut();
     if (group == 0xFFFE) {  // item / delimiters: tag + 32-bit length; an item's elements follow
       len = u32(h + 4);
       pos += 8;
@@ -201,7 +207,7 @@ void checkDicomElementLengths(const std::filesystem::path& file) {
       len = u32(h + 4);
       sequence = len == kUndefined;
     } else if (longVr(char(h[4]), char(h[5]))) {
-      if (!readAt(pos + 8, h + 8, 4)) return;
+      if (!readAt(pos + 8, h + 8, 4)) cut();
       len = u32(h + 8);
       header = 12;
       sequence = h[4] == 'S' && h[5] == 'Q';
