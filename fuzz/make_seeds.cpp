@@ -54,9 +54,10 @@ void cutRecording(const fs::path& in, const fs::path& out) {
   nlohmann::json doc = nlohmann::json::parse(ss.str(), nullptr, false);
   if (doc.is_discarded() || !doc.contains("frames") || !doc["frames"].is_array()) return;
   auto& fr = doc["frames"];
-  // At most 4 frames and 12 kB (below fuzz.sh's -max_len of the JSON readers: a longer seed would be cut).
+  // At most 4 frames and 6 kB (below fuzz.sh's -max_len of 8 kB for recordings: a longer seed
+  // would be cut, and longer inputs only slow each execution).
   if (fr.size() > 4) fr.erase(fr.begin() + 4, fr.end());
-  while (fr.size() > 1 && doc.dump().size() > 12000) fr.erase(fr.end() - 1);
+  while (fr.size() > 1 && doc.dump().size() > 6000) fr.erase(fr.end() - 1);
   std::ofstream(out / in.filename()) << doc.dump();
   const auto rec = ll::gesture::parseRecording(doc.dump(), in.string());
   std::ofstream jl(out / (in.stem().string() + ".jsonl"));

@@ -84,12 +84,17 @@ for t in "${targets[@]}"; do
   # The longest input: what the format's interesting part needs (headers and a few voxels, a few
   # frames, a small archive). Longer inputs only make each execution slower.
   case "$t" in
-    fuzz_dicom) max_len=8192 ;;
+    fuzz_dicom | fuzz_recording) max_len=8192 ;;
     fuzz_nifti | fuzz_nrrd | fuzz_metaimage) max_len=4096 ;;
     fuzz_inv3) max_len=65536 ;;
-    *) max_len=16384 ;;  # the JSON readers
+    *) max_len=16384 ;;  # the other JSON readers
   esac
-  LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0" TMPDIR="$tmp" "$build/fuzz/$t" -max_total_time="$secs" -rss_limit_mb=1024 -max_len="$max_len" -timeout=25 \
+  # ITK's NrrdIO leaks on most malformed headers (suppressed, scripts/lsan.supp), and libFuzzer's
+  # leak check after each such input scans the whole heap: 80% of the target's time. Its leaks
+  # are checked once, at the end of the run, instead (a report there is a finding, below).
+  leak_flag=()
+  [ "$t" = fuzz_nrrd ] && leak_flag=(-detect_leaks=0)
+  LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0" TMPDIR="$tmp" "$build/fuzz/$t" -max_total_time="$secs" -rss_limit_mb=1024 -max_len="$max_len" -timeout=25 "${leak_flag[@]}" \
     -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/$t-" ${LAYERLENS_FUZZ_FLAGS:-} "${dirs[@]}" \
     >"$log" 2>&1 || true
   grep -E "^(#[0-9]+.*DONE|Done|==.*ERROR|SUMMARY)" "$log" || true
@@ -100,6 +105,8 @@ for t in "${targets[@]}"; do
   ft="$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$last")"
   corp="$(sed -n 's/.* corp: \([0-9]*\).*/\1/p' <<<"$last")"
   n="$(find "$build/fuzz-artifacts" -name "$t-*" | wc -l)"
+  # A leak found by the check at the end of the run leaves no artifact, only its report.
+  if grep -q "ERROR: LeakSanitizer" "$log"; then n=$((n + 1)); fi
   printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$t" "$secs" "${execs:-?}" "${rate:-?}" "${cov:-?}" "${ft:-?}" "${corp:-?}" "$n" >>"$stats"
   if [ "$n" -gt 0 ]; then
     echo "fuzz.sh: $t found a crash: $(find "$build/fuzz-artifacts" -name "$t-*")" >&2

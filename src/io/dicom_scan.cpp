@@ -92,14 +92,18 @@ void checkDicomElementLengths(const std::filesystem::path& file) {
     // order of tests); so does this walk, and leaves what GDCM refuses or reads big endian to GDCM.
     if (!readAt(0, h, 4)) return;  // GDCM: "Cannot read very first tag"
     const unsigned group = unsigned(h[0] | (h[1] << 8)), element = unsigned(h[2] | (h[3] << 8));
-    if (!readAt(0, h, 8)) {
-      // A tag GDCM takes as the start of a data set, cut by the end of the file: GDCM reads on
-      // past the end and asserts on its stream (gdcmReader.cxx); the others it refuses itself.
-      if (group == 0x0002 || group == 0x0008 || group == 0x0800 || element == 0x0010)
+    if (size < 8) {
+      // A first element GDCM takes as the start of a data set, cut by the end of the file: GDCM
+      // reads on past the end and asserts (gdcmReader.cxx, its element readers); what it
+      // refuses itself (no VR to be read, or none it knows) is left to it.
+      const bool parsed = group == 0x0002 || group == 0x0008 || group == 0x0800 || element == 0x0010 ||
+                          (size >= 6 && readAt(0, h, 6) && vrOrInvalid(h + 4));
+      if (parsed)
         throw InputError(file.string(), tagName(group, element),
                          "expected a whole element, the file ends after " + std::to_string(size) + " bytes");
       return;
     }
+    readAt(0, h, 8);
     if (group == 0x0002) {
       inMeta = true;
       implicitMeta = !knownVr(char(h[4]), char(h[5]));
