@@ -40,7 +40,7 @@ constexpr std::uint64_t kUndefined = 0xFFFFFFFFu;
 
 }  // namespace
 
-void checkDicomElementLengths(const std::filesystem::path& file) {
+void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t memoryCap) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return;  // the reader reports it
   in.seekg(0, std::ios::end);
@@ -219,8 +219,13 @@ void checkDicomElementLengths(const std::filesystem::path& file) {
       len = u16(h + 6);  // a short VR, or two capitals GDCM does not know, as before
     }
     // Pixel data past the end is left to the frame reader, which names the frames it expected
-    // and both byte counts; encapsulated pixel data is not a list of elements: the walk ends.
-    // Elements after whole pixel data are walked on (GDCM reads them too).
+    // and both byte counts, as long as what GDCM allocates for it first is within the memory cap
+    // (1.77 GB declared in a 2 kB fuzz finding); encapsulated pixel data is not a list of
+    // elements: the walk ends. Elements after whole pixel data are walked on (GDCM reads them too).
+    if (group == 0x7FE0 && element == 0x0010 && len != kUndefined && pos + header + len > size && len > memoryCap)
+      throw InputError(file.string(), tagName(group, element),
+                       "expected pixel data within the memory cap of " + std::to_string(memoryCap) + " bytes (--mem-cap-gib), declares " +
+                           std::to_string(len) + " bytes and the file has " + std::to_string(size - pos - header) + " left");
     if (group == 0x7FE0 && element == 0x0010 && (len == kUndefined || pos + header + len > size)) return;
     if (len != kUndefined && pos + header + len > size) refuse(group, element, len, pos + header);
     pos += header;

@@ -4,6 +4,7 @@
 // it try), and Debian builds it with asserts, which abort the process on a corrupt file meta
 // information (group 0002). GDCM has no option to bound that allocation or to turn the asserts
 // into errors; hence this walk, which follows the file the way GDCM will.
+#include <cstdint>
 #include <filesystem>
 
 namespace ll::io {
@@ -11,10 +12,12 @@ namespace ll::io {
 // Throws InputError(file, "DICOM element (gggg,eeee)" or "DICOM file meta information", ...) for
 // a declared length past the end of the file, and for a group 0002 that GDCM would assert on (a
 // sequence, an undefined length or an unknown VR in it, a file ending inside or right after it).
+// Pixel data past the end of the file goes on to the frame reader (its message names both byte
+// counts) unless it declares more than `memoryCap` bytes, which GDCM would allocate first.
 // Little and big endian, explicit and implicit VR, with or without a preamble, as GDCM guesses
 // them, including its re-reading of a data set with an unreadable VR as mixed little endian.
 // Files GDCM would not read as DICOM, and parts this walk cannot follow (a deflated data set,
 // encapsulated pixel data), are left to GDCM.
-void checkDicomElementLengths(const std::filesystem::path& file);
+void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t memoryCap);
 
 }  // namespace ll::io

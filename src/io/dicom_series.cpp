@@ -213,12 +213,12 @@ Volume readDicom(const fs::path& path, const ReadOptions& opt) {
   };
   std::error_code ec;
   if (!fs::is_directory(path, ec)) {
-    checkDicomElementLengths(path);
+    checkDicomElementLengths(path, opt.memoryCap);
     addFile(where);
   } else {
     // GDCM parses every file of the folder to group it; a corrupt element length must be caught first.
     for (const auto& e : fs::directory_iterator(path, ec))
-      if (e.is_regular_file(ec)) checkDicomElementLengths(e.path());
+      if (e.is_regular_file(ec)) checkDicomElementLengths(e.path(), opt.memoryCap);
     quietItkOutput();
     auto names = itk::GDCMSeriesFileNames::New();
     std::vector<std::string> uids;

@@ -45,8 +45,8 @@ TEST(FuzzFindings, TransferFunctionNumberOverflowIsAnInputError) {
 // fuzz_dicom, every finding in fuzz/findings/dicom_*.dcm: GDCM allocated a corrupt length (1.5 GB
 // in a 51 kB file; 1.1 GB behind an element without a VR; 3.9 GB behind GDCM's invalid VR "??" in
 // 14 bytes without a preamble; 3.4 GB in its little-endian re-read of a big-endian file; 892 MB
-// behind an unknown VR, read as a long one) or asserted (a file cut inside its first element)
-// while ITK grouped the folder. io/dicom_scan.cpp refuses each first, naming the element.
+// behind an unknown VR, read as a long one; 1.77 GB of pixel data in 2 kB, over the cap) or
+// asserted (a file cut inside its first element or at its end) while ITK grouped the folder. io/dicom_scan.cpp refuses each first, naming the element.
 TEST(FuzzFindings, DicomFindingsAreRefusedBeforeGdcm) {
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(LAYERLENS_SOURCE_DIR) / "fuzz/findings")) {
@@ -58,16 +58,18 @@ TEST(FuzzFindings, DicomFindingsAreRefusedBeforeGdcm) {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     std::filesystem::copy_file(e.path(), dir / "x.dcm");
+    io::ReadOptions opt;
+    opt.memoryCap = std::uint64_t(64) << 20;  // the fuzz targets' cap (fuzz/fuzz_file.hpp)
     for (const auto& p : {dir, dir / "x.dcm"}) {
       try {
-        io::readVolume(p);
+        io::readVolume(p, opt);
         FAIL() << "expected an InputError for " << p;
       } catch (const InputError& err) {
         EXPECT_EQ(err.field().rfind("DICOM element (", 0), 0u) << err.what();
       }
     }
   }
-  EXPECT_GE(n, 6);
+  EXPECT_GE(n, 9);
 }
 
 // fuzz_metaimage: a header line with control bytes (here the ElementDataFile name) made ITK 5.2's

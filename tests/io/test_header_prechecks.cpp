@@ -72,7 +72,7 @@ fs::path write(const std::string& bytes, const std::string& name) {
 // The InputError's field, or "" when none was thrown.
 std::string refusedField(const fs::path& p) {
   try {
-    io::checkDicomElementLengths(p);
+    io::checkDicomElementLengths(p, kDefaultMemoryCap);
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), p.string());
     return e.field();
@@ -161,6 +161,24 @@ TEST(DicomPrecheck, LengthsPastTheEndWithoutPreambleAreRefused) {
 
 // GDCM reads an unknown VR like a long one (2 reserved bytes, a 32-bit length): "ES" followed by
 // ASCII digits declared 892 MB in a fuzz finding.
+// Pixel data past the end goes to the frame reader (both byte counts), unless GDCM would first
+// allocate more than the memory cap for it.
+TEST(DicomPrecheck, PixelDataPastTheEndOverTheCapIsRefused) {
+  DicomBytes d = DicomBytes::preamble();
+  d.meta();
+  d.dataSet();
+  d.longVr(0x7FE0, 0x0010, "OW", 1768702208u, std::string(64, '\0'));
+  const fs::path p = write(d.b, "pixels_huge.dcm");
+  EXPECT_EQ(refusedField(p), "");  // within the default 8 GiB cap: the frame reader's to refuse
+  try {
+    io::checkDicomElementLengths(p, std::uint64_t(64) << 20);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "DICOM element (7FE0,0010)");
+    EXPECT_NE(std::string(e.what()).find("memory cap"), std::string::npos) << e.what();
+  }
+}
+
 TEST(DicomPrecheck, UnknownVrIsCheckedAsALongVr) {
   DicomBytes d = DicomBytes::preamble();
   d.meta();
