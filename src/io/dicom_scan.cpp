@@ -215,6 +215,13 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
       len = u32(h + 8);
       header = 12;
       sequence = h[4] == 'S' && h[5] == 'Q';
+      // An undefined length is for sequences, UN (CP-246) and encapsulated pixel data only;
+      // GDCM asserts on any other (gdcmExplicitDataElement.txx).
+      const bool un = h[4] == 'U' && h[5] == 'N';
+      if (len == kUndefined && !sequence && !un && !(group == 0x7FE0 && element == 0x0010))
+        throw InputError(file.string(), tagName(group, element),
+                         std::string("expected a defined length for VR ") + char(h[4]) + char(h[5]) +
+                             " (only SQ, UN and encapsulated pixel data may have an undefined one)");
     } else {
       len = u16(h + 6);  // a short VR, or two capitals GDCM does not know, as before
     }
