@@ -190,16 +190,16 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
     if (!implicitVr && !knownVr(char(h[4]), char(h[5]))) {
       // An unknown VR (GDCM's INVALID, which it reads like a long VR: 2 reserved bytes and a
       // 32-bit length; a mutated "DS" declared 892 MB of ASCII digits) or no VR at all.
+      if (readAt(pos + 8, h + 8, 4)) {
+        const std::uint64_t longLen = u32(h + 8);
+        if (longLen != kUndefined && pos + 12 + longLen > size) refuse(group, element, longLen, pos + 12);
+      }
       if (bigEndian) {
         // GDCM's fallback for a VR it cannot read re-reads the whole data set as little endian,
         // explicit where a VR is and implicit where none is; so does this walk.
         bigEndian = false;
         pos = dataStart;
         continue;
-      }
-      if (readAt(pos + 8, h + 8, 4)) {
-        const std::uint64_t longLen = u32(h + 8);
-        if (longLen != kUndefined && pos + 12 + longLen > size) refuse(group, element, longLen, pos + 12);
       }
     }
     if (implicitVr) {
