@@ -46,9 +46,9 @@ TEST(FuzzFindings, TransferFunctionNumberOverflowIsAnInputError) {
 // in a 51 kB file; 1.1 GB behind an element without a VR; 3.9 GB behind GDCM's invalid VR "??" in
 // 14 bytes without a preamble; 3.4 GB in its little-endian re-read of a big-endian file; 892 MB
 // behind an unknown VR, read as a long one, and 705 MB so in a big-endian file; 1.77 GB of pixel
-// data in 2 kB, over the cap) or
-// asserted (a file cut inside its first element or at its end, an undefined length on an OB)
-// while ITK grouped the folder. io/dicom_scan.cpp refuses each first, naming the element.
+// data in 2 kB, over the cap) or asserted (a file cut inside its first element or at its end, an
+// undefined length on an OB) while ITK grouped the folder. io/dicom_scan.cpp refuses each first,
+// naming the element.
 TEST(FuzzFindings, DicomFindingsAreRefusedBeforeGdcm) {
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(LAYERLENS_SOURCE_DIR) / "fuzz/findings")) {
