@@ -187,6 +187,10 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
       if (element == 0xE000 && len != kUndefined && pos + len > size) refuse(group, element, len, pos);
       continue;
     }
+    if (!implicitVr && !knownVr(char(h[4]), char(h[5])) && group == 0x7FE0 && element == 0x0010)
+      // GDCM's fallback reads pixel data with an unknown VR as a long VR and asserts on the
+      // reserved bytes (gdcmVR16ExplicitDataElement.txx).
+      throw InputError(file.string(), tagName(group, element), "expected pixel data with a VR (OB, OW, ...)");
     if (!implicitVr && !knownVr(char(h[4]), char(h[5]))) {
       // An unknown VR (GDCM's INVALID, which it reads like a long VR: 2 reserved bytes and a
       // 32-bit length; a mutated "DS" declared 892 MB of ASCII digits) or no VR at all.
