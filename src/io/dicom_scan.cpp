@@ -239,6 +239,21 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
                            std::to_string(len) + " bytes and the file has " + std::to_string(size - pos - header) + " left");
     if (group == 0x7FE0 && element == 0x0010 && (len == kUndefined || pos + header + len > size)) return;
     if (len != kUndefined && pos + header + len > size) refuse(group, element, len, pos + header);
+    if (group == 0x0008 && element == 0x0010 && len < 256) {
+      // The retired ACR-NEMA Recognition Code: GDCM's image reader asserts that it names ACR-NEMA
+      // or MIPS 2.0 (gdcmPixmapReader.cxx), or LIBIDO's reversed form.
+      std::string code(std::size_t(len), '\0');
+      if (len > 0 && !readAt(pos + header, reinterpret_cast<unsigned char*>(code.data()), code.size())) return;
+      static const char* kCodes[] = {"ACR-NEMA", "ACRNEMA", "MIPS 2.0", "CANRME_AILIBOD1_1."};
+      bool known = false;
+      for (const char* c : kCodes) known = known || code.rfind(c, 0) == 0;
+      if (!known) {
+        std::string shown;
+        for (char c : code) shown += (c >= 0x20 && c < 0x7F) ? c : '?';
+        throw InputError(file.string(), tagName(group, element),
+                         "expected a Recognition Code naming ACR-NEMA or MIPS 2.0 (a retired ACR-NEMA element), got '" + shown + "'");
+      }
+    }
     pos += header;
     // A sequence's items are walked in place (their elements are checked like the others).
     if (!sequence && len != kUndefined) pos += len;
