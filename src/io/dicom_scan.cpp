@@ -57,8 +57,8 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
   };
   auto refuse = [&](unsigned group, unsigned element, std::uint64_t len, std::uint64_t at) {
     throw InputError(file.string(), tagName(group, element),
-                     "declares " + std::to_string(len) + " bytes but the file has " +
-                         std::to_string(size > at ? size - at : 0) + " left: the file is truncated or corrupt");
+                     "expected at most the " + std::to_string(size > at ? size - at : 0) + " bytes the file has left, declares " +
+                         std::to_string(len) + ": the file is truncated or corrupt");
   };
   // The file meta information (group 0002) as GDCM parses it (gdcmFileMetaInformation.cxx):
   // it asserts, and Debian's GDCM keeps asserts, so the process aborts, on a sequence, an
@@ -89,7 +89,7 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
     inMeta = true;  // GDCM reads group 0002 first, explicit VR
   } else {
     // No preamble: GDCM guesses from the first element (FileMetaInformation::ReadCompat, in its
-    // order of tests); so does this walk, and leaves what GDCM refuses or reads big endian to GDCM.
+    // order of tests); so does this walk, and leaves what GDCM refuses to GDCM.
     if (!readAt(0, h, 4)) return;  // GDCM: "Cannot read very first tag"
     const unsigned group = unsigned(h[0] | (h[1] << 8)), element = unsigned(h[2] | (h[3] << 8));
     if (size < 8) {
