@@ -239,6 +239,22 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
                            std::to_string(len) + " bytes and the file has " + std::to_string(size - pos - header) + " left");
     if (group == 0x7FE0 && element == 0x0010 && (len == kUndefined || pos + header + len > size)) return;
     if (len != kUndefined && pos + header + len > size) refuse(group, element, len, pos + header);
+    // Values GDCM's image reader asserts on (gdcmPixelFormat.h, gdcmPixmapReader.cxx).
+    if (group == 0x0028 && element == 0x0002 && len >= 2 && len != kUndefined) {  // SamplesPerPixel (US)
+      unsigned char v[2];
+      if (!readAt(pos + header, v, 2)) return;
+      const unsigned spp = u16(v);
+      if (spp != 1 && spp != 3 && spp != 4)
+        throw InputError(file.string(), tagName(group, element), "expected SamplesPerPixel 1, 3 or 4, got " + std::to_string(spp));
+    }
+    if (group == 0x0028 && element == 0x0008 && len < 64) {  // NumberOfFrames (IS)
+      std::string text(std::size_t(len), '\0');
+      if (len > 0 && !readAt(pos + header, reinterpret_cast<unsigned char*>(text.data()), text.size())) return;
+      long long frames = 0;
+      std::sscanf(text.c_str(), "%lld", &frames);
+      if (len > 0 && frames == 0)
+        throw InputError(file.string(), tagName(group, element), "expected a NumberOfFrames of at least 1");
+    }
     if (group == 0x0008 && element == 0x0010 && len < 256) {
       // The retired ACR-NEMA Recognition Code: GDCM's image reader asserts that it names ACR-NEMA
       // or MIPS 2.0 (gdcmPixmapReader.cxx), or LIBIDO's reversed form.

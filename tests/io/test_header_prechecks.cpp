@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "io/dicom_scan.hpp"
@@ -188,6 +190,20 @@ TEST(DicomPrecheck, UnknownVrIsCheckedAsALongVr) {
   d.u16(4);
   d.b += "-125.0\\-123.5";
   EXPECT_EQ(refusedField(write(d.b, "unknown_vr.dcm")), "DICOM element (0020,0032)");
+}
+
+// Image attributes GDCM's image reader asserts on.
+TEST(DicomPrecheck, ImageValuesGdcmAssertsOnAreRefused) {
+  for (const auto& [tag, vr, value] : {std::tuple{0x0002u, "US", std::string("\x02\0", 2)},
+                                       std::tuple{0x0008u, "IS", std::string("0 ")}}) {
+    DicomBytes d = DicomBytes::preamble();
+    d.meta();
+    d.dataSet();
+    d.shortVr(0x0028, tag, vr, value);
+    char want[32];
+    std::snprintf(want, sizeof want, "DICOM element (0028,%04X)", tag);
+    EXPECT_EQ(refusedField(write(d.b, "image_value.dcm")), want);
+  }
 }
 
 TEST(MetaImagePrecheck, WellFormedHeaderReads) {
