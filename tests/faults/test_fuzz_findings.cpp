@@ -48,8 +48,8 @@ TEST(FuzzFindings, TransferFunctionNumberOverflowIsAnInputError) {
 // behind an unknown VR, read as a long one, and 705 MB so in a big-endian file; 1.77 GB of pixel
 // data in 2 kB, over the cap) or asserted (a file cut inside its first element or at its end, an
 // undefined length on an OB, pixel data without a VR, an unknown ACR-NEMA Recognition Code, a
-// SamplesPerPixel of 2) while
-// ITK grouped the folder. io/dicom_scan.cpp refuses each first, naming the element.
+// SamplesPerPixel of 2) while ITK grouped the folder. io/dicom_scan.cpp refuses each first,
+// naming the element.
 TEST(FuzzFindings, DicomFindingsAreRefusedBeforeGdcm) {
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(LAYERLENS_SOURCE_DIR) / "fuzz/findings")) {
