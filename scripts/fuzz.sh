@@ -104,12 +104,14 @@ for t in "${targets[@]}"; do
   cov="$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$last")"
   ft="$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$last")"
   corp="$(sed -n 's/.* corp: \([0-9]*\).*/\1/p' <<<"$last")"
-  n="$(find "$build/fuzz-artifacts" -name "$t-*" | wc -l)"
+  # slow-unit-* files are libFuzzer's notes of inputs over 10 s (a busy machine makes them), not
+  # failures; a timeout (-timeout=25) is.
+  n="$(find "$build/fuzz-artifacts" -name "$t-*" ! -name "$t-slow-unit-*" | wc -l)"
   # A leak found by the check at the end of the run leaves no artifact, only its report.
   if grep -q "ERROR: LeakSanitizer" "$log"; then n=$((n + 1)); fi
   printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$t" "$secs" "${execs:-?}" "${rate:-?}" "${cov:-?}" "${ft:-?}" "${corp:-?}" "$n" >>"$stats"
   if [ "$n" -gt 0 ]; then
-    echo "fuzz.sh: $t found a crash: $(find "$build/fuzz-artifacts" -name "$t-*")" >&2
+    echo "fuzz.sh: $t found a crash: $(find "$build/fuzz-artifacts" -name "$t-*" ! -name "$t-slow-unit-*")" >&2
     grep -E "^==[0-9]+==.*ERROR|^SUMMARY|Assertion" "$log" | head -3 >&2 || true
     found=1
   fi
