@@ -51,6 +51,15 @@ void checkMetaImageHeader(const std::filesystem::path& path, std::uint64_t memor
         throw InputError(file, "MetaImage header", what);
       }
     const auto eq = line.find_first_of("=:");  // MetaIO's key ends at either
+    {
+      // MetaIO copies an unknown key into a 255-byte name (strcpy: a buffer overflow that
+      // fuzz_metaimage found); it reads keys of up to 500 characters.
+      const auto b = line.find_first_not_of(" \t");
+      const auto e = std::min(line.find_first_of("=:\r"), line.size());
+      if (b != std::string::npos && e > b && e - b > 254)
+        throw InputError(file, "MetaImage header", "expected keys of at most 254 characters, line " + std::to_string(lineNo) + " has one of " +
+                                                       std::to_string(e - b));
+    }
     if (eq == std::string::npos) continue;
     auto trim = [](std::string t) {
       const auto b = t.find_first_not_of(" \t\r"), e = t.find_last_not_of(" \t\r");

@@ -97,6 +97,14 @@ TEST(FuzzFindings, MetaImageHugeNDimsIsRefusedBeforeMetaIo) {
   expectRefused(f, "NDims");
 }
 
+// fuzz_metaimage: an unknown header key of more than 254 characters made MetaIO strcpy it into a
+// 255-byte name (a buffer overflow, caught by glibc's fortify check: the process aborted).
+TEST(FuzzFindings, MetaImageLongKeyIsRefusedBeforeMetaIo) {
+  const std::filesystem::path f = finding("metaimage_long_key.mha");
+  ASSERT_TRUE(std::filesystem::exists(f)) << f;
+  expectRefused(f, "MetaImage header");
+}
+
 // fuzz_session: a number past double's range (1e33333333333) made nlohmann-json throw
 // out_of_range, which the session reader did not catch (the viewer and `render --session` died).
 TEST(FuzzFindings, SessionNumberOverflowIsAnInputError) {
