@@ -87,6 +87,9 @@ void checkMetaImageHeader(const std::filesystem::path& path, std::uint64_t memor
     } else if (key == "HeaderSize") {
       headerSize = whole(key, val, -1, 9.2e18, "-1 (data at the end of the file) or a whole number of bytes");
     } else if (key == "ElementDataFile") {
+      // MetaIO reads an empty name as the file itself and sizes its buffer from a failed
+      // stream position (new[] of 2^64 - 1 bytes, a fuzz_metaimage finding).
+      if (val.empty()) throw InputError(file, key, "expected LOCAL or the name of the data file");
       dataFile = val;
       break;
     }
@@ -120,7 +123,7 @@ void checkMetaImageHeader(const std::filesystem::path& path, std::uint64_t memor
   std::error_code ec;
   if (dataFile == "LOCAL") {
     const auto pos = f.tellg();
-    if (pos < 0) return;
+    if (pos < 0) throw InputError(file, "ElementDataFile", "expected the data after the header, the file ends with it");
     data = path;
     const auto total = std::filesystem::file_size(path, ec);
     if (ec) return;
@@ -133,6 +136,7 @@ void checkMetaImageHeader(const std::filesystem::path& path, std::uint64_t memor
   }
   if (compressed) {
     // MetaIO allocates CompressedDataSize bytes and reads them; without the key it takes the rest of the file.
+    if (have == 0) throw InputError(data.string(), "ElementDataFile", "expected compressed data, the file holds none");
     if (compressedSize > 0 && std::uint64_t(compressedSize) > have)
       throw InputError(data.string(), "CompressedDataSize", "expected at most the " + std::to_string(have) +
                                                                 " bytes the file holds, got " + std::to_string(compressedSize) + " (truncated?)");

@@ -105,6 +105,14 @@ TEST(FuzzFindings, MetaImageLongKeyIsRefusedBeforeMetaIo) {
   expectRefused(f, "MetaImage header");
 }
 
+// fuzz_metaimage: compressed data with an empty ElementDataFile at the end of the file: MetaIO
+// sized its buffer from a failed stream position (new[] of 2^64 - 1 bytes).
+TEST(FuzzFindings, MetaImageEmptyDataFileIsRefusedBeforeMetaIo) {
+  const std::filesystem::path f = finding("metaimage_empty_data_file.mha");
+  ASSERT_TRUE(std::filesystem::exists(f)) << f;
+  expectRefused(f, "ElementDataFile");
+}
+
 // fuzz_session: a number past double's range (1e33333333333) made nlohmann-json throw
 // out_of_range, which the session reader did not catch (the viewer and `render --session` died).
 TEST(FuzzFindings, SessionNumberOverflowIsAnInputError) {
