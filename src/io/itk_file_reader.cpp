@@ -117,7 +117,18 @@ void checkMetaImageHeader(const std::filesystem::path& path, std::uint64_t memor
     }
     need *= std::uint64_t(d);
   }
-  if (dataFile.find('%') != std::string::npos || dataFile.rfind("LIST", 0) == 0) return;  // slice lists: ITK
+  if (dataFile.find('%') != std::string::npos) {
+    // A numbered slice list, "PATTERN MIN MAX STEP": MetaIO divides by STEP (a zero one raised
+    // SIGFPE in fuzz_metaimage); the files themselves are ITK's to read.
+    std::istringstream ls(dataFile);
+    std::string pattern, rest;
+    long long lo = 0, hi = 0, step = 0;
+    if (!(ls >> pattern >> lo >> hi >> step) || (ls >> rest) || step == 0)
+      throw InputError(file, "ElementDataFile", "expected 'PATTERN MIN MAX STEP' with a non-zero STEP for a numbered slice list, got '" +
+                                                    dataFile + "'");
+    return;
+  }
+  if (dataFile.rfind("LIST", 0) == 0) return;  // an explicit slice list: ITK
   std::filesystem::path data;
   std::uint64_t have = 0;
   std::error_code ec;

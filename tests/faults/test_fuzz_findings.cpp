@@ -113,6 +113,14 @@ TEST(FuzzFindings, MetaImageEmptyDataFileIsRefusedBeforeMetaIo) {
   expectRefused(f, "ElementDataFile");
 }
 
+// fuzz_metaimage: a numbered slice list ('%' in ElementDataFile) without a non-zero STEP made
+// MetaIO divide by zero (SIGFPE).
+TEST(FuzzFindings, MetaImageSlicePatternWithoutStepIsRefusedBeforeMetaIo) {
+  const std::filesystem::path f = finding("metaimage_slice_pattern_zero_step.mha");
+  ASSERT_TRUE(std::filesystem::exists(f)) << f;
+  expectRefused(f, "ElementDataFile");
+}
+
 // fuzz_session: a number past double's range (1e33333333333) made nlohmann-json throw
 // out_of_range, which the session reader did not catch (the viewer and `render --session` died).
 TEST(FuzzFindings, SessionNumberOverflowIsAnInputError) {
