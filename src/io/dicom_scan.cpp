@@ -74,6 +74,7 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
   std::uint64_t pos = 0;
   bool inMeta = false, implicitMeta = false, implicitVr = false, tsKnown = false, bigEndian = false;
   std::uint64_t dataStart = 0;  // where the data set begins (after group 0002)
+  bool bitsAllocated = false;   // (0028,0100) seen, non-zero
   // The data set's numbers in its byte order (group 0002 is always little endian).
   auto u16 = [&](const unsigned char* p) { return bigEndian ? unsigned(p[1] | (p[0] << 8)) : unsigned(p[0] | (p[1] << 8)); };
   auto u32 = [&](const unsigned char* p) {
@@ -229,6 +230,10 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
     } else {
       len = u16(h + 6);  // a short VR, or two capitals GDCM does not know, as before
     }
+    // Pixel data without a non-zero BitsAllocated before it: GDCM's pixel format is "unknown",
+    // with BitsStored above BitsAllocated (an assert in gdcmPixelFormat.cxx).
+    if (group == 0x7FE0 && element == 0x0010 && !bitsAllocated)
+      throw InputError(file.string(), tagName(group, element), "expected BitsAllocated (0028,0100) before the pixel data");
     // Pixel data past the end is left to the frame reader, which names the frames it expected
     // and both byte counts, as long as what GDCM allocates for it first is within the memory cap
     // (1.77 GB declared in a 2 kB fuzz finding); encapsulated pixel data is not a list of
@@ -246,6 +251,13 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
       const unsigned spp = u16(v);
       if (spp != 1 && spp != 3 && spp != 4)
         throw InputError(file.string(), tagName(group, element), "expected SamplesPerPixel 1, 3 or 4, got " + std::to_string(spp));
+    }
+    if (group == 0x0028 && element == 0x0100 && len >= 2 && len != kUndefined) {  // BitsAllocated (US)
+      unsigned char v[2];
+      if (!readAt(pos + header, v, 2)) return;
+      // 0 makes GDCM's pixel format "unknown" with BitsStored above it: an assert when it is used.
+      if (u16(v) == 0) throw InputError(file.string(), tagName(group, element), "expected BitsAllocated of at least 1, got 0");
+      bitsAllocated = true;
     }
     if (group == 0x0028 && element == 0x0008 && len < 64) {  // NumberOfFrames (IS)
       std::string text(std::size_t(len), '\0');

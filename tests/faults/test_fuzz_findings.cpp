@@ -48,7 +48,7 @@ TEST(FuzzFindings, TransferFunctionNumberOverflowIsAnInputError) {
 // behind an unknown VR, read as a long one, and 705 MB so in a big-endian file; 1.77 GB of pixel
 // data in 2 kB, over the cap) or asserted (a file cut inside its first element or at its end, an
 // undefined length on an OB, pixel data without a VR, an unknown ACR-NEMA Recognition Code, a
-// SamplesPerPixel of 2) while ITK grouped the folder. io/dicom_scan.cpp refuses each first,
+// SamplesPerPixel of 2, pixel data without BitsAllocated) while ITK grouped the folder. io/dicom_scan.cpp refuses each first,
 // naming the element.
 TEST(FuzzFindings, DicomFindingsAreRefusedBeforeGdcm) {
   int n = 0;
@@ -72,7 +72,7 @@ TEST(FuzzFindings, DicomFindingsAreRefusedBeforeGdcm) {
       }
     }
   }
-  EXPECT_GE(n, 14);
+  EXPECT_GE(n, 15);
 }
 
 // fuzz_metaimage: a header line with control bytes (here the ElementDataFile name) made ITK 5.2's

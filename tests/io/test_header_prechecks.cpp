@@ -169,6 +169,7 @@ TEST(DicomPrecheck, PixelDataPastTheEndOverTheCapIsRefused) {
   DicomBytes d = DicomBytes::preamble();
   d.meta();
   d.dataSet();
+  d.shortVr(0x0028, 0x0100, "US", std::string("\x10\0", 2));  // BitsAllocated 16
   d.longVr(0x7FE0, 0x0010, "OW", 1768702208u, std::string(64, '\0'));
   const fs::path p = write(d.b, "pixels_huge.dcm");
   EXPECT_EQ(refusedField(p), "");  // within the default 8 GiB cap: the frame reader's to refuse
