@@ -5,7 +5,7 @@
 # in the repository), the small hand-made ones in fuzz/corpus/<target>/, and what earlier runs
 # found ($build/fuzz-corpus/<target>, kept between runs).
 # Usage: scripts/fuzz.sh [SECONDS] [TARGET...]    (default: every target, one after the other)
-#   build folder: $LAYERLENS_FUZZ_BUILD or build-fuzz; figures of each run: $build/fuzz-stats.tsv
+#   build folder: $LAYERLENS_FUZZ_BUILD or build-fuzz; figures of each run: $LAYERLENS_FUZZ_STATS or $build/fuzz-stats.tsv
 #   extra libFuzzer flags: $LAYERLENS_FUZZ_FLAGS (e.g. "-runs=1000000")
 # Exits 1 when a target finds a crash (the input is in $build/fuzz-artifacts/).
 set -euo pipefail
@@ -43,10 +43,12 @@ mkdir -p "$seeds" "$build/fuzz-artifacts"
 # The seed maker must not trip the sanitizers' leak check on ITK's singletons.
 ASAN_OPTIONS=detect_leaks=0 "$build/fuzz/make_seeds" "$seeds" "$data"
 mkdir -p "$seeds/fuzz_dicom" "$seeds/fuzz_tf_json"
-for f in "$data"/dicom/pydicom_single_slices/*.dcm; do [ -f "$f" ] && cp "$f" "$seeds/fuzz_dicom/"; done
-# One slice of a real CT series, cut to the fuzzer's input size (the pixel data is the tail).
+# The pydicom slices (explicit and implicit VR, big endian) and one slice of a real CT series, their
+# pixel data cropped to 8 x 8 by pydicom (fuzz/shrink_dicom.py: the headers are what the DICOM
+# path parses; kB-sized inputs keep fuzz_dicom fast).
 first_ct="$(ls "$data"/dicom/ct_head_ge_gantry_tilt/*.dcm 2>/dev/null | head -1 || true)"
-[ -n "$first_ct" ] && head -c 60000 "$first_ct" >"$seeds/fuzz_dicom/ge_ct_cut.dcm"
+dicoms=("$data"/dicom/pydicom_single_slices/*.dcm ${first_ct:+"$first_ct"})
+[ -f "${dicoms[0]}" ] && /usr/bin/python3 "$root/fuzz/shrink_dicom.py" "$seeds/fuzz_dicom" "${dicoms[@]}"
 cp "$root"/presets/*.json "$seeds/fuzz_tf_json/"
 mkdir -p "$seeds/fuzz_raw_sidecar" "$seeds/fuzz_inv3"
 printf '%s' '{"dims": [64, 64, 93], "type": "int16", "endianness": "little", "spacing": [3.2, 3.2, 1.5]}' \
@@ -65,7 +67,7 @@ head -c 16 /dev/zero >"$tmp/p/matrix.dat"
 tar -C "$tmp" -czf "$seeds/fuzz_inv3/small.inv3" p
 cp "$tmp/p/main.plist" "$seeds/fuzz_inv3/main.plist"
 
-stats="$build/fuzz-stats.tsv"
+stats="${LAYERLENS_FUZZ_STATS:-$build/fuzz-stats.tsv}"
 printf 'target\tseconds\texecutions\texec_per_s\tcov\tft\tcorpus\tfindings\n' >"$stats"
 found=0
 for t in "${targets[@]}"; do
@@ -79,7 +81,20 @@ for t in "${targets[@]}"; do
   # shellcheck disable=SC2086
   # Leaks inside Debian's libraries (MetaIO leaves a buffer behind on a malformed .mha) are theirs:
   # the suppressions of the ASan test build.
-  LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0" TMPDIR="$tmp" "$build/fuzz/$t" -max_total_time="$secs" -rss_limit_mb=1024 -max_len=65536 -timeout=25 \
+  # The longest input: what the format's interesting part needs (headers and a few voxels, a few
+  # frames, a small archive). Longer inputs only make each execution slower.
+  case "$t" in
+    fuzz_dicom | fuzz_recording) max_len=8192 ;;
+    fuzz_nifti | fuzz_nrrd | fuzz_metaimage) max_len=4096 ;;
+    fuzz_inv3) max_len=65536 ;;
+    *) max_len=16384 ;;  # the other JSON readers
+  esac
+  # ITK's NrrdIO leaks on most malformed headers (suppressed, scripts/lsan.supp), and libFuzzer's
+  # leak check after each such input scans the whole heap: 80% of the target's time. Its leaks
+  # are checked once, at the end of the run, instead (a report there is a finding, below).
+  leak_flag=()
+  [ "$t" = fuzz_nrrd ] && leak_flag=(-detect_leaks=0)
+  LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0" TMPDIR="$tmp" "$build/fuzz/$t" -max_total_time="$secs" -rss_limit_mb=1024 -max_len="$max_len" -timeout=25 "${leak_flag[@]}" \
     -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/$t-" ${LAYERLENS_FUZZ_FLAGS:-} "${dirs[@]}" \
     >"$log" 2>&1 || true
   grep -E "^(#[0-9]+.*DONE|Done|==.*ERROR|SUMMARY)" "$log" || true
@@ -89,21 +104,18 @@ for t in "${targets[@]}"; do
   cov="$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$last")"
   ft="$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$last")"
   corp="$(sed -n 's/.* corp: \([0-9]*\).*/\1/p' <<<"$last")"
-  n="$(find "$build/fuzz-artifacts" -name "$t-*" | wc -l)"
+  # slow-unit-* files are libFuzzer's notes of inputs over 10 s (a busy machine makes them), not
+  # failures; a timeout (-timeout=25) is.
+  n="$(find "$build/fuzz-artifacts" -name "$t-*" ! -name "$t-slow-unit-*" | wc -l)"
+  # A leak found by the check at the end of the run leaves no artifact, only its report.
+  if grep -q "ERROR: LeakSanitizer" "$log"; then n=$((n + 1)); fi
   printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$t" "$secs" "${execs:-?}" "${rate:-?}" "${cov:-?}" "${ft:-?}" "${corp:-?}" "$n" >>"$stats"
   if [ "$n" -gt 0 ]; then
-    # Targets in LAYERLENS_FUZZ_REPORT_ONLY report their findings without failing the run: CI sets
-    # it for the readers whose open findings lie inside Debian's GDCM and ITK MetaIO (asserts and
-    # corrupt lengths allocated before reading; docs/fuzzing.md). Every other target's finding fails.
-    if [[ " ${LAYERLENS_FUZZ_REPORT_ONLY:-} " == *" $t "* ]]; then
-      echo "fuzz.sh: $t: a finding (reported, not failing: see docs/fuzzing.md): $(find "$build/fuzz-artifacts" -name "$t-*")" >&2
-      grep -E "^==[0-9]+==.*ERROR|^SUMMARY|Assertion|: Assertion" "$log" | head -3 >&2 || true
-    else
-      echo "fuzz.sh: $t found a crash: $(find "$build/fuzz-artifacts" -name "$t-*")" >&2
-      found=1
-    fi
+    echo "fuzz.sh: $t found a crash: $(find "$build/fuzz-artifacts" -name "$t-*" ! -name "$t-slow-unit-*")" >&2
+    grep -E "^==[0-9]+==.*ERROR|^SUMMARY|Assertion" "$log" | head -3 >&2 || true
+    found=1
   fi
 done
 column -t -s $'\t' "$stats"
-[ "$found" -eq 0 ] && echo "fuzz.sh: no findings that fail the run"
+[ "$found" -eq 0 ] && echo "fuzz.sh: no findings"
 exit "$found"

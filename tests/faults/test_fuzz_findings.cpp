@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
+#include "app/viewer/core/session.hpp"
 #include "core/error.hpp"
 #include "io/volume_io.hpp"
 #include "support/test_data.hpp"
@@ -10,6 +13,22 @@
 #include "transfer/tf_io.hpp"
 
 using namespace ll;
+
+namespace {
+
+std::filesystem::path finding(const char* name) { return std::filesystem::path(LAYERLENS_SOURCE_DIR) / "fuzz/findings" / name; }
+
+// readVolume(path) must throw an InputError naming `field`.
+void expectRefused(const std::filesystem::path& p, const std::string& field) {
+  try {
+    io::readVolume(p);
+    FAIL() << "expected an InputError for " << p;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), field) << e.what();
+  }
+}
+
+}  // namespace
 
 // fuzz_layers_json: a number past double's range made nlohmann-json throw out_of_range (406),
 // which the parser did not catch: the CLI died of an uncaught exception instead of exit 2.
@@ -23,27 +42,37 @@ TEST(FuzzFindings, TransferFunctionNumberOverflowIsAnInputError) {
   EXPECT_THROW(parseTransferFunction("{\"bands\": [777777777777777777777E77777]}", "tf.json"), InputError);
 }
 
-// fuzz_dicom: an element declaring 1.5 GB in a 51 KB file, and one declaring 1.1 GB behind an
-// element without a VR, made GDCM allocate the declared length while ITK grouped the folder;
-// io/dicom_scan.cpp now refuses them first, naming the tag.
-TEST(FuzzFindings, DicomElementLongerThanTheFileIsRefusedBeforeGdcm) {
-  for (const char* name : {"dicom_gdcm_huge_vl.dcm", "dicom_gdcm_huge_vl_after_bad_vr.dcm"}) {
+// fuzz_dicom, every finding in fuzz/findings/dicom_*.dcm: GDCM allocated a corrupt length (1.5 GB
+// in a 51 kB file; 1.1 GB behind an element without a VR; 3.9 GB behind GDCM's invalid VR "??" in
+// 14 bytes without a preamble; 3.4 GB in its little-endian re-read of a big-endian file; 892 MB
+// behind an unknown VR, read as a long one, and 705 MB so in a big-endian file; 1.77 GB of pixel
+// data in 2 kB, over the cap) or asserted (a file cut inside its first element or at its end, an
+// undefined length on an OB, pixel data without a VR, an unknown ACR-NEMA Recognition Code, a
+// SamplesPerPixel of 2, pixel data without BitsAllocated) while ITK grouped the folder. io/dicom_scan.cpp refuses each first,
+// naming the element.
+TEST(FuzzFindings, DicomFindingsAreRefusedBeforeGdcm) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(LAYERLENS_SOURCE_DIR) / "fuzz/findings")) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("dicom_", 0) != 0) continue;
     SCOPED_TRACE(name);
-    const std::filesystem::path finding = std::filesystem::path(LAYERLENS_SOURCE_DIR) / "fuzz/findings" / name;
-    ASSERT_TRUE(std::filesystem::exists(finding)) << finding;
-    const std::filesystem::path dir = test::scratchDir() / "dicom";
+    ++n;
+    const std::filesystem::path dir = test::scratchDir() / ("dicom_" + std::to_string(n));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
-    std::filesystem::copy_file(finding, dir / "x.dcm");
+    std::filesystem::copy_file(e.path(), dir / "x.dcm");
+    io::ReadOptions opt;
+    opt.memoryCap = std::uint64_t(64) << 20;  // the fuzz targets' cap (fuzz/fuzz_file.hpp)
     for (const auto& p : {dir, dir / "x.dcm"}) {
       try {
-        io::readVolume(p);
+        io::readVolume(p, opt);
         FAIL() << "expected an InputError for " << p;
-      } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("DICOM element ("), std::string::npos) << e.what();
+      } catch (const InputError& err) {
+        EXPECT_EQ(err.field().rfind("DICOM element (", 0), 0u) << err.what();
       }
     }
   }
+  EXPECT_GE(n, 15);
 }
 
 // fuzz_metaimage: a header line with control bytes (here the ElementDataFile name) made ITK 5.2's
@@ -58,4 +87,48 @@ TEST(FuzzFindings, MetaImageBinaryHeaderLineIsRefusedBeforeMetaIo) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("MetaImage header"), std::string::npos) << e.what();
   }
+}
+
+// fuzz_metaimage: "NDims = 1000000000000001 2.5" made MetaIO read 10^15 values for DimSize (the
+// run's 25 s timeout); NDims is now checked (1 to 10, MetaIO's limit) before MetaIO reads.
+TEST(FuzzFindings, MetaImageHugeNDimsIsRefusedBeforeMetaIo) {
+  const std::filesystem::path f = finding("metaimage_huge_ndims.mha");
+  ASSERT_TRUE(std::filesystem::exists(f)) << f;
+  expectRefused(f, "NDims");
+}
+
+// fuzz_metaimage: an unknown header key of more than 254 characters made MetaIO strcpy it into a
+// 255-byte name (a buffer overflow, caught by glibc's fortify check: the process aborted).
+TEST(FuzzFindings, MetaImageLongKeyIsRefusedBeforeMetaIo) {
+  const std::filesystem::path f = finding("metaimage_long_key.mha");
+  ASSERT_TRUE(std::filesystem::exists(f)) << f;
+  expectRefused(f, "MetaImage header");
+}
+
+// fuzz_metaimage: compressed data with an empty ElementDataFile at the end of the file: MetaIO
+// sized its buffer from a failed stream position (new[] of 2^64 - 1 bytes).
+TEST(FuzzFindings, MetaImageEmptyDataFileIsRefusedBeforeMetaIo) {
+  const std::filesystem::path f = finding("metaimage_empty_data_file.mha");
+  ASSERT_TRUE(std::filesystem::exists(f)) << f;
+  expectRefused(f, "ElementDataFile");
+}
+
+// fuzz_metaimage: a numbered slice list ('%' in ElementDataFile) without a non-zero STEP made
+// MetaIO divide by zero (SIGFPE).
+TEST(FuzzFindings, MetaImageSlicePatternWithoutStepIsRefusedBeforeMetaIo) {
+  const std::filesystem::path f = finding("metaimage_slice_pattern_zero_step.mha");
+  ASSERT_TRUE(std::filesystem::exists(f)) << f;
+  expectRefused(f, "ElementDataFile");
+}
+
+// fuzz_session: a number past double's range (1e33333333333) made nlohmann-json throw
+// out_of_range, which the session reader did not catch (the viewer and `render --session` died).
+TEST(FuzzFindings, SessionNumberOverflowIsAnInputError) {
+  const std::filesystem::path f = finding("session_number_overflow.json");
+  ASSERT_TRUE(std::filesystem::exists(f)) << f;
+  std::ifstream in(f, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_THROW(app::parseSession(text.str(), f), InputError);
+  EXPECT_THROW(app::loadSession(f), InputError);
 }
