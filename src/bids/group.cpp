@@ -62,7 +62,7 @@ void readVolumes(const fs::path& sidecar, GroupRow& row) {
   json j;
   try {
     j = json::parse(readText(sidecar));
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number past double
     throw InputError(sidecar.string(), "", std::string("malformed JSON: ") + e.what());
   }
   const auto* seg = j.is_object() && j.contains("segmentation") ? &j["segmentation"] : nullptr;

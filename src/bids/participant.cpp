@@ -245,7 +245,7 @@ std::string derivativeDescription(const fs::path& bidsRoot) {
   const fs::path srcDesc = bidsRoot / "dataset_description.json";
   try {
     src = ordered_json::parse(readText(srcDesc));
-  } catch (const ordered_json::parse_error& e) {
+  } catch (const ordered_json::exception& e) {  // parse_error, and out_of_range for a number past double
     throw InputError(srcDesc.string(), "", std::string("malformed JSON: ") + e.what());
   }
   std::error_code ec;

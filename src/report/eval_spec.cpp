@@ -215,7 +215,7 @@ EvalSpec parseEvalSpec(const std::string& text, const fs::path& path) {
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number past double
     rd.fail("", std::string("malformed JSON: ") + e.what());
   }
   rd.keys(root, "", {"format", "description", "suites", "all"});

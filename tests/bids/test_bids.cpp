@@ -265,6 +265,14 @@ TEST(BidsCli, BadInputExit2AndUnreadableT1) {
   r = test::runCli("-q bids " + args + " participant --frac 1.5");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--frac"), std::string::npos) << r.out;
+  {
+    const fs::path bad = d / "bad_number";
+    touch(bad / "dataset_description.json", R"({"Name": "x", "BIDSVersion": 1e99999})");
+    touch(bad / "sub-01/anat/sub-01_T1w.nii.gz", "not an image");
+    r = test::runCli("-q bids " + bad.string() + " " + (d / "out_bad").string() + " participant");
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find("malformed JSON"), std::string::npos) << r.out;
+  }
   r = test::runCli("-q bids " + args + " participant --bias sideways");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--bias"), std::string::npos) << r.out;

@@ -132,6 +132,7 @@ TEST(EvalSpec, MalformedFilesNameTheField) {
       R"({"kind": "priors", "files": {"t1": "a", "gm": "b", "wm": "c"}, "rows": [{"metric": "dice_gm", "label": "x"}]})";
   EXPECT_EQ(errorField(specWith(ok)), "(no error)");
   EXPECT_EQ(errorField("{"), "");
+  EXPECT_EQ(errorField(R"({"format": 1e99999})"), "") << "a number past double's range is malformed JSON";
   EXPECT_EQ(errorField(R"({"format": "layerlens-eval/2", "suites": {}})"), "format");
   EXPECT_EQ(errorField(R"({"format": "layerlens-eval/1", "suites": {}})"), "suites");
   EXPECT_EQ(errorField(R"({"format": "layerlens-eval/1", "suites": {"s": {"cases": []}}})"),
