@@ -38,6 +38,39 @@ bool vrLike(char a, char b) { return a >= 'A' && a <= 'Z' && b >= 'A' && b <= 'Z
 
 constexpr std::uint64_t kUndefined = 0xFFFFFFFFu;
 
+// The dictionary VR of the elements GDCM's image reader and ITK's GDCMImageIO read through
+// gdcm::Attribute<>, which asserts (Debian builds GDCM with asserts: the process aborts) when the
+// element's explicit VR is not compatible with it (gdcmAttribute.h, SetFromDataElement). A fuzz
+// finding gave Instance Number the VR SH. "xs" is US or SS (VR::US_SS).
+struct AttributeVr {
+  unsigned group, element;
+  const char* vr;
+};
+constexpr AttributeVr kAttributeVrs[] = {
+    {0x0018, 0x0050, "DS"}, {0x0018, 0x0088, "DS"}, {0x0018, 0x1164, "DS"}, {0x0020, 0x0013, "IS"},
+    {0x0020, 0x0032, "DS"}, {0x0020, 0x0037, "DS"}, {0x0028, 0x0002, "US"}, {0x0028, 0x0006, "US"},
+    {0x0028, 0x0008, "IS"}, {0x0028, 0x0010, "US"}, {0x0028, 0x0011, "US"}, {0x0028, 0x0030, "DS"},
+    {0x0028, 0x0100, "US"}, {0x0028, 0x0101, "US"}, {0x0028, 0x0102, "US"}, {0x0028, 0x0103, "US"},
+    {0x0028, 0x0106, "xs"}, {0x0028, 0x0107, "xs"}, {0x0028, 0x1050, "DS"}, {0x0028, 0x1051, "DS"},
+    {0x0028, 0x1052, "DS"}, {0x0028, 0x1053, "DS"}, {0x0054, 0x0081, "US"}, {0x3004, 0x000C, "DS"},
+    {0x3004, 0x000E, "DS"},
+};
+
+// The VR an element of the table must have, or nullptr when the element is not in it.
+const char* attributeVr(unsigned group, unsigned element) {
+  for (const AttributeVr& a : kAttributeVrs)
+    if (a.group == group && a.element == element) return a.vr;
+  return nullptr;
+}
+
+// gdcm::VR::Compatible for the table's VRs: the same VR, UN (the value is read as the
+// dictionary says), or US / SS for "xs".
+bool attributeVrCompatible(const char* want, char a, char b) {
+  if (a == 'U' && b == 'N') return true;
+  if (want[0] == 'x') return (a == 'U' || a == 'S') && b == 'S';
+  return want[0] == a && want[1] == b;
+}
+
 }  // namespace
 
 void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t memoryCap) {
@@ -244,6 +277,11 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
                            std::to_string(len) + " bytes and the file has " + std::to_string(size - pos - header) + " left");
     if (group == 0x7FE0 && element == 0x0010 && (len == kUndefined || pos + header + len > size)) return;
     if (len != kUndefined && pos + header + len > size) refuse(group, element, len, pos + header);
+    if (!implicitVr && vrLike(char(h[4]), char(h[5]))) {
+      if (const char* want = attributeVr(group, element); want && !attributeVrCompatible(want, char(h[4]), char(h[5])))
+        throw InputError(file.string(), tagName(group, element),
+                         std::string("expected VR ") + (want[0] == 'x' ? "US or SS" : want) + ", got " + char(h[4]) + char(h[5]));
+    }
     // Values GDCM's image reader asserts on (gdcmPixelFormat.h, gdcmPixmapReader.cxx).
     if (group == 0x0028 && element == 0x0002 && len >= 2 && len != kUndefined) {  // SamplesPerPixel (US)
       unsigned char v[2];
