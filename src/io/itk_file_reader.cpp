@@ -60,7 +60,13 @@ void checkMetaImageHeader(const std::filesystem::path& path, std::uint64_t memor
         throw InputError(file, "MetaImage header", "expected keys of at most 254 characters, line " + std::to_string(lineNo) + " has one of " +
                                                        std::to_string(e - b));
     }
-    if (eq == std::string::npos) continue;
+    if (eq == std::string::npos) {
+      // MetaIO's key runs on to the next '=' across lines, so the next line's key ("ElementDataFile")
+      // is not seen where this check sees it, and MetaIO reads binary data as header (a heap
+      // overflow in MetaImage::ReadStream that fuzz_metaimage found behind a cut-off key).
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      throw InputError(file, "MetaImage header", "expected 'Key = Value' on line " + std::to_string(lineNo) + ", got no '='");
+    }
     auto trim = [](std::string t) {
       const auto b = t.find_first_not_of(" \t\r"), e = t.find_last_not_of(" \t\r");
       return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);

@@ -118,7 +118,17 @@ TEST(FuzzFindings, MetaImageEmptyDataFileIsRefusedBeforeMetaIo) {
 TEST(FuzzFindings, MetaImageSlicePatternWithoutStepIsRefusedBeforeMetaIo) {
   const std::filesystem::path f = finding("metaimage_slice_pattern_zero_step.mha");
   ASSERT_TRUE(std::filesystem::exists(f)) << f;
-  expectRefused(f, "ElementDataFile");
+  // The file's cut-off "BinaryData0 ..." line (no '=') is refused before its ElementDataFile.
+  expectRefused(f, "MetaImage header");
+}
+
+// fuzz_metaimage: a header line cut before its '=' ("BinaryDataByteOr"): MetaIO's key ran on into
+// the next line, so it missed "ElementDataFile = LOCAL", read the binary data as header and
+// read past a heap buffer (strlen in MetaImage::ReadStream).
+TEST(FuzzFindings, MetaImageKeyWithoutValueIsRefusedBeforeMetaIo) {
+  const std::filesystem::path f = finding("metaimage_key_without_value.mha");
+  ASSERT_TRUE(std::filesystem::exists(f)) << f;
+  expectRefused(f, "MetaImage header");
 }
 
 // fuzz_session: a number past double's range (1e33333333333) made nlohmann-json throw

@@ -238,4 +238,10 @@ TEST(MetaImagePrecheck, BadHeaderFieldsAreRefusedBeforeMetaIo) {
             "CompressedDataSize");
   // Uncompressed data shorter than DimSize x ElementType.
   EXPECT_EQ(readField(write(mha("3", "8 8 8", "MET_SHORT", ""), "short_data.mha")), "ElementDataFile");
+  // A line without '=': MetaIO's key would run on into the next line (a fuzz finding).
+  EXPECT_EQ(readField(write(mha("3", "2 2 2", "MET_UCHAR", "BinaryDataByteOr\n"), "no_value.mha")), "MetaImage header");
+  // A numbered slice list must be 'PATTERN MIN MAX STEP' with a non-zero STEP (MetaIO divides by it).
+  const std::string zeroStep =
+      "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = s%03d.raw 1 2 0\n";
+  EXPECT_EQ(readField(write(zeroStep, "zero_step.mha")), "ElementDataFile");
 }
