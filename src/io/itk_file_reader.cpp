@@ -134,7 +134,27 @@ void checkMetaImageHeader(const std::filesystem::path& path, std::uint64_t memor
                                                     dataFile + "'");
     return;
   }
-  if (dataFile.rfind("LIST", 0) == 0) return;  // an explicit slice list: ITK
+  if (dataFile.rfind("LIST", 0) == 0) {
+    // An explicit list of slice files, one name a line after the header. MetaIO opens each and
+    // sizes its buffer from the stream, so a name it cannot open made it allocate 2^64 - 1 bytes
+    // (a fuzz_metaimage finding): every name must be a non-empty file beside the header.
+    std::string name;
+    std::int64_t listed = 0;
+    while (listed < dims.back() && std::getline(f, name)) {
+      while (!name.empty() && (name.back() == '\r' || name.back() == ' ' || name.back() == '\t')) name.pop_back();
+      if (name.empty()) continue;
+      const std::filesystem::path slice = path.parent_path() / name;
+      std::error_code sec;
+      if (!std::filesystem::is_regular_file(slice, sec) || std::filesystem::file_size(slice, sec) == 0 || sec)
+        throw InputError(file, "ElementDataFile", "expected LIST to be followed by the names of non-empty slice files, '" +
+                                                      slice.string() + "' is not one");
+      ++listed;
+    }
+    if (listed < dims.back())
+      throw InputError(file, "ElementDataFile", "expected " + std::to_string(dims.back()) + " slice files after LIST, found " +
+                                                    std::to_string(listed));
+    return;  // the slices themselves are ITK's to read
+  }
   std::filesystem::path data;
   std::uint64_t have = 0;
   std::error_code ec;

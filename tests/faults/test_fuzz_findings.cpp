@@ -131,6 +131,14 @@ TEST(FuzzFindings, MetaImageKeyWithoutValueIsRefusedBeforeMetaIo) {
   expectRefused(f, "MetaImage header");
 }
 
+// fuzz_metaimage: "ElementDataFile = LIST..." followed by names of no file: MetaIO sized its
+// buffer from the failed open (new[] of 2^64 - 1 bytes).
+TEST(FuzzFindings, MetaImageListWithoutFilesIsRefusedBeforeMetaIo) {
+  const std::filesystem::path f = finding("metaimage_list_without_files.mha");
+  ASSERT_TRUE(std::filesystem::exists(f)) << f;
+  expectRefused(f, "ElementDataFile");
+}
+
 // fuzz_session: a number past double's range (1e33333333333) made nlohmann-json throw
 // out_of_range, which the session reader did not catch (the viewer and `render --session` died).
 TEST(FuzzFindings, SessionNumberOverflowIsAnInputError) {

@@ -244,4 +244,8 @@ TEST(MetaImagePrecheck, BadHeaderFieldsAreRefusedBeforeMetaIo) {
   const std::string zeroStep =
       "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = s%03d.raw 1 2 0\n";
   EXPECT_EQ(readField(write(zeroStep, "zero_step.mha")), "ElementDataFile");
+  // LIST must be followed by the names of existing slice files (MetaIO sized a buffer from a failed open).
+  EXPECT_EQ(readField(write("ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = LIST\nnope0.raw\nnope1.raw\n",
+                            "list.mha")),
+            "ElementDataFile");
 }
