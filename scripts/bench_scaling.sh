@@ -34,6 +34,7 @@ VTK="${VTK:-1}"; ISA="${ISA:-}"; SHADE="${SHADE:-on}"
 VOLUME="${VOLUME:-$DATA/ct/invesalius_cranium0051_head_ct_hu.nii.gz}"
 TF="${TF:-$VTKDIR/tf/ct_head_hu.txt}"
 FROM=Y VIEW=anterior   # the same framing as scripts/bench_vs_vtk.sh (+Y is anterior for this LAS CT)
+ZOOM="${ZOOM:-1}"      # on both sides (our default view zooms 1.25; VTK's ResetCamera view is 1)
 OUT="${OUT:-/tmp/bench_scaling}"; TMP_DIR="${TMP_DIR:-/tmp}"
 PY=/usr/bin/python3    # Debian's, with numpy and nibabel
 TABLE_ONLY="${TABLE_ONLY:-0}"
@@ -104,13 +105,13 @@ for n in $VOLS; do
     for rep in $(seq 1 "$REPS"); do
       # Ours, then VTK: interleaved, so a change in the machine's load hits both.
       j="$OUT/ll_${n}_${s}_$rep.json"
-      LAYERLENS_ISA="$ISA" "$LL" --threads "$THREADS" -q bench "$vol" --tf "$TF" --view "$VIEW" --shading "$SHADE" \
+      LAYERLENS_ISA="$ISA" "$LL" --threads "$THREADS" -q bench "$vol" --tf "$TF" --view "$VIEW" --zoom "$ZOOM" --shading "$SHADE" \
           --step 0.5 --size "$s" --frames "$FRAMES" --warmup "$WARMUP" --json > "$j"
       l=$(json_num median_ms "$j"); lc=$(json_num cpu_ms_per_frame "$j"); mb=$(json_num renderer_bytes "$j")
       v=NA; vc=NA
       if [ "$VTK" = 1 ]; then
         log="$OUT/vtk_${n}_${s}_$rep.log"
-        "$VTKDIR/run.sh" "$vol" --tf-file "$TF" --from "$FROM" --mapper fixedpoint --shade "$SHADE" \
+        "$VTKDIR/run.sh" "$vol" --tf-file "$TF" --from "$FROM" --mapper fixedpoint --shade "$SHADE" --zoom "$ZOOM" \
             --size "${s}x${s}" --frames "$FRAMES" --threads "$THREADS" --sample 0.5 --quiet > "$log" 2>&1 || true
         v=$(grep -o 'median_ms=[0-9.]*' "$log" | tail -1 | cut -d= -f2); v=${v:-NA}
         vc=$(grep -o 'mean_ms=[0-9.]* .*cpu_util=[0-9.]*' "$log" | tail -1 |

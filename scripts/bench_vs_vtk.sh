@@ -4,7 +4,7 @@
 # same trapezoids, same image size, step, threads and shading. Prints a Markdown table.
 #
 #   scripts/bench_vs_vtk.sh [BUILD_DIR]          (default build-render, then build)
-#   env: REPS=2 FRAMES=24 THREADS=2 SIZE=512x512 VOLUME=... TF=... FROM=Y OUT=/tmp/bench_vs_vtk
+#   env: REPS=2 FRAMES=24 THREADS=2 SIZE=512x512 VOLUME=... TF=... FROM=Y ZOOM=1 OUT=/tmp/bench_vs_vtk
 #        CASES="on off"  (shading settings to compare)
 #
 # Needs: libvtk9-dev xvfb xauth libgl1-mesa-dri (see ../shared/baselines/vtk/README.md); the VTK
@@ -25,6 +25,9 @@ TF="${TF:-$VTKDIR/tf/ct_head_hu.txt}"
 FROM="${FROM:-Y}"   # VTK's camera side; +Y is anterior for the LAS CT (our --view anterior)
 VIEW="${VIEW:-anterior}"
 CASES="${CASES:-on off}"
+# The same framing on both sides: VTK's ResetCamera view scaled by ZOOM, and ours at the same zoom
+# (our default view is zoomed 1.25 so a head fills the image; VTK's default is 1).
+ZOOM="${ZOOM:-1}"
 OUT="${OUT:-/tmp/bench_vs_vtk}"
 mkdir -p "$OUT"
 "$VTKDIR/run.sh" --build-only >/dev/null
@@ -34,10 +37,10 @@ median_of() { sort -g | awk 'NF {a[++n]=$1} END {if (n == 0) exit; if (n%2) prin
 echo "# machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores; load: $(cut -d' ' -f1-3 /proc/loadavg)" | tee "$OUT/summary.txt"
 for shade in $CASES; do
   for rep in $(seq 1 "$REPS"); do
-    "$VTKDIR/run.sh" "$VOLUME" --tf-file "$TF" --from "$FROM" --mapper fixedpoint --shade "$shade" \
+    "$VTKDIR/run.sh" "$VOLUME" --tf-file "$TF" --from "$FROM" --mapper fixedpoint --shade "$shade" --zoom "$ZOOM" \
         --size "$SIZE" --frames "$FRAMES" --threads "$THREADS" --sample 0.5 --quiet > "$OUT/vtk_${shade}_$rep.log" 2>&1 || true
     v=$(grep -o 'median_ms=[0-9.]*' "$OUT/vtk_${shade}_$rep.log" | tail -1 | cut -d= -f2)
-    "$LL" --threads "$THREADS" bench "$VOLUME" --tf "$TF" --view "$VIEW" --shading "$shade" --step 0.5 \
+    "$LL" --threads "$THREADS" bench "$VOLUME" --tf "$TF" --view "$VIEW" --zoom "$ZOOM" --shading "$shade" --step 0.5 \
         --size "$SIZE" --frames "$FRAMES" --json > "$OUT/ll_${shade}_$rep.json"
     l=$(grep -o '"median_ms":[0-9.e+-]*' "$OUT/ll_${shade}_$rep.json" | cut -d: -f2)
     # CPU ms per frame: VTK mean_ms x cpu_util (its log), ours cpu_ms_per_frame (bench --json).
@@ -49,7 +52,7 @@ for shade in $CASES; do
 done
 # Progressive (interactive) quality, ours only: half resolution, double step.
 for rep in $(seq 1 "$REPS"); do
-  "$LL" --threads "$THREADS" bench "$VOLUME" --tf "$TF" --view "$VIEW" --shading on --step 0.5 --coarse \
+  "$LL" --threads "$THREADS" bench "$VOLUME" --tf "$TF" --view "$VIEW" --zoom "$ZOOM" --shading on --step 0.5 --coarse \
       --size "$SIZE" --frames "$FRAMES" --json > "$OUT/ll_coarse_$rep.json"
   l=$(grep -o '"median_ms":[0-9.e+-]*' "$OUT/ll_coarse_$rep.json" | cut -d: -f2)
   echo "shade=coarse rep=$rep vtk_median_ms=NA layerlens_median_ms=$l" | tee -a "$OUT/summary.txt"
