@@ -44,8 +44,11 @@ void checkMetaImageHeader(const std::filesystem::path& path, std::uint64_t memor
     ++lineNo;
     // The header is text: MetaIO (ITK 5.2) reads past a buffer on some binary header lines (a
     // heap overflow fuzz_metaimage found).
-    for (unsigned char c : line)
-      if (c < 0x20 && c != '\t' && c != '\r') {
+    // Carriage returns inside a line hid a key from this check that MetaIO still read (an
+    // ElementDataFile followed by a run of them: a division by zero in MetaIO that fuzz_metaimage
+    // found); only a CRLF line end is text.
+    for (std::size_t ci = 0; ci < line.size(); ++ci)
+      if (const unsigned char c = line[ci]; c < 0x20 && c != '\t' && !(c == '\r' && ci + 1 == line.size())) {
         char what[96];
         std::snprintf(what, sizeof what, "expected text lines 'Key = Value', found byte 0x%02X on line %d", c, lineNo);
         throw InputError(file, "MetaImage header", what);

@@ -139,6 +139,14 @@ TEST(FuzzFindings, MetaImageListWithoutFilesIsRefusedBeforeMetaIo) {
   expectRefused(f, "ElementDataFile");
 }
 
+// fuzz_metaimage: an ElementDataFile key followed by carriage returns: this check did not see the
+// key, MetaIO did, read the rest as a numbered slice list and divided by zero (SIGFPE).
+TEST(FuzzFindings, MetaImageCarriageReturnsInsideALineAreRefusedBeforeMetaIo) {
+  const std::filesystem::path f = finding("metaimage_carriage_returns_in_key.mha");
+  ASSERT_TRUE(std::filesystem::exists(f)) << f;
+  expectRefused(f, "MetaImage header");
+}
+
 // fuzz_session: a number past double's range (1e33333333333) made nlohmann-json throw
 // out_of_range, which the session reader did not catch (the viewer and `render --session` died).
 TEST(FuzzFindings, SessionNumberOverflowIsAnInputError) {

@@ -213,6 +213,10 @@ TEST(MetaImagePrecheck, WellFormedHeaderReads) {
   const Volume v = io::readVolume(write(header + std::string(8, '\x07'), "ok.mha"));
   EXPECT_EQ(v.dims().z, 2);
   EXPECT_EQ(v.dataAs<std::uint8_t>()[7], 7);
+  // CRLF line ends (a header written on Windows) pass the text check.
+  std::string crlf;
+  for (char c : header) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  EXPECT_EQ(io::readVolume(write(crlf + std::string(8, '\x07'), "crlf.mha")).dims().z, 2);
 }
 
 TEST(MetaImagePrecheck, BadHeaderFieldsAreRefusedBeforeMetaIo) {
@@ -238,6 +242,8 @@ TEST(MetaImagePrecheck, BadHeaderFieldsAreRefusedBeforeMetaIo) {
             "CompressedDataSize");
   // Uncompressed data shorter than DimSize x ElementType.
   EXPECT_EQ(readField(write(mha("3", "8 8 8", "MET_SHORT", ""), "short_data.mha")), "ElementDataFile");
+  // A carriage return inside a line (a CRLF end is fine: WellFormedHeaderReads).
+  EXPECT_EQ(readField(write(mha("3", "2 2 2", "MET_UCHAR", "Comment\r\r = x\n"), "cr.mha")), "MetaImage header");
   // A line without '=': MetaIO's key would run on into the next line (a fuzz finding).
   EXPECT_EQ(readField(write(mha("3", "2 2 2", "MET_UCHAR", "BinaryDataByteOr\n"), "no_value.mha")), "MetaImage header");
   // A numbered slice list must be 'PATTERN MIN MAX STEP' with a non-zero STEP (MetaIO divides by it).
