@@ -28,6 +28,13 @@ void expectRefused(const std::filesystem::path& p, const std::string& field) {
   }
 }
 
+// A regression file of fuzz/findings/ is there and refused with an InputError on `field`.
+void expectFindingRefused(const std::string& name, const std::string& field) {
+  const std::filesystem::path f = finding(name.c_str());
+  ASSERT_TRUE(std::filesystem::exists(f)) << f;
+  expectRefused(f, field);
+}
+
 }  // namespace
 
 // fuzz_layers_json: a number past double's range made nlohmann-json throw out_of_range (406),
@@ -92,59 +99,45 @@ TEST(FuzzFindings, MetaImageBinaryHeaderLineIsRefusedBeforeMetaIo) {
 // fuzz_metaimage: "NDims = 1000000000000001 2.5" made MetaIO read 10^15 values for DimSize (the
 // run's 25 s timeout); NDims is now checked (1 to 10, MetaIO's limit) before MetaIO reads.
 TEST(FuzzFindings, MetaImageHugeNDimsIsRefusedBeforeMetaIo) {
-  const std::filesystem::path f = finding("metaimage_huge_ndims.mha");
-  ASSERT_TRUE(std::filesystem::exists(f)) << f;
-  expectRefused(f, "NDims");
+  expectFindingRefused("metaimage_huge_ndims.mha", "NDims");
 }
 
 // fuzz_metaimage: an unknown header key of more than 254 characters made MetaIO strcpy it into a
 // 255-byte name (a buffer overflow, caught by glibc's fortify check: the process aborted).
 TEST(FuzzFindings, MetaImageLongKeyIsRefusedBeforeMetaIo) {
-  const std::filesystem::path f = finding("metaimage_long_key.mha");
-  ASSERT_TRUE(std::filesystem::exists(f)) << f;
-  expectRefused(f, "MetaImage header");
+  expectFindingRefused("metaimage_long_key.mha", "MetaImage header");
 }
 
 // fuzz_metaimage: compressed data with an empty ElementDataFile at the end of the file: MetaIO
 // sized its buffer from a failed stream position (new[] of 2^64 - 1 bytes).
 TEST(FuzzFindings, MetaImageEmptyDataFileIsRefusedBeforeMetaIo) {
-  const std::filesystem::path f = finding("metaimage_empty_data_file.mha");
-  ASSERT_TRUE(std::filesystem::exists(f)) << f;
-  expectRefused(f, "ElementDataFile");
+  expectFindingRefused("metaimage_empty_data_file.mha", "ElementDataFile");
 }
 
 // fuzz_metaimage: a numbered slice list ('%' in ElementDataFile) without a non-zero STEP made
 // MetaIO divide by zero (SIGFPE).
 TEST(FuzzFindings, MetaImageSlicePatternWithoutStepIsRefusedBeforeMetaIo) {
-  const std::filesystem::path f = finding("metaimage_slice_pattern_zero_step.mha");
-  ASSERT_TRUE(std::filesystem::exists(f)) << f;
   // The file's cut-off "BinaryData0 ..." line (no '=') is refused before its ElementDataFile.
-  expectRefused(f, "MetaImage header");
+  expectFindingRefused("metaimage_slice_pattern_zero_step.mha", "MetaImage header");
 }
 
 // fuzz_metaimage: a header line cut before its '=' ("BinaryDataByteOr"): MetaIO's key ran on into
 // the next line, so it missed "ElementDataFile = LOCAL", read the binary data as header and
 // read past a heap buffer (strlen in MetaImage::ReadStream).
 TEST(FuzzFindings, MetaImageKeyWithoutValueIsRefusedBeforeMetaIo) {
-  const std::filesystem::path f = finding("metaimage_key_without_value.mha");
-  ASSERT_TRUE(std::filesystem::exists(f)) << f;
-  expectRefused(f, "MetaImage header");
+  expectFindingRefused("metaimage_key_without_value.mha", "MetaImage header");
 }
 
 // fuzz_metaimage: "ElementDataFile = LIST..." followed by names of no file: MetaIO sized its
 // buffer from the failed open (new[] of 2^64 - 1 bytes).
 TEST(FuzzFindings, MetaImageListWithoutFilesIsRefusedBeforeMetaIo) {
-  const std::filesystem::path f = finding("metaimage_list_without_files.mha");
-  ASSERT_TRUE(std::filesystem::exists(f)) << f;
-  expectRefused(f, "ElementDataFile");
+  expectFindingRefused("metaimage_list_without_files.mha", "ElementDataFile");
 }
 
 // fuzz_metaimage: an ElementDataFile key followed by carriage returns: this check did not see the
 // key, MetaIO did, read the rest as a numbered slice list and divided by zero (SIGFPE).
 TEST(FuzzFindings, MetaImageCarriageReturnsInsideALineAreRefusedBeforeMetaIo) {
-  const std::filesystem::path f = finding("metaimage_carriage_returns_in_key.mha");
-  ASSERT_TRUE(std::filesystem::exists(f)) << f;
-  expectRefused(f, "MetaImage header");
+  expectFindingRefused("metaimage_carriage_returns_in_key.mha", "MetaImage header");
 }
 
 // fuzz_session: a number past double's range (1e33333333333) made nlohmann-json throw
