@@ -15,6 +15,7 @@
 #include "mri/grid.hpp"
 #include "mri/pipeline.hpp"
 #include "render/cpu/cpu_renderer.hpp"
+#include "shell_phantom.hpp"
 #include "support/run_cli.hpp"
 #include "support/test_data.hpp"
 
@@ -30,20 +31,9 @@ std::string gib(double bytes) {
 
 const char* kMni = "groundtruth/tissue/mni152_2mm_fast/MNI152_T1_2mm_Brain.nii.gz";
 
-// Concentric shells on an n^3 int16 grid (1 mm voxels): values[0] outside radius fractions[0]
-// of the half-width, values[1] out to fractions[1], ..., the last value at the centre.
+// A shell phantom (shell_phantom.hpp) written to `file`.
 std::string shells(const std::filesystem::path& file, int n, std::vector<double> fractions, std::vector<int> values) {
-  Volume v({n, n, n}, VoxelType::Int16);
-  auto* d = static_cast<std::int16_t*>(v.data());
-  const double c = 0.5 * (n - 1);
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const double r = std::sqrt((i - c) * (i - c) + (j - c) * (j - c) + (k - c) * (k - c)) / (0.5 * n);
-        std::size_t s = 0;
-        while (s < fractions.size() && r <= fractions[s]) ++s;
-        d[v.index(i, j, k)] = std::int16_t(values[s]);
-      }
+  const Volume v = test::shellVolume(n, fractions, values);
   io::writeVolume(v, file);
   return file.string();
 }

@@ -28,6 +28,7 @@
 #include "gesture/leap_client.hpp"
 #include "gesture/recognizer.hpp"
 #include "render/cpu/isa.hpp"
+#include "shell_phantom.hpp"
 #include "support/test_data.hpp"
 #include "transfer/transfer_function.hpp"
 
@@ -38,16 +39,7 @@ namespace {
 
 // A CT-like head phantom in HU: air, a skin shell, a bone shell, brain inside (1 mm voxels).
 std::shared_ptr<const Volume> headPhantom(int n) {
-  Volume v({n, n, n}, VoxelType::Int16);
-  auto* d = static_cast<std::int16_t*>(v.data());
-  const double c = 0.5 * (n - 1);
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        const double r = std::sqrt((i - c) * (i - c) + (j - c) * (j - c) + (k - c) * (k - c)) / (0.5 * n);
-        d[v.index(i, j, k)] = std::int16_t(r > 0.95 ? -1000 : r > 0.85 ? 40 : r > 0.75 ? 1200 : 35);
-      }
-  return std::make_shared<const Volume>(std::move(v));
+  return std::make_shared<const Volume>(test::shellVolume(n, {0.95, 0.85, 0.75}, {-1000, 40, 1200, 35}));
 }
 
 // Skin, muscle (the brain of the phantom) and bone, in HU, as ct-head has them (made here: the
