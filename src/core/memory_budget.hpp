@@ -2,8 +2,8 @@
 // The memory cap of a task (ReadOptions::memoryCap, `--mem-cap-gib`), checked against an estimate
 // before the task allocates: the estimate lists its buffers so that a refusal says what it would
 // need and for what. Estimate functions live beside the code that allocates
-// (the CPU renderer's memory plan in render/cpu/cpu_renderer_memory.cpp, mri::pipelineFootprint); this is only the arithmetic and the
-// message.
+// (the CPU renderer's memory plan in render/cpu/cpu_renderer_memory.cpp, the CUDA renderer's in
+// render/cuda/cuda_memory.cpp, mri::pipelineFootprint); this is only the arithmetic and the message.
 #include <cstdint>
 #include <cstdio>
 #include <limits>
@@ -38,18 +38,24 @@ inline std::string formatBytes(std::uint64_t b) {
   return s;
 }
 
+// Throws InputError(context, field, "<task> needs T (a x + b y ...), over <limitText>") when the
+// estimate is over `limit` (limitText says what the limit is: a cap, a device's free memory).
+inline void checkMemoryLimit(const MemoryEstimate& e, std::uint64_t limit, const std::string& task,
+                             const std::string& limitText, const std::string& context = {},
+                             const std::string& field = "memory") {
+  const std::uint64_t t = e.total();
+  if (t <= limit) return;
+  std::string parts;
+  for (const auto& i : e.items)
+    if (i.bytes > 0) parts += (parts.empty() ? "" : " + ") + i.what + " " + formatBytes(i.bytes);
+  throw InputError(context, field, task + " needs " + formatBytes(t) + " (" + parts + "), over " + limitText);
+}
+
 // Throws InputError(context, "memory", "<task> needs T (a x + b y ...), over the memory cap of C")
 // when the estimate is over the cap.
 inline void checkMemoryCap(const MemoryEstimate& e, std::uint64_t cap, const std::string& task,
                            const std::string& context = {}) {
-  const std::uint64_t t = e.total();
-  if (t <= cap) return;
-  std::string parts;
-  for (const auto& i : e.items)
-    if (i.bytes > 0) parts += (parts.empty() ? "" : " + ") + i.what + " " + formatBytes(i.bytes);
-  throw InputError(context, "memory",
-                   task + " needs " + formatBytes(t) + " (" + parts + "), over the memory cap of " + formatBytes(cap) +
-                       " (--mem-cap-gib)");
+  checkMemoryLimit(e, cap, task, "the memory cap of " + formatBytes(cap) + " (--mem-cap-gib)", context);
 }
 
 }  // namespace ll

@@ -39,6 +39,8 @@ std::uint64_t memoryCapBytes(double memCapGiB) {
   return memCapGiB > 0 ? std::uint64_t(memCapGiB * double(1ull << 30)) : kDefaultMemoryCap;
 }
 
+std::uint64_t rendererMemoryCap(const ReadCliOptions& o) { return o.memCapGiB > 0 ? memoryCapBytes(o.memCapGiB) : 0; }
+
 io::ReadOptions toReadOptions(const ReadCliOptions& o) {
   io::ReadOptions opt;
   if (!o.rawDims.empty())

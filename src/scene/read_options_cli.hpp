@@ -33,6 +33,11 @@ void addMemoryCapOption(CLI::App& sub, double& memCapGiB);
 // The cap in bytes (0 GiB: the default, kDefaultMemoryCap). Throws ll::InputError for a negative
 // or non-finite size.
 std::uint64_t memoryCapBytes(double memCapGiB);
+// The cap for a renderer's own memory (CpuRendererOptions::memoryCap, CudaRendererOptions::memoryCap):
+// --mem-cap-gib in bytes when given, else 0 (the renderer's default budget: the default cap of
+// the reads is for volumes, not a reason to starve the gradient grid). `render`, `bench` and the
+// viewer take it from here.
+std::uint64_t rendererMemoryCap(const ReadCliOptions& o);
 // Throws ll::InputError for malformed RAW geometry or a bad memory cap.
 io::ReadOptions toReadOptions(const ReadCliOptions& o);
 

@@ -3,7 +3,7 @@
 # every command (test_mem_cap.cpp). ctest label "faults" (`ctest -L faults`); CI runs them with
 # the rest. (ll_add_test's discovery properties, plus the label.)
 add_executable(ll_test_faults test_kill.cpp test_mem_cap.cpp test_fuzz_findings.cpp kill_loop.cpp)
-target_link_libraries(ll_test_faults PRIVATE ll_test_support ll::bids ll::io ll::mri ll::render_cpu ll::transfer
+target_link_libraries(ll_test_faults PRIVATE ll_test_support ll::bids ll::io ll::mri ll::render_cpu ll::render_cuda ll::transfer
                                              ll::viewer_core nlohmann_json::nlohmann_json)
 # The kill loops time their kills by a first uninterrupted run and run the pipelines on every
 # core: RUN_SERIAL, so that a test beside them does not shift the kills out of the run.

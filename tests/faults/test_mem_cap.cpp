@@ -1,7 +1,9 @@
 // --mem-cap-gib (issue 19, item 5): every command that reads a volume refuses, before
 // allocating, what would need more than the cap: the volume itself (the readers), the renderer's
-// tables (render/cpu/cpu_renderer_memory.cpp) and the MRI pipeline's buffers (mri/footprint.hpp), with
-// exit 2 and the figure it would need.
+// tables (render/cpu/cpu_renderer_memory.cpp; the viewer's two renderers together,
+// app/viewer/core/viewer_renderers.cpp), the CUDA renderer's device buffers
+// (render/cuda/cuda_memory.cpp, checked here without a GPU) and the MRI pipeline's buffers
+// (mri/footprint.hpp), with exit 2 and the figure it would need.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,7 +16,10 @@
 #include "mri/footprint.hpp"
 #include "mri/grid.hpp"
 #include "mri/pipeline.hpp"
+#include "app/viewer/core/scene.hpp"
+#include "app/viewer/core/viewer_renderers.hpp"
 #include "render/cpu/cpu_renderer.hpp"
+#include "render/cuda/cuda_memory.hpp"
 #include "shell_phantom.hpp"
 #include "support/run_cli.hpp"
 #include "support/test_data.hpp"
@@ -45,6 +50,25 @@ std::string ctPhantom(const std::filesystem::path& dir) {
 }
 std::string layeredPhantom(const std::filesystem::path& dir) {
   return shells(dir / "layers.nii.gz", 48, {0.9, 0.8, 0.6}, {0, 1000, 2500, 3500});
+}
+
+// The bytes of the item `what` in an estimate (0 when absent).
+std::uint64_t itemBytes(const MemoryEstimate& e, const std::string& what) {
+  for (const auto& i : e.items)
+    if (i.what == what) return i.bytes;
+  return 0;
+}
+
+// The message of the InputError `f` throws ("" when it throws none), and its field.
+template <class F>
+std::string refusal(F&& f, std::string* field = nullptr) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    if (field) *field = e.field();
+    return e.what();
+  }
+  return {};
 }
 
 std::string bidsDataset(const std::filesystem::path& dir, const std::filesystem::path& t1) {
@@ -202,4 +226,106 @@ TEST(MemCap, EvalRefusesACaseOverTheCap) {
     EXPECT_NE(r.out.find(" needs "), std::string::npos) << "the figure it would need: " << r.out;
   }
   EXPECT_FALSE(std::filesystem::exists(out)) << "no QC picture";
+}
+
+// The CUDA renderer's device buffers, computed on the host: the same bytes as the CPU plan's for
+// the buffers both hold (the volume as stored, the int16 x 4 gradient records), and the rest
+// from the sizes cuda_renderer.cu allocates.
+TEST(MemCap, CudaPlanCountsTheDeviceBuffers) {
+  const Volume v({64, 64, 64}, VoxelType::Int16);
+  const std::int64_t n = v.voxelCount();
+  render::CudaRendererOptions o;
+  o.gradients = render::GradientMode::Precomputed;
+  MemoryEstimate e = render::cudaMemoryEstimate(v.dims(), v.type(), o);
+  EXPECT_EQ(itemBytes(e, "volume"), v.byteSize());
+  EXPECT_EQ(itemBytes(e, "gradients"), render::gradientGridBytes(render::GradientStorage::Records, n));
+  EXPECT_EQ(itemBytes(e, "volume texture"), 0u);
+  // 8-voxel bricks over 63 cell edges: 8^3 bricks; a range (8 bytes), the context's flag and one
+  // flag for each of 4 lenses and the faded context.
+  EXPECT_EQ(itemBytes(e, "skipping bricks"), 512u * (8 + 1 + 5));
+  // 9 tables (4 cached exponents, 4 lenses, the faded context) of 16384 RGBA floats and their
+  // 16385 prefixes, the baked table's prefix and the counters.
+  EXPECT_EQ(itemBytes(e, "tables"), 9u * (16384 * 16 + 16385 * 4) + 16385 * 4 + 24);
+  // Texture storage: a second copy of the volume and of the gradients in 3D arrays.
+  o.storage = render::CudaVolumeStorage::Texture;
+  e = render::cudaMemoryEstimate(v.dims(), v.type(), o);
+  EXPECT_EQ(itemBytes(e, "volume texture"), v.byteSize());
+  EXPECT_EQ(itemBytes(e, "gradient texture"), itemBytes(e, "gradients"));
+  // int32 volumes go up as float32 (same size); on-the-fly gradients hold no grid.
+  o = {};
+  e = render::cudaMemoryEstimate({10, 20, 30}, VoxelType::Int32, o);
+  EXPECT_EQ(itemBytes(e, "volume"), 6000u * 4);
+  EXPECT_EQ(itemBytes(e, "gradients"), 0u);
+}
+
+// Refused over min(cap, the device's free memory), naming the tighter one; the precomputed
+// gradients are dropped first when the rest fits.
+TEST(MemCap, CudaPlanRefusesOverTheCapOrTheFreeDeviceMemory) {
+  const Volume v({64, 64, 64}, VoxelType::Int16);
+  render::CudaRendererOptions o;
+  const std::uint64_t need = render::cudaMemoryEstimate(v.dims(), v.type(), o).total();
+  const std::string gpu = "CUDA device 0 (fake)";
+  auto plan = [&](std::uint64_t freeBytes) {
+    return render::planCudaMemory(v.dims(), v.type(), o, freeBytes, gpu, "head.nii.gz");
+  };
+  EXPECT_EQ(plan(need).estimate.total(), need);  // exactly what is free: fits
+  std::string field;
+  std::string msg = refusal([&] { plan(need - 1); }, &field);
+  EXPECT_EQ(field, "device memory");
+  EXPECT_NE(msg.find("head.nii.gz"), std::string::npos) << msg;
+  EXPECT_EQ(need, 524288u + 7168 + 3014720);  // volume, bricks, tables
+  EXPECT_NE(msg.find("rendering on the GPU needs 3.4 MiB (volume 524288 bytes + skipping bricks 7168 bytes + tables 2.9 MiB)"),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("free on CUDA device 0 (fake)"), std::string::npos) << msg;
+  // A cap below the free memory is the limit: the user's, named as --mem-cap-gib.
+  o.memoryCap = need - 1;
+  msg = refusal([&] { plan(std::uint64_t(80) << 30); }, &field);
+  EXPECT_EQ(field, "memory");
+  EXPECT_NE(msg.find("over the memory cap of 3.4 MiB (--mem-cap-gib)"), std::string::npos) << msg;
+  o.memoryCap = need;
+  EXPECT_EQ(plan(std::uint64_t(80) << 30).estimate.total(), need);
+  // The gradient grid (2 MiB) does not fit, the rest does: shading on the fly.
+  o.gradients = render::GradientMode::Precomputed;
+  const render::CudaMemoryPlan p = plan(std::uint64_t(80) << 30);
+  EXPECT_EQ(p.gradients, render::GradientMode::OnTheFly);
+  EXPECT_EQ(p.estimate.total(), need);
+  o.memoryCap = 0;
+  EXPECT_EQ(plan(std::uint64_t(80) << 30).gradients, render::GradientMode::Precomputed);
+  // A frame buffer that grows past the limit: 4 bytes a pixel.
+  EXPECT_EQ(render::cudaImageBytes(1920, 1080), 1920u * 1080 * 4);
+  msg = refusal([&] { render::checkCudaImage(need, 0, render::cudaImageBytes(1024, 1024), need + 1000, 1u << 30, gpu); });
+  EXPECT_NE(msg.find("image 4.0 MiB"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("(--mem-cap-gib)"), std::string::npos) << msg;
+  msg = refusal([&] { render::checkCudaImage(need, 0, render::cudaImageBytes(1024, 1024), 0, 1u << 20, gpu); }, &field);
+  EXPECT_EQ(field, "device memory");
+  EXPECT_NE(msg.find("the frame buffer needs 4.0 MiB"), std::string::npos) << msg;
+  // Shrinking or keeping the size allocates nothing: no check.
+  EXPECT_EQ(refusal([&] { render::checkCudaImage(need, 1u << 22, 1u << 20, 1, 0, gpu); }), "");
+}
+
+// The viewer's two renderers (frames and picking) share the cap with the volume: refused before
+// the render thread exists, with the figure.
+TEST(MemCap, ViewerRenderersShareTheCap) {
+  app::Scene scene;
+  scene.volume = std::make_shared<const Volume>(test::shellVolume(48, {0.95, 0.85, 0.75}, {-1000, 40, 1200, 35}));
+  const std::uint64_t table = render::kRendererTableAllowance, volume = scene.volume->byteSize();
+  // Room for one renderer's tables, not two.
+  std::string msg =
+      refusal([&] { app::makeViewerRenderers(scene, 1, render::SimdLevel::Auto, volume + table + table / 2); });
+  EXPECT_NE(msg.find("the viewer needs "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("(volume 221184 bytes + 3D view's renderer 16."), std::string::npos) << msg;
+  EXPECT_NE(msg.find(" + picking renderer 16."), std::string::npos) << msg;
+  // Room for neither's tables: the picker's own refusal, with the whole cap.
+  msg = refusal([&] { app::makeViewerRenderers(scene, 1, render::SimdLevel::Auto, volume + table / 2); });
+  EXPECT_NE(msg.find("rendering needs "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("tables 16.0 MiB), over the memory cap of 8.2 MiB"), std::string::npos) << msg;
+  // Room for both (and their small skipping grids): made; the frames' renderer within what the
+  // picker left, so its gradient grid steps down (records need 0.8 MiB) or stays.
+  const std::uint64_t cap = volume + 2 * table + (1u << 20);
+  app::ViewerRenderers r = app::makeViewerRenderers(scene, 1, render::SimdLevel::Auto, cap);
+  ASSERT_TRUE(r.frames && r.picker);
+  EXPECT_LE(volume + r.picker->ownBytes() + r.frames->ownBytes(), cap);
+  // No cap: each renderer's default budget.
+  EXPECT_NO_THROW(app::makeViewerRenderers(scene, 1, render::SimdLevel::Auto, 0));
 }

@@ -16,6 +16,7 @@
 #include "app/viewer/core/scene.hpp"
 #include "app/viewer/core/session.hpp"
 #include "app/viewer/core/slice_view.hpp"
+#include "faults/shell_phantom.hpp"
 #include "io/png.hpp"
 #include "io/volume_io.hpp"
 #include "support/run_cli.hpp"
@@ -129,6 +130,27 @@ TEST(ViewCommand, BadInputIsExit2BeforeAnyWindow) {
   r = runCli("view x.nii.gz --size 12");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--size"), std::string::npos) << r.out;
+}
+
+// A head phantom in HU (air, skin, bone, brain), n^3 int16, written to `file` (uncompressed: quick).
+fs::path headPhantom(const fs::path& file, int n) {
+  io::writeVolume(shellVolume(n, {0.95, 0.85, 0.75}, {-1000, 40, 1200, 35}), file);
+  return file;
+}
+
+std::string gibArg(double bytes) { return std::to_string(bytes / double(1ull << 30)); }
+
+// The renderers' own data over --mem-cap-gib (the volume fits, their tables do not): one line and
+// exit 2 before the window opens, as `layerlens render` (no display needed).
+TEST(ViewCommand, OverTheMemoryCapIsExit2BeforeAnyWindow) {
+  const fs::path head = headPhantom(scratchDir() / "head48.nii", 48);  // 221 KiB
+  CliResult r = runCli("view " + head.string() + " --mem-cap-gib " + gibArg(4 << 20) + " --exit-after-frames 1");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("layerlens view: error: " + head.string() + ": memory: rendering needs "), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("tables 16.0 MiB), over the memory cap of 4.0 MiB (--mem-cap-gib)"), std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("window"), std::string::npos) << "refused before any window: " << r.out;
 }
 
 TEST(ViewCommand, HelpIsTheViewersHelp) {
@@ -404,6 +426,35 @@ TEST(ViewerWindow, BadDroppedFileShowsAMessageAndKeepsRunning) {
   std::string first;
   std::getline(recent, first);
   EXPECT_EQ(fs::path(first).filename(), ct.filename());
+}
+
+// A volume dropped on the window whose renderers do not fit --mem-cap-gib (its voxels do): the
+// message box, the viewer keeps running and still shows the volume it had.
+TEST(ViewerWindow, DroppedVolumeOverTheMemoryCapKeepsThePreviousOne) {
+  if (!displayPrefix()) GTEST_SKIP() << "no display: DISPLAY is unset and xvfb-run is not installed";
+  const fs::path dir = scratchDir();
+  const fs::path small = headPhantom(dir / "head48.nii", 48);  // 221 KiB: two renderers fit in 40 MiB
+  const fs::path big = headPhantom(dir / "head160.nii", 160);  // 7.8 MiB: read, not rendered, within 40 MiB
+  const fs::path out = dir / "capped.png";
+  ::setenv("XDG_CONFIG_HOME", (dir / "xdg").c_str(), 1);
+  CliResult r = runView(small.string() + " --drop " + big.string() + " --mem-cap-gib " + gibArg(40 << 20) +
+                        " --screenshot " + out.string() + " --exit-after-frames 8 --size 640x480 --hide-ui --leap-url off");
+  ::unsetenv("XDG_CONFIG_HOME");
+  if (r.code == 3) GTEST_SKIP() << "no window could be opened (no OpenGL 3.3 display): " << r.out;
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("cannot open " + big.string()), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the viewer needs "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("), over the memory cap of 40.0 MiB (--mem-cap-gib)"), std::string::npos) << r.out;
+  ASSERT_TRUE(fs::exists(out));
+  Image im = io::readPng(out);
+  int red = 0;
+  for (int y = 0; y < 120; ++y)
+    for (int x = 0; x < im.width(); ++x) {
+      const Rgba8 p = im.at(x, y);
+      red += (p.r > 110 && p.r < 170 && p.g < 40 && p.b < 40) ? 1 : 0;
+    }
+  EXPECT_GT(red, 2000) << "no message box";
+  EXPECT_GT(annulus(im, 320, 300, 0, 40).litShare(), 0.8) << "the first phantom is no longer shown";
 }
 
 #else

@@ -109,7 +109,8 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads, bool quiet) 
   co.gradients = ro.gradients;
   co.storage = parseName(render::kCudaVolumeStorageNames, o.cudaVolume, "--cuda-volume");
   const io::ReadOptions read = scene::toReadOptions(o.read);
-  if (o.read.memCapGiB > 0) ro.memoryCap = read.memoryCap;  // the renderer's own data within --mem-cap-gib too
+  // The renderer's own data (host tables and gradients, or the GPU's buffers) within --mem-cap-gib too.
+  ro.memoryCap = co.memoryCap = scene::rendererMemoryCap(o.read);
 
   auto t0 = std::chrono::steady_clock::now();
   r.input = scene::resolveInput(o.volume, read, o.tf);
@@ -129,6 +130,11 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads, bool quiet) 
       try {
         r.renderer = std::make_unique<render::CudaRenderer>(r.volume, co);
       } catch (const render::CudaError& e) {
+        why = e.what();
+      } catch (const InputError& e) {
+        // A GPU without the free memory is a GPU that cannot take this volume: the CPU renders
+        // it. Over --mem-cap-gib is the user's limit: refused as on the CPU.
+        if (e.field() != "device memory") throw;
         why = e.what();
       }
     }

@@ -133,7 +133,7 @@ int runSession(const RenderArgs& a, const Context& ctx, const std::filesystem::p
   read.frame = session.frame;
   app::Scene scene = app::loadScene(session.input, "", read);
   app::CpuFrameRenderer renderer(scene.volume, ctx.threads, render::resolveIsa(parseName(render::kSimdLevelNames, a.r.isa, "--isa")),
-                                 scene.labelSampling);
+                                 scene.labelSampling, true, scene::rendererMemoryCap(a.r.read));
   app::RenderSnapshot snap = app::snapshotFor(session, scene.volume->worldBounds());
   snap.tfGeneration = 1;
   std::atomic<bool> cancel{false};

@@ -28,6 +28,7 @@
 #include "gesture/recognizer.hpp"
 #include "app/viewer/core/cpu_frame_renderer.hpp"
 #include "app/viewer/core/render_worker.hpp"
+#include "app/viewer/core/viewer_renderers.hpp"
 #include "app/controller/view_mapping.hpp"
 #include "app/viewer/gl_image_quad.hpp"
 #include "app/viewer/gui_state.hpp"
@@ -100,7 +101,8 @@ class Window {
 
 class Viewer {
  public:
-  Viewer(const ViewerOptions& o, Scene scene, GLFWwindow* win, const std::optional<Session>& session)
+  Viewer(const ViewerOptions& o, Scene scene, ViewerRenderers renderers, GLFWwindow* win,
+         const std::optional<Session>& session)
       : opt_(o), scene_(std::move(scene)), win_(win), quad_() {
     bounds_ = scene_.volume->worldBounds();
     frameSlider_ = scene_.frame;
@@ -117,10 +119,9 @@ class Viewer {
     // While the cursor, the lens or the head keeps moving, the 3D view stays coarse: a refinement
     // pass would be cancelled by the next frame's snapshot and only take the GUI thread's cores.
     gui_.edit.progressive.settleMs = 100.f;
-    worker_ = std::make_unique<RenderWorker>(
-        std::make_unique<CpuFrameRenderer>(scene_.volume, o.threads, o.isa, scene_.labelSampling, false));
+    worker_ = std::make_unique<RenderWorker>(std::move(renderers.frames));
     gui_.stats.renderer = worker_->rendererName();
-    picker_ = std::make_unique<CpuFrameRenderer>(scene_.volume, 1, o.isa, scene_.labelSampling);
+    picker_ = std::move(renderers.picker);
     gui_.slices.layout = o.layout;
     gui_.slices.convention = o.convention;
     gui_.slices.wl = autoWindowLevel(scene_.histogram);
@@ -677,7 +678,7 @@ class Viewer {
         gui_.sessionPath = path;
         openSession(p);
       } else {
-        replaceScene(loadScene(p, "", io::ReadOptions{}));
+        replaceScene(loadScene(p, "", openReadOptions()));
         gui_.message = "opened " + path;
       }
       gui_.alert.clear();
@@ -687,6 +688,14 @@ class Viewer {
       gui_.alert = e.what();
       std::fprintf(stderr, "layerlens view: cannot open %s: %s\n", path.c_str(), e.what());
     }
+  }
+
+  // A file opened in the window is read with the command line's --mem-cap-gib (its RAW, DICOM
+  // and frame options were for the command line's input).
+  io::ReadOptions openReadOptions() const {
+    io::ReadOptions r;
+    r.memoryCap = opt_.read.memoryCap;
+    return r;
   }
 
   static bool isSessionFile(const std::filesystem::path& p) {
@@ -822,14 +831,16 @@ class Viewer {
   }
 
   // Shows another volume: restarts the render thread and the picker on it. resetLook: a new
-  // input also gets its own TF, window/level and cursor (a frame change keeps them).
+  // input also gets its own TF, window/level and cursor (a frame change keeps them). The new
+  // renderers are made first: a volume they refuse (over --mem-cap-gib) throws here with the
+  // previous view untouched.
   void replaceScene(Scene next, bool resetLook = true) {
+    ViewerRenderers renderers = makeViewerRenderers(next, opt_.threads, opt_.isa, opt_.renderMemoryCap);
     worker_.reset();  // stops the render thread before the old volume goes
     scene_ = std::move(next);
     gui_.scene = &scene_;
-    worker_ = std::make_unique<RenderWorker>(
-        std::make_unique<CpuFrameRenderer>(scene_.volume, opt_.threads, opt_.isa, scene_.labelSampling, false));
-    picker_ = std::make_unique<CpuFrameRenderer>(scene_.volume, 1, opt_.isa, scene_.labelSampling);
+    worker_ = std::make_unique<RenderWorker>(std::move(renderers.frames));
+    picker_ = std::move(renderers.picker);
     gui_.stats.renderer = worker_->rendererName();
     bounds_ = scene_.volume->worldBounds();
     if (resetLook) {
@@ -875,6 +886,8 @@ class Viewer {
 }  // namespace
 
 int runViewer(const ViewerOptions& options, Scene scene, std::optional<Session> session) {
+  // Before the window: a volume over --mem-cap-gib is refused as every command refuses it.
+  ViewerRenderers renderers = makeViewerRenderers(scene, options.threads, options.isa, options.renderMemoryCap);
   Window window(options.width, options.height, options.vsync && options.exitAfterFrames == 0);
   if (!window.ok()) {
     std::fprintf(stderr,
@@ -882,7 +895,7 @@ int runViewer(const ViewerOptions& options, Scene scene, std::optional<Session> 
                  "xvfb-run)\n");
     return kExitNoDisplay;
   }
-  Viewer viewer(options, std::move(scene), window.get(), session);
+  Viewer viewer(options, std::move(scene), std::move(renderers), window.get(), session);
   return viewer.run();
 }
 

@@ -79,7 +79,7 @@ FrameStats CudaRenderer::renderToGlPixelBuffer(const Camera& camera, const Mat4&
     if (direct) {
       st = im.launch(f, pbo);
     } else {
-      im.image.resize(std::size_t(f.renderWidth) * std::size_t(f.renderHeight));
+      im.reserveImage(f.renderWidth, f.renderHeight);
       st = im.launch(f, im.image.get());
       im.upscale(im.image.get(), f.renderWidth, f.renderHeight, pbo, camera.width, camera.height);
     }

@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "render/common/upscale.hpp"
 #include "render/cuda/cuda_kernels.cuh"
+#include "render/cuda/cuda_memory.hpp"
 #include "render/cuda/cuda_renderer_impl.cuh"
 
 namespace ll::render {
@@ -84,6 +85,13 @@ CudaRenderer::Impl::Impl(std::shared_ptr<const Volume> v, const CudaRendererOpti
   if (!cudaAvailable(&why)) throw CudaError(why);
   if (!cudaDeviceInfo(options.device, device, &why)) throw CudaError(why);
   check(cudaSetDevice(options.device), "cudaSetDevice");
+  // Everything below is counted before the first allocation and refused over min(cap, free).
+  std::size_t freeBytes = 0, totalBytes = 0;
+  check(cudaMemGetInfo(&freeBytes, &totalBytes), "cudaMemGetInfo");
+  context = volume->meta().count("path") ? volume->meta().at("path") : std::string();
+  deviceLabel = "CUDA device " + std::to_string(options.device) + " (" + device.name + ")";
+  options.gradients =
+      planCudaMemory(volume->dims(), volume->type(), options, freeBytes, deviceLabel, context).gradients;
   const int threads = options.blockW * options.blockH;
   if (options.blockW < 1 || options.blockH < 1 || threads % 32 != 0 || threads > 256) {
     options.blockW = 16;  // the warp reduction needs whole warps; 256 is the launch bound
@@ -420,6 +428,26 @@ FrameStats CudaRenderer::Impl::launch(const FrameParams& frame, uchar4* target) 
   return st;
 }
 
+void CudaRenderer::Impl::reserveImage(int width, int height) {
+  const std::uint64_t want = cudaImageBytes(width, height), have = image.bytes();
+  if (want > have) {
+    std::size_t freeBytes = 0, totalBytes = 0;
+    check(cudaMemGetInfo(&freeBytes, &totalBytes), "cudaMemGetInfo");
+    checkCudaImage(heldBytes(), have, want, options.memoryCap, freeBytes, deviceLabel, context);
+  }
+  image.resize(std::size_t(width) * std::size_t(height));
+}
+
+std::size_t CudaRenderer::Impl::heldBytes() const {
+  std::size_t b = voxels.bytes() + gradients.bytes() + brickRanges.bytes() + brickVisible.bytes() + image.bytes() +
+                  bakedPrefix.bytes();
+  if (volumeArray) b += voxels.bytes();
+  if (gradientArray) b += gradients.bytes();
+  for (const auto& t : tableCache) b += t->device.entries.bytes() + t->device.prefix.bytes();
+  for (const auto& d : lensDevice) b += d.table.entries.bytes() + d.table.prefix.bytes() + d.bricks.bytes();
+  return b;
+}
+
 void CudaRenderer::Impl::upscale(const uchar4* src, int w, int h, uchar4* dst, int W, int H) {
   dim3 block(16, 16), grid(unsigned((W + 15) / 16), unsigned((H + 15) / 16));
   cuda::upscaleKernel<<<grid, block, 0, stream>>>(src, w, h, dst, W, H);
@@ -467,7 +495,7 @@ FrameStats CudaRenderer::render(const Camera& camera, const Mat4& worldFromModel
     return s;
   }
   const int rw = f.renderWidth, rh = f.renderHeight;
-  im.image.resize(std::size_t(rw) * std::size_t(rh));
+  im.reserveImage(rw, rh);
   FrameStats st = im.launch(f, im.image.get());
   auto t1 = std::chrono::steady_clock::now();
   const std::size_t bytes = std::size_t(rw) * std::size_t(rh) * sizeof(uchar4);
@@ -508,15 +536,6 @@ double CudaRenderer::visibleBrickShare() const {
   return double(n) / double(v.size());
 }
 
-std::size_t CudaRenderer::deviceBytes() const {
-  const Impl& im = *impl_;
-  std::size_t b = im.voxels.bytes() + im.gradients.bytes() + im.brickRanges.bytes() + im.brickVisible.bytes() +
-                  im.image.bytes() + im.bakedPrefix.bytes();
-  if (im.volumeArray) b += im.voxels.bytes();
-  if (im.gradientArray) b += im.gradients.bytes();
-  for (const auto& t : im.tableCache) b += t->device.entries.bytes() + t->device.prefix.bytes();
-  for (const auto& d : im.lensDevice) b += d.table.entries.bytes() + d.table.prefix.bytes() + d.bricks.bytes();
-  return b;
-}
+std::size_t CudaRenderer::deviceBytes() const { return impl_->heldBytes(); }
 
 }  // namespace ll::render

@@ -77,6 +77,11 @@ struct CudaRendererOptions {
   int brickSize = 8;             // voxels per skipping brick edge (as the CPU's)
   int blockW = 8, blockH = 8;    // threads per block, one per pixel: 2 warps of 8 x 4 pixels (compact)
   bool countSamples = true;      // per-warp sums of samples/skipped/shaded into FrameStats
+  // The most device memory the renderer may take (bytes; 0: no cap, only the device's free memory;
+  // `--mem-cap-gib`, as CpuRendererOptions::memoryCap). What it allocates is computed first
+  // (cuda_memory.hpp): over min(cap, free) precomputed gradients fall back to on the fly, and
+  // the rest is refused with an InputError naming the bytes, before anything is allocated.
+  std::uint64_t memoryCap = 0;
 };
 
 // Where the time of the last frame went (ms). FrameStats::ms is kernelMs.
@@ -90,7 +95,9 @@ struct CudaFrameTiming {
 class CudaRenderer final : public Renderer {
  public:
   // Picks options.device, uploads the volume and builds the brick ranges. Throws CudaError when
-  // there is no device (check cudaAvailable() first) or memory runs out.
+  // there is no device (check cudaAvailable() first) or a CUDA call fails, and InputError when its
+  // buffers would not fit (field "memory": over options.memoryCap; "device memory": over the
+  // device's free memory), before allocating them.
   explicit CudaRenderer(std::shared_ptr<const Volume> volume, const CudaRendererOptions& options = {});
   ~CudaRenderer() override;
   CudaRenderer(const CudaRenderer&) = delete;

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "lens/lens.hpp"
@@ -111,6 +112,8 @@ struct CudaRenderer::Impl {
 
   CudaFrameTiming timing;
   double uploadMs = 0.0;
+  std::string context;      // the volume's path, for the memory refusals
+  std::string deviceLabel;  // "CUDA device 0 (NVIDIA H100 80GB HBM3)"
 
   Impl(std::shared_ptr<const Volume> v, const CudaRendererOptions& o);
   ~Impl();
@@ -125,6 +128,10 @@ struct CudaRenderer::Impl {
   // Renders one frame into `target` (device, renderWidth x renderHeight RGBA8). Times the kernel
   // with CUDA events; fills stats (not ms/width/height).
   FrameStats launch(const FrameParams& frame, uchar4* target);
+  // Grows the frame buffer to width x height, refused (cuda_memory.hpp checkCudaImage) when the
+  // larger buffer would not fit; the renderer keeps the old one then.
+  void reserveImage(int width, int height);
+  std::size_t heldBytes() const;  // device memory held (CudaRenderer::deviceBytes)
   // Upscales src (w x h, device) into dst (W x H, device): the coarse frames of the GL path.
   void upscale(const uchar4* src, int w, int h, uchar4* dst, int W, int H);
 };

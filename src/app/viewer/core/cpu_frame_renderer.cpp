@@ -7,24 +7,22 @@
 namespace ll::app {
 
 CpuFrameRenderer::CpuFrameRenderer(std::shared_ptr<const Volume> volume, int threads, render::SimdLevel isa,
-                                   bool labelSampling, bool fullSizeImages)
-    : volume_(std::move(volume)),
-      threads_(threads),
-      isa_(isa),
-      labelSampling_(labelSampling),
-      fullSizeImages_(fullSizeImages) {}
+                                   bool labelSampling, bool fullSizeImages, std::uint64_t memoryCap)
+    : volume_(std::move(volume)), labelSampling_(labelSampling), fullSizeImages_(fullSizeImages) {
+  render::CpuRendererOptions o;
+  o.threads = threads;
+  o.simd = isa;
+  o.memoryCap = memoryCap;
+  renderer_ = std::make_unique<render::CpuRenderer>(volume_, o);
+}
 
-std::string CpuFrameRenderer::name() const {
-  return renderer_ ? renderer_->description() : std::string("cpu");
+std::string CpuFrameRenderer::name() const { return renderer_->description(); }
+
+std::uint64_t CpuFrameRenderer::ownBytes() const {
+  return renderer_->ownMemoryBytes() + render::kRendererTableAllowance;
 }
 
 void CpuFrameRenderer::sync(const RenderSnapshot& snap) {
-  if (!renderer_) {
-    render::CpuRendererOptions o;
-    o.threads = threads_;
-    o.simd = isa_;
-    renderer_ = std::make_unique<render::CpuRenderer>(volume_, o);
-  }
   if (snap.tfGeneration != tfGeneration_ || snap.bandVisible != bandVisible_) {
     // Hidden layers: zero opacity in the renderer's copy; the labels still know every band.
     TransferFunction tf = snap.tf;
@@ -49,10 +47,8 @@ void CpuFrameRenderer::sync(const RenderSnapshot& snap) {
 
 std::optional<Vec3> CpuFrameRenderer::pick(const RenderSnapshot& snap, double px, double py) {
   sync(snap);
-  // Picking is the CPU backend's scalar march (render/kernel/pick.hpp); renderer_ is always one here.
-  auto* cpu = dynamic_cast<render::CpuRenderer*>(renderer_.get());
-  if (!cpu) return std::nullopt;
-  return cpu->firstVisiblePoint(snap.camera, snap.worldFromModel, snap.settings, px, py);
+  // Picking is the CPU backend's scalar march (render/kernel/pick.hpp).
+  return renderer_->firstVisiblePoint(snap.camera, snap.worldFromModel, snap.settings, px, py);
 }
 
 bool CpuFrameRenderer::render(const RenderSnapshot& snap, int divisor, float stepScale,

@@ -1,5 +1,5 @@
 #pragma once
-// The render thread's adapter to a render::Renderer (the CPU backend's, made on the render thread): re-bakes the TF only when the snapshot's
+// The render thread's adapter to a render::Renderer (the CPU backend's): re-bakes the TF only when the snapshot's
 // tfGeneration changes, turns the snapshot's normalized lenses into pixel lenses, and maps the
 // pass ladder onto the renderer's progressive settings (downsample, stepScale) and cancellation.
 #include <memory>
@@ -17,8 +17,12 @@ class CpuFrameRenderer : public FrameRenderer {
   // fullSizeImages: every pass comes back at the camera's full size (the renderer upscales a
   // coarse pass on the CPU: what a PNG or a movie needs); false: a pass at divisor d comes back
   // at about 1/d of the size, for a window whose GPU magnifies the texture for nothing.
+  // memoryCap: render::CpuRendererOptions::memoryCap (the volume and the renderer's own data;
+  // 0: the default budget). The renderer is made here, on the calling thread, so a volume over
+  // the cap throws ll::InputError (naming the bytes) from this constructor, before the render
+  // thread or a window exists.
   CpuFrameRenderer(std::shared_ptr<const Volume> volume, int threads, render::SimdLevel isa, bool labelSampling,
-                   bool fullSizeImages = true);
+                   bool fullSizeImages = true, std::uint64_t memoryCap = 0);
   bool render(const RenderSnapshot& snap, int divisor, float stepScale, const std::atomic<bool>& cancel, Image& out,
               FrameStats& stats) override;
   std::string name() const override;
@@ -27,16 +31,17 @@ class CpuFrameRenderer : public FrameRenderer {
   // hidden layers and lenses. The GUI thread keeps its own instance for clicks (a renderer
   // serves one thread).
   std::optional<Vec3> pick(const RenderSnapshot& snap, double px, double py);
+  // The renderer's own data, the shared volume not counted (bytes): what it holds (skipping grids,
+  // and the gradient grid once built) and the allowance its plan sets aside for tables.
+  std::uint64_t ownBytes() const;
 
  private:
   void sync(const RenderSnapshot& snap);  // renderer, TF and lenses up to date with snap
 
   std::shared_ptr<const Volume> volume_;
-  int threads_;
-  render::SimdLevel isa_;
   bool labelSampling_;
   bool fullSizeImages_;
-  std::unique_ptr<render::Renderer> renderer_;  // created on the render thread
+  std::unique_ptr<render::CpuRenderer> renderer_;
   std::uint64_t tfGeneration_ = ~std::uint64_t(0);
   std::vector<std::uint8_t> bandVisible_;
 };

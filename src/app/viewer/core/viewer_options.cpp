@@ -92,6 +92,7 @@ std::optional<ViewerOptions> parseViewerOptions(int argc, const char* const* arg
   }
   if (!clipDrag.empty()) o.clipDrag = scene::parseNumberList(clipDrag, "--clip-drag", "DX,DY in pixels", 2, 2);
   o.read = scene::toReadOptions(read);
+  o.renderMemoryCap = scene::rendererMemoryCap(read);
   // Resolved here, not on the render thread, so that an ISA the CPU lacks is a start-up error.
   o.isa = render::resolveIsa(parseName(render::kSimdLevelNames, isa, "--isa"));
   return o;

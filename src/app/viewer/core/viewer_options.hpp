@@ -16,6 +16,7 @@ namespace ll::app {
 struct ViewerOptions {
   std::filesystem::path input;        // volume file, DICOM folder or `layerlens mri` output folder
   io::ReadOptions read;               // --frame, --raw-*, --dicom-*, --mem-cap-gib (as every command)
+  std::uint64_t renderMemoryCap = 0;  // --mem-cap-gib for the renderers too (scene::rendererMemoryCap; 0: not given)
   std::string tf;                     // preset name, JSON path or "auto"; empty: the input's default
   std::filesystem::path replay;       // hand-tracking recording played in real time
   double replaySpeed = 1.0;           // playback speed factor
