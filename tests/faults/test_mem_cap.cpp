@@ -17,6 +17,7 @@
 #include "mri/grid.hpp"
 #include "mri/pipeline.hpp"
 #include "app/viewer/core/scene.hpp"
+#include "app/viewer/core/session.hpp"
 #include "app/viewer/core/viewer_renderers.hpp"
 #include "render/cpu/cpu_renderer.hpp"
 #include "render/cuda/cuda_memory.hpp"
@@ -139,6 +140,14 @@ TEST(MemCap, EveryCommandRefusesOverTheCapWithExit2AndTheFigure) {
   const std::string out = (dir / "out").string();
   const std::string ct = ctPhantom(dir), bids = bidsDataset(dir, path);
   const std::string data = test::dataPath("").string();
+  // A viewer session on the scan, for `render --session` (the viewer's renderer, outside the window).
+  app::Session session;
+  session.input = path;
+  session.tf = app::loadScene(path, "").tf;
+  session.bandVisible.assign(session.tf.bands.size(), 1);
+  session.width = session.height = 64;
+  const std::string sessionFile = (dir / "view.json").string();
+  app::saveSession(session, sessionFile);
   struct Case {
     std::string args, expect;
   };
@@ -148,7 +157,11 @@ TEST(MemCap, EveryCommandRefusesOverTheCapWithExit2AndTheFigure) {
       {"tf show --volume " + in + " --mem-cap-gib " + tiny, "memory cap"},
       {"render " + in + " -o " + out + ".png --mem-cap-gib " + tiny, "memory cap"},
       {"render " + in + " -o " + out + ".png --mem-cap-gib " + roomy, "rendering needs "},
+      {"bench " + in + " --frames 1 --mem-cap-gib " + tiny, "memory cap"},
       {"bench " + in + " --frames 1 --mem-cap-gib " + roomy, "rendering needs "},
+      // The GPU's buffers (6.5 MiB) or, without a GPU, the CPU's: over the cap either way.
+      {"render " + in + " -o " + out + ".png --backend cuda --mem-cap-gib " + roomy, "), over the memory cap of "},
+      {"render --session " + sessionFile + " -o " + out + ".png --mem-cap-gib " + roomy, "rendering needs "},
       {"mri " + in + " -o " + out + " --mem-cap-gib " + tiny, "memory cap"},
       {"mri " + in + " -o " + out + " --mem-cap-gib " + roomy, "the MRI pipeline needs "},
       {"figures --ct " + ct + " --mri " + in + " -o " + out + " --mem-cap-gib " + tiny, "memory cap"},
