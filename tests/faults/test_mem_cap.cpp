@@ -16,6 +16,7 @@
 #include "mri/footprint.hpp"
 #include "mri/grid.hpp"
 #include "mri/pipeline.hpp"
+#include "app/viewer/core/movie_recorder.hpp"
 #include "app/viewer/core/scene.hpp"
 #include "app/viewer/core/session.hpp"
 #include "app/viewer/core/viewer_renderers.hpp"
@@ -339,6 +340,18 @@ TEST(MemCap, ViewerRenderersShareTheCap) {
   app::ViewerRenderers r = app::makeViewerRenderers(scene, 1, render::SimdLevel::Auto, cap);
   ASSERT_TRUE(r.frames && r.picker);
   EXPECT_LE(volume + r.picker->ownBytes() + r.frames->ownBytes(), cap);
+  // A movie's renderer (the Movie panel) gets what the two leave: here not its tables, so it is
+  // refused before the file is made.
+  EXPECT_EQ(app::capLeft(cap, r.ownBytes), cap - r.ownBytes);
+  EXPECT_EQ(app::capLeft(cap, cap + 1), 1u);
+  EXPECT_EQ(app::capLeft(0, r.ownBytes), 0u);
+  const std::filesystem::path movie = test::scratchDir() / "turntable.mp4";
+  msg = refusal([&] {
+    app::recordMovie(movie, app::turntableStates(app::ViewState{}, 2), app::RenderSnapshot{}, render::Projection{},
+                     scene.volume, false, 64, 64, 25, 1, {}, app::capLeft(cap, r.ownBytes));
+  });
+  EXPECT_NE(msg.find("rendering needs "), std::string::npos) << msg;
+  EXPECT_FALSE(std::filesystem::exists(movie));
   // No cap: each renderer's default budget.
   EXPECT_NO_THROW(app::makeViewerRenderers(scene, 1, render::SimdLevel::Auto, 0));
 }

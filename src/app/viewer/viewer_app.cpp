@@ -122,6 +122,7 @@ class Viewer {
     worker_ = std::make_unique<RenderWorker>(std::move(renderers.frames));
     gui_.stats.renderer = worker_->rendererName();
     picker_ = std::move(renderers.picker);
+    renderersOwnBytes_ = renderers.ownBytes;
     gui_.slices.layout = o.layout;
     gui_.slices.convention = o.convention;
     gui_.slices.wl = autoWindowLevel(scene_.histogram);
@@ -326,7 +327,8 @@ class Viewer {
         states = turntableStates(gui_.controller.state(), gui_.movieFrames);
       }
       recordMovie(gui_.moviePath, states, currentSnapshot(), gui_.projection, scene_.volume, scene_.labelSampling,
-                  std::max(2, renderW_), std::max(2, renderH_), gui_.movieFps, opt_.threads);
+                  std::max(2, renderW_), std::max(2, renderH_), gui_.movieFps, opt_.threads, {},
+                  capLeft(opt_.renderMemoryCap, renderersOwnBytes_));
       gui_.message = "movie " + gui_.moviePath + " (" + std::to_string(states.size()) + " frames)";
     } catch (const std::exception& e) {
       gui_.alert = e.what();
@@ -841,6 +843,7 @@ class Viewer {
     gui_.scene = &scene_;
     worker_ = std::make_unique<RenderWorker>(std::move(renderers.frames));
     picker_ = std::move(renderers.picker);
+    renderersOwnBytes_ = renderers.ownBytes;
     gui_.stats.renderer = worker_->rendererName();
     bounds_ = scene_.volume->worldBounds();
     if (resetLook) {
@@ -870,6 +873,7 @@ class Viewer {
   RenderSnapshot lastSnap_;  // the last submitted view (cursor marker, lens footprint)
   std::unique_ptr<SlicePanes> slices_ = std::make_unique<SlicePanes>();
   std::unique_ptr<CpuFrameRenderer> picker_;  // the GUI thread's own renderer for clicks
+  std::uint64_t renderersOwnBytes_ = 0;       // the two renderers' planned own data (a movie's cap)
   std::vector<double> frameMs_, frameCpuMs_;  // per window frame (--print-stats): wall, GUI-thread CPU
   double lastCpuMs_ = 0;
   ThreadCpuMs cpuAtSkip_;     // thread CPU and render time when the statistics start

@@ -22,6 +22,10 @@ std::uint64_t CpuFrameRenderer::ownBytes() const {
   return renderer_->ownMemoryBytes() + render::kRendererTableAllowance;
 }
 
+std::uint64_t CpuFrameRenderer::plannedGradientBytes() const {
+  return render::gradientGridBytes(renderer_->gradientStorage(), volume_->voxelCount());
+}
+
 void CpuFrameRenderer::sync(const RenderSnapshot& snap) {
   if (snap.tfGeneration != tfGeneration_ || snap.bandVisible != bandVisible_) {
     // Hidden layers: zero opacity in the renderer's copy; the labels still know every band.

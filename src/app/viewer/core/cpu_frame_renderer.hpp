@@ -34,6 +34,8 @@ class CpuFrameRenderer : public FrameRenderer {
   // The renderer's own data, the shared volume not counted (bytes): what it holds (skipping grids,
   // and the gradient grid once built) and the allowance its plan sets aside for tables.
   std::uint64_t ownBytes() const;
+  // The gradient grid its plan chose (bytes; built at the first shaded frames, 0 for none).
+  std::uint64_t plannedGradientBytes() const;
 
  private:
   void sync(const RenderSnapshot& snap);  // renderer, TF and lenses up to date with snap

@@ -21,9 +21,10 @@ std::vector<ViewState> turntableStates(const ViewState& start, int n) {
 
 void recordMovie(const std::filesystem::path& path, const std::vector<ViewState>& states, const RenderSnapshot& look,
                  render::Projection projection, std::shared_ptr<const Volume> volume, bool labelSampling, int width,
-                 int height, int fps, int threads, const std::function<void(int, int)>& progress) {
+                 int height, int fps, int threads, const std::function<void(int, int)>& progress,
+                 std::uint64_t memoryCap) {
   const Box bounds = volume->worldBounds();
-  CpuFrameRenderer renderer(volume, threads, render::SimdLevel::Auto, labelSampling);
+  CpuFrameRenderer renderer(volume, threads, render::SimdLevel::Auto, labelSampling, true, memoryCap);
   video::MovieWriter writer(path, width, height, video::MovieOptions{fps});
   std::atomic<bool> cancel{false};
   Image img;

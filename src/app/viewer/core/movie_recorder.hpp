@@ -17,10 +17,13 @@ namespace ll::app {
 std::vector<ViewState> turntableStates(const ViewState& start, int n);
 
 // Renders every state with the look (TF, layers shown, settings, projection) of `look` at
-// width x height and writes the MP4 atomically. progress(i, n) after each frame. Throws
-// ll::InputError when movies are unavailable or the file cannot be written.
+// width x height and writes the MP4 atomically. progress(i, n) after each frame. memoryCap: the
+// movie's renderer's (CpuFrameRenderer's; 0: its default budget). Throws ll::InputError when
+// movies are unavailable, the renderer is over memoryCap (before the file is made) or the file
+// cannot be written.
 void recordMovie(const std::filesystem::path& path, const std::vector<ViewState>& states, const RenderSnapshot& look,
                  render::Projection projection, std::shared_ptr<const Volume> volume, bool labelSampling, int width,
-                 int height, int fps, int threads, const std::function<void(int, int)>& progress = {});
+                 int height, int fps, int threads, const std::function<void(int, int)>& progress = {},
+                 std::uint64_t memoryCap = 0);
 
 }  // namespace ll::app
