@@ -20,13 +20,18 @@ std::uint64_t blocksAlong(std::int64_t voxels, int brick) {
   return std::uint64_t((std::max<std::int64_t>(voxels - 1, 1) + brick - 1) / brick);
 }
 
-std::string limitText(std::uint64_t cap) { return "the memory cap of " + formatBytes(cap) + " (--mem-cap-gib)"; }
+std::string limitText(std::uint64_t cap) {
+  return "the memory cap of " + formatBytes(cap) + " (--mem-cap-gib)";
+}
 
 // Throws when `e` is over the cap (if set) or the device's free memory, naming the tighter one.
 void checkLimit(const MemoryEstimate& e, const std::string& task, std::uint64_t cap, std::uint64_t deviceFree,
                 const std::string& device, const std::string& context) {
-  if (cap > 0 && cap <= deviceFree) checkMemoryLimit(e, cap, task, limitText(cap), context);
-  else checkMemoryLimit(e, deviceFree, task, "the " + formatBytes(deviceFree) + " free on " + device, context, "device memory");
+  if (cap > 0 && cap <= deviceFree)
+    checkMemoryLimit(e, cap, task, limitText(cap), context);
+  else
+    checkMemoryLimit(e, deviceFree, task, "the " + formatBytes(deviceFree) + " free on " + device, context,
+                     "device memory");
 }
 
 }  // namespace
@@ -57,11 +62,13 @@ MemoryEstimate cudaMemoryEstimate(Dims dims, VoxelType type, const CudaRendererO
 }
 
 CudaMemoryPlan planCudaMemory(Dims dims, VoxelType type, const CudaRendererOptions& options,
-                              std::uint64_t deviceFreeBytes, const std::string& device, const std::string& context) {
+                              std::uint64_t deviceFreeBytes, const std::string& device,
+                              const std::string& context) {
   CudaMemoryPlan p;
   p.gradients = options.gradients;
   p.estimate = cudaMemoryEstimate(dims, type, options);
-  const std::uint64_t limit = options.memoryCap > 0 ? std::min(options.memoryCap, deviceFreeBytes) : deviceFreeBytes;
+  const std::uint64_t limit =
+      options.memoryCap > 0 ? std::min(options.memoryCap, deviceFreeBytes) : deviceFreeBytes;
   if (p.gradients == GradientMode::Precomputed && p.estimate.total() > limit) {
     CudaRendererOptions onTheFly = options;
     onTheFly.gradients = GradientMode::OnTheFly;
@@ -88,8 +95,8 @@ void checkCudaImage(std::uint64_t heldBytes, std::uint64_t oldImageBytes, std::u
   // renderer's other buffers are already allocated, so only the image has to fit in it.
   const std::uint64_t freeForImage = deviceFreeBytes + oldImageBytes;
   if (memoryCap > 0)
-    checkMemoryLimit(MemoryEstimate{{{"volume, gradients and tables", rest}, {"image", newImageBytes}}}, memoryCap,
-                     "rendering on the GPU", limitText(memoryCap), context);
+    checkMemoryLimit(MemoryEstimate{{{"volume, gradients and tables", rest}, {"image", newImageBytes}}},
+                     memoryCap, "rendering on the GPU", limitText(memoryCap), context);
   checkMemoryLimit(MemoryEstimate{{{"image", newImageBytes}}}, freeForImage, "the frame buffer",
                    "the " + formatBytes(freeForImage) + " free on " + device, context, "device memory");
 }

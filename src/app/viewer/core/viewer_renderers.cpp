@@ -4,7 +4,8 @@
 
 namespace ll::app {
 
-ViewerRenderers makeViewerRenderers(const Scene& scene, int threads, render::SimdLevel isa, std::uint64_t memoryCap) {
+ViewerRenderers makeViewerRenderers(const Scene& scene, int threads, render::SimdLevel isa,
+                                    std::uint64_t memoryCap) {
   ViewerRenderers r;
   // The picker first, within the whole cap: it needs the least (the volume, its skipping grids and
   // tables; a click never shades, so its gradient grid is planned but never built).
@@ -15,11 +16,12 @@ ViewerRenderers makeViewerRenderers(const Scene& scene, int threads, render::Sim
   // steps down to fit that.
   const std::uint64_t share = r.picker->ownBytes();
   if (memoryCap > 0)
-    checkMemoryCap(MemoryEstimate{{{"volume", scene.volume->byteSize()},
-                                   {"3D view's renderer", share},
-                                   {"picking renderer", share}}},
-                   memoryCap, "the viewer",
-                   scene.volume->meta().count("path") ? scene.volume->meta().at("path") : scene.source.string());
+    checkMemoryCap(
+        MemoryEstimate{{{"volume", scene.volume->byteSize()},
+                        {"3D view's renderer", share},
+                        {"picking renderer", share}}},
+        memoryCap, "the viewer",
+        scene.volume->meta().count("path") ? scene.volume->meta().at("path") : scene.source.string());
   r.frames = std::make_unique<CpuFrameRenderer>(scene.volume, threads, isa, scene.labelSampling, false,
                                                 capLeft(memoryCap, share));
   r.ownBytes = r.picker->ownBytes() + r.frames->ownBytes() + r.frames->plannedGradientBytes();

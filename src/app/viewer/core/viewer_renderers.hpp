@@ -25,7 +25,8 @@ struct ViewerRenderers {
 // the volume and both renderers' own data: the frames' renderer gets the cap less the picker's
 // share (CpuFrameRenderer::ownBytes). Throws InputError "the viewer needs T (volume + 3D view's
 // renderer + picking renderer), over the memory cap" (or the picker's own "rendering needs").
-ViewerRenderers makeViewerRenderers(const Scene& scene, int threads, render::SimdLevel isa, std::uint64_t memoryCap);
+ViewerRenderers makeViewerRenderers(const Scene& scene, int threads, render::SimdLevel isa,
+                                    std::uint64_t memoryCap);
 
 // The cap of another renderer beside those whose own data takes `taken` bytes: memoryCap less
 // it (0, no cap, stays 0; 1 byte when nothing is left, so that its plan refuses with the figure).
