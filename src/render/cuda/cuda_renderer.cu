@@ -444,8 +444,11 @@ std::size_t CudaRenderer::Impl::heldBytes() const {
   if (volumeArray) b += voxels.bytes();
   if (gradientArray) b += gradients.bytes();
   for (const auto& t : tableCache) b += t->device.entries.bytes() + t->device.prefix.bytes();
-  for (const auto& d : lensDevice) b += d.table.entries.bytes() + d.table.prefix.bytes() + d.bricks.bytes();
-  return b;
+  auto lens = [](const cuda::DeviceLensTable& d) {
+    return d.table.entries.bytes() + d.table.prefix.bytes() + d.bricks.bytes();
+  };
+  for (const auto& d : lensDevice) b += lens(d);
+  return b + lens(fadedDevice);
 }
 
 void CudaRenderer::Impl::upscale(const uchar4* src, int w, int h, uchar4* dst, int W, int H) {
