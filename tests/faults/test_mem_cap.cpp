@@ -334,12 +334,17 @@ TEST(MemCap, ViewerRenderersShareTheCap) {
   msg = refusal([&] { app::makeViewerRenderers(scene, 1, render::SimdLevel::Auto, volume + table / 2); });
   EXPECT_NE(msg.find("rendering needs "), std::string::npos) << msg;
   EXPECT_NE(msg.find("tables 16.0 MiB), over the memory cap of 8.2 MiB"), std::string::npos) << msg;
-  // Room for both (and their small skipping grids): made; the frames' renderer within what the
-  // picker left, so its gradient grid steps down (records need 0.8 MiB) or stays.
+  // Room for both (and their skipping grids, 123 KiB each) and 0.75 MiB more: the frames'
+  // renderer gets what the picker leaves, so its gradient grid steps down from the records
+  // (0.84 MiB) to the compact one.
   const std::uint64_t cap = volume + 2 * table + (1u << 20);
   app::ViewerRenderers r = app::makeViewerRenderers(scene, 1, render::SimdLevel::Auto, cap);
   ASSERT_TRUE(r.frames && r.picker);
-  EXPECT_LE(volume + r.picker->ownBytes() + r.frames->ownBytes(), cap);
+  // Both renderers' data as planned (the frames' gradient grid included) and the volume.
+  EXPECT_EQ(r.ownBytes, r.picker->ownBytes() + r.frames->ownBytes() + r.frames->plannedGradientBytes());
+  EXPECT_LE(volume + r.ownBytes, cap);
+  EXPECT_EQ(r.frames->plannedGradientBytes(),
+            render::gradientGridBytes(render::GradientStorage::Compact, scene.volume->voxelCount()));
   // A movie's renderer (the Movie panel) gets what the two leave: here not its tables, so it is
   // refused before the file is made.
   EXPECT_EQ(app::capLeft(cap, r.ownBytes), cap - r.ownBytes);
