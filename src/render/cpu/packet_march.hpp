@@ -64,6 +64,27 @@ inline void gatherRecords(const std::int16_t* rec, VI idx, VI& lo, VI& hi) {
   lo = VI(_mm512_permutex2var_epi32(g0, even, g1));
   hi = VI(_mm512_permutex2var_epi32(g0, odd, g1));
 }
+// The 16 bytes at p + 8 * idx bytes of every lane (two neighbouring 8-byte records or table
+// entries), as four 32-bit words per lane: d[w] holds word w of every lane. Plain 128-bit loads
+// and a 4 x 4 transpose per 128-bit block (block b holds lanes 4b..4b+3 after the transpose):
+// the same data as four gathers, with a quarter of the loads of two record gathers.
+inline void loadPairs(const std::int16_t* p, VI idx, VI d[4]) {
+  alignas(64) std::int32_t ix[kLanes];
+  _mm512_store_si512(ix, __m512i(idx));
+  auto at = [&](int l) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + std::int64_t(ix[l]) * 4)); };
+  __m512i x[4];
+  for (int i = 0; i < 4; ++i) {
+    const __m256i lo = _mm256_inserti128_si256(_mm256_castsi128_si256(at(i)), at(i + 4), 1);
+    const __m256i hi = _mm256_inserti128_si256(_mm256_castsi128_si256(at(i + 8)), at(i + 12), 1);
+    x[i] = _mm512_inserti64x4(_mm512_castsi256_si512(lo), hi, 1);
+  }
+  const __m512i t0 = _mm512_unpacklo_epi32(x[0], x[1]), t1 = _mm512_unpacklo_epi32(x[2], x[3]);
+  const __m512i t2 = _mm512_unpackhi_epi32(x[0], x[1]), t3 = _mm512_unpackhi_epi32(x[2], x[3]);
+  d[0] = VI(_mm512_unpacklo_epi64(t0, t1));
+  d[1] = VI(_mm512_unpackhi_epi64(t0, t1));
+  d[2] = VI(_mm512_unpacklo_epi64(t2, t3));
+  d[3] = VI(_mm512_unpackhi_epi64(t2, t3));
+}
 #else
 constexpr int kLanes = 8;
 typedef float VF __attribute__((vector_size(32)));
@@ -99,6 +120,19 @@ inline void gatherRecords(const std::int16_t* rec, VI idx, VI& lo, VI& hi) {
   // the 64-bit chunks (l0l1 l4l5 l2l3 l6l7 -> l0l1 l2l3 l4l5 l6l7).
   lo = VI(_mm256_permute4x64_epi64(__m256i(_mm256_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0))), _MM_SHUFFLE(3, 1, 2, 0)));
   hi = VI(_mm256_permute4x64_epi64(__m256i(_mm256_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1))), _MM_SHUFFLE(3, 1, 2, 0)));
+}
+inline void loadPairs(const std::int16_t* p, VI idx, VI d[4]) {  // (as the AVX-512 one above)
+  alignas(32) std::int32_t ix[kLanes];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(ix), __m256i(idx));
+  auto at = [&](int l) { return reinterpret_cast<const __m128i*>(p + std::int64_t(ix[l]) * 4); };
+  __m256i x[4];
+  for (int i = 0; i < 4; ++i) x[i] = _mm256_loadu2_m128i(at(i + 4), at(i));
+  const __m256i t0 = _mm256_unpacklo_epi32(x[0], x[1]), t1 = _mm256_unpacklo_epi32(x[2], x[3]);
+  const __m256i t2 = _mm256_unpackhi_epi32(x[0], x[1]), t3 = _mm256_unpackhi_epi32(x[2], x[3]);
+  d[0] = VI(_mm256_unpacklo_epi64(t0, t1));
+  d[1] = VI(_mm256_unpackhi_epi64(t0, t1));
+  d[2] = VI(_mm256_unpacklo_epi64(t2, t3));
+  d[3] = VI(_mm256_unpackhi_epi64(t2, t3));
 }
 #endif
 
@@ -320,10 +354,11 @@ inline bool packetsApply(const TileJob& job) {
 struct HalfFetch {
   const std::int16_t* table;
   VI offset;
-  RgbaL<VF> operator()(VI i) const {
-    VI lo, hi;
-    gatherRecords(table, i + offset, lo, hi);
-    return RgbaL<VF>{halfLow(lo), halfHigh(lo), halfLow(hi), halfHigh(hi)};
+  void pair(VI i, RgbaL<VF>& a, RgbaL<VF>& b) const {  // entries i and i + 1: 16 bytes per lane
+    VI d[4];
+    loadPairs(table, i + offset, d);
+    a = RgbaL<VF>{halfLow(d[0]), halfHigh(d[0]), halfLow(d[1]), halfHigh(d[1])};
+    b = RgbaL<VF>{halfLow(d[2]), halfHigh(d[2]), halfLow(d[3]), halfHigh(d[3])};
   }
 };
 
@@ -359,13 +394,16 @@ inline void gatherCorners(const T* data, VI base, int oy, int oz, VF v[8]) {
 inline void interpolateRecords(const GradientGridView& gr, VI base, int oy, int oz, VF fx, VF fy, VF fz, VF& gx, VF& gy,
                                VF& gz, VF* w, VF* corners = nullptr) {
   VF m[2][4];
+  // Each row's records at x and x + 1 lie side by side: one 16-byte load per lane and row
+  // (rows: +0, +y, +z, +y+z; words 0 and 1 the x record's, 2 and 3 the x + 1 record's).
+  VI d[4][4];
+  loadPairs(gr.data, base, d[0]);
+  loadPairs(gr.data, base + oy, d[1]);
+  loadPairs(gr.data, base + oz, d[2]);
+  loadPairs(gr.data, base + oz + oy, d[3]);
   for (int side = 0; side < 2; ++side) {
-    const VI b = base + side;
-    VI lo00, hi00, lo10, hi10, lo01, hi01, lo11, hi11;
-    gatherRecords(gr.data, b, lo00, hi00);
-    gatherRecords(gr.data, b + oy, lo10, hi10);
-    gatherRecords(gr.data, b + oz, lo01, hi01);
-    gatherRecords(gr.data, b + oz + oy, lo11, hi11);
+    const VI &lo00 = d[0][2 * side], &hi00 = d[0][2 * side + 1], &lo10 = d[1][2 * side], &hi10 = d[1][2 * side + 1];
+    const VI &lo01 = d[2][2 * side], &hi01 = d[2][2 * side + 1], &lo11 = d[3][2 * side], &hi11 = d[3][2 * side + 1];
     auto yz = [&](VI c00, VI c10, VI c01, VI c11, bool high) {
       VF a = high ? vlerp(high16(c00, true), high16(c10, true), fy) : vlerp(low16(c00, true), low16(c10, true), fy);
       VF e = high ? vlerp(high16(c01, true), high16(c11, true), fy) : vlerp(low16(c01, true), low16(c11, true), fy);
@@ -433,10 +471,15 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
   VI k{}, kEnd = splati(-1);
   // Pre-integration: each lane's previous sample (value, t).
   VF prevV{}, prevT = splat(-3.0e38f);
-  // Lenses: per lane and slot (a lens that covers the ray, LensClassifier::PerRay), the table's
-  // entry offset, weight and slab; and the union of the contributing tables' skip bits (bit 3t:
-  // table t, 0 = context; lens_tables.hpp's fine words). Plain frames: the context's bit only.
-  VI tabOff[kMaxLenses] = {}, skipMask = splati(1);
+  // Lenses: per lane, the entry offset of the table under its slots (the context's, or that of
+  // the last full-weight lens without a depth range over the ray: a lens is a view cone, so such
+  // a lens decides the table of every sample of the ray, and is taken out of the per-sample
+  // work); per lane and slot (a lens above it that covers the ray, LensClassifier::PerRay), the
+  // table's entry offset, weight and slab; `slots`, the most slots a lane of the packet has; and
+  // the union of the contributing tables' skip bits (bit 3t: table t, 0 = context;
+  // lens_tables.hpp's fine words). Plain frames: the context's bit only.
+  VI baseOff{}, tabOff[kMaxLenses] = {}, skipMask = splati(1);
+  int laneSlots[kLanes] = {}, slots = 0;
   VF lw[kMaxLenses] = {}, lt0[kMaxLenses], lt1[kMaxLenses];
   for (int s = 0; s < kMaxLenses; ++s) {
     lt0[s] = splat(3.0e38f);
@@ -464,14 +507,22 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     rc.py = queue.pyf[q];
     rc.dirWorld = Vec3f{queue.wx[q], queue.wy[q], queue.wz[q]};
     const LensClassifier::PerRay p = job.lens.forRay(rc);
-    int mask = p.contextContributes ? 1 : 0;
+    int mask = p.contextContributes ? 1 : 0, first = 0;
+    baseOff[l] = 0;
+    for (int s = 0; s < p.n; ++s) {
+      if (p.insideContributes[s]) mask |= 1 << (3 * (p.idx[s] + 1));
+      if (p.w[s] >= 1.f && p.t0[s] <= -3.0e38f && p.t1[s] >= 3.0e38f) {  // (forRay's whole-ray slab)
+        baseOff[l] = (p.idx[s] + 1) * tf.size;
+        first = s + 1;
+      }
+    }
+    const int n = p.n - first;
     for (int s = 0; s < kMaxLenses; ++s) {
-      if (s < p.n) {
-        tabOff[s][l] = (p.idx[s] + 1) * tf.size;
-        lw[s][l] = p.w[s];
-        lt0[s][l] = p.t0[s];
-        lt1[s][l] = p.t1[s];
-        if (p.insideContributes[s]) mask |= 1 << (3 * (p.idx[s] + 1));
+      if (s < n) {
+        tabOff[s][l] = (p.idx[first + s] + 1) * tf.size;
+        lw[s][l] = p.w[first + s];
+        lt0[s][l] = p.t0[first + s];
+        lt1[s][l] = p.t1[first + s];
       } else {
         tabOff[s][l] = 0;
         lw[s][l] = 0.f;
@@ -480,6 +531,7 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
       }
     }
     skipMask[l] = mask;
+    laneSlots[l] = n;
   };
   // Finishes lane l's ray and starts the next pixel's (the same ray and span as renderPixel).
   auto refill = [&](int l) {
@@ -508,6 +560,15 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
 
   for (;;) {
     unsigned need = (~laneBits(k <= kEnd) | done) & live;
+    if (kLens && need) {  // (the refilled lanes may need more or fewer slots)
+      while (need) {
+        int l = __builtin_ctz(need);
+        need &= need - 1u;
+        refill(l);
+      }
+      slots = 0;
+      for (int q = 0; q < kLanes; ++q) slots = laneSlots[q] > slots ? laneSlots[q] : slots;
+    }
     while (need) {
       int l = __builtin_ctz(need);
       need &= need - 1u;
@@ -637,7 +698,7 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     } else {
       if constexpr (kLens) {
         auto lookup = [&](VI off) { return lookupLane<VecLane>(HalfFetch{table, off}, value, tf.lo, tfScale, tf.size); };
-        c = classifyLensesLane<VecLane>(lookup, kMaxLenses, tabOff, lw, lt0, lt1, t, act);
+        c = classifyLensesLane<VecLane>(lookup, slots, baseOff, tabOff, lw, lt0, lt1, t, act);
       } else {
         c = lookupLane<VecLane>(HalfFetch{table, VI{}}, value, tf.lo, tfScale, tf.size);
       }

@@ -49,6 +49,10 @@ struct EntryFetch {
     const Rgbaf& x = e[i];
     return RgbaL<float>{x.r, x.g, x.b, x.a};
   }
+  LL_HD_INLINE void pair(int i, RgbaL<float>& a, RgbaL<float>& b) const {
+    a = (*this)(i);
+    b = (*this)(i + 1);
+  }
 };
 
 // 1-D lookup in table entries e laid out as t (scale: t.scale(), computed once per ray).

@@ -173,17 +173,20 @@ LL_HD_INLINE RgbaL<F> lerpRgba(const RgbaL<F>& a, const RgbaL<F>& b, F f) {
   return RgbaL<F>{lerpLane(a.r, b.r, f), lerpLane(a.g, b.g, f), lerpLane(a.b, b.b, f), lerpLane(a.a, b.a, f)};
 }
 
-// A 1-D table lookup: `fetch(i)` returns entry i (RgbaL) per lane.
+// A 1-D table lookup: `fetch.pair(i, a, b)` returns entries i and i + 1 (RgbaL) per lane (one
+// call, as they lie side by side: the packets read both with one load per lane).
 template <class L, class Fetch>
 LL_HD_INLINE RgbaL<typename L::F> lookupLane(const Fetch& fetch, typename L::F v, float lo, float scale, int size) {
   typename L::I i;
   typename L::F f;
   tableIndexLane<L>(v, lo, scale, size, i, f);
-  return lerpRgba(fetch(i), fetch(i + 1), f);
+  RgbaL<typename L::F> a, b;
+  fetch.pair(i, a, b);
+  return lerpRgba(a, b, f);
 }
 
 // A pre-integrated lookup (TfTableView::lookupPreintScaled): bilinear over (front, back) in the
-// n x n table; `fetch(index)` returns entry front * n + back.
+// n x n table; `fetch.pair(index, a, b)` returns entries front * n + back and the one after.
 template <class L, class Fetch>
 LL_HD_INLINE RgbaL<typename L::F> lookupPreintLane(const Fetch& fetch, typename L::F front, typename L::F back, float lo,
                                                    float scale, int n) {
@@ -194,7 +197,9 @@ LL_HD_INLINE RgbaL<typename L::F> lookupPreintLane(const Fetch& fetch, typename 
   tableIndexLane<L>(front, lo, scale, n, i, fx);
   tableIndexLane<L>(back, lo, scale, n, j, fy);
   const I row = i * n + j;
-  const RgbaL<F> e00 = fetch(row), e01 = fetch(row + 1), e10 = fetch(row + n), e11 = fetch(row + n + 1);
+  RgbaL<F> e00, e01, e10, e11;
+  fetch.pair(row, e00, e01);
+  fetch.pair(row + n, e10, e11);
   const F w00 = (1.f - fx) * (1.f - fy), w01 = (1.f - fx) * fy, w10 = fx * (1.f - fy), w11 = fx * fy;
   return RgbaL<F>{w00 * e00.r + w01 * e01.r + w10 * e10.r + w11 * e11.r, w00 * e00.g + w01 * e01.g + w10 * e10.g + w11 * e11.g,
                   w00 * e00.b + w01 * e01.b + w10 * e10.b + w11 * e11.b, w00 * e00.a + w01 * e01.a + w10 * e10.a + w11 * e11.a};
@@ -228,14 +233,17 @@ LL_HD_INLINE RgbaL<typename L::F> mixSamplesLane(const RgbaL<typename L::F>& a, 
 // lenses lie on top, c = mix(c, lens, w) (mixSamplesLane): a lens of weight 1 replaces what came before it,
 // so one lookup, at the per-lane table of the last such lens the sample is in (the context
 // where none), stands for everything below it, and only the later lenses of weight < 1 (a soft
-// border) look up their own table and mix. `act`: the lanes that need a result.
+// border) look up their own table and mix. `act`: the lanes that need a result. `base`: the
+// table under slot 0 (the context's 0, or that of a full-weight lens without a depth range that
+// covers the whole ray, which a caller may take out of the slots: it hides every slot before it,
+// so the result is the same and a ray inside one hard lens takes no per-slot work).
 template <class L, class Lookup, class M>
-LL_HD_INLINE RgbaL<typename L::F> classifyLensesLane(const Lookup& lookup, int n, const typename L::I* tab,
+LL_HD_INLINE RgbaL<typename L::F> classifyLensesLane(const Lookup& lookup, int n, typename L::I base, const typename L::I* tab,
                                                      const typename L::F* w, const typename L::F* t0,
                                                      const typename L::F* t1, typename L::F t, M act) {
   using F = typename L::F;
   using I = typename L::I;
-  I top = L::splati(0), lastFull = L::splati(-1);
+  I top = base, lastFull = L::splati(-1);
   bool anyIn = false;
   for (int s = 0; s < n; ++s) {
     const M in = act & !(t < t0[s] || t > t1[s]);

@@ -65,7 +65,7 @@ struct LensClassifier {
         const Rgbaf l = lookupTable(tv, tv.entries, v, tv.scale());
         return RgbaL<float>{l.r, l.g, l.b, l.a};
       };
-      const RgbaL<float> s = classifyLensesLane<ScalarLane>(lookup, n, tab, w, t0, t1, tMm, true);
+      const RgbaL<float> s = classifyLensesLane<ScalarLane>(lookup, n, 0, tab, w, t0, t1, tMm, true);
       return Rgbaf{s.r, s.g, s.b, s.a};
     }
     LL_HD_INLINE bool regionVisible(int brick, float lo, float hi) const {
