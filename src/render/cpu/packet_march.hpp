@@ -54,16 +54,6 @@ inline VI gatherWords(const void* base, VI idx) { return VI(_mm512_i32gather_epi
 // binary16 -> float of the low / high 16 bits of each lane.
 inline VF halfLow(VI w) { return VF(_mm512_cvtph_ps(_mm512_cvtepi32_epi16(__m512i(w)))); }
 inline VF halfHigh(VI w) { return VF(_mm512_cvtph_ps(_mm512_cvtepi32_epi16(_mm512_srli_epi32(__m512i(w), 16)))); }
-// The 8-byte record rec[idx] (4 x int16) of every lane: lo = its first 32 bits, hi = the rest.
-inline void gatherRecords(const std::int16_t* rec, VI idx, VI& lo, VI& hi) {
-  const __m512i i = __m512i(idx);
-  const __m512i g0 = _mm512_i32gather_epi64(_mm512_castsi512_si256(i), rec, 8);
-  const __m512i g1 = _mm512_i32gather_epi64(_mm512_extracti64x4_epi64(i, 1), rec, 8);
-  const __m512i even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
-  const __m512i odd = _mm512_setr_epi32(1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
-  lo = VI(_mm512_permutex2var_epi32(g0, even, g1));
-  hi = VI(_mm512_permutex2var_epi32(g0, odd, g1));
-}
 // The 16 bytes at p + 8 * idx bytes of every lane (two neighbouring 8-byte records or table
 // entries), as four 32-bit words per lane: d[w] holds word w of every lane. Plain 128-bit loads
 // and a 4 x 4 transpose per 128-bit block (block b holds lanes 4b..4b+3 after the transpose):
@@ -111,16 +101,6 @@ inline VF halfOf(VI w16) {  // w16: values < 2^16
 }
 inline VF halfLow(VI w) { return halfOf(w & 0xffff); }
 inline VF halfHigh(VI w) { return halfOf(VI(_mm256_srli_epi32(__m256i(w), 16))); }
-inline void gatherRecords(const std::int16_t* rec, VI idx, VI& lo, VI& hi) {
-  const __m256i i = __m256i(idx);
-  const auto* q = reinterpret_cast<const long long*>(rec);
-  const __m256 a = __m256(_mm256_i32gather_epi64(q, _mm256_castsi256_si128(i), 8));
-  const __m256 b = __m256(_mm256_i32gather_epi64(q, _mm256_extracti128_si256(i, 1), 8));
-  // Per 128-bit half: [a0 a2 b0 b2] (the low words) and [a1 a3 b1 b3]; then fix the order of
-  // the 64-bit chunks (l0l1 l4l5 l2l3 l6l7 -> l0l1 l2l3 l4l5 l6l7).
-  lo = VI(_mm256_permute4x64_epi64(__m256i(_mm256_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0))), _MM_SHUFFLE(3, 1, 2, 0)));
-  hi = VI(_mm256_permute4x64_epi64(__m256i(_mm256_shuffle_ps(a, b, _MM_SHUFFLE(3, 1, 3, 1))), _MM_SHUFFLE(3, 1, 2, 0)));
-}
 inline void loadPairs(const std::int16_t* p, VI idx, VI d[4]) {  // (as the AVX-512 one above)
   alignas(32) std::int32_t ix[kLanes];
   _mm256_store_si256(reinterpret_cast<__m256i*>(ix), __m256i(idx));
