@@ -8,7 +8,7 @@
 // Why: one ray at a time, a sample is a long dependent chain (cell, 8 loads, lerps, table,
 // Phong) that the core runs almost alone; the scalar march (render/kernel/march.hpp) stays the
 // reference and the CUDA kernel. Here each lane is a ray at its own sample k: the loads are
-// gathers, and the per-sample math is render/kernel/lanes.hpp's, the same functions the scalar
+// gathers or per-lane loads, and the per-sample math is render/kernel/lanes.hpp's, the same functions the scalar
 // march calls, instantiated on VecLane. A lane whose ray ends (early termination, past the
 // box, or no visible brick left) takes the next pixel of the tile range at once, so lanes do not
 // idle behind the longest ray of a fixed block.
@@ -57,7 +57,8 @@ inline VF halfHigh(VI w) { return VF(_mm512_cvtph_ps(_mm512_cvtepi32_epi16(_mm51
 // The 16 bytes at p + 8 * idx bytes of every lane (two neighbouring 8-byte records or table
 // entries), as four 32-bit words per lane: d[w] holds word w of every lane. Plain 128-bit loads
 // and a 4 x 4 transpose per 128-bit block (block b holds lanes 4b..4b+3 after the transpose):
-// the same data as four gathers, with a quarter of the loads of two record gathers.
+// the same data as the record gathers of x and x + 1 gave, with half the loads and no gather
+// (gathers were most of a sample's time; measured -13 % CPU time per CT frame with AVX2).
 inline void loadPairs(const std::int16_t* p, VI idx, VI d[4]) {
   alignas(64) std::int32_t ix[kLanes];
   _mm512_store_si512(ix, __m512i(idx));
@@ -406,7 +407,7 @@ inline void interpolateRecords(const GradientGridView& gr, VI base, int oy, int 
   if (w) *w = vlerp(m[0][3], m[1][3], fx);
 }
 
-// Prefetch the four record lines of each lane's sample at ray parameter tn: the record gathers
+// Prefetch the four record lines of each lane's sample at ray parameter tn: the record loads
 // wait on memory otherwise (8 bytes a voxel, 56 MB for the CT; measured ~8 % less time per
 // shaded CT frame).
 inline void prefetchRecords(const GradientGridView& gr, VF ox, VF oy_, VF oz_, VF dx, VF dy, VF dz, VF tn, int nx, int ny,
@@ -427,7 +428,7 @@ inline void prefetchRecords(const GradientGridView& gr, VF ox, VF oy_, VF oz_, V
 
 // The packet march for one (voxel type, value source, classifier) variant. The per-sample math
 // is lanes.hpp's, on VecLane; what is here is the lane bookkeeping (refill, three-level skipping)
-// and the loads (gathers).
+// and the loads (gathers, and the 16-byte record / table loads).
 template <class T, PacketValue kValue, PacketClass kClass>
 __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile0, int tile1, TileStats& st) {
   constexpr bool kLens = kClass == PacketClass::Lens, kPreint = kClass == PacketClass::Preint;
@@ -641,8 +642,7 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
       VF v[8];
       if (f.shading && gr.hasValue) {
         // Shaded: the records hold each corner's value beside its gradient, so one set of
-        // gathers gives both (the volume's own corners would be a second set; the gathers, not
-        // the label arithmetic, are most of a sample's time).
+        // loads gives both (the volume's own corners would be a second set of gathers).
         prefetchRecords(gr, ox, oy_, oz_, dx, dy, dz, t + f.stepMm, nx, ny, nz);
         VF w;
         interpolateRecords(gr, base, oy, oz, fx, fy, fz, gx, gy, gz, &w, one ? nullptr : v);
