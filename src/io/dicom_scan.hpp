@@ -10,14 +10,18 @@
 namespace ll::io {
 
 // Throws InputError(file, "DICOM element (gggg,eeee)" or "DICOM file meta information", ...) for
-// a declared length past the end of the file, and for a group 0002 that GDCM would assert on (a
-// sequence, an undefined length or an unknown VR in it, a file ending inside or right after it).
+// what is not a well-formed data set GDCM reads in one pass: a group 0002 that GDCM would assert
+// on (a sequence, an undefined length or an unknown VR in it, a file ending inside or right after
+// it); an element header cut by the end of the file, an unknown VR in explicit VR, a length past
+// the end of the file or of the sequence or item holding it, or not a multiple of its VR's value
+// size; items outside sequences, elements directly in a sequence, a sequence or item not closed;
+// the VR of an element GDCM reads through gdcm::Attribute not the dictionary's; and image-module
+// values GDCM asserts on (SamplesPerPixel, BitsAllocated / BitsStored / HighBit /
+// PixelRepresentation, NumberOfFrames 0, a zero RescaleSlope, an ACR-NEMA Recognition Code).
 // Pixel data past the end of the file goes on to the frame reader (its message names both byte
 // counts) unless it declares more than `memoryCap` bytes, which GDCM would allocate first.
 // Little and big endian, explicit and implicit VR, with or without a preamble, as GDCM guesses
-// them, including its re-reading of a data set with an unreadable VR as mixed little endian.
-// Files GDCM would not read as DICOM, and parts this walk cannot follow (a deflated data set,
-// encapsulated pixel data), are left to GDCM.
+// them. Files GDCM would not read as DICOM, and a deflated data set, are left to GDCM.
 void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t memoryCap);
 
 }  // namespace ll::io
