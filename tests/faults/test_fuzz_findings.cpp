@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "app/viewer/core/session.hpp"
@@ -53,11 +54,28 @@ TEST(FuzzFindings, TransferFunctionNumberOverflowIsAnInputError) {
 // in a 51 kB file; 1.1 GB behind an element without a VR; 3.9 GB behind GDCM's invalid VR "??" in
 // 14 bytes without a preamble; 3.4 GB in its little-endian re-read of a big-endian file; 892 MB
 // behind an unknown VR, read as a long one, and 705 MB so in a big-endian file; 1.77 GB of pixel
-// data in 2 kB, over the cap) or asserted (a file cut inside its first element or at its end, an
-// undefined length on an OB, pixel data without a VR, an unknown ACR-NEMA Recognition Code, a
-// SamplesPerPixel of 2, pixel data without BitsAllocated) while ITK grouped the folder. io/dicom_scan.cpp refuses each first,
-// naming the element.
+// data in 2 kB, over the cap; 4 GB in its re-reads of a data set with an unknown VR, as 16-bit
+// lengths and as mixed explicit / implicit VR; 1.1 GB reading as big endian a file whose preamble
+// was followed by (0802,0000)) or asserted (a file cut inside its first element or at its end, an
+// undefined length on an OB, pixel data without a VR, an unknown ACR-NEMA Recognition Code, one
+// padded with NULs, a SamplesPerPixel of 2, pixel data without BitsAllocated, BitsStored above
+// BitsAllocated, (0028,0005) as CS, a RescaleIntercept without a slope, an item longer than its
+// sequence: FileMetaInformation::ReadCompat and DataSet::ReadWithLength) while ITK grouped the
+// folder. io/dicom_scan.cpp refuses each first, naming the element (for the later findings, the
+// element checked below).
 TEST(FuzzFindings, DicomFindingsAreRefusedBeforeGdcm) {
+  const std::map<std::string, std::string> fields = {
+      {"dicom_item_past_sequence_readcompat.dcm", "DICOM element (FFFE,E000)"},
+      {"dicom_item_past_sequence_read_with_length.dcm", "DICOM element (FFFE,E000)"},
+      {"dicom_bits_stored_over_bits_allocated.dcm", "DICOM element (0028,0101)"},
+      {"dicom_image_dimensions_vr_cs.dcm", "DICOM element (0028,0005)"},
+      {"dicom_recognition_code_nul_padded.dcm", "DICOM element (0008,0010)"},
+      {"dicom_rescale_intercept_without_slope.dcm", "DICOM element (0028,1053)"},
+      {"dicom_invalid_vr_reread_huge_vl.dcm", "DICOM element (0000,0000)"},
+      {"dicom_unknown_vr_mixed_reread_huge_vl.dcm", "DICOM element (0043,1046)"},
+      {"dicom_preamble_big_endian_guess.dcm", "DICOM element (4C49,4341)"},
+      {"dicom_item_outside_sequence.dcm", "DICOM element (FFFE,FFCE)"},
+  };
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(LAYERLENS_SOURCE_DIR) / "fuzz/findings")) {
     const std::string name = e.path().filename().string();
@@ -76,10 +94,13 @@ TEST(FuzzFindings, DicomFindingsAreRefusedBeforeGdcm) {
         FAIL() << "expected an InputError for " << p;
       } catch (const InputError& err) {
         EXPECT_EQ(err.field().rfind("DICOM element (", 0), 0u) << err.what();
+        if (const auto it = fields.find(name); it != fields.end()) {
+          EXPECT_EQ(err.field(), it->second) << err.what();
+        }
       }
     }
   }
-  EXPECT_GE(n, 15);
+  EXPECT_GE(n, 25);
 }
 
 // fuzz_metaimage: a header line with control bytes (here the ElementDataFile name) made ITK 5.2's

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "core/error.hpp"
 #include "io/dicom_scan.hpp"
@@ -254,4 +255,147 @@ TEST(MetaImagePrecheck, BadHeaderFieldsAreRefusedBeforeMetaIo) {
   EXPECT_EQ(readField(write("ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = LIST\nnope0.raw\nnope1.raw\n",
                             "list.mha")),
             "ElementDataFile");
+}
+
+// The walk accepts what GDCM reads in one pass and refuses the rest: GDCM's fallbacks for a
+// sequence its items overrun re-read the whole file (the ReadCompat and DataSet::ReadWithLength
+// asserts of the fuzz findings).
+TEST(DicomPrecheck, SequencesAndItemsMustNestAndClose) {
+  auto item = [](DicomBytes& d, std::uint32_t len) {
+    d.tag(0xFFFE, 0xE000);
+    d.u32(len);
+  };
+  auto delimiter = [](DicomBytes& d, unsigned element) {
+    d.tag(0xFFFE, element);
+    d.u32(0);
+  };
+  auto start = []() {
+    DicomBytes d = DicomBytes::preamble();
+    d.meta();
+    d.dataSet();
+    return d;
+  };
+  const std::string id = std::string("\x10\0\x20\0", 4) + "LO" + std::string("\x04\0", 2) + "AB12";  // (0010,0020) LO, 12 bytes
+  {  // defined lengths, undefined lengths with delimiters, CP-246 UN of implicit VR items, encapsulated pixel data
+    DicomBytes d = start();
+    d.longVr(0x0008, 0x1115, "SQ", 8 + 12, "");
+    item(d, 12);
+    d.b += id;
+    d.longVr(0x0008, 0x1140, "SQ", 0xFFFFFFFFu, "");
+    item(d, 0xFFFFFFFFu);
+    d.b += id;
+    delimiter(d, 0xE00D);
+    delimiter(d, 0xE0DD);
+    d.longVr(0x0009, 0x1001, "UN", 0xFFFFFFFFu, "");
+    item(d, 12);
+    d.tag(0x0010, 0x0020);  // implicit VR inside the UN: tag, 32-bit length, value
+    d.u32(4);
+    d.b += "AB12";
+    delimiter(d, 0xE0DD);
+    d.shortVr(0x0028, 0x0100, "US", std::string("\x08\0", 2));
+    d.longVr(0x7FE0, 0x0010, "OB", 0xFFFFFFFFu, "");
+    item(d, 0);  // the basic offset table
+    item(d, 4);
+    d.b += "JPEG";
+    delimiter(d, 0xE0DD);
+    EXPECT_EQ(refusedField(write(d.b, "sequences_ok.dcm")), "");
+  }
+  {  // an item longer than its sequence (fuzz findings: 122 bytes in a sequence of 72)
+    DicomBytes d = start();
+    d.longVr(0x0008, 0x1115, "SQ", 8 + 12, "");
+    item(d, 14);
+    d.b += id + "xx";
+    EXPECT_EQ(refusedField(write(d.b, "item_overrun.dcm")), "DICOM element (FFFE,E000)");
+  }
+  {  // an element longer than its item
+    DicomBytes d = start();
+    d.longVr(0x0008, 0x1115, "SQ", 8 + 10, "");
+    item(d, 10);
+    d.b += id;
+    EXPECT_EQ(refusedField(write(d.b, "element_overrun.dcm")), "DICOM element (0010,0020)");
+  }
+  {  // an item outside any sequence
+    DicomBytes d = start();
+    item(d, 12);
+    d.b += id;
+    EXPECT_EQ(refusedField(write(d.b, "item_outside.dcm")), "DICOM element (FFFE,E000)");
+  }
+  {  // an element directly in a sequence, not in an item
+    DicomBytes d = start();
+    d.longVr(0x0008, 0x1115, "SQ", 12, "");
+    d.b += id;
+    EXPECT_EQ(refusedField(write(d.b, "element_in_sequence.dcm")), "DICOM element (0010,0020)");
+  }
+  {  // a sequence of undefined length the file ends in
+    DicomBytes d = start();
+    d.longVr(0x0008, 0x1115, "SQ", 0xFFFFFFFFu, "");
+    item(d, 12);
+    d.b += id;
+    EXPECT_EQ(refusedField(write(d.b, "unclosed.dcm")), "DICOM element (0008,1115)");
+  }
+  {  // an item of undefined length its sequence's defined length ends in
+    DicomBytes d = start();
+    d.longVr(0x0008, 0x1115, "SQ", 8 + 12, "");
+    item(d, 0xFFFFFFFFu);
+    d.b += id;
+    d.shortVr(0x0010, 0x0030, "DA", "20260101");
+    EXPECT_EQ(refusedField(write(d.b, "item_unclosed.dcm")), "DICOM element (0008,1115)");
+  }
+}
+
+// The image module's values, checked together: what GDCM's pixel format and image reader assert
+// on (fuzz findings: BitsStored 16 over BitsAllocated 1, BitsAllocated 65520, a RescaleIntercept
+// without a slope, (0028,0005) as CS, a Recognition Code "ACR-NEMA" padded with NULs).
+TEST(DicomPrecheck, ImageModuleValuesMustBeConsistent) {
+  using Element = std::tuple<unsigned, unsigned, const char*, std::string>;
+  const auto us = [](unsigned v) { return std::string{char(v & 0xFF), char(v >> 8)}; };
+  auto field = [&](const std::vector<Element>& elements, const std::string& name) {
+    DicomBytes d = DicomBytes::preamble();
+    d.meta();
+    d.dataSet();
+    for (const auto& [g, e, vr, value] : elements) d.shortVr(g, e, vr, value);
+    return refusedField(write(d.b, name));
+  };
+  EXPECT_EQ(field({{0x0008, 0x0010, "LO", "ACR-NEMA 2.0"},
+                   {0x0028, 0x0100, "US", us(16)},
+                   {0x0028, 0x0101, "US", us(12)},
+                   {0x0028, 0x0102, "US", us(11)},
+                   {0x0028, 0x0103, "US", us(1)},
+                   {0x0028, 0x1052, "DS", "-1024 "},
+                   {0x0028, 0x1053, "DS", "1 "},
+                   {0x6000, 0x0010, "US", us(2)}},
+                  "image_ok.dcm"),
+            "");
+  EXPECT_EQ(field({{0x0028, 0x0100, "US", us(65520)}}, "ba.dcm"), "DICOM element (0028,0100)");
+  EXPECT_EQ(field({{0x0028, 0x0100, "US", us(1)}, {0x0028, 0x0101, "US", us(16)}}, "bs.dcm"), "DICOM element (0028,0101)");
+  EXPECT_EQ(field({{0x0028, 0x0100, "US", us(16)}, {0x0028, 0x0101, "US", us(0)}}, "bs0.dcm"), "DICOM element (0028,0101)");
+  EXPECT_EQ(field({{0x0028, 0x0100, "US", us(16)}, {0x0028, 0x0102, "US", us(16)}}, "hb.dcm"), "DICOM element (0028,0102)");
+  EXPECT_EQ(field({{0x0028, 0x0100, "US", us(16)}, {0x0028, 0x0103, "US", us(2)}}, "pr.dcm"), "DICOM element (0028,0103)");
+  EXPECT_EQ(field({{0x0028, 0x0100, "US", us(1)}, {0x0028, 0x0103, "US", us(1)}}, "pr_bit.dcm"), "DICOM element (0028,0103)");
+  EXPECT_EQ(field({{0x0028, 0x1053, "DS", "0.0 "}}, "slope0.dcm"), "DICOM element (0028,1053)");
+  EXPECT_EQ(field({{0x0028, 0x1053, "DS", "e+"}}, "slope_text.dcm"), "DICOM element (0028,1053)");
+  EXPECT_EQ(field({{0x0028, 0x1052, "DS", "600 "}}, "no_slope.dcm"), "DICOM element (0028,1053)");
+  EXPECT_EQ(field({{0x0008, 0x0010, "LO", std::string("ACR-NEMA\0\0\0\0", 12)}}, "code.dcm"), "DICOM element (0008,0010)");
+  EXPECT_EQ(field({{0x0028, 0x0005, "CS", "MONOCHROME2 "}}, "dims_cs.dcm"), "DICOM element (0028,0005)");
+  EXPECT_EQ(field({{0x6002, 0x0010, "CS", "AB"}}, "overlay_cs.dcm"), "DICOM element (6002,0010)");
+  EXPECT_EQ(field({{0x0028, 0x0011, "US", "abc"}}, "us_odd.dcm"), "DICOM element (0028,0011)");
+}
+
+// A preamble followed by something other than (0002,0000) UL: GDCM guesses the encoding from it
+// as for a file without a preamble (a fuzz finding's (0802,0000) made it read big endian).
+TEST(DicomPrecheck, PreambleWithoutGroupLengthIsGuessedLikeGdcm) {
+  DicomBytes bare = DicomBytes::preamble();
+  bare.dataSet();  // no file meta information: explicit VR little endian, as GDCM guesses
+  EXPECT_EQ(refusedField(write(bare.b, "preamble_bare.dcm")), "");
+  DicomBytes big = DicomBytes::preamble();
+  big.tag(0x0208, 0x0000);  // (0802,0000) read big endian
+  big.b += "UL";
+  big.u16(0x0400);
+  big.u32(0);
+  big.dataSet();  // little endian numbers read as big endian: (0800,6000), a length of 0x0200 ...
+  EXPECT_EQ(refusedField(write(big.b, "preamble_big.dcm")).rfind("DICOM element (", 0), 0u);
+  // The file ends in the first element after the preamble: GDCM's guess would read a spent stream.
+  DicomBytes cut = DicomBytes::preamble();
+  cut.b += "\x08";
+  EXPECT_EQ(refusedField(write(cut.b, "preamble_cut.dcm")), "DICOM file meta information");
 }
