@@ -296,7 +296,7 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
   auto within = [&]() { return open.empty() ? size : open.back().limit; };
   auto containerName = [&](const Open& o) {
     return std::string(o.item ? "an item of " : "") + (o.fragments ? "the encapsulated pixel data " : "the sequence ") +
-           tagName(o.group, o.element).substr(6);
+           tagName(o.group, o.element).substr(14);
   };
   auto enter = [&](unsigned group, unsigned element, bool item, bool fragments, bool implicit, std::uint64_t end) {
     open.push_back({group, element, item, fragments, implicit, end, std::min(within(), end == kUndefined ? size : end)});
@@ -435,6 +435,10 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
                          pixelData ? std::string("expected pixel data with a VR (OB, OW, ...)")
                                    : "expected a VR of PS3.5 (explicit VR transfer syntax), got '" + shown + "'");
       }
+      // GDCM asserts that pixel data is not a sequence, and that undefined-length (encapsulated)
+      // pixel data is OB, OW or UN (gdcmExplicitDataElement.txx).
+      if (pixelTag && !((vrA == 'O' && (vrB == 'B' || vrB == 'W')) || (vrA == 'U' && vrB == 'N')))
+        throw InputError(file.string(), tagName(group, element), std::string("expected pixel data of VR OB, OW or UN, got ") + vrA + vrB);
       if (longVr(vrA, vrB)) {
         if (!readAt(pos + 8, h + 8, 4)) cut();
         len = u32(h + 8);

@@ -162,8 +162,6 @@ TEST(DicomPrecheck, LengthsPastTheEndWithoutPreambleAreRefused) {
   EXPECT_EQ(refusedField(write(q.b, "bare_invalid_vr.dcm")), "DICOM element (000A,0000)");
 }
 
-// GDCM reads an unknown VR like a long one (2 reserved bytes, a 32-bit length): "ES" followed by
-// ASCII digits declared 892 MB in a fuzz finding.
 // Pixel data past the end goes to the frame reader (both byte counts), unless GDCM would first
 // allocate more than the memory cap for it.
 TEST(DicomPrecheck, PixelDataPastTheEndOverTheCapIsRefused) {
@@ -183,7 +181,10 @@ TEST(DicomPrecheck, PixelDataPastTheEndOverTheCapIsRefused) {
   }
 }
 
-TEST(DicomPrecheck, UnknownVrIsCheckedAsALongVr) {
+// GDCM reads an unknown VR like a long one (2 reserved bytes, a 32-bit length: "ES" followed by
+// ASCII digits declared 892 MB in a fuzz finding), then re-reads the data set other ways; the
+// walk refuses an unknown VR in explicit VR outright.
+TEST(DicomPrecheck, UnknownVrIsRefused) {
   DicomBytes d = DicomBytes::preamble();
   d.meta();
   d.dataSet();
@@ -325,6 +326,13 @@ TEST(DicomPrecheck, SequencesAndItemsMustNestAndClose) {
     d.longVr(0x0008, 0x1115, "SQ", 12, "");
     d.b += id;
     EXPECT_EQ(refusedField(write(d.b, "element_in_sequence.dcm")), "DICOM element (0010,0020)");
+  }
+  {  // pixel data as a sequence (GDCM asserts it is not one)
+    DicomBytes d = start();
+    d.shortVr(0x0028, 0x0100, "US", std::string("\x08\0", 2));
+    d.longVr(0x7FE0, 0x0010, "SQ", 0xFFFFFFFFu, "");
+    delimiter(d, 0xE0DD);
+    EXPECT_EQ(refusedField(write(d.b, "pixels_sq.dcm")), "DICOM element (7FE0,0010)");
   }
   {  // a sequence of undefined length the file ends in
     DicomBytes d = start();
