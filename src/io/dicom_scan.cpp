@@ -102,7 +102,9 @@ std::string printable(const std::string& s) {
 }
 
 // The image module's values that GDCM's image reader (and our frame reader through GDCM's pixel
-// format) asserts on, collected over the data set and checked together at its end.
+// format) asserts on, collected over a data set and checked together at its end: the file's own,
+// and each item's (an icon image in (0088,0200) has its own pixel format; functional groups hold
+// a rescale in an item).
 struct ImageModule {
   unsigned bitsAllocated = 0;  // 0: not seen
   std::optional<unsigned> bitsStored, highBit, pixelRepresentation;
@@ -123,22 +125,22 @@ struct ImageModule {
       if (const auto ba = us()) {
         // 0 makes GDCM's pixel format "unknown" with BitsStored above it: an assert when it is used.
         if (*ba == 0) refuse("BitsAllocated of at least 1, got 0");
-        if (topLevel && bitsAllocated == 0) bitsAllocated = *ba;
+        if (bitsAllocated == 0) bitsAllocated = *ba;
       }
-    } else if (group == 0x0028 && element == 0x0101 && topLevel && !bitsStored) {
+    } else if (group == 0x0028 && element == 0x0101 && !bitsStored) {
       bitsStored = us();
-    } else if (group == 0x0028 && element == 0x0102 && topLevel && !highBit) {
+    } else if (group == 0x0028 && element == 0x0102 && !highBit) {
       highBit = us();
-    } else if (group == 0x0028 && element == 0x0103 && topLevel && !pixelRepresentation) {
+    } else if (group == 0x0028 && element == 0x0103 && !pixelRepresentation) {
       pixelRepresentation = us();
     } else if (group == 0x0028 && element == 0x0008 && !value.empty()) {  // NumberOfFrames (IS)
       if (std::strtoll(value.c_str(), nullptr, 10) == 0) refuse("a NumberOfFrames of at least 1");
     } else if (group == 0x0028 && element == 0x1052) {  // RescaleIntercept
-      intercept = intercept || topLevel;
+      intercept = true;
     } else if (group == 0x0028 && element == 0x1053) {  // RescaleSlope (DS)
       // GDCM asserts that the slope it reads (0 when the text is not a number) is not 0
       // (gdcmImageHelper.cxx, GetRescaleInterceptSlopeValue).
-      slope = slope || topLevel;
+      slope = true;
       char* end = nullptr;
       const double s = std::strtod(value.c_str(), &end);
       if (!value.empty() && (end == value.c_str() || !(s != 0.0) || !std::isfinite(s)))
@@ -290,16 +292,23 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
     bool implicit;            // the VR encoding of the elements inside
     std::uint64_t end;        // its own end, kUndefined until a delimiter closes it
     std::uint64_t limit;      // the nearest defined end around it (or the file's size)
+    ImageModule image;        // an item's own image-module values
   };
   std::vector<Open> open;
-  ImageModule image;
+  ImageModule image;  // the data set's
+  auto module = [&]() -> ImageModule& { return open.empty() ? image : open.back().image; };
+  // Closing an item checks its values.
+  auto close = [&]() {
+    if (open.back().item) open.back().image.check(file);
+    open.pop_back();
+  };
   auto within = [&]() { return open.empty() ? size : open.back().limit; };
   auto containerName = [&](const Open& o) {
     return std::string(o.item ? "an item of " : "") + (o.fragments ? "the encapsulated pixel data " : "the sequence ") +
            tagName(o.group, o.element).substr(14);
   };
   auto enter = [&](unsigned group, unsigned element, bool item, bool fragments, bool implicit, std::uint64_t end) {
-    open.push_back({group, element, item, fragments, implicit, end, std::min(within(), end == kUndefined ? size : end)});
+    open.push_back({group, element, item, fragments, implicit, end, std::min(within(), end == kUndefined ? size : end), {}});
   };
   // Elements that end past the sequence or item holding them: GDCM's reading of such a sequence
   // searches for the next item and asserts (gdcmDataSet.txx) or re-reads the whole file.
@@ -313,7 +322,7 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
   // At most this many elements: enough for any header, bounded for a crafted file.
   for (int count = 0; count < 100000; ++count) {
     // Sequences and items of a defined length end where their length says.
-    while (!open.empty() && open.back().end != kUndefined && pos >= open.back().end) open.pop_back();
+    while (!open.empty() && open.back().end != kUndefined && pos >= open.back().end) close();
     if (!open.empty() && pos >= open.back().limit)
       throw InputError(file.string(), tagName(open.back().group, open.back().element),
                        "expected " + containerName(open.back()) + " to be closed by its delimiter before byte " +
@@ -392,12 +401,12 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
         continue;
       }
       if (inSequence && element == 0xE0DD && open.back().end == kUndefined) {  // sequence delimiter
-        open.pop_back();
+        close();
         pos += 8;
         continue;
       }
       if (!inSequence && element == 0xE00D && !open.empty() && open.back().end == kUndefined) {  // item delimiter
-        open.pop_back();
+        close();
         pos += 8;
         continue;
       }
@@ -465,11 +474,11 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
         throw InputError(file.string(), tagName(group, element),
                          std::string("expected VR ") + (want[0] == 'x' ? "US or SS" : want) + ", got " + vrA + vrB);
     }
+    // Pixel data (an icon's too) without a non-zero BitsAllocated before it: GDCM's pixel format
+    // is "unknown", with BitsStored above BitsAllocated (an assert in gdcmPixelFormat.cxx).
+    if (pixelTag && module().bitsAllocated == 0)
+      throw InputError(file.string(), tagName(group, element), "expected BitsAllocated (0028,0100) before the pixel data");
     if (pixelData) {
-      // Pixel data without a non-zero BitsAllocated before it: GDCM's pixel format is "unknown",
-      // with BitsStored above BitsAllocated (an assert in gdcmPixelFormat.cxx).
-      if (image.bitsAllocated == 0)
-        throw InputError(file.string(), tagName(group, element), "expected BitsAllocated (0028,0100) before the pixel data");
       if (len != kUndefined && pos + header + len > size) {
         // Pixel data past the end is left to the frame reader, which names the frames it expected
         // and both byte counts (GDCM reads what is there), as long as what GDCM allocates for it
@@ -503,7 +512,7 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
       value.resize(std::size_t(std::min<std::uint64_t>(len, 256)));
       if (!readAt(pos + header, reinterpret_cast<unsigned char*>(value.data()), value.size())) return;
     }
-    image.note(file, group, element, value, open.empty(), bigEndian);
+    module().note(file, group, element, value, open.empty(), bigEndian);
     pos += header + len;
   }
   image.check(file);

@@ -327,6 +327,15 @@ TEST(DicomPrecheck, SequencesAndItemsMustNestAndClose) {
     d.b += id;
     EXPECT_EQ(refusedField(write(d.b, "element_in_sequence.dcm")), "DICOM element (0010,0020)");
   }
+  {  // an icon image's pixel format is checked in its item (0088,0200)
+    DicomBytes d = start();
+    const std::string bits = std::string("\x28\0\x00\x01", 4) + "US" + std::string("\x02\0\x01\0", 4) +  // BitsAllocated 1
+                             std::string("\x28\0\x03\x01", 4) + "US" + std::string("\x02\0\x01\0", 4);   // PixelRepresentation 1
+    d.longVr(0x0088, 0x0200, "SQ", 8 + 20, "");
+    item(d, 20);
+    d.b += bits;
+    EXPECT_EQ(refusedField(write(d.b, "icon.dcm")), "DICOM element (0028,0103)");
+  }
   {  // pixel data as a sequence (GDCM asserts it is not one)
     DicomBytes d = start();
     d.shortVr(0x0028, 0x0100, "US", std::string("\x08\0", 2));
