@@ -323,7 +323,7 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
   for (int count = 0; count < 100000; ++count) {
     // Sequences and items of a defined length end where their length says.
     while (!open.empty() && open.back().end != kUndefined && pos >= open.back().end) close();
-    if (!open.empty() && pos >= open.back().limit)
+    if (!open.empty() && pos >= open.back().limit && open.back().limit < size)  // (the file's end: below)
       throw InputError(file.string(), tagName(open.back().group, open.back().element),
                        "expected " + containerName(open.back()) + " to be closed by its delimiter before byte " +
                            std::to_string(open.back().limit));
