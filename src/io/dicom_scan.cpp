@@ -109,9 +109,14 @@ struct ImageModule {
   unsigned bitsAllocated = 0;  // 0: not seen
   std::optional<unsigned> bitsStored, highBit, pixelRepresentation;
   bool intercept = false, slope = false;
+  // A palette colour image (PhotometricInterpretation as GDCM matches it: a prefix of
+  // "PALETTE COLOR"): GDCM's palette reader asserts on a palette it cannot use.
+  bool palette = false, segmented = false;
+  std::optional<unsigned> descriptor[3][3];  // (0028,1101-1103): entries, first value, bits
+  std::optional<std::uint64_t> lutBytes[3];  // (0028,1201-1203)
 
-  void note(const std::filesystem::path& file, unsigned group, unsigned element, const std::string& value, bool topLevel,
-            bool bigEndian) {
+  void note(const std::filesystem::path& file, unsigned group, unsigned element, const std::string& value,
+            std::uint64_t length, bool topLevel, bool bigEndian) {
     const auto us = [&]() -> std::optional<unsigned> {
       if (value.size() < 2) return std::nullopt;
       const auto* p = reinterpret_cast<const unsigned char*>(value.data());
@@ -145,6 +150,19 @@ struct ImageModule {
       const double s = std::strtod(value.c_str(), &end);
       if (!value.empty() && (end == value.c_str() || !(s != 0.0) || !std::isfinite(s)))
         refuse("a RescaleSlope that is a non-zero number, got '" + printable(value) + "'");
+    } else if (group == 0x0028 && element == 0x0004) {  // PhotometricInterpretation (CS)
+      std::string pi = value.c_str();
+      while (!pi.empty() && pi.back() == ' ') pi.pop_back();
+      pi.erase(0, pi.find_first_not_of(' ') == std::string::npos ? pi.size() : pi.find_first_not_of(' '));
+      palette = !pi.empty() && std::string("PALETTE COLOR").rfind(pi, 0) == 0;
+    } else if (group == 0x0028 && element >= 0x1101 && element <= 0x1103 && value.size() >= 6) {
+      const auto* p = reinterpret_cast<const unsigned char*>(value.data());
+      for (int k = 0; k < 3; ++k)
+        descriptor[element - 0x1101][k] = bigEndian ? unsigned(p[2 * k + 1] | (p[2 * k] << 8)) : unsigned(p[2 * k] | (p[2 * k + 1] << 8));
+    } else if (group == 0x0028 && element >= 0x1201 && element <= 0x1203) {
+      lutBytes[element - 0x1201] = length;
+    } else if (group == 0x0028 && element >= 0x1221 && element <= 0x1223) {
+      segmented = true;
     } else if (group == 0x0008 && element == 0x0010 && topLevel && !value.empty()) {
       // The retired ACR-NEMA Recognition Code: GDCM's ACR-NEMA image reader asserts that the whole
       // value is "ACR-NEMA 1.0" or "ACR-NEMA 2.0", unless it is LIBIDO's code up to a NUL
@@ -174,6 +192,22 @@ struct ImageModule {
     // GDCM has no signed single-bit type (an assert in PixelFormat::GetScalarType).
     if (pixelRepresentation == 1u && bitsAllocated == 1) refuse(0x0103, "PixelRepresentation 0 for BitsAllocated 1, got 1");
     if (intercept && !slope) refuse(0x1053, "a RescaleSlope with the RescaleIntercept (0028,1052)");
+    if (!palette) return;
+    // GDCM's palette reader (gdcmPixmapReader.cxx, gdcmLookupTable.cxx) asserts on a segmented
+    // palette, on BitsAllocated other than 8 or 16, on a missing table, a first mapped value other
+    // than 0, and on table data not as long as its descriptor says.
+    if (segmented) refuse(0x1221, "no segmented palette (PALETTE COLOR with (0028,1221-1223) is not read)");
+    if (bitsAllocated != 8 && bitsAllocated != 16)
+      refuse(0x0100, "BitsAllocated 8 or 16 for PALETTE COLOR, got " + std::to_string(bitsAllocated));
+    for (unsigned k = 0; k < 3; ++k) {
+      const auto& d = descriptor[k];
+      if (!d[0] || d[1] != 0u || (d[2] != 8u && d[2] != 16u))
+        refuse(0x1101 + k, "a palette descriptor of 3 values: entries, first mapped value 0, 8 or 16 bits");
+      const std::uint64_t want = std::uint64_t(*d[0] == 0 ? 65536 : *d[0]) * (*d[2] / 8);
+      if (lutBytes[k] != want)
+        refuse(0x1201 + k, "palette data of " + std::to_string(want) + " bytes (its descriptor's entries x bits / 8), got " +
+                               (lutBytes[k] ? std::to_string(*lutBytes[k]) : std::string("none")));
+    }
   }
 };
 
@@ -512,7 +546,7 @@ void checkDicomElementLengths(const std::filesystem::path& file, std::uint64_t m
       value.resize(std::size_t(std::min<std::uint64_t>(len, 256)));
       if (!readAt(pos + header, reinterpret_cast<unsigned char*>(value.data()), value.size())) return;
     }
-    module().note(file, group, element, value, open.empty(), bigEndian);
+    module().note(file, group, element, value, len, open.empty(), bigEndian);
     pos += header + len;
   }
   image.check(file);

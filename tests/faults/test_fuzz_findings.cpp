@@ -60,7 +60,8 @@ TEST(FuzzFindings, TransferFunctionNumberOverflowIsAnInputError) {
 // undefined length on an OB, pixel data without a VR, an unknown ACR-NEMA Recognition Code, one
 // padded with NULs, a SamplesPerPixel of 2, pixel data without BitsAllocated, BitsStored above
 // BitsAllocated, (0028,0005) as CS, a RescaleIntercept without a slope, an item longer than its
-// sequence: FileMetaInformation::ReadCompat and DataSet::ReadWithLength) while ITK grouped the
+// sequence: FileMetaInformation::ReadCompat and DataSet::ReadWithLength, a PALETTE COLOR image
+// without its palette: gdcmPixmapReader.cxx:960) while ITK grouped the
 // folder. io/dicom_scan.cpp refuses each first, naming the element (for the later findings, the
 // element checked below).
 TEST(FuzzFindings, DicomFindingsAreRefusedBeforeGdcm) {
@@ -75,6 +76,7 @@ TEST(FuzzFindings, DicomFindingsAreRefusedBeforeGdcm) {
       {"dicom_unknown_vr_mixed_reread_huge_vl.dcm", "DICOM element (0043,1046)"},
       {"dicom_preamble_big_endian_guess.dcm", "DICOM element (4C49,4341)"},
       {"dicom_item_outside_sequence.dcm", "DICOM element (FFFE,FFCE)"},
+      {"dicom_palette_without_tables.dcm", "DICOM element (0028,1101)"},
   };
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(LAYERLENS_SOURCE_DIR) / "fuzz/findings")) {
@@ -100,7 +102,7 @@ TEST(FuzzFindings, DicomFindingsAreRefusedBeforeGdcm) {
       }
     }
   }
-  EXPECT_GE(n, 25);
+  EXPECT_GE(n, 26);
 }
 
 // fuzz_metaimage: a header line with control bytes (here the ElementDataFile name) made ITK 5.2's

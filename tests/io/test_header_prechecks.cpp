@@ -396,6 +396,22 @@ TEST(DicomPrecheck, ImageModuleValuesMustBeConsistent) {
   EXPECT_EQ(field({{0x0028, 0x0005, "CS", "MONOCHROME2 "}}, "dims_cs.dcm"), "DICOM element (0028,0005)");
   EXPECT_EQ(field({{0x6002, 0x0010, "CS", "AB"}}, "overlay_cs.dcm"), "DICOM element (6002,0010)");
   EXPECT_EQ(field({{0x0028, 0x0011, "US", "abc"}}, "us_odd.dcm"), "DICOM element (0028,0011)");
+  // PALETTE COLOR: GDCM's palette reader asserts without a usable palette (a fuzz finding had none).
+  const auto us3 = [&](unsigned a, unsigned b, unsigned c) { return us(a) + us(b) + us(c); };
+  std::vector<Element> paletteOk = {{0x0028, 0x0004, "CS", "PALETTE COLOR "}, {0x0028, 0x0100, "US", us(8)}};
+  for (unsigned k = 0; k < 3; ++k) {
+    paletteOk.push_back({0x0028, 0x1101 + k, "US", us3(4, 0, 8)});
+    paletteOk.push_back({0x0028, 0x1201 + k, "US", "abcd"});  // 4 entries of 8 bits (OW in files; a short VR here)
+  }
+  EXPECT_EQ(field(paletteOk, "palette_ok.dcm"), "");
+  EXPECT_EQ(field({{0x0028, 0x0004, "CS", "PALETTE COL "}, {0x0028, 0x0100, "US", us(8)}}, "palette_none.dcm"),
+            "DICOM element (0028,1101)");
+  std::vector<Element> paletteShort = paletteOk;
+  std::get<3>(paletteShort.back()) = "ab";
+  EXPECT_EQ(field(paletteShort, "palette_short.dcm"), "DICOM element (0028,1203)");
+  std::vector<Element> palette12 = paletteOk;
+  std::get<3>(palette12[1]) = us(12);
+  EXPECT_EQ(field(palette12, "palette_12.dcm"), "DICOM element (0028,0100)");
 }
 
 // A preamble followed by something other than (0002,0000) UL: GDCM guesses the encoding from it
