@@ -1,4 +1,4 @@
-ll_add_test(test_render SOURCES test_render_kernel.cpp test_render_cpu.cpp test_render_golden.cpp test_isa.cpp test_render_packets.cpp
+ll_add_test(test_render SOURCES test_render_kernel.cpp test_render_cpu.cpp test_render_golden.cpp test_isa.cpp test_render_packets.cpp test_render_grid.cpp
             LIBS ll::render_cpu ll::transfer ll::io)
 target_compile_definitions(test_render PRIVATE
   LAYERLENS_RENDER_GOLDEN="${CMAKE_CURRENT_SOURCE_DIR}/golden"

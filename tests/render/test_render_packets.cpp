@@ -296,5 +296,64 @@ TEST(Packets, EveryVoxelTypeAgreesWithScalar) {
   }
 }
 
+// The compact 4-byte gradients (GradientStorage::Compact, big volumes' storage): the packets
+// gather and decode them with the scalar march's trilinearCompactLane. On the head phantom in
+// int16 and float32 (plain, lens, pre-integrated) and on the real CT.
+TEST(Packets, CompactGradientsAgreeWithScalar) {
+  if (detectSimdLevel() == SimdLevel::Scalar) GTEST_SKIP() << "no AVX2 on this CPU / build";
+  const int nx = 41, ny = 47, nz = 33;
+  auto src = test::headPhantom(nx, ny, nz);
+  auto flt = std::make_shared<Volume>(Dims{nx, ny, nz}, VoxelType::Float32, src->worldFromVoxel());
+  for (std::int64_t i = 0; i < src->voxelCount(); ++i) flt->dataAs<float>()[i] = float(src->storedAt(i)) + 0.25f;
+  Lens bone;
+  bone.cx = 40;
+  bone.cy = 30;
+  bone.radius = 18;
+  bone.soft = 4;
+  bone.band = 1;
+  LensSet lenses;
+  lenses.add(bone);
+  for (std::shared_ptr<const Volume> vol : {src, std::shared_ptr<const Volume>(flt)}) {
+    CpuRenderer r(vol, {.threads = 2, .gradientStorage = GradientStorage::Compact});
+    ASSERT_EQ(r.gradientStorage(), GradientStorage::Compact);
+    r.setTransferFunction(test::ctPhantomTf());
+    const Camera cam =
+        makeViewCamera(ViewSpec{.azimuthDeg = 30, .elevationDeg = 20, .width = 81, .height = 63}, r.geometry());
+    const std::string type(voxelTypeName(vol->type()));
+    EXPECT_GT(expectPacketsAgree(r, cam, RenderSettings{}, "compact_" + type, 0.003, 0.2), 0);
+    EXPECT_TRUE(r.gradientsReady());
+    RenderSettings pre;
+    pre.preintegrated = true;
+    expectPacketsAgree(r, cam, pre, "compact_preint_" + type, 0.003, 0.2);
+    r.setLenses(lenses);
+    expectPacketsAgree(r, cam, RenderSettings{}, "compact_lens_" + type, 0.003, 0.2);
+    Image img;
+    r.render(cam, RenderSettings{}, img);
+    EXPECT_GT(litPixels(img), img.pixelCount() / 10);
+  }
+}
+
+TEST(Packets, CompactGradientsAgreeWithScalarOnTheCt) {
+  LL_REQUIRE_DATA(test::dataPath("ct/invesalius_cranium0051_head_ct_hu.nii.gz"));
+  if (detectSimdLevel() == SimdLevel::Scalar) GTEST_SKIP() << "no AVX2 on this CPU / build";
+  CpuRenderer r(loadCt(), {.threads = 2, .gradientStorage = GradientStorage::Compact});
+  r.setTransferFunction(ctTf());
+  ViewSpec v{.view = NamedView::Anterior, .azimuthDeg = 35, .elevationDeg = 15, .width = 192, .height = 160};
+  const Camera cam = makeViewCamera(v, r.geometry());
+  EXPECT_GT(expectPacketsAgree(r, cam, RenderSettings{}, "ct_compact"), 0);
+  Lens bone;
+  bone.cx = 96;
+  bone.cy = 70;
+  bone.radius = 40;
+  bone.band = 1;
+  LensSet set;
+  set.add(bone);
+  r.setLenses(set);
+  expectPacketsAgree(r, cam, RenderSettings{}, "ct_compact_bone_lens");
+  Image img;
+  r.render(cam, RenderSettings{}, img);
+  EXPECT_GT(litPixels(img), img.pixelCount() / 10);
+}
+
 }  // namespace
 }  // namespace ll::render

@@ -1,5 +1,8 @@
 #include "render/common/skip_flags.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -31,7 +34,8 @@ std::vector<std::uint8_t> fineSkipFlags(const std::vector<BrickRange>& fineRange
                                         const std::vector<std::uint8_t>& coarse, const SkipLevels& s) {
   std::vector<std::uint8_t> out(fineRanges.size(), 0);
   const int per = s.finePerBrick, C = s.coarseBricks;
-  for (int z = 0; z < s.fbz; ++z)
+  // Parallel over z (tens of millions of blocks for a 640^3 volume: ~0.5 s on one thread).
+  tbb::parallel_for(0, s.fbz, [&](int z) {
     for (int y = 0; y < s.fby; ++y)
       for (int x = 0; x < s.fbx; ++x) {
         const std::size_t i = (std::size_t(z) * s.fby + y) * s.fbx + x;
@@ -41,6 +45,7 @@ std::vector<std::uint8_t> fineSkipFlags(const std::vector<BrickRange>& fineRange
         const bool own = range.any(fineRanges[i].lo, fineRanges[i].hi);
         out[i] = std::uint8_t((own ? 1 : 0) | (brick ? 2 : 0) | (co ? 4 : 0));
       }
+  });
   return out;
 }
 
@@ -50,7 +55,7 @@ std::vector<BrickRange> neighbourRanges(const std::vector<BrickRange>& fineRange
   const std::ptrdiff_t stride[3] = {1, fbx, std::ptrdiff_t(fbx) * fby};
   const int n[3] = {fbx, fby, fbz};
   for (int axis = 0; axis < 3; ++axis) {
-    for (int z = 0; z < fbz; ++z)
+    tbb::parallel_for(0, fbz, [&](int z) {
       for (int y = 0; y < fby; ++y)
         for (int x = 0; x < fbx; ++x) {
           const int c[3] = {x, y, z};
@@ -65,6 +70,7 @@ std::vector<BrickRange> neighbourRanges(const std::vector<BrickRange>& fineRange
           }
           b[i] = r;
         }
+    });
     std::swap(a, b);
   }
   return a;

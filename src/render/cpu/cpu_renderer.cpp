@@ -6,14 +6,12 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
-#include <limits>
 #include <thread>
 
 #include "core/error.hpp"
+#include "render/common/brick_grid.hpp"
 #include "render/common/upscale.hpp"
 #include "render/cpu/tile_job.hpp"
-#include "render/kernel/volume_prep.hpp"
 
 namespace ll::render {
 
@@ -34,11 +32,6 @@ detail::TileFn tileFunction(SimdLevel s) {
 #endif
     default: return &detail::renderTilesScalar;
   }
-}
-
-template <class F>
-void forRange(tbb::task_arena& arena, int n, F&& f) {
-  arena.execute([&] { tbb::parallel_for(tbb::blocked_range<int>(0, n), [&](const tbb::blocked_range<int>& r) { for (int i = r.begin(); i < r.end(); ++i) f(i); }); });
 }
 
 }  // namespace
@@ -73,33 +66,6 @@ void CpuRenderer::setSimdLevel(SimdLevel s) {
   simd_ = (s == SimdLevel::Auto || int(s) > int(best)) ? best : s;
 }
 
-namespace {
-// Min-max ranges of the B-voxel bricks of a volume (brickValueRange per brick); n* are the brick counts.
-void buildRanges(tbb::task_arena& arena, const Volume& v, const VolumeGeometry& g, int B, int border, int& bx, int& by,
-                 int& bz, std::vector<BrickRange>& out) {
-  const int nx = g.nx, ny = g.ny, nz = g.nz;
-  bx = (std::max(nx - 1, 1) + B - 1) / B;
-  by = (std::max(ny - 1, 1) + B - 1) / B;
-  bz = (std::max(nz - 1, 1) + B - 1) / B;
-  out.assign(std::size_t(bx) * by * bz, BrickRange{0.f, 0.f});
-  const double slope = v.slope(), icpt = v.intercept();
-  dispatchVoxelType(v.type(), [&](auto tag) {
-    using T = decltype(tag);
-    const T* data = static_cast<const T*>(v.data());
-    forRange(arena, bz, [&](int kz) {
-      for (int ky = 0; ky < by; ++ky)
-        for (int kx = 0; kx < bx; ++kx)
-          out[(std::size_t(kz) * by + ky) * bx + kx] = brickValueRange(data, nx, ny, nz, B, kx, ky, kz, slope, icpt, border);
-    });
-  });
-}
-}  // namespace
-
-// The fine blocks' ranges cover exactly the voxels their points interpolate from, [kF, (k+1)F]:
-// a sample the packets jump over lies in the block, or, by a rounding error past an exit face,
-// interpolates the voxel beyond it with a weight of that error.
-constexpr int kFineBorder = 0;
-
 bool CpuRenderer::fineGridEnabled() const {
   auto pow2 = [](int v) { return v > 0 && (v & (v - 1)) == 0; };
   const int F = options_.fineBrickSize, B = options_.brickSize;
@@ -107,9 +73,17 @@ bool CpuRenderer::fineGridEnabled() const {
 }
 
 void CpuRenderer::buildBricks() {
-  buildRanges(arena_->arena, *volume_, geometry_, options_.brickSize, 1, bx_, by_, bz_, brickRanges_);
-  if (fineGridEnabled())
-    buildRanges(arena_->arena, *volume_, geometry_, options_.fineBrickSize, kFineBorder, fbx_, fby_, fbz_, fineRanges_);
+  BrickGrid g;
+  arena_->arena.execute(
+      [&] { g = buildBrickGrid(*volume_, options_.brickSize, fineGridEnabled() ? options_.fineBrickSize : 0); });
+  brickRanges_ = std::move(g.bricks.ranges);
+  bx_ = g.bricks.bx;
+  by_ = g.bricks.by;
+  bz_ = g.bricks.bz;
+  fineRanges_ = std::move(g.fine.ranges);
+  fbx_ = g.fine.bx;
+  fby_ = g.fine.by;
+  fbz_ = g.fine.bz;
 }
 
 void CpuRenderer::setTransferFunction(const TransferFunction& tf) {
@@ -126,9 +100,8 @@ void CpuRenderer::classifyBricks() {
   TfTableView v = baked_.view();
   std::vector<std::int32_t> prefix = opacityPrefix(v.entries, v.size);
   OpacityRangeView range{prefix.data(), v.size, v.lo, v.hi};
-  brickVisible_.resize(brickRanges_.size());
-  for (std::size_t i = 0; i < brickRanges_.size(); ++i)
-    brickVisible_[i] = range.any(brickRanges_[i].lo, brickRanges_[i].hi) ? 1 : 0;
+  // On the renderer's arena: the flag loops are parallel (brick_grid.hpp, skip_flags.hpp).
+  arena_->arena.execute([&] { brickVisible_ = brickFlags(brickRanges_, range); });
   const SkipLevels levels = skipLevels();
   cbx_ = levels.cbx;
   cby_ = levels.cby;
@@ -138,7 +111,7 @@ void CpuRenderer::classifyBricks() {
   // padding for the packets' 32-bit gathers.
   fineFlags_.clear();
   if (!fineRanges_.empty()) {
-    fineFlags_ = fineSkipFlags(fineRanges_, range, brickVisible_, coarseFlags_, levels);
+    arena_->arena.execute([&] { fineFlags_ = fineSkipFlags(fineRanges_, range, brickVisible_, coarseFlags_, levels); });
     fineFlags_.resize(fineFlags_.size() + 3, 0);
   }
   oneLabelValid_ = false;
@@ -152,7 +125,8 @@ void CpuRenderer::markNeighboursEmptyBlocks() {
   TfTableView v = baked_.view();
   std::vector<std::int32_t> prefix = opacityPrefix(v.entries, v.size);
   OpacityRangeView range{prefix.data(), v.size, v.lo, v.hi};
-  const std::vector<BrickRange> wide = neighbourRanges(fineRanges_, fbx_, fby_, fbz_);
+  std::vector<BrickRange> wide;
+  arena_->arena.execute([&] { wide = neighbourRanges(fineRanges_, fbx_, fby_, fbz_); });
   for (std::size_t i = 0; i < wide.size(); ++i) {
     const bool empty = !range.any(wide[i].lo, wide[i].hi);
     fineFlags_[i] = std::uint8_t((fineFlags_[i] & ~kFineNeighboursEmpty) | (empty ? kFineNeighboursEmpty : 0));
@@ -284,7 +258,7 @@ bool CpuRenderer::prepareJob(const Camera& camera, const Mat4& worldFromModel, c
     job.lens = lensTables_.classifier(lensSet_, st, brickVisible_, camera);
     job.useLens = true;
     if (packets) {
-      lensTables_.preparePackets(lensSet_, st, fineFlags_, fineRanges_, skipLevels());
+      arena_->arena.execute([&] { lensTables_.preparePackets(lensSet_, st, fineFlags_, fineRanges_, skipLevels()); });
       job.lensHalf = lensTables_.halfTables();
       job.lensFineWords = lensTables_.fineWords();
     }

@@ -13,6 +13,7 @@
 
 #include "core/error.hpp"
 #include "core/memory_budget.hpp"
+#include "render/common/brick_grid.hpp"
 #include "render/cpu/cpu_renderer.hpp"
 #include "render/cpu/tile_job.hpp"
 #include "render/kernel/volume_prep.hpp"
@@ -101,8 +102,8 @@ std::uint64_t gradientGridBytes(GradientStorage storage, std::int64_t voxels) {
 void CpuRenderer::planMemory() {
   // The skipping grids buildBricks() makes, counted before it allocates them.
   auto blocks = [&](int B) {
-    auto n = [&](int v) { return std::uint64_t((std::max(v - 1, 1) + B - 1) / B); };
-    return n(geometry_.nx) * n(geometry_.ny) * n(geometry_.nz);
+    return std::uint64_t(blockCount(geometry_.nx, B)) * std::uint64_t(blockCount(geometry_.ny, B)) *
+           std::uint64_t(blockCount(geometry_.nz, B));
   };
   std::uint64_t grids = blocks(options_.brickSize) * (sizeof(BrickRange) + 1);
   if (options_.coarseBricks > 1) grids += blocks(options_.brickSize * options_.coarseBricks);

@@ -3,7 +3,8 @@
 // uint8 / int16 / uint16 / float32 volumes, precomputed gradients) kLanes rays at a time in SIMD
 // lanes: 8 with AVX2, 16 with AVX-512. Included by tiles_impl.hpp in the AVX2 and AVX-512 tile
 // units only; packetsApply() says which jobs (int32 volumes and on-the-fly gradients stay on
-// the scalar march).
+// the scalar march). Shaded frames take the gradient from the 8-byte records or, for big
+// volumes, the 4-byte compact gradients (interpolateCompact).
 //
 // Why: one ray at a time, a sample is a long dependent chain (cell, 8 loads, lerps, table,
 // Phong) that the core runs almost alone; the scalar march (render/kernel/march.hpp) stays the
@@ -311,7 +312,9 @@ inline bool packetsApply(const TileJob& job) {
   if (job.useLens && (job.lensHalf == nullptr || (skip && job.lensFineWords == nullptr))) return false;
   if (!job.useLens && job.classifier.preintegrated && (job.preintHalf == nullptr || job.classifier.table.preintSize < 2))
     return false;
-  if (job.frame.shading) return job.gradientMode == GradientMode::Precomputed && job.gradients.data != nullptr;
+  if (job.frame.shading)
+    return job.gradientMode == GradientMode::Precomputed &&
+           (job.gradients.data != nullptr || job.compactGradients.data != nullptr);
   return true;
 }
 
@@ -386,6 +389,16 @@ inline void interpolateRecords(const GradientGridView& gr, VI base, int oy, int 
   gy = vlerp(m[0][1], m[1][1], fx) * gr.scale;
   gz = vlerp(m[0][2], m[1][2], fx) * gr.scale;
   if (w) *w = vlerp(m[0][3], m[1][3], fx);
+}
+
+// The compact gradients (big volumes: sampler.hpp CompactGradientView) of each lane's cell: the
+// 8 corners' 32-bit records, one gather each, decoded and interpolated by the scalar march's
+// trilinearCompactLane.
+inline void interpolateCompact(const CompactGradientView& cg, VI base, int oy, int oz, VF fx, VF fy, VF fz, VF& gx,
+                               VF& gy, VF& gz) {
+  VI w[8];
+  for (int i = 0; i < 8; ++i) w[i] = gatherWords(cg.data, base + ((i & 1) ? 1 : 0) + ((i & 2) ? oy : 0) + ((i & 4) ? oz : 0));
+  trilinearCompactLane<VecLane>(w, fx, fy, fz, gx, gy, gz);
 }
 
 // Prefetch the four record lines of each lane's sample at ray parameter tn: the record gathers
@@ -519,8 +532,8 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     // block, its brick and its coarse block are empty for the tables the lane's ray uses; a
     // lane in an empty fine block jumps to the exit of the largest empty block around it
     // instead of sampling this round. The bricks' ranges have a 1-voxel border and the fine
-    // blocks' cover exactly the voxels their points interpolate from (cpu_renderer.cpp,
-    // kFineBorder), so the jumped samples have zero opacity. Pre-integrated frames jump over
+    // blocks' cover exactly the voxels their points interpolate from (render/common/brick_grid.hpp),
+    // so the jumped samples have zero opacity. Pre-integrated frames jump over
     // empty bricks and coarse blocks as the scalar march does (a sample's segment starts at the
     // previous sample, so both must take the same samples there) and over fine blocks whose
     // neighbourhood is empty (kFineNeighboursEmpty: the segments into, inside and out of the
@@ -648,7 +661,10 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     c.a = vis ? c.a : 0.f;
     if (f.shading) {
       shaded += std::uint64_t(__builtin_popcount(visBits));
-      if (!haveGradient) interpolateRecords(gr, base, oy, oz, fx, fy, fz, gx, gy, gz, nullptr);
+      if (!haveGradient) {
+        if (job.compactGradients.data) interpolateCompact(job.compactGradients, base, oy, oz, fx, fy, fz, gx, gy, gz);
+        else interpolateRecords(gr, base, oy, oz, fx, fy, fz, gx, gy, gz, nullptr);
+      }
       shadePhongLane<VecLane>(f, c, gx, gy, gz);
     }
     compositeLane(acc, c);

@@ -82,15 +82,6 @@ struct TextureSampler {
 
 // ---- preparation kernels (once per volume / per TF) ----
 
-// One thread per brick: brickValueRange (volume_prep.hpp), as CpuRenderer::buildBricks.
-template <class T>
-__global__ void brickRangeKernel(const T* __restrict__ data, int nx, int ny, int nz, int B, int bx, int by, int bz,
-                                 double slope, double icpt, BrickRange* __restrict__ out) {
-  const int i = int(blockIdx.x * blockDim.x + threadIdx.x);
-  if (i >= bx * by * bz) return;
-  out[i] = brickValueRange(data, nx, ny, nz, B, i % bx, (i / bx) % by, i / (bx * by), slope, icpt);
-}
-
 __global__ inline void classifyBricksKernel(const BrickRange* __restrict__ ranges, int n, OpacityRangeView range,
                                             std::uint8_t* __restrict__ visible) {
   const int i = int(blockIdx.x * blockDim.x + threadIdx.x);

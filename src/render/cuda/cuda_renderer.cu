@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "render/common/brick_grid.hpp"
 #include "render/common/upscale.hpp"
 #include "render/cuda/cuda_kernels.cuh"
 #include "render/cuda/cuda_renderer_impl.cuh"
@@ -179,26 +180,17 @@ void CudaRenderer::Impl::uploadVolume() {
 }
 
 void CudaRenderer::Impl::buildBricks() {
-  const int B = options.brickSize;
-  const int nx = geometry.nx, ny = geometry.ny, nz = geometry.nz;
-  bx = (std::max(nx - 1, 1) + B - 1) / B;
-  by = (std::max(ny - 1, 1) + B - 1) / B;
-  bz = (std::max(nz - 1, 1) + B - 1) / B;
-  const int n = bx * by * bz;
-  brickRanges.resize(std::size_t(n));
-  brickVisible.resize(std::size_t(n));
-  dispatchDeviceType(deviceType, [&](auto tag) {
-    using T = decltype(tag);
-    cuda::brickRangeKernel<T><<<blocksFor(n, 128), 128, 0, stream>>>(
-        reinterpret_cast<const T*>(voxels.get()), nx, ny, nz, B, bx, by, bz, volume->slope(), volume->intercept(),
-        brickRanges.get());
-  });
-  check(cudaGetLastError(), "brickRangeKernel");
-  // The host copy feeds LensTables (per-lens brick flags are classified on the host, as the CPU's).
-  brickRangesHost.resize(std::size_t(n));
-  check(cudaMemcpyAsync(brickRangesHost.data(), brickRanges.get(), std::size_t(n) * sizeof(BrickRange),
-                        cudaMemcpyDeviceToHost, stream),
-        "cudaMemcpy (brick ranges)");
+  // The ranges come from the host (render/common/brick_grid.hpp, the CPU backend's build: one
+  // copy of the grid for every backend, ~0.1 s for 640^3 on two cores, less beside a GPU) while
+  // the volume is uploaded; the host copy also feeds LensTables (per-lens brick flags are
+  // classified on the host, as the CPU's).
+  BrickGrid g = buildBrickGrid(*volume, options.brickSize, 0);
+  bx = g.bricks.bx;
+  by = g.bricks.by;
+  bz = g.bricks.bz;
+  brickRangesHost = std::move(g.bricks.ranges);
+  brickRanges.upload(brickRangesHost.data(), brickRangesHost.size(), stream);
+  brickVisible.resize(brickRangesHost.size());
 }
 
 void CudaRenderer::Impl::classifyBricks() {

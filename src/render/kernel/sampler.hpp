@@ -185,34 +185,61 @@ struct CompactGradientView {
   const std::int8_t* data = nullptr;  // 4 per voxel: x, y, z, exponent (as uint8)
 };
 
-LL_HD_INLINE float compactExponentScale(std::uint8_t e) {
-#if defined(__CUDACC__)
-  return e == 0 ? 0.f : ldexpf(1.f, int(e) - 128);
+// A 32-bit pattern as a float, per lane (I: int or a GCC vector of int32; F the same width).
+template <class F, class I>
+LL_HD_INLINE F bitsAsFloat(I bits) {
+#if defined(__CUDA_ARCH__)
+  return __int_as_float(bits);
 #else
-  // The float 2^(e - 128) built from its bits (biased exponent e - 1): no ldexp per corner.
-  const std::uint32_t bits = e == 0 ? 0u : std::uint32_t(e - 1) << 23;
-  float f;
+  F f;
   __builtin_memcpy(&f, &bits, sizeof f);
   return f;
 #endif
 }
 
-LL_HD_INLINE Vec3f compactGradientAt(const std::int8_t* r) {
-  const float k = compactExponentScale(std::uint8_t(r[3]));
-  return Vec3f{float(r[0]) * k, float(r[1]) * k, float(r[2]) * k};
+// One compact record read as a little-endian 32-bit word w (bytes: x, y, z mantissas, exponent),
+// decoded per lane: the one copy of the decode for the scalar march and the ray packets.
+template <class L>
+LL_HD_INLINE void compactGradientLane(typename L::I w, typename L::F& gx, typename L::F& gy, typename L::F& gz) {
+  using I = typename L::I;
+  using F = typename L::F;
+  const I e = (w >> 24) & 0xff;
+  // The float 2^(e - 128) built from its bits (biased exponent e - 1): no ldexp per corner.
+  const F k = bitsAsFloat<F>(e == 0 ? L::splati(0) : (e - 1) << 23);
+  auto mantissa = [](I b) { return L::toF(((b & 0xff) ^ 0x80) - 0x80); };  // the byte, sign-extended
+  gx = mantissa(w) * k;
+  gy = mantissa(w >> 8) * k;
+  gz = mantissa(w >> 16) * k;
 }
 
-// Trilinear interpolation of the decoded compact records at cell c (lerps y, z, then x, as
-// trilinearRecords4).
+// Trilinear interpolation of the 8 decoded compact records w[i] (i = x + 2y + 4z) of a cell:
+// lerps y, z, then x, as trilinearRecords4.
+template <class L>
+LL_HD_INLINE void trilinearCompactLane(const typename L::I (&w)[8], typename L::F fx, typename L::F fy,
+                                       typename L::F fz, typename L::F& gx, typename L::F& gy, typename L::F& gz) {
+  using F = typename L::F;
+  F c[8][3];
+  for (int i = 0; i < 8; ++i) compactGradientLane<L>(w[i], c[i][0], c[i][1], c[i][2]);
+  F g[3];
+  for (int a = 0; a < 3; ++a) {
+    const F x0 = lerpLane(lerpLane(c[0][a], c[2][a], fy), lerpLane(c[4][a], c[6][a], fy), fz);
+    const F x1 = lerpLane(lerpLane(c[1][a], c[3][a], fy), lerpLane(c[5][a], c[7][a], fy), fz);
+    g[a] = lerpLane(x0, x1, fx);
+  }
+  gx = g[0];
+  gy = g[1];
+  gz = g[2];
+}
+
+// The compact records' gradient at cell c (the scalar lane of trilinearCompactLane).
 LL_HD_INLINE Vec3f trilinearCompact(const std::int8_t* records, const Cell& c) {
   const std::int8_t* q = records + c.base * 4;
   const std::int64_t ox = std::int64_t(c.dx) * 4, oy = std::int64_t(c.dy) * 4, oz = std::int64_t(c.dz) * 4;
-  auto lerp3 = [](Vec3f a, Vec3f b, float t) { return Vec3f{klerp(a.x, b.x, t), klerp(a.y, b.y, t), klerp(a.z, b.z, t)}; };
-  const Vec3f a0 = lerp3(compactGradientAt(q), compactGradientAt(q + oy), c.fy);
-  const Vec3f b0 = lerp3(compactGradientAt(q + oz), compactGradientAt(q + oz + oy), c.fy);
-  const Vec3f a1 = lerp3(compactGradientAt(q + ox), compactGradientAt(q + ox + oy), c.fy);
-  const Vec3f b1 = lerp3(compactGradientAt(q + ox + oz), compactGradientAt(q + ox + oz + oy), c.fy);
-  return lerp3(lerp3(a0, b0, c.fz), lerp3(a1, b1, c.fz), c.fx);
+  int w[8];
+  for (int i = 0; i < 8; ++i) __builtin_memcpy(&w[i], q + ((i & 1) ? ox : 0) + ((i & 2) ? oy : 0) + ((i & 4) ? oz : 0), 4);
+  Vec3f g;
+  trilinearCompactLane<ScalarLane>(w, c.fx, c.fy, c.fz, g.x, g.y, g.z);
+  return g;
 }
 
 // The value from the plain volume, the gradient from the compact grid.

@@ -25,6 +25,10 @@ constexpr std::uint32_t kWordOneLabel = 1u << 31;
 
 struct BrickRange {
   float lo, hi;  // real values (rescaled), over the brick and its border voxels
+  // Left uninitialised by default, so that a std::vector of a 640^3 volume's fine blocks
+  // (33 M, 266 MB) is not zeroed on one thread before the parallel build writes every entry.
+  LL_HD_INLINE BrickRange() {}
+  LL_HD_INLINE constexpr BrickRange(float l, float h) : lo(l), hi(h) {}
 };
 
 struct SkipGridView {
