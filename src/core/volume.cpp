@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "core/huge_pages.hpp"
 
 namespace ll {
 
@@ -66,6 +67,7 @@ Volume::Volume(Dims dims, VoxelType type, const Mat4& wfv, std::uint64_t cap)
   std::size_t alloc = (std::size_t(n) + 63) / 64 * 64;
   void* p = std::aligned_alloc(64, alloc);
   if (!p) throw Error(ErrorKind::Io, "out of memory allocating " + std::to_string(alloc) + " bytes");
+  adviseHugePages(p, alloc);  // before the memset's first touch (huge_pages.hpp)
   std::memset(p, 0, alloc);
   data_ = std::shared_ptr<void>(p, FreeAligned{});
 }

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <type_traits>
 
+#include "core/huge_pages.hpp"
+
 namespace ll::render {
 
 namespace {
@@ -36,6 +38,7 @@ void fold(T* __restrict lo, T* __restrict hi, const T* a, const T* b, std::size_
 
 template <class T>
 BrickRange rescaled(T lo, T hi, double slope, double intercept) {
+  if (slope == 1.0 && intercept == 0.0) return BrickRange{float(lo), float(hi)};  // the same floats, cheaper
   double a = slope * double(lo) + intercept, b = slope * double(hi) + intercept;
   if (a > b) std::swap(a, b);
   return BrickRange{float(a), float(b)};
@@ -134,7 +137,10 @@ BrickGrid buildBrickGrid(const Volume& volume, int brickSize, int fineSize) {
     L.bx = blockCount(nx, size);
     L.by = blockCount(ny, size);
     L.bz = blockCount(nz, size);
-    L.ranges.resize(std::size_t(L.bx) * L.by * L.bz);
+    const std::size_t n = std::size_t(L.bx) * L.by * L.bz;
+    L.ranges.reserve(n);
+    adviseHugePages(L.ranges.data(), n * sizeof(BrickRange));
+    L.ranges.resize(n);  // not zeroed (BrickRange's constructor): the build writes every entry
   };
   level(g.bricks, std::max(brickSize, 1), 1);
   // The fine slabs tile the bricks' (their own z reduction is the bricks'): powers of two that divide.

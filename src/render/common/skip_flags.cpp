@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/huge_pages.hpp"
+
 namespace ll::render {
 
 std::vector<std::uint8_t> coarseSkipFlags(const std::vector<std::uint8_t>& bricks, const SkipLevels& s) {
@@ -31,27 +33,45 @@ std::vector<std::uint8_t> coarseSkipFlags(const std::vector<std::uint8_t>& brick
 
 std::vector<std::uint8_t> fineSkipFlags(const std::vector<BrickRange>& fineRanges, const OpacityRangeView& range,
                                         const std::vector<std::uint8_t>& bricks,
-                                        const std::vector<std::uint8_t>& coarse, const SkipLevels& s) {
-  std::vector<std::uint8_t> out(fineRanges.size(), 0);
-  const int per = s.finePerBrick, C = s.coarseBricks;
-  // Parallel over z (tens of millions of blocks for a 640^3 volume: ~0.5 s on one thread).
-  tbb::parallel_for(0, s.fbz, [&](int z) {
-    for (int y = 0; y < s.fby; ++y)
-      for (int x = 0; x < s.fbx; ++x) {
-        const std::size_t i = (std::size_t(z) * s.fby + y) * s.fbx + x;
-        const int bx = x / per, by = y / per, bz = z / per;
-        const bool brick = bricks[(std::size_t(bz) * s.by + by) * s.bx + bx] != 0;
-        const bool co = coarse.empty() || (coarse[(std::size_t(bz / C) * s.cby + by / C) * s.cbx + bx / C] & 1) != 0;
-        const bool own = range.any(fineRanges[i].lo, fineRanges[i].hi);
-        out[i] = std::uint8_t((own ? 1 : 0) | (brick ? 2 : 0) | (co ? 4 : 0));
+                                        const std::vector<std::uint8_t>& coarse, const SkipLevels& s,
+                                        std::size_t padding) {
+  std::vector<std::uint8_t> out;
+  out.reserve(fineRanges.size() + padding);
+  adviseHugePages(out.data(), fineRanges.size() + padding);
+  out.resize(fineRanges.size() + padding, 0);
+  // Local copies: the byte stores below may alias anything, so the compiler would reload the
+  // view (and redo any()'s division) per block otherwise.
+  const OpacityRangeView r = range;
+  const SkipLevels L = s;
+  const int per = L.finePerBrick, C = L.coarseBricks;
+  const BrickRange* ranges = fineRanges.data();
+  std::uint8_t* o = out.data();
+  tbb::parallel_for(0, L.fbz, [&](int z) {
+    const int bz = z / per;
+    for (int y = 0; y < L.fby; ++y) {
+      const int by = y / per;
+      const std::uint8_t* brickRow = bricks.data() + (std::size_t(bz) * L.by + by) * L.bx;
+      const std::uint8_t* coarseRow =
+          coarse.empty() ? nullptr : coarse.data() + (std::size_t(bz / C) * L.cby + by / C) * L.cbx;
+      const std::size_t row = (std::size_t(z) * L.fby + y) * L.fbx;
+      // Brick by brick along the row: its own and its coarse block's bits are the same for its
+      // `per` fine blocks.
+      for (int bx = 0, x = 0; x < L.fbx; ++bx) {
+        const bool co = coarseRow == nullptr || (coarseRow[bx / C] & 1) != 0;
+        const std::uint8_t bits = std::uint8_t((brickRow[bx] != 0 ? 2 : 0) | (co ? 4 : 0));
+        for (const int xe = std::min(x + per, L.fbx); x < xe; ++x) {
+          const BrickRange& f = ranges[row + std::size_t(x)];
+          o[row + std::size_t(x)] = std::uint8_t(bits | (r.any(f.lo, f.hi) ? 1 : 0));
+        }
       }
+    }
   });
   return out;
 }
 
 std::vector<BrickRange> neighbourRanges(const std::vector<BrickRange>& fineRanges, int fbx, int fby, int fbz) {
   // Separable: the 3-wide min / max along x, then y, then z.
-  std::vector<BrickRange> a = fineRanges, b(fineRanges.size());
+  std::vector<BrickRange> a = fineRanges, b(fineRanges.size());  // (b: written before it is read)
   const std::ptrdiff_t stride[3] = {1, fbx, std::ptrdiff_t(fbx) * fby};
   const int n[3] = {fbx, fby, fbz};
   for (int axis = 0; axis < 3; ++axis) {

@@ -26,10 +26,12 @@ struct SkipLevels {
 std::vector<std::uint8_t> coarseSkipFlags(const std::vector<std::uint8_t>& bricks, const SkipLevels& s);
 
 // Fine flags: bit 0 = `range` is non-zero over the block's range, bit 1 = its brick's flag, bit 2
-// = its coarse block's bit 0 (set when there is no coarse level). No padding.
+// = its coarse block's bit 0 (set when there is no coarse level); then `padding` zero bytes (the
+// packets' 32-bit gathers of the last block). Parallel over z (call it inside the backend's arena).
 std::vector<std::uint8_t> fineSkipFlags(const std::vector<BrickRange>& fineRanges, const OpacityRangeView& range,
                                         const std::vector<std::uint8_t>& bricks,
-                                        const std::vector<std::uint8_t>& coarse, const SkipLevels& s);
+                                        const std::vector<std::uint8_t>& coarse, const SkipLevels& s,
+                                        std::size_t padding = 0);
 
 // True when every value in [lo, hi] has the same label under `bands` (LabelBandsView::labelOf:
 // the first band that holds it, 0 for none): a fine block with such a range has one label at
@@ -40,6 +42,7 @@ std::vector<std::uint8_t> fineSkipFlags(const std::vector<BrickRange>& fineRange
 // the ranges come from doubles).
 // Each fine block's range widened by its 26 neighbours' (the union of the 3x3x3 blocks around
 // it, clamped at the grid's faces): the values any two consecutive samples near it can take.
+// Parallel, as fineSkipFlags.
 std::vector<BrickRange> neighbourRanges(const std::vector<BrickRange>& fineRanges, int fbx, int fby, int fbz);
 
 bool oneLabelOver(const LabelBandsView& bands, float lo, float hi, bool exact);

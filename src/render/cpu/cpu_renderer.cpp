@@ -110,10 +110,8 @@ void CpuRenderer::classifyBricks() {
   // The fine blocks' flags with their brick's and coarse block's (skip_grid.hpp), + 3 bytes of
   // padding for the packets' 32-bit gathers.
   fineFlags_.clear();
-  if (!fineRanges_.empty()) {
-    arena_->arena.execute([&] { fineFlags_ = fineSkipFlags(fineRanges_, range, brickVisible_, coarseFlags_, levels); });
-    fineFlags_.resize(fineFlags_.size() + 3, 0);
-  }
+  if (!fineRanges_.empty())
+    arena_->arena.execute([&] { fineFlags_ = fineSkipFlags(fineRanges_, range, brickVisible_, coarseFlags_, levels, 3); });
   oneLabelValid_ = false;
   neighboursValid_ = false;
 }

@@ -12,6 +12,7 @@
 #include <new>
 
 #include "core/error.hpp"
+#include "core/huge_pages.hpp"
 #include "core/memory_budget.hpp"
 #include "render/common/brick_grid.hpp"
 #include "render/cpu/cpu_renderer.hpp"
@@ -171,6 +172,8 @@ void CpuRenderer::buildGradients(const std::atomic<bool>* cancel) {
       gradientValueOffset_ = type == VoxelType::UInt16 ? 32768.f : 0.f;
       const int valueOffset = int(gradientValueOffset_);
       std::vector<double> maxPerSlice(std::size_t(nz), 0.0);
+      gradients_.reserve(std::size_t(count) * 4);
+      adviseHugePages(gradients_.data(), std::size_t(count) * 4 * sizeof(std::int16_t));
       gradients_.assign(std::size_t(count) * 4, 0);
       gradientBytes_.store(gradients_.capacity() * sizeof(std::int16_t));
       SliceProgress progress(progress_, count, 2 * nz);
@@ -203,6 +206,8 @@ void CpuRenderer::buildGradients(const std::atomic<bool>* cancel) {
       });
     } else if (storage_ == GradientStorage::Compact) {
       // One pass: each record has its own exponent (sampler.hpp CompactGradientView).
+      compact_.reserve(std::size_t(count) * 4);
+      adviseHugePages(compact_.data(), std::size_t(count) * 4);
       compact_.assign(std::size_t(count) * 4, 0);
       gradientBytes_.store(compact_.capacity());
       SliceProgress progress(progress_, count, nz);
