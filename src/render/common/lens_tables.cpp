@@ -1,5 +1,8 @@
 #include "render/common/lens_tables.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 
 #include "lens/lens_tf.hpp"
@@ -80,13 +83,17 @@ void LensTables::preparePackets(const LensSet& set, const StepTables& context, c
   };
   if (!wordsDirty_ && wordsCount_ == n && wordsFade_ == set.contextFade && words_.size() == fineRanges.size()) return;
   const std::vector<std::uint8_t>& c = faded ? fineOf(context_) : contextFine;
-  words_.assign(fineRanges.size(), 0);
-  for (std::size_t i = 0; i < words_.size(); ++i)
-    words_[i] = std::uint32_t(c[i] & 7) | ((contextFine[i] & kFineOneLabel) ? kWordOneLabel : 0u);
-  for (int l = 0; l < n; ++l) {
-    const std::vector<std::uint8_t>& f = fineOf(lens_[l]);
-    for (std::size_t i = 0; i < words_.size(); ++i) words_[i] |= std::uint32_t(f[i]) << (3 * (l + 1));
-  }
+  const std::uint8_t* f[kMaxLenses] = {};
+  for (int l = 0; l < n; ++l) f[l] = fineOf(lens_[l]).data();
+  words_.resize(fineRanges.size());
+  // One word per fine block (tens of millions for a 640^3 volume): parallel, on the caller's arena.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, words_.size(), 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      std::uint32_t w = std::uint32_t(c[i] & 7) | ((contextFine[i] & kFineOneLabel) ? kWordOneLabel : 0u);
+      for (int l = 0; l < n; ++l) w |= std::uint32_t(f[l][i]) << (3 * (l + 1));
+      words_[i] = w;
+    }
+  });
   wordsDirty_ = false;
   wordsCount_ = n;
   wordsFade_ = set.contextFade;

@@ -123,12 +123,15 @@ void CpuRenderer::markNeighboursEmptyBlocks() {
   TfTableView v = baked_.view();
   std::vector<std::int32_t> prefix = opacityPrefix(v.entries, v.size);
   OpacityRangeView range{prefix.data(), v.size, v.lo, v.hi};
-  std::vector<BrickRange> wide;
-  arena_->arena.execute([&] { wide = neighbourRanges(fineRanges_, fbx_, fby_, fbz_); });
-  for (std::size_t i = 0; i < wide.size(); ++i) {
-    const bool empty = !range.any(wide[i].lo, wide[i].hi);
-    fineFlags_[i] = std::uint8_t((fineFlags_[i] & ~kFineNeighboursEmpty) | (empty ? kFineNeighboursEmpty : 0));
-  }
+  arena_->arena.execute([&] {
+    const std::vector<BrickRange> wide = neighbourRanges(fineRanges_, fbx_, fby_, fbz_);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, wide.size(), 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i) {
+        const bool empty = !range.any(wide[i].lo, wide[i].hi);
+        fineFlags_[i] = std::uint8_t((fineFlags_[i] & ~kFineNeighboursEmpty) | (empty ? kFineNeighboursEmpty : 0));
+      }
+    });
+  });
   neighboursValid_ = true;
 }
 
@@ -146,10 +149,17 @@ void CpuRenderer::markOneLabelBlocks() {
   if (oneLabelValid_ && same(oneLabelFor_, labels_)) return;
   const VolumeView v = volume_->view();
   const bool exact = v.slope == 1.f && v.intercept == 0.f;
-  for (std::size_t i = 0; i < fineRanges_.size(); ++i) {
-    const bool one = oneLabelOver(labels_, fineRanges_[i].lo, fineRanges_[i].hi, exact);
-    fineFlags_[i] = std::uint8_t((fineFlags_[i] & ~kFineOneLabel) | (one ? kFineOneLabel : 0));
-  }
+  const LabelBandsView bands = labels_;
+  arena_->arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, fineRanges_.size(), 1 << 16),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                          const bool one = oneLabelOver(bands, fineRanges_[i].lo, fineRanges_[i].hi, exact);
+                          fineFlags_[i] =
+                              std::uint8_t((fineFlags_[i] & ~kFineOneLabel) | (one ? kFineOneLabel : 0));
+                        }
+                      });
+  });
   oneLabelFor_ = labels_;
   oneLabelValid_ = true;
   lensTables_.invalidateWords();
