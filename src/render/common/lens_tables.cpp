@@ -5,6 +5,7 @@
 
 #include <algorithm>
 
+#include "core/huge_pages.hpp"
 #include "lens/lens_tf.hpp"
 
 namespace ll::render {
@@ -85,6 +86,11 @@ void LensTables::preparePackets(const LensSet& set, const StepTables& context, c
   const std::vector<std::uint8_t>& c = faded ? fineOf(context_) : contextFine;
   const std::uint8_t* f[kMaxLenses] = {};
   for (int l = 0; l < n; ++l) f[l] = fineOf(lens_[l]).data();
+  if (words_.capacity() < fineRanges.size()) {
+    words_ = {};
+    words_.reserve(fineRanges.size());
+    adviseHugePages(words_.data(), fineRanges.size() * sizeof(std::uint32_t));
+  }
   words_.resize(fineRanges.size());
   // One word per fine block (tens of millions for a 640^3 volume): parallel, on the caller's arena.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, words_.size(), 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
