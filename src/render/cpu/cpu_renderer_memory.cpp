@@ -12,7 +12,9 @@
 #include <new>
 
 #include "core/error.hpp"
+#include "core/huge_pages.hpp"
 #include "core/memory_budget.hpp"
+#include "render/common/brick_grid.hpp"
 #include "render/cpu/cpu_renderer.hpp"
 #include "render/cpu/tile_job.hpp"
 #include "render/kernel/volume_prep.hpp"
@@ -101,8 +103,8 @@ std::uint64_t gradientGridBytes(GradientStorage storage, std::int64_t voxels) {
 void CpuRenderer::planMemory() {
   // The skipping grids buildBricks() makes, counted before it allocates them.
   auto blocks = [&](int B) {
-    auto n = [&](int v) { return std::uint64_t((std::max(v - 1, 1) + B - 1) / B); };
-    return n(geometry_.nx) * n(geometry_.ny) * n(geometry_.nz);
+    return std::uint64_t(blockCount(geometry_.nx, B)) * std::uint64_t(blockCount(geometry_.ny, B)) *
+           std::uint64_t(blockCount(geometry_.nz, B));
   };
   std::uint64_t grids = blocks(options_.brickSize) * (sizeof(BrickRange) + 1);
   if (options_.coarseBricks > 1) grids += blocks(options_.brickSize * options_.coarseBricks);
@@ -170,6 +172,8 @@ void CpuRenderer::buildGradients(const std::atomic<bool>* cancel) {
       gradientValueOffset_ = type == VoxelType::UInt16 ? 32768.f : 0.f;
       const int valueOffset = int(gradientValueOffset_);
       std::vector<double> maxPerSlice(std::size_t(nz), 0.0);
+      gradients_.reserve(std::size_t(count) * 4);
+      adviseHugePages(gradients_.data(), std::size_t(count) * 4 * sizeof(std::int16_t));
       gradients_.assign(std::size_t(count) * 4, 0);
       gradientBytes_.store(gradients_.capacity() * sizeof(std::int16_t));
       SliceProgress progress(progress_, count, 2 * nz);
@@ -202,6 +206,8 @@ void CpuRenderer::buildGradients(const std::atomic<bool>* cancel) {
       });
     } else if (storage_ == GradientStorage::Compact) {
       // One pass: each record has its own exponent (sampler.hpp CompactGradientView).
+      compact_.reserve(std::size_t(count) * 4);
+      adviseHugePages(compact_.data(), std::size_t(count) * 4);
       compact_.assign(std::size_t(count) * 4, 0);
       gradientBytes_.store(compact_.capacity());
       SliceProgress progress(progress_, count, nz);
