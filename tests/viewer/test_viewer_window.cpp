@@ -4,6 +4,7 @@
 // differs from the context around it). Skips, saying why, when no display can be had.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <atomic>
@@ -180,6 +181,17 @@ Stats annulus(const Image& im, double cx, double cy, double r0, double r1) {
       if (p.r - p.g > 30) ++s.red;
     }
   return s;
+}
+
+// Pixels of the viewer's error message box (dark red) in the top 120 rows of a screenshot.
+int messageBoxPixels(const Image& im) {
+  int red = 0;
+  for (int y = 0; y < std::min(120, im.height()); ++y)
+    for (int x = 0; x < im.width(); ++x) {
+      const Rgba8 p = im.at(x, y);
+      red += (p.r > 110 && p.r < 170 && p.g < 40 && p.b < 40) ? 1 : 0;
+    }
+  return red;
 }
 
 bool isOutline(const Rgba8& p) { return p.r > 200 && p.g > 180 && p.b < 140 && p.r - p.b > 100; }
@@ -413,13 +425,7 @@ TEST(ViewerWindow, BadDroppedFileShowsAMessageAndKeepsRunning) {
   ASSERT_TRUE(fs::exists(out));
   // The message box (dark red) is in the window, and the head is still shown under it.
   Image im = io::readPng(out);
-  int red = 0;
-  for (int y = 0; y < 120; ++y)
-    for (int x = 0; x < im.width(); ++x) {
-      const Rgba8 p = im.at(x, y);
-      red += (p.r > 110 && p.r < 170 && p.g < 40 && p.b < 40) ? 1 : 0;
-    }
-  EXPECT_GT(red, 2000) << "no message box";
+  EXPECT_GT(messageBoxPixels(im), 2000) << "no message box";
   EXPECT_GT(annulus(im, 320, 300, 0, 50).litShare(), 0.8);
   // The recent-files list got the volume that was opened, not the bad file.
   std::ifstream recent(dir / "xdg" / "layerlens" / "recent-files.txt");
@@ -447,13 +453,7 @@ TEST(ViewerWindow, DroppedVolumeOverTheMemoryCapKeepsThePreviousOne) {
   EXPECT_NE(r.out.find("), over the memory cap of 40.0 MiB (--mem-cap-gib)"), std::string::npos) << r.out;
   ASSERT_TRUE(fs::exists(out));
   Image im = io::readPng(out);
-  int red = 0;
-  for (int y = 0; y < 120; ++y)
-    for (int x = 0; x < im.width(); ++x) {
-      const Rgba8 p = im.at(x, y);
-      red += (p.r > 110 && p.r < 170 && p.g < 40 && p.b < 40) ? 1 : 0;
-    }
-  EXPECT_GT(red, 2000) << "no message box";
+  EXPECT_GT(messageBoxPixels(im), 2000) << "no message box";
   EXPECT_GT(annulus(im, 320, 300, 0, 40).litShare(), 0.8) << "the first phantom is no longer shown";
 }
 
