@@ -89,6 +89,17 @@ TEST(RenderCli, IsaOverrideAndBenchReport) {
   if (best != "scalar") {
     EXPECT_EQ(bench("LAYERLENS_ISA=scalar", "--isa " + best)["isa"], best);  // the option wins
   }
+  // "packets" says what the timed frames ran: the scalar ISA, and on-the-fly gradients
+  // (`--gradients onthefly`), take the scalar march.
+  EXPECT_FALSE(j["packets"].get<bool>());
+  EXPECT_EQ(j["packet_ray_share"].get<double>(), 0.0);
+  if (best != "scalar") {
+    nlohmann::json p = bench("LAYERLENS_ISA=", "");
+    EXPECT_TRUE(p["packets"].get<bool>());
+    EXPECT_EQ(p["packet_ray_share"].get<double>(), 1.0);
+    nlohmann::json f = bench("LAYERLENS_ISA=", "--gradients onthefly");
+    EXPECT_FALSE(f["packets"].get<bool>()) << f.dump();
+  }
 
   const fs::path out = test::scratchDir();
   auto r = test::runShell("LAYERLENS_ISA=sse2 " + exe + " render " + ct.string() + " -o " + (out / "a.png").string() + " 2>&1");

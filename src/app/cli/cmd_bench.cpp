@@ -52,7 +52,7 @@ int runBench(const BenchArgs& a, const Context& ctx) {
   for (int i = 0; i < a.warmup; ++i) warmMs += renderFrame(s, cameraFor(0), img).ms;
   s.renderer->waitForGradients();  // big volumes build it after the first frame: time the frames that use it
   std::vector<double> ms, frameTotalMs;
-  std::uint64_t samples = 0, skipped = 0, rays = 0, shaded = 0;
+  std::uint64_t samples = 0, skipped = 0, rays = 0, shaded = 0, packetRays = 0;
   double totalMs = 0;
   const double cpu0 = processCpuMs();
   for (int i = 0; i < a.frames; ++i) {
@@ -64,6 +64,7 @@ int runBench(const BenchArgs& a, const Context& ctx) {
     skipped += st.skipped;
     rays += st.rays;
     shaded += st.shaded;
+    packetRays += st.packetRays;
     if (a.perFrame && !a.json) std::printf("frame %d azimuth=%.1f ms=%.2f samples=%llu\n", i, 360.0 * i / a.frames, st.ms, (unsigned long long)st.samples);
   }
   const double cpuPerFrame = (processCpuMs() - cpu0) / double(a.frames);
@@ -107,7 +108,10 @@ int runBench(const BenchArgs& a, const Context& ctx) {
     j["simd"] = j["isa"];  // the older key, kept for scripts that read it
     j["cpu"] = render::cpuModelName();
     j["renderer_bytes"] = s.renderer->memoryBytes();
-    j["packets"] = cpu && cpu->options().packets && cpu->simdLevel() != render::SimdLevel::Scalar;
+    // What the timed frames ran, not what the options allow: on-the-fly gradients and int32
+    // volumes take the scalar march even with packets on (packetsApply).
+    j["packets"] = rays > 0 && packetRays == rays;
+    j["packet_ray_share"] = rays > 0 ? double(packetRays) / double(rays) : 0.0;
     j["shading"] = st.shading;
     j["step_vox"] = st.stepVoxels * st.stepScale;
     j["skipping"] = st.emptySpaceSkipping;

@@ -296,7 +296,7 @@ FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel,
   job.tilesY = (rh + job.tileH - 1) / job.tileH;
   const int nTiles = job.tilesX * job.tilesY;
   detail::TileFn fn = tileFunction(simd_);
-  std::atomic<std::uint64_t> rays{0}, samples{0}, skipped{0}, shaded{0};
+  std::atomic<std::uint64_t> rays{0}, samples{0}, skipped{0}, shaded{0}, packetRays{0};
   std::atomic<bool> cancelled{false};
   arena_->arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, nTiles, 1), [&](const tbb::blocked_range<int>& r) {
@@ -310,6 +310,7 @@ FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel,
       samples += ts.samples;
       skipped += ts.skipped;
       shaded += ts.shaded;
+      packetRays += ts.packetRays;
     });
   });
   if (!direct) upscaleBilinear(lowRes_.data(), rw, rh, out);
@@ -319,6 +320,7 @@ FrameStats CpuRenderer::render(const Camera& camera, const Mat4& worldFromModel,
   s.samples = samples.load();
   s.skipped = skipped.load();
   s.shaded = shaded.load();
+  s.packetRays = packetRays.load();
   s.width = rw;
   s.height = rh;
   s.cancelled = cancelled.load();

@@ -42,6 +42,7 @@ struct TileJob {
 
 struct TileStats {
   std::uint64_t rays = 0, samples = 0, skipped = 0, shaded = 0;
+  std::uint64_t packetRays = 0;  // of rays: those the ray packets marched
 };
 
 // Renders tiles [tile0, tile1) (row-major tile order) into job.out.

@@ -59,7 +59,9 @@ template <class T>
 inline void tilesTyped(const TileJob& job, int tile0, int tile1, TileStats& st) {
 #if defined(__AVX2__)
   if (packetsApply<T>(job)) {  // ray packets (packet_march.hpp)
+    const std::uint64_t rays0 = st.rays;
     tilesPacketFor<T>(job, tile0, tile1, st);
+    st.packetRays += st.rays - rays0;
     return;
   }
 #endif

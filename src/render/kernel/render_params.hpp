@@ -103,6 +103,7 @@ struct RayContext {
 struct FrameStats {
   double ms = 0.0;
   std::uint64_t rays = 0, samples = 0, skipped = 0, shaded = 0;
+  std::uint64_t packetRays = 0;  // of rays: those marched in SIMD ray packets (the CPU's fast path)
   int width = 0, height = 0;  // resolution actually rendered
   bool cancelled = false;
   double skippedShare() const {
