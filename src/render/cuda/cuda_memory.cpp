@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "lens/lens.hpp"
+#include "render/common/brick_grid.hpp"
 #include "render/kernel/skip_grid.hpp"
 #include "transfer/tf_table.hpp"
 
@@ -15,10 +16,6 @@ namespace {
 
 // Step-corrected tables the renderer keeps at once (Impl::tablesFor keeps the last 4 exponents).
 constexpr std::uint64_t kCachedTableSets = 4;
-
-std::uint64_t blocksAlong(std::int64_t voxels, int brick) {
-  return std::uint64_t((std::max<std::int64_t>(voxels - 1, 1) + brick - 1) / brick);
-}
 
 std::string limitText(std::uint64_t cap) {
   return "the memory cap of " + formatBytes(cap) + " (--mem-cap-gib)";
@@ -44,7 +41,9 @@ MemoryEstimate cudaMemoryEstimate(Dims dims, VoxelType type, const CudaRendererO
   const bool precomputed = o.gradients == GradientMode::Precomputed;
   const std::uint64_t gradients = precomputed ? n * 4 * sizeof(std::int16_t) : 0;
   const int B = std::max(o.brickSize, 2);  // as Impl's constructor clamps it
-  const std::uint64_t bricks = blocksAlong(dims.x, B) * blocksAlong(dims.y, B) * blocksAlong(dims.z, B);
+  const std::uint64_t bricks = std::uint64_t(blockCount(int(dims.x), B)) *
+                               std::uint64_t(blockCount(int(dims.y), B)) *
+                               std::uint64_t(blockCount(int(dims.z), B));
   // Ranges and the context's flags, plus one flag grid per lens and for the faded context.
   const std::uint64_t brickBytes = bricks * (sizeof(BrickRange) + 1) + bricks * (kMaxLenses + 1);
   // A device table: entries and the opacity prefix (size + 1); one set per cached exponent, per
