@@ -72,6 +72,24 @@ std::shared_ptr<const Volume> loadCt() {
   return std::make_shared<const Volume>(io::readVolume(test::dataPath("ct/invesalius_cranium0051_head_ct_hu.nii.gz")));
 }
 
+// A circular lens on TF band `band` (select mode), with a soft border of `soft` pixels.
+Lens circleLens(float cx, float cy, float radius, int band, float soft = 0.f) {
+  Lens l;
+  l.cx = cx;
+  l.cy = cy;
+  l.radius = radius;
+  l.soft = soft;
+  l.band = band;
+  return l;
+}
+
+// The real CT's lens view: anterior, turned 35 / 15 degrees, 192 x 160.
+Camera ctLensCamera(const CpuRenderer& r) {
+  const ViewSpec v{
+      .view = NamedView::Anterior, .azimuthDeg = 35, .elevationDeg = 15, .width = 192, .height = 160};
+  return makeViewCamera(v, r.geometry());
+}
+
 TransferFunction ctTf() {
   std::filesystem::path tf = std::filesystem::path(LAYERLENS_VTK_TF) / "ct_head_hu.txt";
   if (!std::filesystem::exists(tf)) tf = test::dataRoot() / ".." / "baselines" / "vtk" / "tf" / "ct_head_hu.txt";
@@ -83,14 +101,9 @@ TEST(Packets, LensModesAgreeWithScalarOnTheCt) {
   CpuRenderer r(loadCt(), {.threads = 2});
   r.setTransferFunction(ctTf());
   if (detectSimdLevel() == SimdLevel::Scalar) GTEST_SKIP() << "no AVX2 on this CPU / build: no packets to compare";
-  ViewSpec v{.view = NamedView::Anterior, .azimuthDeg = 35, .elevationDeg = 15, .width = 192, .height = 160};
-  const Camera cam = makeViewCamera(v, r.geometry());
+  const Camera cam = ctLensCamera(r);
   // Band 1 is the bone of ct_head_hu.txt, band 0 the skin.
-  Lens bone;
-  bone.cx = 96;
-  bone.cy = 70;
-  bone.radius = 40;
-  bone.band = 1;
+  const Lens bone = circleLens(96, 70, 40, 1);
   struct Case {
     const char* name;
     LensSet set;
@@ -245,12 +258,7 @@ TEST(Packets, LabelAwareAgreesWithScalarOnALayeredMri) {
     expectPacketsAgree(r, cam, s, shading ? "labels" : "labels_unshaded");
   }
   // With a GM lens (cutaway of the outer bands), label-aware.
-  Lens gm;
-  gm.cx = 80;
-  gm.cy = 64;
-  gm.radius = 35;
-  gm.soft = 6;
-  gm.band = 1;
+  Lens gm = circleLens(80, 64, 35, 1, 6);
   gm.mode = LensMode::Cutaway;
   LensSet set;
   set.add(gm);
@@ -305,12 +313,7 @@ TEST(Packets, CompactGradientsAgreeWithScalar) {
   auto src = test::headPhantom(nx, ny, nz);
   auto flt = std::make_shared<Volume>(Dims{nx, ny, nz}, VoxelType::Float32, src->worldFromVoxel());
   for (std::int64_t i = 0; i < src->voxelCount(); ++i) flt->dataAs<float>()[i] = float(src->storedAt(i)) + 0.25f;
-  Lens bone;
-  bone.cx = 40;
-  bone.cy = 30;
-  bone.radius = 18;
-  bone.soft = 4;
-  bone.band = 1;
+  const Lens bone = circleLens(40, 30, 18, 1, 4);
   LensSet lenses;
   lenses.add(bone);
   for (std::shared_ptr<const Volume> vol : {src, std::shared_ptr<const Volume>(flt)}) {
@@ -338,14 +341,9 @@ TEST(Packets, CompactGradientsAgreeWithScalarOnTheCt) {
   if (detectSimdLevel() == SimdLevel::Scalar) GTEST_SKIP() << "no AVX2 on this CPU / build";
   CpuRenderer r(loadCt(), {.threads = 2, .gradientStorage = GradientStorage::Compact});
   r.setTransferFunction(ctTf());
-  ViewSpec v{.view = NamedView::Anterior, .azimuthDeg = 35, .elevationDeg = 15, .width = 192, .height = 160};
-  const Camera cam = makeViewCamera(v, r.geometry());
+  const Camera cam = ctLensCamera(r);
   EXPECT_GT(expectPacketsAgree(r, cam, RenderSettings{}, "ct_compact"), 0);
-  Lens bone;
-  bone.cx = 96;
-  bone.cy = 70;
-  bone.radius = 40;
-  bone.band = 1;
+  const Lens bone = circleLens(96, 70, 40, 1);
   LensSet set;
   set.add(bone);
   r.setLenses(set);
