@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 #include <tuple>
 
@@ -113,6 +114,7 @@ TEST(ViewerThreads, HandStreamControllerAndRenderWorkerWithTheCpuRenderer) {
 
   std::uint64_t generation = 0, tfGeneration = 1;
   long framesTaken = 0, events = 0, lensPicks = 0, picks = 0, hits = 0, rendered = 0;
+  std::optional<app::RenderedFrame> newest;  // the GUI loop's newest frame
   client.start();
   const auto deadline = Clock::now() + std::chrono::seconds(60);
   bool mouseDown = false, streamDone = false;
@@ -152,7 +154,10 @@ TEST(ViewerThreads, HandStreamControllerAndRenderWorkerWithTheCpuRenderer) {
       hits += picker.pick(snap, 32, 32).has_value();
     }
     worker.submit(std::move(snap));
-    if (auto f = worker.takeFrame()) ++rendered;
+    if (auto f = worker.takeFrame()) {
+      ++rendered;
+      newest = std::move(f);
+    }
     // The stream is over: stopped at once (the service then holds the connection open silently,
     // and the client's idle timeout would reconnect). The loop goes on until the worker has
     // rendered passes of several snapshots while new ones kept coming (passes are slow under
@@ -168,7 +173,9 @@ TEST(ViewerThreads, HandStreamControllerAndRenderWorkerWithTheCpuRenderer) {
   controller.mouseUp(app::MouseButton::Left);
   client.stop();  // (idempotent)
   ASSERT_TRUE(worker.waitIdle(60)) << "the render worker did not finish the last snapshot";
-  const auto last = worker.takeFrame();
+  // On a fast machine the loop itself may already have taken the last snapshot's sharpest pass.
+  if (auto f = worker.takeFrame()) newest = std::move(f);
+  const auto& last = newest;
 
   const gesture::LeapClientStats st = client.stats();
   EXPECT_EQ(st.frames, long(good.size())) << st.lastError;
