@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <string>
 
+#include "../faults/shell_phantom.hpp"
 #include "io/png.hpp"
 #include "io/volume_io.hpp"
 #include "phantoms.hpp"
@@ -267,6 +268,36 @@ TEST(Packets, LabelAwareAgreesWithScalarOnALayeredMri) {
   Image img;
   r.render(cam, RenderSettings{}, img);
   EXPECT_GT(litPixels(img), img.pixelCount() / 10);
+}
+
+// Label-aware frames read each corner's label from its gradient record (GradientGridView::
+// labelBits), written for the bands of the frame; new bands re-write them. On a banded phantom
+// (CSF, WM and GM shells: the CSF | WM border is where the label rule matters), first the three
+// bands, then one band over all three tissues (the plain trilinear value, its false GM shell
+// included): packets and scalar agree with each, and the two give different pictures, so stale
+// labels would show as a disagreement.
+TEST(Packets, LabelAwareFollowsNewBandsOnAPhantom) {
+  if (detectSimdLevel() == SimdLevel::Scalar) GTEST_SKIP() << "no AVX2 on this CPU / build: no packets to compare";
+  CpuRenderer r(std::make_shared<const Volume>(test::shellVolume(64, {0.9, 0.7, 0.45}, {0, 1000, 3500, 2500})),
+                {.threads = 2});
+  r.setTransferFunction(layersTf());
+  r.setLabelBands(layerBands());
+  ViewSpec v{.view = NamedView::Left, .azimuthDeg = 20, .elevationDeg = 15, .width = 128, .height = 128};
+  const Camera cam = makeViewCamera(v, r.geometry());
+  const RenderSettings shaded;  // shaded: the frames read the records
+  EXPECT_GT(expectPacketsAgree(r, cam, shaded, "three_bands"), 0);
+  Image three, one;
+  r.render(cam, shaded, three);
+  LabelBandsView all;
+  all.lo[0] = 1;
+  all.hi[0] = 4095;
+  all.count = 1;
+  r.setLabelBands(all);
+  expectPacketsAgree(r, cam, shaded, "one_band");
+  r.render(cam, shaded, one);
+  EXPECT_GT(test::compareImages(three, one, 2).badShare, 0.01) << "the false GM shell of the CSF | WM border";
+  r.setLabelBands(layerBands());  // and back
+  expectPacketsAgree(r, cam, shaded, "three_bands_again");
 }
 
 // Each voxel type the packets take, on the head phantom: the same values stored as uint8,

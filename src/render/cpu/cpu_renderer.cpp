@@ -140,13 +140,7 @@ void CpuRenderer::markNeighboursEmptyBlocks() {
 // has one label, skipping the label-aware rule's per-corner work.
 void CpuRenderer::markOneLabelBlocks() {
   if (labels_.count == 0 || fineFlags_.empty()) return;
-  auto same = [](const LabelBandsView& a, const LabelBandsView& b) {
-    if (a.count != b.count) return false;
-    for (int j = 0; j < LabelBandsView::kMax; ++j)
-      if (a.lo[j] != b.lo[j] || a.hi[j] != b.hi[j]) return false;
-    return true;
-  };
-  if (oneLabelValid_ && same(oneLabelFor_, labels_)) return;
+  if (oneLabelValid_ && oneLabelFor_.sameAs(labels_)) return;
   const VolumeView v = volume_->view();
   const bool exact = v.slope == 1.f && v.intercept == 0.f;
   const LabelBandsView bands = labels_;
@@ -163,6 +157,36 @@ void CpuRenderer::markOneLabelBlocks() {
   oneLabelFor_ = labels_;
   oneLabelValid_ = true;
   lensTables_.invalidateWords();
+}
+
+// Label-aware frames from the records: writes each voxel's label under the current bands into
+// the low bits of its record's x (GradientGridView::labelBits), once per set of bands, so the
+// ray packets read the corners' labels with their records. Only where the records hold the
+// value (the label is then that of the exact stored value, as the bands give it).
+void CpuRenderer::markRecordLabels(detail::TileJob& job) {
+  if (labels_.count == 0 || job.gradients.data == nullptr || !job.gradients.hasValue) return;
+  if (labels_.count > GradientGridView::kRecordLabelMask) return;
+  if (!recordLabelsValid_ || !recordLabelsFor_.sameAs(labels_)) {
+    const LabelBandsView bands = labels_;
+    const VolumeView v = volume_->view();
+    const float offset = gradientValueOffset_;
+    std::int16_t* g = gradients_.data();
+    const std::size_t count = gradients_.size() / 4;
+    constexpr int kMask = GradientGridView::kRecordLabelMask;
+    arena_->arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+          std::int16_t* o = g + i * 4;
+          // (The value as the packets and LabeledSampler compute it from the stored one.)
+          const float value = (float(o[3]) + offset) * v.slope + v.intercept;
+          o[0] = std::int16_t((o[0] & ~kMask) | bands.labelOf(value));
+        }
+      });
+    });
+    recordLabelsFor_ = bands;
+    recordLabelsValid_ = true;
+  }
+  job.gradients.labelBits = true;
 }
 
 std::size_t CpuRenderer::memoryBytes() const { return std::size_t(volume_->byteSize() + ownMemoryBytes()); }
@@ -238,6 +262,7 @@ bool CpuRenderer::prepareJob(const Camera& camera, const Mat4& worldFromModel, c
   }
   const bool buildGridAfterFrame = fillGradients(job);
   markOneLabelBlocks();
+  markRecordLabels(job);
   if (preint) markNeighboursEmptyBlocks();
   job.grid = SkipGridView{brickRanges_.data(), brickVisible_.data(), bx_, by_, bz_, options_.brickSize,
                           1.f / float(options_.brickSize)};

@@ -174,6 +174,7 @@ class CpuRenderer final : public Renderer {
   bool fineGridEnabled() const;
   void classifyBricks();
   void markOneLabelBlocks();
+  void markRecordLabels(detail::TileJob& job);
   void markNeighboursEmptyBlocks();
   SkipLevels skipLevels() const;
   // Gradient grid (the memory parts of the renderer; cpu_renderer_memory.cpp).
@@ -204,6 +205,8 @@ class CpuRenderer final : public Renderer {
   std::vector<std::uint8_t> fineFlags_;    // three levels per fine block, + 3 bytes of padding
   LabelBandsView oneLabelFor_;             // the bands fineFlags_' kFineOneLabel bits were made for
   bool oneLabelValid_ = false;
+  LabelBandsView recordLabelsFor_;  // the bands whose labels the records' x bits hold
+  bool recordLabelsValid_ = false;
   bool neighboursValid_ = false;           // fineFlags_' kFineNeighboursEmpty bits are for this TF
   int fbx_ = 0, fby_ = 0, fbz_ = 0;
   GradientStorage storage_ = GradientStorage::None;

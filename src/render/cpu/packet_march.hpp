@@ -373,10 +373,11 @@ inline void gatherCorners(const T* data, VI base, int oy, int oz, VF v[8]) {
 }
 
 // trilinearRecords4 in lanes: per x side, lerp in y then z; then in x. Returns the record's
-// three gradient components (scaled) and, when wanted, its 4th (the value minus valueOffset)
-// and the 8 corners' 4th components (corners[i], i = x + 2y + 4z; needs w).
+// three gradient components (scaled) and, when wanted, its 4th (the value minus valueOffset),
+// the 8 corners' 4th components (corners[i], i = x + 2y + 4z; needs w) and the corners' labels
+// (labels[i]; needs gr.labelBits).
 inline void interpolateRecords(const GradientGridView& gr, VI base, int oy, int oz, VF fx, VF fy, VF fz, VF& gx, VF& gy,
-                               VF& gz, VF* w, VF* corners = nullptr) {
+                               VF& gz, VF* w, VF* corners = nullptr, VI* labels = nullptr) {
   VF m[2][4];
   // Each row's records at x and x + 1 lie side by side: one 16-byte load per lane and row
   // (rows: +0, +y, +z, +y+z; words 0 and 1 the x record's, 2 and 3 the x + 1 record's).
@@ -402,6 +403,13 @@ inline void interpolateRecords(const GradientGridView& gr, VI base, int oy, int 
       corners[side + 2] = high16(hi10, true);
       corners[side + 4] = high16(hi01, true);
       corners[side + 6] = high16(hi11, true);
+    }
+    if (labels) {  // the low bits of each corner's x (word 0: x | y << 16)
+      const VI mask = VI{} + GradientGridView::kRecordLabelMask;
+      labels[side] = lo00 & mask;
+      labels[side + 2] = lo10 & mask;
+      labels[side + 4] = lo01 & mask;
+      labels[side + 6] = lo11 & mask;
     }
   }
   gx = vlerp(m[0][0], m[1][0], fx) * gr.scale;
@@ -658,13 +666,17 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
         // loads gives both (the volume's own corners would be a second set of gathers).
         prefetchRecords(gr, ox, oy_, oz_, dx, dy, dz, t + f.stepMm, nx, ny, nz);
         VF w;
-        interpolateRecords(gr, base, oy, oz, fx, fy, fz, gx, gy, gz, &w, one ? nullptr : v);
+        VI lab[8];
+        const bool recordLabels = !one && gr.labelBits;
+        interpolateRecords(gr, base, oy, oz, fx, fy, fz, gx, gy, gz, &w, one ? nullptr : v, recordLabels ? lab : nullptr);
         haveGradient = true;
         if (one) {
           value = (w + gr.valueOffset) * slope + intercept;
         } else {
           for (auto& c : v) c = (c + gr.valueOffset) * slope + intercept;
-          value = labeledValueLane<VecLane>(job.labels, v, fx, fy, fz);
+          // (With labelBits the records carry each corner's label: no test against the bands.)
+          value = recordLabels ? labeledValueLane<VecLane>(job.labels.count, lab, v, fx, fy, fz)
+                               : labeledValueLane<VecLane>(job.labels, v, fx, fy, fz);
         }
       } else {
         gatherCorners(data, base, oy, oz, v);

@@ -95,34 +95,40 @@ struct LabelBandsView {
       if (v >= lo[j] && v <= hi[j]) return j + 1;
     return 0;
   }
+  LL_HD_INLINE bool sameAs(const LabelBandsView& o) const {
+    if (count != o.count) return false;
+    for (int j = 0; j < kMax; ++j)
+      if (lo[j] != o.lo[j] || hi[j] != o.hi[j]) return false;
+    return true;
+  }
 };
 
-// The label-aware value (labeled_sampler.hpp explains the rule) from the cell's 8 real corner
-// values v[i] (i = x + 2y + 4z) and fractions: each corner's label from the bands, the label
-// with the largest total trilinear weight wins (the nearest corner's label on a tie), the value
-// is the trilinear mix of the winner's corners, renormalised. Per lane with selects: labels
-// are per-lane integers, the per-label weights a short loop over the bands.
+// Each corner's label from the bands (LabelBandsView::labelOf per lane, with selects).
 template <class L>
-LL_HD_INLINE typename L::F labeledValueLane(const LabelBandsView& bands, const typename L::F v[8], typename L::F fx,
-                                            typename L::F fy, typename L::F fz) {
+LL_HD_INLINE void cornerLabelsLane(const LabelBandsView& bands, const typename L::F v[8], typename L::I lab[8]) {
+  const int nb = bands.count < LabelBandsView::kMax ? bands.count : LabelBandsView::kMax;
+  for (int i = 0; i < 8; ++i) {
+    typename L::I l = L::splati(0);
+    for (int j = nb - 1; j >= 0; --j)  // backwards, so the first matching band is the last write
+      l = (v[i] >= bands.lo[j] && v[i] <= bands.hi[j]) ? L::splati(j + 1) : l;
+    lab[i] = l;
+  }
+}
+
+// The label-aware value (labeled_sampler.hpp explains the rule) from the cell's 8 real corner
+// values v[i] (i = x + 2y + 4z), their labels lab[i] (0 ... labelCount) and the fractions: the
+// label with the largest total trilinear weight wins (the nearest corner's label on a tie), the
+// value is the trilinear mix of the winner's corners, renormalised. Per lane with selects: labels
+// are per-lane integers, the per-label weights a short loop over the labels.
+template <class L>
+LL_HD_INLINE typename L::F labeledValueLane(int labelCount, const typename L::I lab[8], const typename L::F v[8],
+                                            typename L::F fx, typename L::F fy, typename L::F fz) {
   using F = typename L::F;
   using I = typename L::I;
   const F gx[2] = {1.f - fx, fx}, gy[2] = {1.f - fy, fy}, gz[2] = {1.f - fz, fz};
   F w[8];
-  I lab[8];
-  const int nb = bands.count < LabelBandsView::kMax ? bands.count : LabelBandsView::kMax;
-  F wNearest = L::splat(-1.f);
-  I labNearest = L::splati(0);
-  for (int i = 0; i < 8; ++i) {
-    w[i] = gx[i & 1] * gy[(i >> 1) & 1] * gz[(i >> 2) & 1];
-    I l = L::splati(0);
-    for (int j = nb - 1; j >= 0; --j)  // backwards, so the first matching band is the last write
-      l = (v[i] >= bands.lo[j] && v[i] <= bands.hi[j]) ? L::splati(j + 1) : l;
-    lab[i] = l;
-    const auto nearer = w[i] > wNearest;
-    wNearest = nearer ? w[i] : wNearest;
-    labNearest = nearer ? l : labNearest;
-  }
+  const int nb = labelCount < LabelBandsView::kMax ? labelCount : LabelBandsView::kMax;
+  for (int i = 0; i < 8; ++i) w[i] = gx[i & 1] * gy[(i >> 1) & 1] * gz[(i >> 2) & 1];
   // Inside one tissue (most samples) every corner has the same label: the winner's weight is 1
   // and the value the plain weighted sum, without the per-label loops.
   auto uniform = lab[1] == lab[0];
@@ -131,6 +137,13 @@ LL_HD_INLINE typename L::F labeledValueLane(const LabelBandsView& bands, const t
     F s = L::splat(0.f);
     for (int i = 0; i < 8; ++i) s += w[i] * v[i];
     return s;
+  }
+  F wNearest = L::splat(-1.f);
+  I labNearest = L::splati(0);
+  for (int i = 0; i < 8; ++i) {
+    const auto nearer = w[i] > wNearest;
+    wNearest = nearer ? w[i] : wNearest;
+    labNearest = nearer ? lab[i] : labNearest;
   }
   // The winner: start from the nearest corner's label, take a label only if strictly heavier.
   F lwBest = L::splat(0.f);
@@ -156,6 +169,15 @@ LL_HD_INLINE typename L::F labeledValueLane(const LabelBandsView& bands, const t
   const F safe = lwBest > 0.f ? lwBest : 1.f;
   const F mixed = lwBest > 0.f ? own / safe : vNearest;
   return lwBest >= 1.f - 1e-6f ? all : mixed;
+}
+
+// The same with the corners' labels from the bands.
+template <class L>
+LL_HD_INLINE typename L::F labeledValueLane(const LabelBandsView& bands, const typename L::F v[8], typename L::F fx,
+                                            typename L::F fy, typename L::F fz) {
+  typename L::I lab[8];
+  cornerLabelsLane<L>(bands, v, lab);
+  return labeledValueLane<L>(bands.count, lab, v, fx, fy, fz);
 }
 
 // Index and fraction of a 1-D table lookup (TfTableView::lookupScaled): t = (v - lo) * scale,

@@ -83,11 +83,18 @@ struct TrilinearSampler {
 // mm = q * scale. Built once per volume by the backend (central differences at voxel centres).
 // w is the stored value minus valueOffset when hasValue (integer volumes of at most 16 bits:
 // exact), so one 8-byte record serves a sample and its gradient (PackedSampler); else unused.
+// Label-aware frames (labeled_sampler.hpp) may carry each voxel's label in the low
+// kRecordLabelBits bits of x (labelBits): the ray packets then read a corner's label with its
+// record instead of testing its value against every band. The x gradient loses those bits (an
+// error below 16 / 32767 of the largest component), on every path alike.
 struct GradientGridView {
+  static constexpr int kRecordLabelBits = 4;
+  static constexpr int kRecordLabelMask = (1 << kRecordLabelBits) - 1;
   const std::int16_t* data = nullptr;  // 4 per voxel
   float scale = 1.f;
   bool hasValue = false;
   float valueOffset = 0.f;  // stored value = w + valueOffset
+  bool labelBits = false;   // x's low bits hold the label under the frame's label bands
 };
 
 // Trilinear interpolation of 4-component int16 records (the gradient grid) at cell c, all four
