@@ -126,49 +126,45 @@ LL_HD_INLINE typename L::F labeledValueLane(int labelCount, const typename L::I 
   using F = typename L::F;
   using I = typename L::I;
   const F gx[2] = {1.f - fx, fx}, gy[2] = {1.f - fy, fy}, gz[2] = {1.f - fz, fz};
-  F w[8];
+  F wv[8], all = L::splat(0.f);
   const int nb = labelCount < LabelBandsView::kMax ? labelCount : LabelBandsView::kMax;
-  for (int i = 0; i < 8; ++i) w[i] = gx[i & 1] * gy[(i >> 1) & 1] * gz[(i >> 2) & 1];
+  F w[8];
+  for (int i = 0; i < 8; ++i) {
+    w[i] = gx[i & 1] * gy[(i >> 1) & 1] * gz[(i >> 2) & 1];
+    wv[i] = w[i] * v[i];
+    all += wv[i];
+  }
   // Inside one tissue (most samples) every corner has the same label: the winner's weight is 1
   // and the value the plain weighted sum, without the per-label loops.
   auto uniform = lab[1] == lab[0];
   for (int i = 2; i < 8; ++i) uniform = uniform & (lab[i] == lab[0]);
-  if (L::all(uniform)) {
-    F s = L::splat(0.f);
-    for (int i = 0; i < 8; ++i) s += w[i] * v[i];
-    return s;
-  }
-  F wNearest = L::splat(-1.f);
-  I labNearest = L::splati(0);
-  for (int i = 0; i < 8; ++i) {
-    const auto nearer = w[i] > wNearest;
-    wNearest = nearer ? w[i] : wNearest;
-    labNearest = nearer ? lab[i] : labNearest;
-  }
-  // The winner: start from the nearest corner's label, take a label only if strictly heavier.
+  if (L::all(uniform)) return all;
+  // The nearest corner: on each axis the side of the larger weight (the lower side on a tie).
+  const auto hx = fx > 0.5f, hy = fy > 0.5f, hz = fz > 0.5f;
+  const I x0 = hx ? lab[1] : lab[0], x1 = hx ? lab[3] : lab[2], x2 = hx ? lab[5] : lab[4], x3 = hx ? lab[7] : lab[6];
+  const I y0 = hy ? x1 : x0, y1 = hy ? x3 : x2;
+  const I labNearest = hz ? y1 : y0;
+  // Each label's weight; the winner starts from the nearest corner's label and takes a label only
+  // if strictly heavier.
+  F lw[LabelBandsView::kMax + 1];
   F lwBest = L::splat(0.f);
-  for (int i = 0; i < 8; ++i) lwBest += lab[i] == labNearest ? w[i] : 0.f;
+  for (int j = 0; j <= nb; ++j) {
+    lw[j] = L::splat(0.f);
+    for (int i = 0; i < 8; ++i) lw[j] += lab[i] == j ? w[i] : 0.f;
+    lwBest = labNearest == j ? lw[j] : lwBest;
+  }
   I best = labNearest;
   for (int j = 0; j <= nb; ++j) {
-    F lw = L::splat(0.f);
-    for (int i = 0; i < 8; ++i) lw += lab[i] == j ? w[i] : 0.f;
-    const auto heavier = lw > lwBest;
+    const auto heavier = lw[j] > lwBest;
     best = heavier ? L::splati(j) : best;
-    lwBest = heavier ? lw : lwBest;
+    lwBest = heavier ? lw[j] : lwBest;
   }
-  F all = L::splat(0.f), own = L::splat(0.f), vNearest = v[0];
-  wNearest = L::splat(-1.f);
-  for (int i = 0; i < 8; ++i) {
-    all += w[i] * v[i];
-    own += lab[i] == best ? w[i] * v[i] : 0.f;
-    const auto nearer = w[i] > wNearest;
-    wNearest = nearer ? w[i] : wNearest;
-    vNearest = nearer ? v[i] : vNearest;
-  }
-  // One label in the whole cell: the plain weighted sum.
+  F own = L::splat(0.f);
+  for (int i = 0; i < 8; ++i) own += lab[i] == best ? wv[i] : 0.f;
+  // One label in the whole cell (a lane of a packet that is not uniform as a whole): the plain
+  // weighted sum. Else the winner's weight is at least the nearest corner's (1/8 or more).
   const F safe = lwBest > 0.f ? lwBest : 1.f;
-  const F mixed = lwBest > 0.f ? own / safe : vNearest;
-  return lwBest >= 1.f - 1e-6f ? all : mixed;
+  return lwBest >= 1.f - 1e-6f ? all : own / safe;
 }
 
 // The same with the corners' labels from the bands.
