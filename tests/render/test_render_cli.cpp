@@ -114,3 +114,40 @@ TEST(RenderCli, IsaOverrideAndBenchReport) {
     EXPECT_NE(r.out.find("it runs scalar"), std::string::npos) << r.out;
   }
 }
+
+// --clip: planes through the volume's centre (shifted along the normal) cut the picture, bench
+// times them (in ray packets where the CPU has them), and a bad plane is one line and exit 2
+// before anything is read or written.
+TEST(RenderCli, ClipPlanes) {
+  const fs::path ct = test::dataPath(kCt);
+  LL_REQUIRE_DATA(ct);
+  const fs::path out = test::scratchDir();
+  auto render = [&](const std::string& args, const fs::path& png) {
+    auto r = test::runCli("-q render " + ct.string() + " --size 48 " + args + " -o " + png.string());
+    EXPECT_EQ(r.code, 0) << r.out;
+    return io::readPng(png);
+  };
+  const Image whole = render("", out / "whole.png");
+  const Image half = render("--clip 0,-1,0", out / "half.png");
+  const Image two = render("--clip 0,-1,0 --clip 1,0,0.5,-5", out / "two.png");
+  auto lit = [](const Image& img) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < img.pixelCount(); ++i) n += img.data()[i].r > 20 ? 1 : 0;
+    return n;
+  };
+  EXPECT_LT(lit(half), lit(whole)) << "half the head is cut away";
+  EXPECT_LT(lit(two), lit(half) + lit(half) / 20) << "a second plane cuts more (or as much)";
+  auto j = nlohmann::json::parse(
+      test::runCli("-q bench " + ct.string() + " --size 32 --frames 2 --json --clip 0,-1,0").out);
+  if (j["isa"] != "scalar") {
+    EXPECT_TRUE(j["packets"].get<bool>()) << j.dump();
+  }
+  for (const char* bad : {"--clip 0,0,0", "--clip 1,2", "--clip 1,0,0,nan", "--clip 1,0,0 --clip 0,1,0 --clip 0,0,1 --clip 1,1,0"}) {
+    auto r = test::runShell(test::layerlensExe().string() + " render " + ct.string() + " " + bad + " -o " +
+                            (out / "bad.png").string() + " 2>&1");
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    EXPECT_NE(r.out.find("--clip"), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(out / "bad.png"));
+  }
+}

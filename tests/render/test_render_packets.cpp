@@ -335,6 +335,53 @@ TEST(Packets, EveryVoxelTypeAgreesWithScalar) {
   }
 }
 
+// Clip planes (the viewer's, `render --clip`): the packets clip each ray with the kernel's
+// clipToBoxLane, as the scalar march does, so clipped frames stay on the fast path. One plane
+// through the centre, then three, then three with a lens; every ray in packets, and the cut
+// shows (the clipped frame is not the whole head).
+void expectClippedFramesAgree(CpuRenderer& r, const Camera& cam, const std::string& prefix) {
+  Vec3 c;
+  double radius;
+  volumeSphere(r.geometry(), c, radius);
+  RenderSettings whole, one, three;
+  one.clip.planes[0] = ClipPlane{Vec3f{0.f, -1.f, 0.f}, float(-c.y)};  // keeps y <= the centre's
+  one.clip.count = 1;
+  three = one;
+  three.clip.planes[1] = ClipPlane{Vec3f{0.6f, 0.f, 0.8f}, float(0.6 * c.x + 0.8 * c.z - 0.3 * radius)};
+  three.clip.planes[2] = ClipPlane{Vec3f{0.f, 0.f, -1.f}, float(-c.z - 0.4 * radius)};
+  three.clip.count = 3;
+  Image full, cut;
+  r.render(cam, whole, full);
+  for (const auto& [name, s] : {std::pair{"one", one}, std::pair{"three", three}}) {
+    EXPECT_GT(expectPacketsAgree(r, cam, s, prefix + "_clip_" + name), 0);
+    const FrameStats st = r.render(cam, s, cut);
+    EXPECT_EQ(st.packetRays, st.rays) << name << ": every ray in packets";
+    EXPECT_GT(test::compareImages(full, cut, 8).badShare, 0.05) << name << ": the cut shows";
+  }
+  LensSet lenses;
+  lenses.add(circleLens(0.5f * float(cam.width), 0.45f * float(cam.height), 0.25f * float(cam.height), 1, 4));
+  r.setLenses(lenses);
+  EXPECT_GT(expectPacketsAgree(r, cam, three, prefix + "_clip_three_lens"), 0);
+  r.setLenses(LensSet{});
+}
+
+TEST(Packets, ClipPlanesAgreeWithScalar) {
+  if (detectSimdLevel() == SimdLevel::Scalar) GTEST_SKIP() << "no AVX2 on this CPU / build";
+  CpuRenderer r(test::headPhantom(48, 56, 40), {.threads = 2});
+  r.setTransferFunction(test::ctPhantomTf());
+  const Camera cam =
+      makeViewCamera(ViewSpec{.azimuthDeg = 30, .elevationDeg = 20, .width = 96, .height = 80}, r.geometry());
+  expectClippedFramesAgree(r, cam, "phantom");
+}
+
+TEST(Packets, ClipPlanesAgreeWithScalarOnTheCt) {
+  LL_REQUIRE_DATA(test::dataPath("ct/invesalius_cranium0051_head_ct_hu.nii.gz"));
+  if (detectSimdLevel() == SimdLevel::Scalar) GTEST_SKIP() << "no AVX2 on this CPU / build";
+  CpuRenderer r(loadCt(), {.threads = 2});
+  r.setTransferFunction(ctTf());
+  expectClippedFramesAgree(r, ctLensCamera(r), "ct");
+}
+
 // The compact 4-byte gradients (GradientStorage::Compact, big volumes' storage): the packets
 // gather and decode them with the scalar march's trilinearCompactLane. On the head phantom in
 // int16 and float32 (plain, lens, pre-integrated) and on the real CT.

@@ -51,6 +51,10 @@ void addRenderOptions(CLI::App& sub, RenderCliOptions& o) {
                  choiceList(render::kCudaVolumeStorageNames) +
                      ": CUDA volume storage (linear: software trilinear, as the CPU; texture: hardware filtering)")
       ->capture_default_str();
+  sub.add_option("--clip", o.clip,
+                 "Clip plane NX,NY,NZ[,D]: keeps the side the normal N points to of the plane through the volume's "
+                 "centre shifted D mm along N (the volume's own RAS+ frame, as the viewer's free planes; repeatable, "
+                 "up to 3)");
   addLensOptions(sub, o.lens);
 }
 
@@ -65,6 +69,28 @@ Rgbaf parseBackground(const std::string& s) {
   for (double c : v)
     if (c < 0 || c > 255) throw InputError("", "--background", "expected components in 0..255, got '" + s + "'");
   return {float(v[0] / 255), float(v[1] / 255), float(v[2] / 255), 1};
+}
+
+// --clip's specs as unit normals and shifts from the volume's centre (mm).
+struct ClipSpec {
+  Vec3 normal;
+  double shift = 0;
+};
+std::vector<ClipSpec> parseClipPlanes(const std::vector<std::string>& specs) {
+  if (specs.size() > std::size_t(render::kMaxClipPlanes))
+    throw InputError("", "--clip", "expected at most " + std::to_string(render::kMaxClipPlanes) + " clip planes");
+  std::vector<ClipSpec> out;
+  for (const std::string& spec : specs) {
+    const auto v = scene::parseNumberList(spec, "--clip", "NX,NY,NZ[,D]", 3, 4);
+    const Vec3 n{v[0], v[1], v[2]};
+    const double len = length(n);
+    if (!(len > 0) || !std::isfinite(len))
+      throw InputError("", "--clip", "expected a non-zero normal NX,NY,NZ, got '" + spec + "'");
+    const double shift = v.size() > 3 ? v[3] : 0.0;
+    if (!std::isfinite(shift)) throw InputError("", "--clip", "expected a finite shift D in mm, got '" + spec + "'");
+    out.push_back({n / len, shift});
+  }
+  return out;
 }
 
 }  // namespace
@@ -98,6 +124,7 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads, bool quiet) 
   }
   s.downsample = o.downsample;
   if (o.coarse) s = render::coarseSettings(s);
+  const std::vector<ClipSpec> clips = parseClipPlanes(o.clip);
   render::CpuRendererOptions ro;
   ro.threads = threads;
   ro.packets = !o.noPackets;
@@ -118,6 +145,9 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads, bool quiet) 
     if (std::string note = r.input.frameNote(); !note.empty()) std::fprintf(stderr, "layerlens: note: %s\n", note.c_str());
   r.volume = r.input.volume;
   r.tf = r.input.tf;
+  const Vec3 centre = r.volume->worldBounds().center();
+  for (const ClipSpec& c : clips)
+    s.clip.planes[s.clip.count++] = render::ClipPlane{Vec3f(c.normal), float(dot(c.normal, centre) + c.shift)};
   r.view.view = o.view.empty() ? r.input.view.view : parseName(render::kNamedViewNames, o.view, "--view");
   r.view.azimuthDeg = r.input.view.azimuthDeg + o.azimuth;
   r.view.elevationDeg = r.input.view.elevationDeg + o.elevation;

@@ -1,11 +1,12 @@
 #pragma once
 // The render option set, shared by `layerlens render` and `layerlens bench` (so what render can
 // draw bench can time): the input and its read options, TF, image size, view, quality, lenses,
-// sampling, pre-integration, the coarse (progressive) mode and the backend.
+// sampling, pre-integration, clip planes, the coarse (progressive) mode and the backend.
 #include <CLI/CLI.hpp>
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "app/cli/cli_lens_options.hpp"
 #include "core/volume.hpp"
@@ -41,6 +42,7 @@ struct RenderCliOptions {
   bool coarse = false;
   std::string backend = "cpu";         // cpu|cuda|auto (issue 9): cuda/auto fall back to the CPU without a GPU
   std::string cudaVolume = "linear";   // linear (software trilinear, = CPU) | texture (hardware filtering)
+  std::vector<std::string> clip;       // --clip NX,NY,NZ[,D], up to render::kMaxClipPlanes
 };
 
 // Adds the whole set (input, reading, lens and render options) to `sub`.

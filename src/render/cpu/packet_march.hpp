@@ -14,8 +14,9 @@
 // box, or no visible brick left) takes the next pixel of the tile range at once, so lanes do not
 // idle behind the longest ray of a fixed block.
 //
-// Same images as the scalar march: every lane takes the same sample positions t_k (makeRay,
-// clipToBox and beginMarch's formulas, in SIMD in RayQueue; empty-space skipping jumps only over
+// Same images as the scalar march: every lane takes the same sample positions t_k (RayQueue runs
+// the kernel's makeRayLane, clipToBoxLane with the clip planes and beginMarchLane, frame.hpp, on
+// VecLane: one copy of the ray set-up for every path; empty-space skipping jumps only over
 // zero opacity, like nextSegment() in march.hpp, but over three levels and vectorised), the same
 // per-sample functions and the same stopping rule; FMA contraction and the binary16 tables
 // change the last bits (tests/render: CpuRenderer.SimdLevelsAgreeWithScalar, Packets.*).
@@ -141,10 +142,14 @@ inline VF high16(VI pair, bool isSigned) {
 struct VecLane {
   using F = VF;
   using I = VI;
+  using U = VU;
+  using M = VI;  // a lane mask: what a comparison of VF gives (0 or -1 per lane)
   static F splat(float v) { return VF{} + v; }
   static I splati(int v) { return VI{} + v; }
   static F toF(I v) { return __builtin_convertvector(v, VF); }
   static I toI(F v) { return __builtin_convertvector(v, VI); }
+  static U toU(I v) { return VU(v); }  // the same bits
+  static I fromU(U v) { return VI(v); }
   static F sqrt(F v) { return vsqrt(v); }
   static F abs(F v) { return v < 0.f ? -v : v; }
   static bool all(VI m) { return laneBits(m) == (1u << kLanes) - 1u; }
@@ -196,9 +201,9 @@ struct PixelStream {
   }
 };
 
-// The next rays that hit the volume box, made kLanes pixels at a time in SIMD (makeRay,
-// clipToBox and beginMarch of the kernel, the same formulas in the same order); pixels whose
-// ray misses the box get the background at once.
+// The next rays that hit the volume box (and keep a span past the clip planes), made kLanes
+// pixels at a time by the kernel's ray set-up on VecLane (frame.hpp: makeRayLane,
+// clipToBoxLane, beginMarchLane); pixels whose ray misses get the background at once.
 struct RayQueue {
   float ox[kLanes], oy[kLanes], oz[kLanes], dx[kLanes], dy[kLanes], dz[kLanes];
   float ix[kLanes], iy[kLanes], iz[kLanes], t0[kLanes];
@@ -216,63 +221,13 @@ struct RayQueue {
       for (int l = m; l < kLanes; ++l) { xs[l] = xs[0]; ys[l] = ys[0]; }
       VI xi, yi;
       for (int l = 0; l < kLanes; ++l) { xi[l] = xs[l]; yi[l] = ys[l]; }
-      const Camera& c = f.camera;
-      const VF rpx = (toF(xi) + 0.5f) * f.pixelScale, rpy = (toF(yi) + 0.5f) * f.pixelScale;
-      const float aspect = float(c.width) / float(c.height);
-      const VF sx = (2.f * rpx / float(c.width) - 1.f) * aspect;
-      const VF sy = 1.f - 2.f * rpy / float(c.height);
-      VF wox, woy, woz, wdx, wdy, wdz;
-      if (c.projection == Projection::Perspective) {
-        wox = splat(c.position.x); woy = splat(c.position.y); woz = splat(c.position.z);
-        const VF a = sx * c.tanHalfFovY, b = sy * c.tanHalfFovY;
-        const VF vx = c.forward.x + c.right.x * a + c.up.x * b, vy = c.forward.y + c.right.y * a + c.up.y * b,
-                 vz = c.forward.z + c.right.z * a + c.up.z * b;
-        const VF len = vsqrt(vx * vx + vy * vy + vz * vz);  // knormalize
-        const VF inv = len > 0.f ? 1.f / len : 0.f;
-        wdx = vx * inv; wdy = vy * inv; wdz = vz * inv;
-      } else {
-        const VF a = sx * c.orthoHalfHeight, b = sy * c.orthoHalfHeight;
-        wox = c.position.x + c.right.x * a + c.up.x * b;
-        woy = c.position.y + c.right.y * a + c.up.y * b;
-        woz = c.position.z + c.right.z * a + c.up.z * b;
-        wdx = splat(c.forward.x); wdy = splat(c.forward.y); wdz = splat(c.forward.z);
-      }
-      const auto& M = f.voxelFromWorld.m;
-      const VF o[3] = {M[0][0] * wox + M[0][1] * woy + M[0][2] * woz + M[0][3],
-                       M[1][0] * wox + M[1][1] * woy + M[1][2] * woz + M[1][3],
-                       M[2][0] * wox + M[2][1] * woy + M[2][2] * woz + M[2][3]};
-      const VF d[3] = {M[0][0] * wdx + M[0][1] * wdy + M[0][2] * wdz, M[1][0] * wdx + M[1][1] * wdy + M[1][2] * wdz,
-                       M[2][0] * wdx + M[2][1] * wdy + M[2][2] * wdz};
-      // clipToBox
-      VF tIn = splat(0.f), tOut = splat(3.0e38f);
-      VI hit = splati(-1);
-      VF inv[3];
-      for (int a = 0; a < 3; ++a) {
-        const float h = f.boxHi[a];
-        const VI zero = d[a] == 0.f;
-        hit &= ~(zero & ((o[a] < 0.f) | (o[a] > h)));
-        inv[a] = zero ? 0.f : 1.f / (zero ? 1.f : d[a]);
-        const VF ta = (0.f - o[a]) * inv[a], tb = (h - o[a]) * inv[a];
-        const VI sw = ta > tb;
-        const VF lo = sw ? tb : ta, hi = sw ? ta : tb;
-        tIn = zero ? tIn : vmax(tIn, lo);
-        tOut = zero ? tOut : vmin(tOut, hi);
-      }
-      hit &= tOut >= tIn;
-      // beginMarch: the pixel's jitter (pixelJitter), the first and last sample.
-      VF ts = tIn;
-      if (f.jitter) {
-        VU hx = VU(toI(rpx)), hy = VU(toI(rpy));
-        VU hh = hx * 0x8da6b343u ^ hy * 0xd8163841u;
-        hh ^= hh >> 16;
-        hh *= 0x7feb352du;
-        hh ^= hh >> 15;
-        hh *= 0x846ca68bu;
-        hh ^= hh >> 16;
-        ts = tIn + toF(VI(hh >> 8)) * (1.f / 16777216.f) * f.stepMm;
-      }
-      hit &= ~(ts > tOut);
-      const VI ke = toI((tOut - ts) / f.stepMm);
+      RayLane<VecLane> r;
+      makeRayLane<VecLane>(f, toF(xi), toF(yi), r);
+      VI hit = clipToBoxLane<VecLane>(f, r);
+      VF ts;
+      VI ke;
+      hit &= beginMarchLane<VecLane>(f, r.px, r.py, r.tEnter, r.tExit, ts, ke);
+      const VF inv[3] = {inverseLane<VecLane>(r.dv[0]), inverseLane<VecLane>(r.dv[1]), inverseLane<VecLane>(r.dv[2])};
       unsigned hits = laneBits(hit) & ((1u << m) - 1u);
       for (int l = 0; l < m; ++l) {
         if (!(hits >> l & 1u)) {  // misses the box: the background
@@ -281,12 +236,12 @@ struct RayQueue {
               Rgba8{unitToByte(bg.r), unitToByte(bg.g), unitToByte(bg.b), unitToByte(bg.a)};
           continue;
         }
-        ox[n] = o[0][l]; oy[n] = o[1][l]; oz[n] = o[2][l];
-        dx[n] = d[0][l]; dy[n] = d[1][l]; dz[n] = d[2][l];
+        ox[n] = r.ov[0][l]; oy[n] = r.ov[1][l]; oz[n] = r.ov[2][l];
+        dx[n] = r.dv[0][l]; dy[n] = r.dv[1][l]; dz[n] = r.dv[2][l];
         ix[n] = inv[0][l]; iy[n] = inv[1][l]; iz[n] = inv[2][l];
         t0[n] = ts[l];
-        wx[n] = wdx[l]; wy[n] = wdy[l]; wz[n] = wdz[l];
-        pxf[n] = rpx[l]; pyf[n] = rpy[l];
+        wx[n] = r.dw[0][l]; wy[n] = r.dw[1][l]; wz[n] = r.dw[2][l];
+        pxf[n] = r.px[l]; pyf[n] = r.py[l];
         kEnd[n] = ke[l];
         px[n] = xs[l];
         py[n] = ys[l];
@@ -315,8 +270,6 @@ inline bool packetsApply(const TileJob& job) {
   if constexpr (!kType) return false;
   const VolumeView& v = job.volume;
   if (!job.packets) return false;
-  // Clip planes shorten rays in the kernel's clipToBox; the packets' own box clip has none: scalar march.
-  if (job.frame.clipCount > 0) return false;
   if (v.nx < 2 || v.ny < 2 || v.nz < 2) return false;
   // Indices are 32-bit lanes (gathers scale them by 1 to 8 bytes).
   if (double(v.nx) * double(v.ny) * double(v.nz) >= 2147483647.0) return false;

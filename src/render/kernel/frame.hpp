@@ -7,6 +7,7 @@
 #include "core/math.hpp"
 #include "render/kernel/kmath.hpp"
 #include "render/kernel/render_params.hpp"
+#include "render/kernel/scalar_lane.hpp"
 
 namespace ll::render {
 
@@ -96,65 +97,149 @@ inline FrameParams makeFrameParams(const Camera& cam, const Mat4& worldFromModel
   return f;
 }
 
-// The world ray through the centre of rendered pixel (x, y) and its voxel-space twin.
-// t is measured in world mm along the unit world direction for both.
-LL_HD_INLINE RayContext makeRay(const FrameParams& f, int x, int y) {
-  RayContext r;
-  r.px = (float(x) + 0.5f) * f.pixelScale;
-  r.py = (float(y) + 0.5f) * f.pixelScale;
+// The ray set-up, written once over a lane policy L (scalar_lane.hpp): makeRay, clipToBox and
+// beginMarch below are its scalar lane (the scalar march, picking, CUDA), and the CPU's ray
+// packets run the same templates on 8 or 16 lanes (packet_march.hpp, RayQueue), so every path
+// takes the same rays, spans and sample positions.
+
+// One ray per lane: the pixel centre in FULL-resolution pixels, the world ray (unit direction),
+// its voxel-space twin (p(t) = ov + t dv, t in world mm along the world direction for both),
+// and its span in the volume after clipToBoxLane.
+template <class L>
+struct RayLane {
+  typename L::F px, py;
+  typename L::F ow[3], dw[3];
+  typename L::F ov[3], dv[3];
+  typename L::F tEnter, tExit;
+};
+
+// The ray through the centre of rendered pixel (x, y).
+template <class L>
+LL_HD_INLINE void makeRayLane(const FrameParams& f, typename L::F x, typename L::F y, RayLane<L>& r) {
+  using F = typename L::F;
+  r.px = (x + 0.5f) * f.pixelScale;
+  r.py = (y + 0.5f) * f.pixelScale;
   const Camera& c = f.camera;
-  float aspect = float(c.width) / float(c.height);
-  float sx = (2.f * r.px / float(c.width) - 1.f) * aspect;
-  float sy = 1.f - 2.f * r.py / float(c.height);
+  const float aspect = float(c.width) / float(c.height);
+  const F sx = (2.f * r.px / float(c.width) - 1.f) * aspect;
+  const F sy = 1.f - 2.f * r.py / float(c.height);
   if (c.projection == Projection::Perspective) {
-    r.originWorld = c.position;
-    r.dirWorld = knormalize(c.forward + c.right * (sx * c.tanHalfFovY) + c.up * (sy * c.tanHalfFovY));
+    const F a = sx * c.tanHalfFovY, b = sy * c.tanHalfFovY;
+    F v[3];
+    for (int i = 0; i < 3; ++i) {
+      r.ow[i] = L::splat(c.position[i]);
+      v[i] = c.forward[i] + c.right[i] * a + c.up[i] * b;
+    }
+    const F len = L::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);  // knormalize
+    const F inv = len > 0.f ? 1.f / (len > 0.f ? len : L::splat(1.f)) : L::splat(0.f);
+    for (int i = 0; i < 3; ++i) r.dw[i] = v[i] * inv;
   } else {
-    r.originWorld = c.position + c.right * (sx * c.orthoHalfHeight) + c.up * (sy * c.orthoHalfHeight);
-    r.dirWorld = c.forward;
+    const F a = sx * c.orthoHalfHeight, b = sy * c.orthoHalfHeight;
+    for (int i = 0; i < 3; ++i) {
+      r.ow[i] = c.position[i] + c.right[i] * a + c.up[i] * b;
+      r.dw[i] = L::splat(c.forward[i]);
+    }
   }
-  r.originVoxel = f.voxelFromWorld.transformPoint(r.originWorld);
-  r.dirVoxel = f.voxelFromWorld.transformVector(r.dirWorld);
-  return r;
+  const auto& M = f.voxelFromWorld.m;  // transformPoint / transformVector
+  for (int i = 0; i < 3; ++i) {
+    r.ov[i] = M[i][0] * r.ow[0] + M[i][1] * r.ow[1] + M[i][2] * r.ow[2] + M[i][3];
+    r.dv[i] = M[i][0] * r.dw[0] + M[i][1] * r.dw[1] + M[i][2] * r.dw[2];
+  }
 }
 
-// Slab test against the voxel box [0, hi]; sets tEnter/tExit (tEnter >= 0). False: missed.
-LL_HD_INLINE bool clipToBox(RayContext& r, Vec3f hi) {
-  float t0 = 0.f, t1 = 3.0e38f;
+// Slab test against the voxel box [0, boxHi] (tEnter >= 0), then the frame's clip planes: each
+// keeps one side of the ray, so the span only shrinks (the march, skipping and packets see a
+// shorter ray). The mask says which lanes' rays keep a non-empty span.
+template <class L>
+LL_HD_INLINE typename L::M clipToBoxLane(const FrameParams& f, RayLane<L>& r) {
+  using F = typename L::F;
+  using M = typename L::M;
+  F t0 = L::splat(0.f), t1 = L::splat(3.0e38f);
+  M hit = L::splati(0) == 0;
   for (int a = 0; a < 3; ++a) {
-    float o = r.originVoxel[a], d = r.dirVoxel[a], h = hi[a];
-    if (d == 0.f) {
-      if (o < 0.f || o > h) return false;
-      continue;
-    }
-    float inv = 1.f / d;
-    float ta = (0.f - o) * inv, tb = (h - o) * inv;
-    if (ta > tb) { float s = ta; ta = tb; tb = s; }
-    t0 = kmax(t0, ta);
-    t1 = kmin(t1, tb);
+    const F o = r.ov[a], d = r.dv[a];
+    const float h = f.boxHi[a];
+    const M parallel = d == 0.f;  // inside the slab or missed
+    hit = hit & !(parallel & ((o < 0.f) | (o > h)));
+    const F inv = 1.f / (parallel ? L::splat(1.f) : d);
+    const F ta = (0.f - o) * inv, tb = (h - o) * inv;
+    const M swap = ta > tb;
+    const F lo = swap ? tb : ta, hi = swap ? ta : tb;
+    t0 = parallel ? t0 : (t0 > lo ? t0 : lo);  // kmax
+    t1 = parallel ? t1 : (t1 < hi ? t1 : hi);  // kmin
+  }
+  hit = hit & (t1 >= t0);
+  for (int i = 0; i < f.clipCount; ++i) {
+    // dot(n, o + t d) >= c  <=>  t * dn >= c - dot(n, o)
+    const Vec3f n = f.clipNormalVoxel[i];
+    const F dn = n.x * r.dv[0] + n.y * r.dv[1] + n.z * r.dv[2];
+    const F rest = f.clipOffsetVoxel[i] - (n.x * r.ov[0] + n.y * r.ov[1] + n.z * r.ov[2]);
+    const M parallel = dn == 0.f;
+    hit = hit & !(parallel & (rest > 0.f));  // parallel to the plane, on the cut side
+    const F t = rest / (parallel ? L::splat(1.f) : dn);
+    t0 = dn > 0.f ? (t0 > t ? t0 : t) : t0;
+    t1 = dn < 0.f ? (t1 < t ? t1 : t) : t1;
   }
   r.tEnter = t0;
   r.tExit = t1;
-  return t1 >= t0;
+  return hit & (t1 >= t0);
 }
 
-// The box clip and then the frame's clip planes: each plane keeps one side of the ray, so the
-// span [tEnter, tExit] only shrinks (the march, skipping and packets see a shorter ray).
+// Deterministic per-pixel hash in [0, 1): the jittered ray start is reproducible.
+template <class L>
+LL_HD_INLINE typename L::F pixelJitterLane(typename L::U x, typename L::U y) {
+  typename L::U h = x * 0x8da6b343u ^ y * 0xd8163841u;
+  h ^= h >> 16;
+  h *= 0x7feb352du;
+  h ^= h >> 15;
+  h *= 0x846ca68bu;
+  h ^= h >> 16;
+  return L::toF(L::fromU(h >> 8)) * (1.f / 16777216.f);
+}
+LL_HD_INLINE float pixelJitter(std::uint32_t x, std::uint32_t y) { return pixelJitterLane<ScalarLane>(x, y); }
+
+// The ray's samples: the first at tEnter plus the pixel's jitter, the last kEnd steps on with
+// t_k <= tExit. The mask says which lanes have one.
+template <class L>
+LL_HD_INLINE typename L::M beginMarchLane(const FrameParams& f, typename L::F px, typename L::F py,
+                                          typename L::F tEnter, typename L::F tExit, typename L::F& tStart,
+                                          typename L::I& kEnd) {
+  tStart = tEnter;
+  if (f.jitter) tStart = tEnter + pixelJitterLane<L>(L::toU(L::toI(px)), L::toU(L::toI(py))) * f.stepMm;
+  kEnd = L::toI((tExit - tStart) / f.stepMm);
+  return !(tStart > tExit);
+}
+
+// 1 / d, and 0 for d = 0 (the march's exit distances take no step along such an axis).
+template <class L>
+LL_HD_INLINE typename L::F inverseLane(typename L::F d) {
+  return d != 0.f ? 1.f / (d != 0.f ? d : L::splat(1.f)) : L::splat(0.f);
+}
+
+// The scalar lane of the above, on RayContext.
+LL_HD_INLINE RayContext makeRay(const FrameParams& f, int x, int y) {
+  RayLane<ScalarLane> l;
+  makeRayLane<ScalarLane>(f, float(x), float(y), l);
+  RayContext r;
+  r.px = l.px;
+  r.py = l.py;
+  r.originWorld = Vec3f{l.ow[0], l.ow[1], l.ow[2]};
+  r.dirWorld = Vec3f{l.dw[0], l.dw[1], l.dw[2]};
+  r.originVoxel = Vec3f{l.ov[0], l.ov[1], l.ov[2]};
+  r.dirVoxel = Vec3f{l.dv[0], l.dv[1], l.dv[2]};
+  return r;
+}
+
 LL_HD_INLINE bool clipToBox(RayContext& r, const FrameParams& f) {
-  if (!clipToBox(r, f.boxHi)) return false;
-  for (int i = 0; i < f.clipCount; ++i) {
-    // dot(n, o + t d) >= c  <=>  t * dn >= c - dot(n, o)
-    const float dn = dot(f.clipNormalVoxel[i], r.dirVoxel);
-    const float rest = f.clipOffsetVoxel[i] - dot(f.clipNormalVoxel[i], r.originVoxel);
-    if (dn == 0.f) {
-      if (rest > 0.f) return false;  // parallel to the plane, on the cut side
-      continue;
-    }
-    const float t = rest / dn;
-    if (dn > 0.f) r.tEnter = kmax(r.tEnter, t);
-    else r.tExit = kmin(r.tExit, t);
+  RayLane<ScalarLane> l;
+  for (int i = 0; i < 3; ++i) {
+    l.ov[i] = r.originVoxel[i];
+    l.dv[i] = r.dirVoxel[i];
   }
-  return r.tExit >= r.tEnter;
+  const bool hit = clipToBoxLane<ScalarLane>(f, l);
+  r.tEnter = l.tEnter;
+  r.tExit = l.tExit;
+  return hit;
 }
 
 }  // namespace ll::render

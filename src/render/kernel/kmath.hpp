@@ -43,15 +43,4 @@ LL_HD_INLINE float kpow(float x, float p) {
   return x > 0.f ? powf(x, p) : 0.f;
 }
 
-// Deterministic per-pixel hash in [0, 1): the jittered ray start is reproducible.
-LL_HD_INLINE float pixelJitter(std::uint32_t x, std::uint32_t y) {
-  std::uint32_t h = x * 0x8da6b343u ^ y * 0xd8163841u;
-  h ^= h >> 16;
-  h *= 0x7feb352du;
-  h ^= h >> 15;
-  h *= 0x846ca68bu;
-  h ^= h >> 16;
-  return float(h >> 8) * (1.f / 16777216.f);
-}
-
 }  // namespace ll::render

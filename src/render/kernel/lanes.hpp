@@ -23,23 +23,9 @@
 #include "core/hd.hpp"
 #include "render/kernel/frame.hpp"
 #include "render/kernel/kmath.hpp"
+#include "render/kernel/scalar_lane.hpp"
 
 namespace ll::render {
-
-// The scalar lane: what the scalar march and the CUDA kernel instantiate.
-struct ScalarLane {
-  using F = float;
-  using I = int;
-  LL_HD_INLINE static F splat(float v) { return v; }
-  LL_HD_INLINE static I splati(int v) { return v; }
-  LL_HD_INLINE static F toF(I v) { return float(v); }
-  LL_HD_INLINE static I toI(F v) { return int(v); }
-  LL_HD_INLINE static F sqrt(F v) { return sqrtf(v); }
-  LL_HD_INLINE static F abs(F v) { return fabsf(v); }
-  LL_HD_INLINE static F pow(F x, float p) { return kpow(x, p); }
-  LL_HD_INLINE static bool all(bool m) { return m; }
-  LL_HD_INLINE static bool any(bool m) { return m; }
-};
 
 // A straight (not premultiplied) colour per lane.
 template <class F>

@@ -46,12 +46,10 @@ struct MarchSpan {
 // The ray's samples (jittered start, last sample t_k <= tExit). False when it has none.
 LL_HD_INLINE bool beginMarch(const FrameParams& f, const RayContext& ray, MarchSpan& s) {
   s.step = f.stepMm;
-  s.tStart = ray.tEnter + (f.jitter ? pixelJitter(std::uint32_t(ray.px), std::uint32_t(ray.py)) * s.step : 0.f);
-  if (s.tStart > ray.tExit) return false;
-  s.kEnd = int((ray.tExit - s.tStart) / s.step);
+  if (!beginMarchLane<ScalarLane>(f, ray.px, ray.py, ray.tEnter, ray.tExit, s.tStart, s.kEnd)) return false;
   s.o = ray.originVoxel;
   s.d = ray.dirVoxel;
-  s.invD = Vec3f{s.d.x != 0.f ? 1.f / s.d.x : 0.f, s.d.y != 0.f ? 1.f / s.d.y : 0.f, s.d.z != 0.f ? 1.f / s.d.z : 0.f};
+  s.invD = Vec3f{inverseLane<ScalarLane>(s.d.x), inverseLane<ScalarLane>(s.d.y), inverseLane<ScalarLane>(s.d.z)};
   return true;
 }
 
