@@ -149,7 +149,7 @@ class Renderer:
                context_fade: float = 1.0, shading: bool = True, step: float = 0.5, opacity_unit: float = 0.0,
                background: Colour = "black", jitter: bool = True, skip: bool = True, ert: float = 0.99,
                phong: Optional[Sequence[float]] = None, preintegrated: bool = False, downsample: int = 1,
-               labels: Union[bool, str, None] = None) -> Image: ...
+               labels: Union[bool, str, None] = None, clip: Sequence[Sequence[float]] = ()) -> Image: ...
 
 def render(volume: Volume, tf: TfLike = None, view: str = "anterior", size: Size = (512, 512),
            lenses: Sequence[Lens] = (), shading: bool = True, step: float = 0.5,

@@ -137,6 +137,19 @@ def _background(bg) -> Tuple[float, float, float, float]:
     return c
 
 
+def _clip(clip) -> list:
+    planes = []
+    for i, p in enumerate(clip):
+        try:
+            v = [float(x) for x in p]
+        except (TypeError, ValueError):
+            v = []
+        if len(v) not in (3, 4):
+            raise InputError(f"clip[{i}]: expected (nx, ny, nz) or (nx, ny, nz, d), got {p!r}", "", f"clip[{i}]")
+        planes.append(tuple(v + [0.0] * (4 - len(v))))
+    return planes
+
+
 def _labels(labels) -> str:
     if labels is None:
         return "auto"
@@ -189,13 +202,16 @@ class Renderer:
                zoom: Optional[float] = None, ortho: bool = False, lenses: Sequence[Lens] = (), context_fade: float = 1.0,
                shading: bool = True, step: float = 0.5, opacity_unit: float = 0.0, background="black",
                jitter: bool = True, skip: bool = True, ert: float = 0.99, phong=None, preintegrated: bool = False,
-               downsample: int = 1, labels=None) -> Image:
+               downsample: int = 1, labels=None, clip: Sequence[Sequence[float]] = ()) -> Image:
         """Renders one frame; the keywords mean what `layerlens render`'s options mean.
 
         view: anterior|posterior|left|right|superior|inferior, turned by azimuth / elevation
         degrees. size: (width, height) or N. lenses: up to 4 Lens objects. labels: None (label-aware
         sampling for a disjoint TF such as mri-layers), True (on) or False (plain trilinear).
-        jitter=False gives the CLI's --no-jitter frame bit for bit. Returns an Image.
+        clip: up to 3 planes (nx, ny, nz) or (nx, ny, nz, d), as `render --clip`: the plane through
+        the volume's centre shifted d mm along the normal (the volume's RAS+ frame), the side the
+        normal points to kept. jitter=False gives the CLI's --no-jitter frame bit for bit.
+        Returns an Image.
         """
         va = _core._ViewArgs()
         zoom = _core.DEFAULT_ZOOM if zoom is None else zoom  # the CLI's and the viewer's default framing
@@ -211,7 +227,7 @@ class Renderer:
         focal = self._r.focal_depth(va) if any(l.depth is not None for l in lenses) else 0.0
         tf = self._r.tf if lenses else None
         params = [l._params(tf, i, focal) for i, l in enumerate(lenses)]
-        px, stats = self._r.render(va, s, params, float(context_fade), _labels(labels))
+        px, stats = self._r.render(va, s, params, float(context_fade), _labels(labels), _clip(clip))
         img = px.view(Image)
         img.stats = stats
         return img

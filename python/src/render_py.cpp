@@ -1,12 +1,15 @@
 // layerlens.Renderer's core: a CpuRenderer (prepared volume, bricks, gradients and tables kept
 // between frames) behind a mutex, rendering with the GIL released. Two renderers render in
 // parallel from two Python threads; two calls on one renderer take turns.
+#include <array>
 #include <cstring>
 #include <mutex>
+#include <vector>
 
 #include "bindings.hpp"
 #include "core/error.hpp"
 #include "core/names.hpp"
+#include "scene/clip.hpp"
 #include "scene/input.hpp"
 #include "scene/sampling.hpp"
 #include "core/image.hpp"
@@ -107,10 +110,19 @@ class PyRenderer {
     return dot(Vec3f(centre) - cam.position, cam.forward);
   }
 
-  py::tuple render(const ViewArgs& a, const render::RenderSettings& settings, const std::vector<Lens>& lenses,
-                   float contextFade, const std::string& labels) {
+  py::tuple render(const ViewArgs& a, const render::RenderSettings& settingsIn, const std::vector<Lens>& lenses,
+                   float contextFade, const std::string& labels, const std::vector<std::array<double, 4>>& clip) {
     const render::ViewSpec spec = viewSpecOf(a);
-    checkSettings(settings);
+    checkSettings(settingsIn);
+    render::RenderSettings settings = settingsIn;
+    if (clip.size() > std::size_t(render::kMaxClipPlanes))
+      throw InputError("", "clip", "expected at most " + std::to_string(render::kMaxClipPlanes) + " clip planes");
+    settings.clip = render::ClipPlanes{};
+    for (std::size_t i = 0; i < clip.size(); ++i) {
+      const auto& c = clip[i];
+      settings.clip.planes[settings.clip.count++] = scene::clipPlaneOf(
+          scene::centredClip(Vec3{c[0], c[1], c[2]}, c[3], "clip[" + std::to_string(i) + "]"), volume_->worldBounds());
+    }
     if (lenses.size() > std::size_t(kMaxLenses))
       throw InputError("", "lenses", "expected at most " + std::to_string(kMaxLenses) + " lenses");
     if (!(contextFade >= 0.f && contextFade <= 1.f))
@@ -255,7 +267,7 @@ void registerRender(py::module_& m) {
       .def_property_readonly("simd", &PyRenderer::simd)
       .def("focal_depth", &PyRenderer::focalDepth, py::arg("view"))
       .def("render", &PyRenderer::render, py::arg("view"), py::arg("settings"), py::arg("lenses"),
-           py::arg("context_fade"), py::arg("labels"));
+           py::arg("context_fade"), py::arg("labels"), py::arg("clip"));
   m.def(
       "band_index", [](const TransferFunction& tf, const std::string& s) { return findBand(tf, s); },
       py::arg("tf"), py::arg("name_or_index"),

@@ -205,3 +205,27 @@ def test_tf_changes_from_another_thread_take_turns_with_frames():
     assert not errors and len(frames) == 6
     centre = {tuple(f[12, 12, :3]) for f in frames}
     assert centre <= {(255, 255, 255), (255, 0, 0)}  # each frame saw one whole TF
+
+
+def test_clip_planes_cut_the_ball_and_match_the_cli(data, cli, tmp_path):
+    # A plane through the centre with its normal towards +x keeps the right half of the ball.
+    ball = sphere()
+    whole = ll.render(ball, tf=ONE_BAND, size=48, shading=False, ortho=True, view="anterior", background="transparent")
+    half = ll.render(ball, tf=ONE_BAND, size=48, shading=False, ortho=True, view="anterior", background="transparent",
+                     clip=[(1, 0, 0)])
+    assert 0.35 < (half[..., 3] > 128).sum() / (whole[..., 3] > 128).sum() < 0.65
+    # The viewer looks at the patient's face from the front: +x (patient right) is the image's left.
+    assert half[24, 16, 3] > 128 and half[24, 32, 3] < 128
+    with pytest.raises(ll.InputError, match="clip"):
+        ll.render(ball, tf=ONE_BAND, size=16, clip=[(0, 0, 0)])
+    with pytest.raises(ll.InputError, match="clip"):
+        ll.render(ball, tf=ONE_BAND, size=16, clip=[(1, 0)])
+    with pytest.raises(ll.InputError, match="clip"):
+        ll.render(ball, tf=ONE_BAND, size=16, clip=[(1, 0, 0)] * 4)
+    # The same frame as `render --clip`, pixel for pixel.
+    path = data(CT)
+    out = tmp_path / "cli.png"
+    cli("render", path, "--tf", "ct-head", "--size", "96x80", "--clip", "0,-1,0", "--clip", "1,0,0,20", "--no-jitter",
+        "-o", out)
+    got = ll.render(ll.read(path), tf="ct-head", size=(96, 80), jitter=False, clip=[(0, -1, 0), (1, 0, 0, 20)])
+    assert np.array_equal(np.asarray(got), np.asarray(ll.read_png(out)))

@@ -9,6 +9,7 @@
 #include "core/names.hpp"
 #include "render/cpu/cpu_renderer.hpp"
 #include "render/cuda/cuda_renderer.hpp"
+#include "scene/clip.hpp"
 #include "scene/parse.hpp"
 
 namespace ll::cli {
@@ -71,24 +72,14 @@ Rgbaf parseBackground(const std::string& s) {
   return {float(v[0] / 255), float(v[1] / 255), float(v[2] / 255), 1};
 }
 
-// --clip's specs as unit normals and shifts from the volume's centre (mm).
-struct ClipSpec {
-  Vec3 normal;
-  double shift = 0;
-};
-std::vector<ClipSpec> parseClipPlanes(const std::vector<std::string>& specs) {
+// --clip's specs (checked before anything is read).
+std::vector<scene::CentredClip> parseClipPlanes(const std::vector<std::string>& specs) {
   if (specs.size() > std::size_t(render::kMaxClipPlanes))
     throw InputError("", "--clip", "expected at most " + std::to_string(render::kMaxClipPlanes) + " clip planes");
-  std::vector<ClipSpec> out;
+  std::vector<scene::CentredClip> out;
   for (const std::string& spec : specs) {
     const auto v = scene::parseNumberList(spec, "--clip", "NX,NY,NZ[,D]", 3, 4);
-    const Vec3 n{v[0], v[1], v[2]};
-    const double len = length(n);
-    if (!(len > 0) || !std::isfinite(len))
-      throw InputError("", "--clip", "expected a non-zero normal NX,NY,NZ, got '" + spec + "'");
-    const double shift = v.size() > 3 ? v[3] : 0.0;
-    if (!std::isfinite(shift)) throw InputError("", "--clip", "expected a finite shift D in mm, got '" + spec + "'");
-    out.push_back({n / len, shift});
+    out.push_back(scene::centredClip(Vec3{v[0], v[1], v[2]}, v.size() > 3 ? v[3] : 0.0, "--clip"));
   }
   return out;
 }
@@ -124,7 +115,7 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads, bool quiet) 
   }
   s.downsample = o.downsample;
   if (o.coarse) s = render::coarseSettings(s);
-  const std::vector<ClipSpec> clips = parseClipPlanes(o.clip);
+  const std::vector<scene::CentredClip> clips = parseClipPlanes(o.clip);
   render::CpuRendererOptions ro;
   ro.threads = threads;
   ro.packets = !o.noPackets;
@@ -145,9 +136,7 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads, bool quiet) 
     if (std::string note = r.input.frameNote(); !note.empty()) std::fprintf(stderr, "layerlens: note: %s\n", note.c_str());
   r.volume = r.input.volume;
   r.tf = r.input.tf;
-  const Vec3 centre = r.volume->worldBounds().center();
-  for (const ClipSpec& c : clips)
-    s.clip.planes[s.clip.count++] = render::ClipPlane{Vec3f(c.normal), float(dot(c.normal, centre) + c.shift)};
+  for (const scene::CentredClip& c : clips) s.clip.planes[s.clip.count++] = scene::clipPlaneOf(c, r.volume->worldBounds());
   r.view.view = o.view.empty() ? r.input.view.view : parseName(render::kNamedViewNames, o.view, "--view");
   r.view.azimuthDeg = r.input.view.azimuthDeg + o.azimuth;
   r.view.elevationDeg = r.input.view.elevationDeg + o.elevation;
