@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "render/kernel/lens_classifier.hpp"
+#include "scene/clip.hpp"
 
 namespace ll::app {
 
@@ -35,15 +36,17 @@ double mmPerPixelAt(const render::Camera& cam, double depth) {
 }  // namespace
 
 render::ClipPlane clipPlaneOf(const ClipUi& u, const Box& b) {
-  Vec3 n = u.axis < 3 ? axisVector(u.axis) : normalize(u.freeNormal);
-  double off = u.axis < 3 ? double(u.position) : dot(n, b.center()) + double(u.position);
-  if (u.flip) {
-    n = -n;
-    off = -off;
-  }
   render::ClipPlane p;
-  p.normal = Vec3f(n);
-  p.offset = float(off);
+  if (u.axis < 3) {
+    p.normal = Vec3f(axisVector(u.axis));
+    p.offset = u.position;
+  } else {  // through the centre, shifted along the normal: what `render --clip` means
+    p = scene::clipPlaneOf(scene::CentredClip{normalize(u.freeNormal), double(u.position)}, b);
+  }
+  if (u.flip) {
+    p.normal = -p.normal;
+    p.offset = -p.offset;
+  }
   return p;
 }
 
