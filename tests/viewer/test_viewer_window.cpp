@@ -120,6 +120,11 @@ TEST(RenderSession, ReproducesTheViewersImage) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("version"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir / "bad.png"));
+  // The session holds its clip planes: --clip beside it is refused, not ignored.
+  r = runCli("render --session " + file.string() + " --clip 1,0,0 -o " + (dir / "bad.png").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--clip"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "bad.png"));
 }
 
 #ifdef LAYERLENS_HAVE_VIEWER

@@ -128,6 +128,8 @@ int runSession(const RenderArgs& a, const Context& ctx, const std::filesystem::p
     throw InputError(a.r.volume, "INPUT", "expected no INPUT with --session (the session names its input)");
   if (a.frames != 1 || !a.replay.empty())
     throw InputError(a.session, "--session", "renders one image: expected no --frames or --replay with it");
+  if (!a.r.clip.empty())
+    throw InputError(a.session, "--clip", "expected no --clip with --session (the session holds its clip planes)");
   app::Session session = app::loadSession(a.session);
   io::ReadOptions read = scene::toReadOptions(a.r.read);
   read.frame = session.frame;
