@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Frame time against image size and volume size: `layerlens bench` and VTK 9.1's
-# vtkFixedPointVolumeRayCastMapper (the harness in ../shared/baselines/vtk, as
+# vtkFixedPointVolumeRayCastMapper (the harness in $LAYERLENS_DATA/../baselines/vtk, as
 # scripts/bench_vs_vtk.sh runs it) side by side, interleaved run by run on this machine. The
 # shared head CT is resampled (trilinear, over the same physical extent, so the head stays the
 # same size in mm and only the voxel count grows) to N^3 for each N of VOLS; each resampled

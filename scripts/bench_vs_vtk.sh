@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Side-by-side timing of `layerlens bench` and VTK 9.1's vtkFixedPointVolumeRayCastMapper (the
-# harness in ../shared/baselines/vtk), interleaved run by run on the same machine, same volume,
+# harness in $LAYERLENS_DATA/../baselines/vtk), interleaved run by run on the same machine, same volume,
 # same trapezoids, same image size, step, threads and shading. Prints a Markdown table.
 #
 #   scripts/bench_vs_vtk.sh [BUILD_DIR]          (default build-render, then build)
 #   env: REPS=2 FRAMES=24 THREADS=2 SIZE=512x512 VOLUME=... TF=... FROM=Y ZOOM=1 OUT=/tmp/bench_vs_vtk
 #        CASES="on off"  (shading settings to compare)
 #
-# Needs: libvtk9-dev xvfb xauth libgl1-mesa-dri (see ../shared/baselines/vtk/README.md); the VTK
+# Needs: libvtk9-dev xvfb xauth libgl1-mesa-dri (see $LAYERLENS_DATA/../baselines/vtk/README.md); the VTK
 # harness is built into $VTK_BENCH_BUILD (default /tmp/vtk_bench_build).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -17,10 +17,11 @@ if [ -z "$BUILD" ]; then
 fi
 LL="$BUILD/bin/layerlens"
 [ -x "$LL" ] || { echo "bench_vs_vtk: no layerlens binary under '$BUILD'" >&2; exit 1; }
-VTKDIR="$ROOT/../shared/baselines/vtk"
+DATA="${LAYERLENS_DATA:-$ROOT/../shared/data}"
+VTKDIR="${VTKDIR:-$DATA/../baselines/vtk}"
 export VTK_BENCH_BUILD="${VTK_BENCH_BUILD:-/tmp/vtk_bench_build}"
 REPS="${REPS:-2}"; FRAMES="${FRAMES:-24}"; THREADS="${THREADS:-2}"; SIZE="${SIZE:-512x512}"
-VOLUME="${VOLUME:-$ROOT/../shared/data/ct/invesalius_cranium0051_head_ct_hu.nii.gz}"
+VOLUME="${VOLUME:-$DATA/ct/invesalius_cranium0051_head_ct_hu.nii.gz}"
 TF="${TF:-$VTKDIR/tf/ct_head_hu.txt}"
 FROM="${FROM:-Y}"   # VTK's camera side; +Y is anterior for the LAS CT (our --view anterior)
 VIEW="${VIEW:-anterior}"
