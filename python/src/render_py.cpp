@@ -115,14 +115,7 @@ class PyRenderer {
     const render::ViewSpec spec = viewSpecOf(a);
     checkSettings(settingsIn);
     render::RenderSettings settings = settingsIn;
-    if (clip.size() > std::size_t(render::kMaxClipPlanes))
-      throw InputError("", "clip", "expected at most " + std::to_string(render::kMaxClipPlanes) + " clip planes");
-    settings.clip = render::ClipPlanes{};
-    for (std::size_t i = 0; i < clip.size(); ++i) {
-      const auto& c = clip[i];
-      settings.clip.planes[settings.clip.count++] = scene::clipPlaneOf(
-          scene::centredClip(Vec3{c[0], c[1], c[2]}, c[3], "clip[" + std::to_string(i) + "]"), volume_->worldBounds());
-    }
+    settings.clip = scene::clipPlanesOf(scene::centredClips(clip, "clip"), volume_->worldBounds());
     if (lenses.size() > std::size_t(kMaxLenses))
       throw InputError("", "lenses", "expected at most " + std::to_string(kMaxLenses) + " lenses");
     if (!(contextFade >= 0.f && contextFade <= 1.f))

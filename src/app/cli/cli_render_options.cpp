@@ -1,5 +1,6 @@
 #include "app/cli/cli_render_options.hpp"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -72,14 +73,12 @@ Rgbaf parseBackground(const std::string& s) {
   return {float(v[0] / 255), float(v[1] / 255), float(v[2] / 255), 1};
 }
 
-// --clip's specs (checked before anything is read).
-std::vector<scene::CentredClip> parseClipPlanes(const std::vector<std::string>& specs) {
-  if (specs.size() > std::size_t(render::kMaxClipPlanes))
-    throw InputError("", "--clip", "expected at most " + std::to_string(render::kMaxClipPlanes) + " clip planes");
-  std::vector<scene::CentredClip> out;
+// --clip's specs as (nx, ny, nz, d), D 0 where left out.
+std::vector<std::array<double, 4>> parseClipSpecs(const std::vector<std::string>& specs) {
+  std::vector<std::array<double, 4>> out;
   for (const std::string& spec : specs) {
     const auto v = scene::parseNumberList(spec, "--clip", "NX,NY,NZ[,D]", 3, 4);
-    out.push_back(scene::centredClip(Vec3{v[0], v[1], v[2]}, v.size() > 3 ? v[3] : 0.0, "--clip"));
+    out.push_back({v[0], v[1], v[2], v.size() > 3 ? v[3] : 0.0});
   }
   return out;
 }
@@ -115,7 +114,7 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads, bool quiet) 
   }
   s.downsample = o.downsample;
   if (o.coarse) s = render::coarseSettings(s);
-  const std::vector<scene::CentredClip> clips = parseClipPlanes(o.clip);
+  const std::vector<scene::CentredClip> clips = scene::centredClips(parseClipSpecs(o.clip), "--clip");  // before reading
   render::CpuRendererOptions ro;
   ro.threads = threads;
   ro.packets = !o.noPackets;
@@ -136,7 +135,7 @@ RenderSetup makeRenderSetup(const RenderCliOptions& o, int threads, bool quiet) 
     if (std::string note = r.input.frameNote(); !note.empty()) std::fprintf(stderr, "layerlens: note: %s\n", note.c_str());
   r.volume = r.input.volume;
   r.tf = r.input.tf;
-  for (const scene::CentredClip& c : clips) s.clip.planes[s.clip.count++] = scene::clipPlaneOf(c, r.volume->worldBounds());
+  s.clip = scene::clipPlanesOf(clips, r.volume->worldBounds());
   r.view.view = o.view.empty() ? r.input.view.view : parseName(render::kNamedViewNames, o.view, "--view");
   r.view.azimuthDeg = r.input.view.azimuthDeg + o.azimuth;
   r.view.elevationDeg = r.input.view.elevationDeg + o.elevation;

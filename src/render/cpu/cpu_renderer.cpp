@@ -166,7 +166,7 @@ void CpuRenderer::markOneLabelBlocks() {
 void CpuRenderer::markRecordLabels(detail::TileJob& job) {
   if (labels_.count == 0 || job.gradients.data == nullptr || !job.gradients.hasValue) return;
   if (labels_.count > GradientGridView::kRecordLabelMask) return;
-  if (!recordLabelsValid_ || !recordLabelsFor_.sameAs(labels_)) {
+  if (!recordLabelsFor_.sameAs(labels_)) {  // (labels_.count > 0 here: never the initial set)
     const LabelBandsView bands = labels_;
     const VolumeView v = volume_->view();
     const float offset = gradientValueOffset_;
@@ -184,7 +184,6 @@ void CpuRenderer::markRecordLabels(detail::TileJob& job) {
       });
     });
     recordLabelsFor_ = bands;
-    recordLabelsValid_ = true;
   }
   job.gradients.labelBits = true;
 }

@@ -205,8 +205,9 @@ class CpuRenderer final : public Renderer {
   std::vector<std::uint8_t> fineFlags_;    // three levels per fine block, + 3 bytes of padding
   LabelBandsView oneLabelFor_;             // the bands fineFlags_' kFineOneLabel bits were made for
   bool oneLabelValid_ = false;
-  LabelBandsView recordLabelsFor_;  // the bands whose labels the records' x bits hold
-  bool recordLabelsValid_ = false;
+  // The bands whose labels the records' x bits hold (count 0: none yet; the records are built
+  // once, so these stay true until the bands change).
+  LabelBandsView recordLabelsFor_;
   bool neighboursValid_ = false;           // fineFlags_' kFineNeighboursEmpty bits are for this TF
   int fbx_ = 0, fby_ = 0, fbz_ = 0;
   GradientStorage storage_ = GradientStorage::None;
