@@ -57,6 +57,10 @@ int expectPacketsAgree(CpuRenderer& r, const Camera& cam, const RenderSettings& 
     if (s.shading) {
       EXPECT_NEAR(double(b.shaded), double(a.shaded), 0.003 * double(a.shaded) + 16) << name << " " << simdLevelName(level);
     }
+    // Every pixel's ray once, all of them in packets (lens frames march the rays that need
+    // per-sample lens work in a second pass: none is lost or counted twice).
+    EXPECT_EQ(b.rays, a.rays) << name << " " << simdLevelName(level);
+    EXPECT_EQ(b.packetRays, b.rays) << name << " " << simdLevelName(level);
   }
   r.setSimdLevel(SimdLevel::Auto);
   return compared;

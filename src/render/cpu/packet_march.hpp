@@ -30,6 +30,7 @@
 
 #include <cstdint>
 #include <type_traits>
+#include <vector>
 
 #include "render/cpu/tile_job.hpp"
 #include "render/kernel/lanes.hpp"
@@ -201,6 +202,22 @@ struct PixelStream {
   }
 };
 
+// The pixels of a list (y * renderWidth + x each), in its order.
+struct ListStream {
+  const TileJob& job;
+  const std::vector<int>& list;
+  std::size_t at = 0;
+  std::uint64_t pixels = 0;
+  bool next(int& x, int& y) {
+    if (at >= list.size()) return false;
+    const int p = list[at++];
+    x = p % job.frame.renderWidth;
+    y = p / job.frame.renderWidth;
+    ++pixels;
+    return true;
+  }
+};
+
 // The next rays that hit the volume box (and keep a span past the clip planes), made kLanes
 // pixels at a time by the kernel's ray set-up on VecLane (frame.hpp: makeRayLane,
 // clipToBoxLane, beginMarchLane); pixels whose ray misses get the background at once.
@@ -212,7 +229,8 @@ struct RayQueue {
   int n = 0, next = 0;
 
   // Refills the queue from the stream; false when the stream is out of pixels.
-  bool fill(const FrameParams& f, PixelStream& pixels, Rgba8* out) {
+  template <class Stream>
+  bool fill(const FrameParams& f, Stream& pixels, Rgba8* out) {
     n = next = 0;
     while (n == 0) {
       int xs[kLanes], ys[kLanes], m = 0;
@@ -258,8 +276,12 @@ enum class PacketValue {
   Volume,   // value from the volume (TrilinearSampler::sample), gradient from the records
   Labeled,  // label-aware value from the volume's corners (LabeledSampler), gradient as Volume
 };
-// How it is classified: the plain table, the pre-integrated table, or the lenses.
-enum class PacketClass { Tf, Preint, Lens };
+// How it is classified: the plain table, the pre-integrated table, or the lenses. LensRay takes
+// the rays whose table the lenses decide for the whole ray (outside every lens, or inside a
+// full-weight lens without a depth range: hard lenses, the centre of a soft one): a per-lane
+// table offset and skip mask, no per-sample lens work; it hands the other rays (a soft border,
+// a depth range) to Lens, which lays each lens over the ray per sample (classifyLensesLane).
+enum class PacketClass { Tf, Preint, LensRay, Lens };
 
 // Can tilesPacket render this job (else the scalar march does)? int32 volumes stay scalar (their
 // values do not fit the float lanes exactly, and no scan in use stores them).
@@ -403,9 +425,15 @@ inline void prefetchRecords(const GradientGridView& gr, VF ox, VF oy_, VF oz_, V
 // The packet march for one (voxel type, value source, classifier) variant. The per-sample math
 // is lanes.hpp's, on VecLane; what is here is the lane bookkeeping (refill, three-level skipping)
 // and the loads (gathers, and the 16-byte record / table loads).
+//
+// The pixels are those of tiles [tile0, tile1), or for Lens those of `list`. LensRay puts the pixels whose ray
+// needs per-sample lens work in `deferred` (Lens renders them after).
 template <class T, PacketValue kValue, PacketClass kClass>
-__attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile0, int tile1, TileStats& st) {
-  constexpr bool kLens = kClass == PacketClass::Lens, kPreint = kClass == PacketClass::Preint;
+__attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile0, int tile1, TileStats& st,
+                                                    const std::vector<int>* list = nullptr,
+                                                    std::vector<int>* deferred = nullptr) {
+  constexpr bool kSlots = kClass == PacketClass::Lens, kLens = kSlots || kClass == PacketClass::LensRay;
+  constexpr bool kPreint = kClass == PacketClass::Preint;
   const FrameParams& f = job.frame;
   const T* data = static_cast<const T*>(job.volume.data);
   const int nx = job.volume.nx, ny = job.volume.ny, nz = job.volume.nz;
@@ -447,15 +475,21 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
   const float F = float(grid.fineSize), B = float(grid.brickSize), C = float(grid.coarseSize);
   std::uint64_t samples = 0, shaded = 0;
   unsigned live = (1u << kLanes) - 1u, done = 0;  // done: terminated early
-  PixelStream pixels(job, tile0, tile1);
+  auto makeStream = [&]() {
+    if constexpr (kSlots) return ListStream{job, *list};
+    else return PixelStream(job, tile0, tile1);
+  };
+  auto pixels = makeStream();
   RayQueue queue;
+  std::uint64_t handedOn = 0;  // pixels put in `deferred`
 
   auto writePixel = [&](int l) {
     Rgbaf c = overBackground(Rgbaf{acc.r[l], acc.g[l], acc.b[l], acc.a[l]}, f.background);
     job.out[std::size_t(pxY[l]) * std::size_t(f.renderWidth) + std::size_t(pxX[l])] =
         Rgba8{unitToByte(c.r), unitToByte(c.g), unitToByte(c.b), unitToByte(c.a)};
   };
-  // The lens slots of lane l's new ray (the scalar classifier's forRay, once per ray).
+  // The lens slots of lane l's new ray (the scalar classifier's forRay, once per ray). False
+  // where LensRay hands the ray on (it needs slots) and the lane stays as it was.
   auto setLenses = [&](int l, int q) {
     RayContext rc;
     rc.px = queue.pxf[q];
@@ -472,6 +506,9 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
       }
     }
     const int n = p.n - first;
+    if constexpr (!kSlots) {
+      if (n > 0) return false;
+    } else {
     for (int s = 0; s < kMaxLenses; ++s) {
       if (s < n) {
         tabOff[s][l] = (p.idx[first + s] + 1) * tf.size;
@@ -485,8 +522,10 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
         lt1[s][l] = -3.0e38f;
       }
     }
+    }
     skipMask[l] = mask;
     laneSlots[l] = n;
+    return true;
   };
   // Finishes lane l's ray and starts the next pixel's (the same ray and span as renderPixel).
   auto refill = [&](int l) {
@@ -497,8 +536,15 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     k[l] = 0;
     kEnd[l] = -1;
     prevT[l] = -3.0e38f;
-    if (queue.next < queue.n || queue.fill(f, pixels, job.out)) {
+    while (queue.next < queue.n || queue.fill(f, pixels, job.out)) {
       const int q = queue.next++;
+      if constexpr (kLens) {
+        if (!setLenses(l, q)) {
+          deferred->push_back(queue.py[q] * f.renderWidth + queue.px[q]);
+          ++handedOn;
+          continue;
+        }
+      }
       ox[l] = queue.ox[q]; oy_[l] = queue.oy[q]; oz_[l] = queue.oz[q];
       dx[l] = queue.dx[q]; dy[l] = queue.dy[q]; dz[l] = queue.dz[q];
       idx_[l] = queue.ix[q]; idy[l] = queue.iy[q]; idz[l] = queue.iz[q];
@@ -506,7 +552,6 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
       kEnd[l] = queue.kEnd[q];
       pxX[l] = queue.px[q];
       pxY[l] = queue.py[q];
-      if constexpr (kLens) setLenses(l, q);
       hasRay[l] = true;
       return;
     }
@@ -515,7 +560,7 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
 
   for (;;) {
     unsigned need = (~laneBits(k <= kEnd) | done) & live;
-    if (kLens && need) {  // (the refilled lanes may need more or fewer slots)
+    if (kSlots && need) {  // (the refilled lanes may need more or fewer slots)
       while (need) {
         int l = __builtin_ctz(need);
         need &= need - 1u;
@@ -656,7 +701,8 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     } else {
       if constexpr (kLens) {
         auto lookup = [&](VI off) { return lookupLane<VecLane>(HalfFetch{table, off}, value, tf.lo, tfScale, tf.size); };
-        c = classifyLensesLane<VecLane>(lookup, slots, baseOff, tabOff, lw, lt0, lt1, t, act);
+        if constexpr (kSlots) c = classifyLensesLane<VecLane>(lookup, slots, baseOff, tabOff, lw, lt0, lt1, t, act);
+        else c = lookup(baseOff);  // (classifyLensesLane with no slot above the base)
       } else {
         c = lookupLane<VecLane>(HalfFetch{table, VI{}}, value, tf.lo, tfScale, tf.size);
       }
@@ -680,7 +726,7 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
   st.samples += samples;
   for (int l = 0; l < kLanes; ++l) st.skipped += std::uint64_t(skippedLanes[l]);
   st.shaded += shaded;
-  st.rays += pixels.pixels;
+  st.rays += pixels.pixels - handedOn;
 }
 
 // The variant for this job (packetsApply(job) must hold).
@@ -692,8 +738,16 @@ inline void tilesPacketFor(const TileJob& job, int tile0, int tile1, TileStats& 
     // gradient only, measured no faster, so every shaded frame of an integer volume of at most
     // 16 bits reads the records.)
     const bool records = job.frame.shading && job.gradients.hasValue;
+    // Lens frames: the rays whose table the lenses decide per ray first, then those that need
+    // per-sample lens work (usually a lens's soft border) from the list the first pass made.
+    auto lenses = [&](auto value) {
+      constexpr PacketValue kV = decltype(value)::value;
+      std::vector<int> deferred;
+      tilesPacket<T, kV, PacketClass::LensRay>(job, tile0, tile1, st, nullptr, &deferred);
+      if (!deferred.empty()) tilesPacket<T, kV, PacketClass::Lens>(job, 0, 0, st, &deferred);
+    };
     if (job.labelAware) {
-      if (job.useLens) tilesPacket<T, PacketValue::Labeled, PacketClass::Lens>(job, tile0, tile1, st);
+      if (job.useLens) lenses(std::integral_constant<PacketValue, PacketValue::Labeled>{});
       else tilesPacket<T, PacketValue::Labeled, PacketClass::Tf>(job, tile0, tile1, st);
       return;
     }
@@ -703,7 +757,8 @@ inline void tilesPacketFor(const TileJob& job, int tile0, int tile1, TileStats& 
       switch (cls) {
         case PacketClass::Tf: tilesPacket<T, kV, PacketClass::Tf>(job, tile0, tile1, st); break;
         case PacketClass::Preint: tilesPacket<T, kV, PacketClass::Preint>(job, tile0, tile1, st); break;
-        case PacketClass::Lens: tilesPacket<T, kV, PacketClass::Lens>(job, tile0, tile1, st); break;
+        case PacketClass::LensRay:
+        case PacketClass::Lens: lenses(value); break;
       }
     };
     if constexpr (!std::is_same_v<T, float>) {
