@@ -62,22 +62,32 @@ inline VF halfHigh(VI w) { return VF(_mm512_cvtph_ps(_mm512_cvtepi32_epi16(_mm51
 // and a 4 x 4 transpose per 128-bit block (block b holds lanes 4b..4b+3 after the transpose):
 // the same data as the record gathers of x and x + 1 gave, with half the loads and no gather
 // (gathers were most of a sample's time; measured -13 % CPU time per CT frame with AVX2).
-inline void loadPairs(const std::int16_t* p, VI idx, VI d[4]) {
+//
+// For R rows at once (rows[r]: a cell row's first record, the same lane index idx for each): each
+// lane's index leaves the vector once, through memory (the asm keeps GCC from turning the
+// reload into one lane extract per row and lane: measured as a fifth of the AVX2 CT frame's time).
+template <int R>
+inline void loadPairs(const std::int16_t* const (&rows)[R], VI idx, VI (&d)[R][4]) {
   alignas(64) std::int32_t ix[kLanes];
   _mm512_store_si512(ix, __m512i(idx));
-  auto at = [&](int l) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + std::int64_t(ix[l]) * 4)); };
-  __m512i x[4];
-  for (int i = 0; i < 4; ++i) {
-    const __m256i lo = _mm256_inserti128_si256(_mm256_castsi128_si256(at(i)), at(i + 4), 1);
-    const __m256i hi = _mm256_inserti128_si256(_mm256_castsi128_si256(at(i + 8)), at(i + 12), 1);
-    x[i] = _mm512_inserti64x4(_mm512_castsi256_si512(lo), hi, 1);
+  __asm__("" : "+m"(ix));
+  std::int64_t o[kLanes];
+  for (int l = 0; l < kLanes; ++l) o[l] = std::int64_t(ix[l]) * 4;
+  for (int r = 0; r < R; ++r) {
+    auto at = [&](int l) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(rows[r] + o[l])); };
+    __m512i x[4];
+    for (int i = 0; i < 4; ++i) {
+      const __m256i lo = _mm256_inserti128_si256(_mm256_castsi128_si256(at(i)), at(i + 4), 1);
+      const __m256i hi = _mm256_inserti128_si256(_mm256_castsi128_si256(at(i + 8)), at(i + 12), 1);
+      x[i] = _mm512_inserti64x4(_mm512_castsi256_si512(lo), hi, 1);
+    }
+    const __m512i t0 = _mm512_unpacklo_epi32(x[0], x[1]), t1 = _mm512_unpacklo_epi32(x[2], x[3]);
+    const __m512i t2 = _mm512_unpackhi_epi32(x[0], x[1]), t3 = _mm512_unpackhi_epi32(x[2], x[3]);
+    d[r][0] = VI(_mm512_unpacklo_epi64(t0, t1));
+    d[r][1] = VI(_mm512_unpackhi_epi64(t0, t1));
+    d[r][2] = VI(_mm512_unpacklo_epi64(t2, t3));
+    d[r][3] = VI(_mm512_unpackhi_epi64(t2, t3));
   }
-  const __m512i t0 = _mm512_unpacklo_epi32(x[0], x[1]), t1 = _mm512_unpacklo_epi32(x[2], x[3]);
-  const __m512i t2 = _mm512_unpackhi_epi32(x[0], x[1]), t3 = _mm512_unpackhi_epi32(x[2], x[3]);
-  d[0] = VI(_mm512_unpacklo_epi64(t0, t1));
-  d[1] = VI(_mm512_unpackhi_epi64(t0, t1));
-  d[2] = VI(_mm512_unpacklo_epi64(t2, t3));
-  d[3] = VI(_mm512_unpackhi_epi64(t2, t3));
 }
 #else
 constexpr int kLanes = 8;
@@ -105,18 +115,24 @@ inline VF halfOf(VI w16) {  // w16: values < 2^16
 }
 inline VF halfLow(VI w) { return halfOf(w & 0xffff); }
 inline VF halfHigh(VI w) { return halfOf(VI(_mm256_srli_epi32(__m256i(w), 16))); }
-inline void loadPairs(const std::int16_t* p, VI idx, VI d[4]) {  // (as the AVX-512 one above)
+template <int R>
+inline void loadPairs(const std::int16_t* const (&rows)[R], VI idx, VI (&d)[R][4]) {  // (as the AVX-512 one above)
   alignas(32) std::int32_t ix[kLanes];
   _mm256_store_si256(reinterpret_cast<__m256i*>(ix), __m256i(idx));
-  auto at = [&](int l) { return reinterpret_cast<const __m128i*>(p + std::int64_t(ix[l]) * 4); };
-  __m256i x[4];
-  for (int i = 0; i < 4; ++i) x[i] = _mm256_loadu2_m128i(at(i + 4), at(i));
-  const __m256i t0 = _mm256_unpacklo_epi32(x[0], x[1]), t1 = _mm256_unpacklo_epi32(x[2], x[3]);
-  const __m256i t2 = _mm256_unpackhi_epi32(x[0], x[1]), t3 = _mm256_unpackhi_epi32(x[2], x[3]);
-  d[0] = VI(_mm256_unpacklo_epi64(t0, t1));
-  d[1] = VI(_mm256_unpackhi_epi64(t0, t1));
-  d[2] = VI(_mm256_unpacklo_epi64(t2, t3));
-  d[3] = VI(_mm256_unpackhi_epi64(t2, t3));
+  __asm__("" : "+m"(ix));
+  std::int64_t o[kLanes];
+  for (int l = 0; l < kLanes; ++l) o[l] = std::int64_t(ix[l]) * 4;
+  for (int r = 0; r < R; ++r) {
+    auto at = [&](int l) { return reinterpret_cast<const __m128i*>(rows[r] + o[l]); };
+    __m256i x[4];
+    for (int i = 0; i < 4; ++i) x[i] = _mm256_loadu2_m128i(at(i + 4), at(i));
+    const __m256i t0 = _mm256_unpacklo_epi32(x[0], x[1]), t1 = _mm256_unpacklo_epi32(x[2], x[3]);
+    const __m256i t2 = _mm256_unpackhi_epi32(x[0], x[1]), t3 = _mm256_unpackhi_epi32(x[2], x[3]);
+    d[r][0] = VI(_mm256_unpacklo_epi64(t0, t1));
+    d[r][1] = VI(_mm256_unpackhi_epi64(t0, t1));
+    d[r][2] = VI(_mm256_unpacklo_epi64(t2, t3));
+    d[r][3] = VI(_mm256_unpackhi_epi64(t2, t3));
+  }
 }
 #endif
 
@@ -314,8 +330,10 @@ struct HalfFetch {
   const std::int16_t* table;
   VI offset;
   void pair(VI i, RgbaL<VF>& a, RgbaL<VF>& b) const {  // entries i and i + 1: 16 bytes per lane
-    VI d[4];
-    loadPairs(table, i + offset, d);
+    VI e[1][4];
+    const std::int16_t* const rows[1] = {table};
+    loadPairs(rows, i + offset, e);
+    const VI* d = e[0];
     a = RgbaL<VF>{halfLow(d[0]), halfHigh(d[0]), halfLow(d[1]), halfHigh(d[1])};
     b = RgbaL<VF>{halfLow(d[2]), halfHigh(d[2]), halfLow(d[3]), halfHigh(d[3])};
   }
@@ -357,10 +375,9 @@ inline void interpolateRecords(const GradientGridView& gr, VI base, int oy, int 
   // Each row's records at x and x + 1 lie side by side: one 16-byte load per lane and row
   // (rows: +0, +y, +z, +y+z; words 0 and 1 the x record's, 2 and 3 the x + 1 record's).
   VI d[4][4];
-  loadPairs(gr.data, base, d[0]);
-  loadPairs(gr.data, base + oy, d[1]);
-  loadPairs(gr.data, base + oz, d[2]);
-  loadPairs(gr.data, base + oz + oy, d[3]);
+  const std::int16_t* const rows[4] = {gr.data, gr.data + std::int64_t(oy) * 4, gr.data + std::int64_t(oz) * 4,
+                                       gr.data + std::int64_t(oz + oy) * 4};
+  loadPairs(rows, base, d);
   for (int side = 0; side < 2; ++side) {
     const VI &lo00 = d[0][2 * side], &hi00 = d[0][2 * side + 1], &lo10 = d[1][2 * side], &hi10 = d[1][2 * side + 1];
     const VI &lo01 = d[2][2 * side], &hi01 = d[2][2 * side + 1], &lo11 = d[3][2 * side], &hi11 = d[3][2 * side + 1];
