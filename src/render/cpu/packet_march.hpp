@@ -420,9 +420,11 @@ inline void interpolateCompact(const CompactGradientView& cg, VI base, int oy, i
   trilinearCompactLane<VecLane>(w, fx, fy, fz, gx, gy, gz);
 }
 
-// Prefetch the four record lines of each lane's sample at ray parameter tn: the record loads
-// wait on memory otherwise (8 bytes a voxel, 56 MB for the CT; measured ~8 % less time per
-// shaded CT frame).
+// Prefetch the four record lines of each lane's sample at ray parameter tn. Only for big record
+// grids: on the shared CT and Colin27 (57 MB of records) the frames were 3-5 % faster without
+// it, on the CT resampled to 384^3 (453 MB) 2-4 % slower (AVX2 and AVX-512, 2 interleaved
+// rounds of two copies each).
+constexpr double kPrefetchRecordBytes = 256.0 * 1024 * 1024;
 inline void prefetchRecords(const GradientGridView& gr, VF ox, VF oy_, VF oz_, VF dx, VF dy, VF dz, VF tn, int nx, int ny,
                             int nz) {
   const int oy = nx, oz = nx * ny;
@@ -462,6 +464,7 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
   const auto* table = reinterpret_cast<const std::int16_t*>(
       kLens ? job.lensHalf : (kPreint ? job.preintHalf : job.tfHalf));  // 4 x binary16 per entry
   const bool skip = f.skipping && job.grid.valid();
+  const bool prefetch = double(nx) * double(ny) * double(nz) * 8.0 >= kPrefetchRecordBytes;
 
   // Lane state: the ray (origin, direction, its inverse, first sample t0, last sample kEnd), its
   // current sample k and accumulated colour. A lane with k > kEnd, or terminated early (done),
@@ -664,7 +667,7 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     VF value, gx{}, gy{}, gz{};
     bool haveGradient = false;
     if constexpr (kValue == PacketValue::Records) {
-      prefetchRecords(gr, ox, oy_, oz_, dx, dy, dz, t + f.stepMm, nx, ny, nz);
+      if (prefetch) prefetchRecords(gr, ox, oy_, oz_, dx, dy, dz, t + f.stepMm, nx, ny, nz);
       VF w;
       interpolateRecords(gr, base, oy, oz, fx, fy, fz, gx, gy, gz, &w);
       value = (w + gr.valueOffset) * slope + intercept;
@@ -679,7 +682,7 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
       if (f.shading && gr.hasValue) {
         // Shaded: the records hold each corner's value beside its gradient, so one set of
         // loads gives both (the volume's own corners would be a second set of gathers).
-        prefetchRecords(gr, ox, oy_, oz_, dx, dy, dz, t + f.stepMm, nx, ny, nz);
+        if (prefetch) prefetchRecords(gr, ox, oy_, oz_, dx, dy, dz, t + f.stepMm, nx, ny, nz);
         VF w;
         VI lab[8];
         const bool recordLabels = !one && gr.labelBits;
