@@ -65,7 +65,7 @@ inline VF halfHigh(VI w) { return VF(_mm512_cvtph_ps(_mm512_cvtepi32_epi16(_mm51
 //
 // For R rows at once (rows[r]: a cell row's first record, the same lane index idx for each): each
 // lane's index leaves the vector once, through memory (the asm keeps GCC from turning the
-// reload into one lane extract per row and lane: measured as a fifth of the AVX2 CT frame's time).
+// reload into one lane extract per row and lane; with AVX2 the CT frame measured 1-3 % faster).
 template <int R>
 inline void loadPairs(const std::int16_t* const (&rows)[R], VI idx, VI (&d)[R][4]) {
   alignas(64) std::int32_t ix[kLanes];
@@ -527,24 +527,24 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     }
     const int n = p.n - first;
     if constexpr (!kSlots) {
-      if (n > 0) return false;
+      if (n > 0) return false;  // (the Lens pass marches it)
     } else {
-    for (int s = 0; s < kMaxLenses; ++s) {
-      if (s < n) {
-        tabOff[s][l] = (p.idx[first + s] + 1) * tf.size;
-        lw[s][l] = p.w[first + s];
-        lt0[s][l] = p.t0[first + s];
-        lt1[s][l] = p.t1[first + s];
-      } else {
-        tabOff[s][l] = 0;
-        lw[s][l] = 0.f;
-        lt0[s][l] = 3.0e38f;
-        lt1[s][l] = -3.0e38f;
+      for (int s = 0; s < kMaxLenses; ++s) {
+        if (s < n) {
+          tabOff[s][l] = (p.idx[first + s] + 1) * tf.size;
+          lw[s][l] = p.w[first + s];
+          lt0[s][l] = p.t0[first + s];
+          lt1[s][l] = p.t1[first + s];
+        } else {
+          tabOff[s][l] = 0;
+          lw[s][l] = 0.f;
+          lt0[s][l] = 3.0e38f;
+          lt1[s][l] = -3.0e38f;
+        }
       }
-    }
+      laneSlots[l] = n;
     }
     skipMask[l] = mask;
-    laneSlots[l] = n;
     return true;
   };
   // Finishes lane l's ray and starts the next pixel's (the same ray and span as renderPixel).
