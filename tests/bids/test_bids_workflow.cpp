@@ -154,8 +154,10 @@ TEST(BidsWorkflow, Resume) {
   std::map<fs::path, fs::file_time_type> finished;
   for (const auto& e : fs::directory_iterator(logs))
     if (e.path().extension() == ".done") finished[e.path()] = fs::last_write_time(e.path());
-  // A killed writer's temporary (core/atomic_file.hpp's naming), as a kill mid-write leaves it.
-  const fs::path stale = out / bids::kPipelineName / "sub-02/anat/.tmp-1234-sub-02_run-1_dseg.nii.gz";
+  // A killed writer's temporary (core/atomic_file.hpp's naming), as a kill mid-write leaves it;
+  // its pid is above Linux's largest pid_max (4194304), so no live process can own it.
+  const fs::path stale = out / bids::kPipelineName /
+                         ("sub-02/anat/" + std::string(kTemporaryPrefix) + "4194305-123-sub-02_run-1_dseg.nii.gz");
   if (!fs::exists(logs / "sub-02_participant.done")) writeFile(stale, "partial");
 
   // A SIGKILLed snakemake leaves its lock: unlock, then rerun the incomplete jobs.
