@@ -131,6 +131,52 @@ TEST(RenderKernel, NeighbourRangesCoverTheTwentySixNeighbours) {
   EXPECT_EQ(wat(2, 3, 1).hi, 9.f);
 }
 
+// The empty cubes of the fine flags (bits 5-7) against a brute-force search, on random grids
+// of several shapes and densities, for both kinds of "empty" (bit 0 clear; bit 4 set), and the
+// other bits left as they were.
+TEST(RenderKernel, EmptyRadiiAreTheLargestEmptyCubes) {
+  std::uint32_t seed = 12345u;
+  auto rnd = [&] { return (seed = seed * 1664525u + 1013904223u) >> 8; };
+  const int dims[][3] = {{1, 1, 1}, {5, 3, 2}, {19, 23, 17}, {40, 6, 31}};
+  for (const auto& d : dims) {
+    for (int density : {0, 2, 20, 200}) {  // non-empty blocks per thousand
+      for (const bool whenSet : {false, true}) {
+        const int X = d[0], Y = d[1], Z = d[2];
+        const std::uint8_t bit = whenSet ? kFineNeighboursEmpty : 1;
+        std::vector<std::uint8_t> f(std::size_t(X) * Y * Z);
+        for (auto& v : f) {
+          const bool nonEmpty = int(rnd() % 1000) < density;
+          v = std::uint8_t((rnd() & 0xEE) | ((nonEmpty != whenSet) ? bit : 0));
+        }
+        const std::vector<std::uint8_t> before = f;
+        markEmptyRadii(f.data(), X, Y, Z, bit, whenSet);
+        auto emptyAt = [&](int x, int y, int z) {
+          if (x < 0 || y < 0 || z < 0 || x >= X || y >= Y || z >= Z) return true;  // (the outside)
+          return ((before[(std::size_t(z) * Y + y) * X + x] & bit) != 0) == whenSet;
+        };
+        for (int z = 0; z < Z; ++z)
+          for (int y = 0; y < Y; ++y)
+            for (int x = 0; x < X; ++x) {
+              int want = 0;  // the largest r whose cube is all empty
+              if (emptyAt(x, y, z)) {
+                for (int r = 1; r <= kFineRadiusMax; ++r) {
+                  bool all = true;
+                  for (int c = -r; c <= r && all; ++c)
+                    for (int b = -r; b <= r && all; ++b)
+                      for (int a = -r; a <= r && all; ++a) all = emptyAt(x + a, y + b, z + c);
+                  if (!all) break;
+                  want = r;
+                }
+              }
+              const std::size_t i = (std::size_t(z) * Y + y) * X + x;
+              ASSERT_EQ(f[i] >> kFineRadiusShift, want) << X << "x" << Y << "x" << Z << " at " << x << "," << y << "," << z;
+              ASSERT_EQ(f[i] & 31, before[i] & 31);
+            }
+      }
+    }
+  }
+}
+
 TEST(RenderKernel, OpacityRangeQueryIsConservative) {
   BakedTf baked(test::oneBand(100, 110, 120, 130, 1, 1, 1, 1), 0.f, 255.f, BakeOptions{256});
   auto prefix = opacityPrefix(baked.view().entries, 256);

@@ -79,7 +79,10 @@ void LensTables::preparePackets(const LensSet& set, const StepTables& context, c
     return;
   }
   auto fineOf = [&](Entry& e) -> const std::vector<std::uint8_t>& {
-    if (e.fine.empty()) e.fine = fineSkipFlags(fineRanges, e.steps.range(), e.bricks, coarseSkipFlags(e.bricks, levels), levels);
+    if (e.fine.empty()) {
+      e.fine = fineSkipFlags(fineRanges, e.steps.range(), e.bricks, coarseSkipFlags(e.bricks, levels), levels);
+      markEmptyRadii(e.fine.data(), levels.fbx, levels.fby, levels.fbz, 1, false);
+    }
     return e.fine;
   };
   if (!wordsDirty_ && wordsCount_ == n && wordsFade_ == set.contextFade && words_.size() == fineRanges.size()) return;
@@ -95,8 +98,11 @@ void LensTables::preparePackets(const LensSet& set, const StepTables& context, c
   // One word per fine block (tens of millions for a 640^3 volume): parallel, on the caller's arena.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, words_.size(), 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t i = r.begin(); i < r.end(); ++i) {
-      std::uint32_t w = std::uint32_t(c[i] & 7) | ((contextFine[i] & kFineOneLabel) ? kWordOneLabel : 0u);
-      for (int l = 0; l < n; ++l) w |= std::uint32_t(f[l][i]) << (3 * (l + 1));
+      std::uint32_t w = std::uint32_t(c[i] & 7) | ((contextFine[i] & kFineOneLabel) ? kWordOneLabel : 0u) |
+                        (std::uint32_t(c[i] >> kFineRadiusShift) << kWordRadiusShift);
+      for (int l = 0; l < n; ++l)
+        w |= (std::uint32_t(f[l][i] & 7) << (3 * (l + 1))) |
+             (std::uint32_t(f[l][i] >> kFineRadiusShift) << (kWordRadiusShift + 3 * (l + 1)));
       words_[i] = w;
     }
   });

@@ -29,9 +29,10 @@ class LensTables {
                const std::vector<std::uint8_t>& contextBricks, const std::vector<BrickRange>& ranges);
   // What the CPU's ray packets need besides the classifier (after prepare): every table the set
   // uses in one binary16 array (table 0 the context, table 1 + l lens l; halfTables()), and per
-  // fine block one word with each table's three skip bits at bit 3t and contextFine's
-  // kFineOneLabel bit as kWordOneLabel (fineWords(); empty without a fine level). contextFine:
-  // the renderer's fine flags of the context table.
+  // fine block one word with each table's three skip bits at bit 3t, its empty-cube radius at
+  // bit kWordRadiusShift + 3t (skip_grid.hpp) and contextFine's kFineOneLabel bit as
+  // kWordOneLabel (fineWords(); empty without a fine level). contextFine: the renderer's fine
+  // flags of the context table, radii included.
   void preparePackets(const LensSet& set, const StepTables& context, const std::vector<std::uint8_t>& contextFine,
                       const std::vector<BrickRange>& fineRanges, const SkipLevels& levels);
   const std::uint16_t* halfTables() const { return half_.empty() ? nullptr : half_.data(); }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #include "core/huge_pages.hpp"
 
@@ -108,6 +109,63 @@ bool oneLabelOver(const LabelBandsView& bands, float lo, float hi, bool exact) {
     return bands.lo[j] <= a && bands.hi[j] >= b;
   }
   return true;  // no band: label 0 throughout
+}
+
+namespace {
+// o[x] = min(o[x], max(d, a[x])): one row of a capped min-max window (distinct rows, vectorised).
+void minMaxRow(std::uint8_t* __restrict o, const std::uint8_t* __restrict a, std::uint8_t d, int n) {
+  for (int x = 0; x < n; ++x) o[x] = std::min(o[x], std::max(d, a[x]));
+}
+}  // namespace
+
+void markEmptyRadii(std::uint8_t* flags, int fbx, int fby, int fbz, std::uint8_t emptyBit, bool emptyWhenSet) {
+  if (fbx <= 0 || fby <= 0 || fbz <= 0) return;
+  constexpr int kCap = kFineRadiusMax + 1;  // distances are capped here (radius = distance - 1)
+  const std::size_t slice = std::size_t(fbx) * std::size_t(fby);
+  std::vector<std::uint8_t> dist(slice * std::size_t(fbz));  // after x and y (written before read)
+  const std::uint8_t want = emptyWhenSet ? emptyBit : 0;
+  tbb::parallel_for(0, fbz, [&](int z) {
+    std::vector<std::uint8_t> ax(slice), own(static_cast<std::size_t>(fbx));
+    const std::uint8_t* f = flags + slice * std::size_t(z);
+    for (int y = 0; y < fby; ++y) {  // along x: the nearest non-empty block over x - 7 .. x + 7
+      const std::size_t row = std::size_t(y) * std::size_t(fbx);
+      std::uint8_t* __restrict e = own.data();
+      for (int x = 0; x < fbx; ++x) e[x] = (f[row + std::size_t(x)] & emptyBit) == want ? std::uint8_t(kCap) : 0;
+      std::uint8_t* o = ax.data() + row;
+      std::copy(e, e + fbx, o);
+      for (int d = -kCap + 1; d < kCap; ++d) {
+        const int x0 = d < 0 ? -d : 0, x1 = d > 0 ? fbx - d : fbx;
+        if (d != 0 && x1 > x0) minMaxRow(o + x0, e + x0 + d, std::uint8_t(std::abs(d)), x1 - x0);
+      }
+    }
+    std::uint8_t* out = dist.data() + slice * std::size_t(z);
+    for (int y = 0; y < fby; ++y) {  // then y: the nearest over rows y - 7 .. y + 7
+      std::uint8_t* __restrict o = out + std::size_t(y) * std::size_t(fbx);
+      std::fill(o, o + fbx, std::uint8_t(kCap));
+      for (int d = -kCap + 1; d < kCap; ++d) {
+        const int yy = y + d;
+        if (yy < 0 || yy >= fby) continue;
+        minMaxRow(o, ax.data() + std::size_t(yy) * std::size_t(fbx), std::uint8_t(std::abs(d)), fbx);
+      }
+    }
+  });
+  tbb::parallel_for(0, fbz, [&](int z) {  // then z, into the flags' bits 5-7
+    std::vector<std::uint8_t> best(static_cast<std::size_t>(fbx));
+    for (int y = 0; y < fby; ++y) {
+      std::fill(best.begin(), best.end(), std::uint8_t(kCap));
+      const std::size_t row = std::size_t(y) * std::size_t(fbx);
+      for (int d = -kCap + 1; d < kCap; ++d) {
+        const int zz = z + d;
+        if (zz < 0 || zz >= fbz) continue;
+        minMaxRow(best.data(), dist.data() + slice * std::size_t(zz) + row, std::uint8_t(std::abs(d)), fbx);
+      }
+      std::uint8_t* f = flags + slice * std::size_t(z) + row;
+      for (int x = 0; x < fbx; ++x) {
+        const int r = best[std::size_t(x)] > 0 ? best[std::size_t(x)] - 1 : 0;
+        f[x] = std::uint8_t((f[x] & ((1 << kFineRadiusShift) - 1)) | (r << kFineRadiusShift));
+      }
+    }
+  });
 }
 
 }  // namespace ll::render

@@ -114,6 +114,21 @@ void CpuRenderer::classifyBricks() {
     arena_->arena.execute([&] { fineFlags_ = fineSkipFlags(fineRanges_, range, brickVisible_, coarseFlags_, levels, 3); });
   oneLabelValid_ = false;
   neighboursValid_ = false;
+  radiiPreint_ = true;  // (none yet: markEmptyRadiiFor makes them)
+  markEmptyRadiiFor(false);
+}
+
+// The fine flags' empty cubes (skip_grid.hpp, kFineRadiusShift) for plain frames (over the
+// blocks whose range is transparent) or pre-integrated ones (over kFineNeighboursEmpty blocks,
+// a subset: their cubes also hold for plain frames, not the other way round).
+void CpuRenderer::markEmptyRadiiFor(bool preint) {
+  if (fineFlags_.empty() || radiiPreint_ == preint) return;
+  arena_->arena.execute([&] {
+    if (preint) markEmptyRadii(fineFlags_.data(), fbx_, fby_, fbz_, kFineNeighboursEmpty, true);
+    else markEmptyRadii(fineFlags_.data(), fbx_, fby_, fbz_, 1, false);
+  });
+  radiiPreint_ = preint;
+  lensTables_.invalidateWords();  // (the context's radii are copied into the lens words)
 }
 
 // Sets the fine flags' kFineNeighboursEmpty bit (pre-integrated frames: packet_march.hpp jumps
@@ -133,6 +148,7 @@ void CpuRenderer::markNeighboursEmptyBlocks() {
     });
   });
   neighboursValid_ = true;
+  radiiPreint_ = false;  // (made for the blocks' own ranges: redone for these bits)
 }
 
 // Sets the fine flags' kFineOneLabel bit for the current label bands (when they changed since
@@ -263,6 +279,7 @@ bool CpuRenderer::prepareJob(const Camera& camera, const Mat4& worldFromModel, c
   markOneLabelBlocks();
   markRecordLabels(job);
   if (preint) markNeighboursEmptyBlocks();
+  markEmptyRadiiFor(preint);
   job.grid = SkipGridView{brickRanges_.data(), brickVisible_.data(), bx_, by_, bz_, options_.brickSize,
                           1.f / float(options_.brickSize)};
   if (!coarseFlags_.empty()) {

@@ -482,6 +482,9 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
   // the union of the contributing tables' skip bits (bit 3t: table t, 0 = context;
   // lens_tables.hpp's fine words). Plain frames: the context's bit only.
   VI baseOff{}, tabOff[kMaxLenses] = {}, skipMask = splati(1);
+  // Where a lane's empty-cube radius sits in its flags (skip_grid.hpp, kFineRadiusShift) and a
+  // mask for it: lens rays read the radius of the one table they use, none when they use several.
+  VI radShift = splati(kFineRadiusShift), radMask = splati(kFineRadiusMax);
   int laneSlots[kLanes] = {}, slots = 0;
   VF lw[kMaxLenses] = {}, lt0[kMaxLenses], lt1[kMaxLenses];
   for (int s = 0; s < kMaxLenses; ++s) {
@@ -545,6 +548,9 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
       laneSlots[l] = n;
     }
     skipMask[l] = mask;
+    const bool oneTable = mask != 0 && (mask & (mask - 1)) == 0;
+    radShift[l] = kWordRadiusShift + (oneTable ? __builtin_ctz(unsigned(mask)) : 0);
+    radMask[l] = oneTable ? kFineRadiusMax : 0;
     return true;
   };
   // Finishes lane l's ray and starts the next pixel's (the same ray and span as renderPixel).
@@ -626,10 +632,10 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
       flags = kLens ? gatherWords(job.lensFineWords, fine) : gatherBytes(grid.fineFlags, fine);
       const VI brickEmpty = (flags & (skipMask << 1)) == 0, coarseEmpty = (flags & (skipMask << 2)) == 0;
       const VI empty = act & (kPreint ? brickEmpty | ((flags & kFineNeighboursEmpty) != 0) : (flags & skipMask) == 0);
-      // The first sample past the block of size g around the sample (exitDistance(); at least
-      // the next sample, at most past the ray's end).
-      auto firstPast = [&](VF g, VF ig) {
-        const VF lx = toF(toI(px * ig)) * g, ly = toF(toI(py * ig)) * g, lz = toF(toI(pz * ig)) * g;
+      // The first sample past the box [l, l + g) per axis that holds the sample (exitDistance();
+      // at least the next sample, at most past the ray's end); firstPast: past the block of
+      // size g around the sample.
+      auto firstPastBox = [&](VF lx, VF ly, VF lz, VF g) {
         const VF tx = idx_ > 0.f ? (lx + g - ox) * idx_ : (idx_ < 0.f ? (lx - ox) * idx_ : 3.0e38f);
         const VF ty = idy > 0.f ? (ly + g - oy_) * idy : (idy < 0.f ? (ly - oy_) * idy : 3.0e38f);
         const VF tz = idz > 0.f ? (lz + g - oz_) * idz : (idz < 0.f ? (lz - oz_) * idz : 3.0e38f);
@@ -637,10 +643,20 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
         const VI kn = toI(vceil(vmin((tb - t0) / f.stepMm, splat(2.0e9f))));
         return vmini(vmaxi(kn, k + 1), kEnd + 1);
       };
+      auto firstPast = [&](VF g, VF ig) {
+        return firstPastBox(toF(toI(px * ig)) * g, toF(toI(py * ig)) * g, toF(toI(pz * ig)) * g, g);
+      };
       if (laneBits(empty)) {
         const VF g = coarseEmpty ? splat(C) : (brickEmpty ? splat(B) : splat(F));
         const VF ig = coarseEmpty ? splat(grid.invCoarseSize) : (brickEmpty ? splat(grid.invBrickSize) : splat(grid.invFineSize));
-        const VI kn = firstPast(g, ig);
+        VI kn = firstPast(g, ig);
+        // Past the cube of empty fine blocks around the lane's block (radius r; r = 0 gives the
+        // block itself), where that reaches further: both boxes are empty and hold the sample.
+        const VI r = (flags >> radShift) & radMask;
+        if (laneBits(empty & (r > 0))) {
+          const VF lo = toF(splati(0) - r) * F, size = toF(2 * r + 1) * F;
+          kn = vmaxi(kn, firstPastBox(toF(fi) * F + lo, toF(fj) * F + lo, toF(fk) * F + lo, size));
+        }
         skippedLanes += empty ? kn - k : 0;
         k = empty ? kn : k;
         act &= ~empty;

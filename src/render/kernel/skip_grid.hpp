@@ -22,6 +22,14 @@ constexpr std::uint8_t kFineOneLabel = 8;
 // the block or a neighbour, half a voxel back) and the segment after it are transparent.
 constexpr std::uint8_t kFineNeighboursEmpty = 16;
 constexpr std::uint32_t kWordOneLabel = 1u << 31;
+// Fine flags' bits 5-7 (render/common/skip_flags.hpp, markEmptyRadii): for an empty block, the
+// radius r of the largest cube of (2r + 1)^3 fine blocks around it whose blocks in the grid are
+// all empty (plain frames: bit 0 clear; pre-integrated frames: kFineNeighboursEmpty set), so a ray
+// in the block jumps to where it leaves the cube. In the lens tables' fine words, table t's
+// radius sits at bit kWordRadiusShift + 3t.
+constexpr int kFineRadiusShift = 5;
+constexpr int kFineRadiusMax = 7;
+constexpr int kWordRadiusShift = 16;
 
 struct BrickRange {
   float lo, hi;  // real values (rescaled), over the brick and its border voxels
@@ -52,8 +60,8 @@ struct SkipGridView {
   // its points interpolate from, can be non-zero under the context TF), bit 1 = its brick's
   // `visible`, bit 2 = its coarse block's "some brick visible"; on a label-aware frame bit 3
   // (kFineOneLabel) = every value of its range has the same label (skip_flags.hpp, oneLabelOver);
-  // on a pre-integrated frame bit 4 (kFineNeighboursEmpty).
-  // 3 bytes of padding follow the last (32-bit gathers).
+  // on a pre-integrated frame bit 4 (kFineNeighboursEmpty); bits 5-7 the block's empty cube
+  // (kFineRadiusShift). 3 bytes of padding follow the last (32-bit gathers).
   const std::uint8_t* fineFlags = nullptr;
   int fbx = 0, fby = 0, fbz = 0;
   int fineSize = 2;
