@@ -1,6 +1,7 @@
 // The kernel on analytic cases: compositing, cameras, skipping queries.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "phantoms.hpp"
@@ -112,68 +113,95 @@ TEST(RenderKernel, OneLabelRangesFollowTheFirstMatchingBand) {
 
 // The pre-integrated frames' neighbourhood ranges: each block's range widened by its 26
 // neighbours' (a block's face, edge and corner neighbours count; two blocks away does not).
-TEST(RenderKernel, NeighbourRangesCoverTheTwentySixNeighbours) {
-  const int n = 4;
-  std::vector<BrickRange> r(std::size_t(n) * n * n, BrickRange{0.f, 0.f});
-  auto at = [&](int x, int y, int z) -> BrickRange& { return r[(std::size_t(z) * n + y) * n + x]; };
-  at(1, 1, 1) = BrickRange{-5.f, 7.f};
-  at(3, 3, 0) = BrickRange{2.f, 9.f};
-  const std::vector<BrickRange> w = neighbourRanges(r, n, n, n);
-  auto wat = [&](int x, int y, int z) { return w[(std::size_t(z) * n + y) * n + x]; };
-  EXPECT_EQ(wat(0, 0, 0).lo, -5.f);  // corner neighbour of (1,1,1)
-  EXPECT_EQ(wat(0, 0, 0).hi, 7.f);
-  EXPECT_EQ(wat(2, 2, 2).lo, -5.f);
-  EXPECT_EQ(wat(3, 1, 1).lo, 0.f);   // two blocks away in x
-  EXPECT_EQ(wat(2, 2, 1).hi, 9.f);   // beside both
-  EXPECT_EQ(wat(2, 2, 1).lo, -5.f);
-  EXPECT_EQ(wat(3, 3, 0).hi, 9.f);   // itself, at the grid's corner
-  EXPECT_EQ(wat(1, 3, 3).hi, 0.f);
-  EXPECT_EQ(wat(2, 3, 1).hi, 9.f);
-}
-
 // The empty cubes of the fine flags (bits 5-7) against a brute-force search, on random grids
-// of several shapes and densities, for both kinds of "empty" (bit 0 clear; bit 4 set), and the
-// other bits left as they were.
+// of several shapes and densities, with the other bits left as they were.
 TEST(RenderKernel, EmptyRadiiAreTheLargestEmptyCubes) {
   std::uint32_t seed = 12345u;
   auto rnd = [&] { return (seed = seed * 1664525u + 1013904223u) >> 8; };
   const int dims[][3] = {{1, 1, 1}, {5, 3, 2}, {19, 23, 17}, {40, 6, 31}};
   for (const auto& d : dims) {
     for (int density : {0, 2, 20, 200}) {  // non-empty blocks per thousand
-      for (const bool whenSet : {false, true}) {
-        const int X = d[0], Y = d[1], Z = d[2];
-        const std::uint8_t bit = whenSet ? kFineNeighboursEmpty : 1;
-        std::vector<std::uint8_t> f(std::size_t(X) * Y * Z);
-        for (auto& v : f) {
-          const bool nonEmpty = int(rnd() % 1000) < density;
-          v = std::uint8_t((rnd() & 0xEE) | ((nonEmpty != whenSet) ? bit : 0));
-        }
-        const std::vector<std::uint8_t> before = f;
-        markEmptyRadii(f.data(), X, Y, Z, bit, whenSet);
-        auto emptyAt = [&](int x, int y, int z) {
-          if (x < 0 || y < 0 || z < 0 || x >= X || y >= Y || z >= Z) return true;  // (the outside)
-          return ((before[(std::size_t(z) * Y + y) * X + x] & bit) != 0) == whenSet;
-        };
-        for (int z = 0; z < Z; ++z)
-          for (int y = 0; y < Y; ++y)
-            for (int x = 0; x < X; ++x) {
-              int want = 0;  // the largest r whose cube is all empty
-              if (emptyAt(x, y, z)) {
-                for (int r = 1; r <= kFineRadiusMax; ++r) {
-                  bool all = true;
-                  for (int c = -r; c <= r && all; ++c)
-                    for (int b = -r; b <= r && all; ++b)
-                      for (int a = -r; a <= r && all; ++a) all = emptyAt(x + a, y + b, z + c);
-                  if (!all) break;
-                  want = r;
-                }
+      const int X = d[0], Y = d[1], Z = d[2];
+      std::vector<std::uint8_t> f(std::size_t(X) * Y * Z);
+      for (auto& v : f) v = std::uint8_t((rnd() & 0xFE) | (int(rnd() % 1000) < density ? 1 : 0));
+      const std::vector<std::uint8_t> before = f;
+      markEmptyRadii(f.data(), X, Y, Z);
+      auto emptyAt = [&](int x, int y, int z) {
+        if (x < 0 || y < 0 || z < 0 || x >= X || y >= Y || z >= Z) return true;  // (the outside)
+        return (before[(std::size_t(z) * Y + y) * X + x] & 1) == 0;
+      };
+      for (int z = 0; z < Z; ++z)
+        for (int y = 0; y < Y; ++y)
+          for (int x = 0; x < X; ++x) {
+            int want = 0;  // the largest r whose cube is all empty
+            if (emptyAt(x, y, z)) {
+              for (int r = 1; r <= kFineRadiusMax; ++r) {
+                bool all = true;
+                for (int c = -r; c <= r && all; ++c)
+                  for (int b = -r; b <= r && all; ++b)
+                    for (int a = -r; a <= r && all; ++a) all = emptyAt(x + a, y + b, z + c);
+                if (!all) break;
+                want = r;
               }
-              const std::size_t i = (std::size_t(z) * Y + y) * X + x;
-              ASSERT_EQ(f[i] >> kFineRadiusShift, want) << X << "x" << Y << "x" << Z << " at " << x << "," << y << "," << z;
-              ASSERT_EQ(f[i] & 31, before[i] & 31);
             }
-      }
+            const std::size_t i = (std::size_t(z) * Y + y) * X + x;
+            ASSERT_EQ(f[i] >> kFineRadiusShift, want) << X << "x" << Y << "x" << Z << " at " << x << "," << y << "," << z;
+            ASSERT_EQ(f[i] & 31, before[i] & 31);
+          }
     }
+  }
+}
+
+// What pre-integrated frames read from the cubes: radius >= 1 exactly where the union of the
+// ranges of the block and its 26 neighbours (in the grid) has zero opacity. Fine blocks of 2
+// voxels over a random volume, their ranges over the 3^3 voxels each reads, as the build makes
+// them (neighbours share voxels, so their ranges overlap).
+TEST(RenderKernel, RadiusOneMeansAnEmptyNeighbourhood) {
+  BakedTf baked(test::oneBand(100, 110, 120, 130, 1, 1, 1, 1), 0.f, 255.f, BakeOptions{256});
+  auto prefix = opacityPrefix(baked.view().entries, 256);
+  const OpacityRangeView q{prefix.data(), 256, 0.f, 255.f};
+  std::uint32_t seed = 777u;
+  auto rnd = [&] { return (seed = seed * 1664525u + 1013904223u) >> 8; };
+  const int X = 14, Y = 11, Z = 9, nx = 2 * X + 1, ny = 2 * Y + 1, nz = 2 * Z + 1;
+  for (int density : {3, 10, 30}) {  // voxels per thousand in or above the band
+    std::vector<float> v(std::size_t(nx) * ny * nz);
+    for (auto& x : v) x = int(rnd() % 1000) < density ? float(105 + rnd() % 100) : float(rnd() % 90);
+    std::vector<BrickRange> ranges(std::size_t(X) * Y * Z);
+    std::vector<std::uint8_t> f(ranges.size());
+    for (int z = 0; z < Z; ++z)
+      for (int y = 0; y < Y; ++y)
+        for (int x = 0; x < X; ++x) {
+          BrickRange r{1e9f, -1e9f};
+          for (int c = 0; c <= 2; ++c)
+            for (int b = 0; b <= 2; ++b)
+              for (int a = 0; a <= 2; ++a) {
+                const float s = v[(std::size_t(2 * z + c) * ny + std::size_t(2 * y + b)) * nx + std::size_t(2 * x + a)];
+                r.lo = std::min(r.lo, s);
+                r.hi = std::max(r.hi, s);
+              }
+          const std::size_t i = (std::size_t(z) * Y + y) * X + x;
+          ranges[i] = r;
+          f[i] = q.any(r.lo, r.hi) ? 1 : 0;
+        }
+    markEmptyRadii(f.data(), X, Y, Z);
+    int neighbourhoods = 0;
+    for (int z = 0; z < Z; ++z)
+      for (int y = 0; y < Y; ++y)
+        for (int x = 0; x < X; ++x) {
+          BrickRange u{1e9f, -1e9f};
+          for (int c = std::max(z - 1, 0); c <= std::min(z + 1, Z - 1); ++c)
+            for (int b = std::max(y - 1, 0); b <= std::min(y + 1, Y - 1); ++b)
+              for (int a = std::max(x - 1, 0); a <= std::min(x + 1, X - 1); ++a) {
+                const BrickRange& r = ranges[(std::size_t(c) * Y + b) * X + a];
+                u.lo = std::min(u.lo, r.lo);
+                u.hi = std::max(u.hi, r.hi);
+              }
+          const bool emptyNeighbourhood = !q.any(u.lo, u.hi);
+          neighbourhoods += emptyNeighbourhood ? 1 : 0;
+          ASSERT_EQ((f[(std::size_t(z) * Y + y) * X + x] >> kFineRadiusShift) >= 1, emptyNeighbourhood) << x << "," << y << "," << z;
+        }
+    EXPECT_GT(neighbourhoods, 0);
+    EXPECT_LT(neighbourhoods, X * Y * Z);
   }
 }
 

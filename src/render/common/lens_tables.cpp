@@ -81,7 +81,7 @@ void LensTables::preparePackets(const LensSet& set, const StepTables& context, c
   auto fineOf = [&](Entry& e) -> const std::vector<std::uint8_t>& {
     if (e.fine.empty()) {
       e.fine = fineSkipFlags(fineRanges, e.steps.range(), e.bricks, coarseSkipFlags(e.bricks, levels), levels);
-      markEmptyRadii(e.fine.data(), levels.fbx, levels.fby, levels.fbz, 1, false);
+      markEmptyRadii(e.fine.data(), levels.fbx, levels.fby, levels.fbz);
     }
     return e.fine;
   };

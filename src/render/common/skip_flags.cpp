@@ -70,33 +70,6 @@ std::vector<std::uint8_t> fineSkipFlags(const std::vector<BrickRange>& fineRange
   return out;
 }
 
-std::vector<BrickRange> neighbourRanges(const std::vector<BrickRange>& fineRanges, int fbx, int fby, int fbz) {
-  // Separable: the 3-wide min / max along x, then y, then z.
-  std::vector<BrickRange> a = fineRanges, b(fineRanges.size());  // (b: written before it is read)
-  const std::ptrdiff_t stride[3] = {1, fbx, std::ptrdiff_t(fbx) * fby};
-  const int n[3] = {fbx, fby, fbz};
-  for (int axis = 0; axis < 3; ++axis) {
-    tbb::parallel_for(0, fbz, [&](int z) {
-      for (int y = 0; y < fby; ++y)
-        for (int x = 0; x < fbx; ++x) {
-          const int c[3] = {x, y, z};
-          const std::size_t i = (std::size_t(z) * fby + y) * fbx + x;
-          BrickRange r = a[i];
-          for (int d = -1; d <= 1; d += 2) {
-            const int q = c[axis] + d;
-            if (q < 0 || q >= n[axis]) continue;
-            const BrickRange& o = a[std::size_t(std::ptrdiff_t(i) + d * stride[axis])];
-            r.lo = std::min(r.lo, o.lo);
-            r.hi = std::max(r.hi, o.hi);
-          }
-          b[i] = r;
-        }
-    });
-    std::swap(a, b);
-  }
-  return a;
-}
-
 bool oneLabelOver(const LabelBandsView& bands, float lo, float hi, bool exact) {
   const float slack = exact ? 0.f : 4.f * 1.2e-7f * std::max({1.f, std::fabs(lo), std::fabs(hi)});
   const float a = lo - slack, b = hi + slack;
@@ -118,19 +91,18 @@ void minMaxRow(std::uint8_t* __restrict o, const std::uint8_t* __restrict a, std
 }
 }  // namespace
 
-void markEmptyRadii(std::uint8_t* flags, int fbx, int fby, int fbz, std::uint8_t emptyBit, bool emptyWhenSet) {
+void markEmptyRadii(std::uint8_t* flags, int fbx, int fby, int fbz) {
   if (fbx <= 0 || fby <= 0 || fbz <= 0) return;
   constexpr int kCap = kFineRadiusMax + 1;  // distances are capped here (radius = distance - 1)
   const std::size_t slice = std::size_t(fbx) * std::size_t(fby);
   std::vector<std::uint8_t> dist(slice * std::size_t(fbz));  // after x and y (written before read)
-  const std::uint8_t want = emptyWhenSet ? emptyBit : 0;
   tbb::parallel_for(0, fbz, [&](int z) {
     std::vector<std::uint8_t> ax(slice), own(static_cast<std::size_t>(fbx));
     const std::uint8_t* f = flags + slice * std::size_t(z);
     for (int y = 0; y < fby; ++y) {  // along x: the nearest non-empty block over x - 7 .. x + 7
       const std::size_t row = std::size_t(y) * std::size_t(fbx);
       std::uint8_t* __restrict e = own.data();
-      for (int x = 0; x < fbx; ++x) e[x] = (f[row + std::size_t(x)] & emptyBit) == want ? std::uint8_t(kCap) : 0;
+      for (int x = 0; x < fbx; ++x) e[x] = (f[row + std::size_t(x)] & 1) == 0 ? std::uint8_t(kCap) : 0;
       std::uint8_t* o = ax.data() + row;
       std::copy(e, e + fbx, o);
       for (int d = -kCap + 1; d < kCap; ++d) {

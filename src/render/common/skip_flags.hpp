@@ -40,21 +40,15 @@ std::vector<std::uint8_t> fineSkipFlags(const std::vector<BrickRange>& fineRange
 // stored (slope 1, intercept 0), so the range's ends are the very values the packets compare;
 // otherwise the test keeps a few float ulps from the band ends (the packets rescale in float,
 // the ranges come from doubles).
-// Each fine block's range widened by its 26 neighbours' (the union of the 3x3x3 blocks around
-// it, clamped at the grid's faces): the values any two consecutive samples near it can take.
-// Parallel, as fineSkipFlags.
-std::vector<BrickRange> neighbourRanges(const std::vector<BrickRange>& fineRanges, int fbx, int fby, int fbz);
-
 bool oneLabelOver(const LabelBandsView& bands, float lo, float hi, bool exact);
 
 // Writes bits 5-7 of the fbx * fby * fbz fine flags (kFineRadiusShift): for a block that is
-// empty (its `emptyBit` clear, or set when emptyWhenSet) the radius r <= kFineRadiusMax of the
-// largest cube of (2r + 1)^3 blocks around it whose blocks inside the grid are all empty; 0 for
+// empty (bit 0 clear) the radius r <= kFineRadiusMax of the largest cube of (2r + 1)^3 blocks around it whose blocks inside the grid are all empty; 0 for
 // the other blocks. (A cube may reach past the grid's faces: a ray's span ends on the voxel box,
 // whose face points read only the edge voxels, of edge blocks that such a cube holds.) The
 // Chebyshev distance to the nearest non-empty block, separable: along x by two scans, then y
 // and z as capped min-max windows over whole rows (vectorised). Parallel over z, as
 // fineSkipFlags.
-void markEmptyRadii(std::uint8_t* flags, int fbx, int fby, int fbz, std::uint8_t emptyBit, bool emptyWhenSet);
+void markEmptyRadii(std::uint8_t* flags, int fbx, int fby, int fbz);
 
 }  // namespace ll::render

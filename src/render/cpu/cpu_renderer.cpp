@@ -107,48 +107,16 @@ void CpuRenderer::classifyBricks() {
   cby_ = levels.cby;
   cbz_ = levels.cbz;
   coarseFlags_ = coarseSkipFlags(brickVisible_, levels);
-  // The fine blocks' flags with their brick's and coarse block's (skip_grid.hpp), + 3 bytes of
-  // padding for the packets' 32-bit gathers.
+  // The fine blocks' flags with their brick's and coarse block's and their empty cubes
+  // (skip_grid.hpp), + 3 bytes of padding for the packets' 32-bit gathers.
   fineFlags_.clear();
-  if (!fineRanges_.empty())
-    arena_->arena.execute([&] { fineFlags_ = fineSkipFlags(fineRanges_, range, brickVisible_, coarseFlags_, levels, 3); });
-  oneLabelValid_ = false;
-  neighboursValid_ = false;
-  radiiPreint_ = true;  // (none yet: markEmptyRadiiFor makes them)
-  markEmptyRadiiFor(false);
-}
-
-// The fine flags' empty cubes (skip_grid.hpp, kFineRadiusShift) for plain frames (over the
-// blocks whose range is transparent) or pre-integrated ones (over kFineNeighboursEmpty blocks,
-// a subset: their cubes also hold for plain frames, not the other way round).
-void CpuRenderer::markEmptyRadiiFor(bool preint) {
-  if (fineFlags_.empty() || radiiPreint_ == preint) return;
-  arena_->arena.execute([&] {
-    if (preint) markEmptyRadii(fineFlags_.data(), fbx_, fby_, fbz_, kFineNeighboursEmpty, true);
-    else markEmptyRadii(fineFlags_.data(), fbx_, fby_, fbz_, 1, false);
-  });
-  radiiPreint_ = preint;
-  lensTables_.invalidateWords();  // (the context's radii are copied into the lens words)
-}
-
-// Sets the fine flags' kFineNeighboursEmpty bit (pre-integrated frames: packet_march.hpp jumps
-// over such blocks), once per TF.
-void CpuRenderer::markNeighboursEmptyBlocks() {
-  if (neighboursValid_ || fineFlags_.empty()) return;
-  TfTableView v = baked_.view();
-  std::vector<std::int32_t> prefix = opacityPrefix(v.entries, v.size);
-  OpacityRangeView range{prefix.data(), v.size, v.lo, v.hi};
-  arena_->arena.execute([&] {
-    const std::vector<BrickRange> wide = neighbourRanges(fineRanges_, fbx_, fby_, fbz_);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, wide.size(), 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t i = r.begin(); i < r.end(); ++i) {
-        const bool empty = !range.any(wide[i].lo, wide[i].hi);
-        fineFlags_[i] = std::uint8_t((fineFlags_[i] & ~kFineNeighboursEmpty) | (empty ? kFineNeighboursEmpty : 0));
-      }
+  if (!fineRanges_.empty()) {
+    arena_->arena.execute([&] {
+      fineFlags_ = fineSkipFlags(fineRanges_, range, brickVisible_, coarseFlags_, levels, 3);
+      markEmptyRadii(fineFlags_.data(), fbx_, fby_, fbz_);
     });
-  });
-  neighboursValid_ = true;
-  radiiPreint_ = false;  // (made for the blocks' own ranges: redone for these bits)
+  }
+  oneLabelValid_ = false;
 }
 
 // Sets the fine flags' kFineOneLabel bit for the current label bands (when they changed since
@@ -278,8 +246,6 @@ bool CpuRenderer::prepareJob(const Camera& camera, const Mat4& worldFromModel, c
   const bool buildGridAfterFrame = fillGradients(job);
   markOneLabelBlocks();
   markRecordLabels(job);
-  if (preint) markNeighboursEmptyBlocks();
-  markEmptyRadiiFor(preint);
   job.grid = SkipGridView{brickRanges_.data(), brickVisible_.data(), bx_, by_, bz_, options_.brickSize,
                           1.f / float(options_.brickSize)};
   if (!coarseFlags_.empty()) {

@@ -175,8 +175,6 @@ class CpuRenderer final : public Renderer {
   void classifyBricks();
   void markOneLabelBlocks();
   void markRecordLabels(detail::TileJob& job);
-  void markNeighboursEmptyBlocks();
-  void markEmptyRadiiFor(bool preint);
   SkipLevels skipLevels() const;
   // Gradient grid (the memory parts of the renderer; cpu_renderer_memory.cpp).
   void planMemory();
@@ -209,8 +207,6 @@ class CpuRenderer final : public Renderer {
   // The bands whose labels the records' x bits hold (count 0: none yet; the records are built
   // once, so these stay true until the bands change).
   LabelBandsView recordLabelsFor_;
-  bool neighboursValid_ = false;           // fineFlags_' kFineNeighboursEmpty bits are for this TF
-  bool radiiPreint_ = false;               // fineFlags_' empty-cube radii are over those bits
   int fbx_ = 0, fby_ = 0, fbz_ = 0;
   GradientStorage storage_ = GradientStorage::None;
   // Written by the build (maybe on buildThread_) before gradientsReady_ is set; read by frames after.

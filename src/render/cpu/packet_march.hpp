@@ -610,9 +610,10 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     // so the jumped samples have zero opacity. Pre-integrated frames jump over
     // empty bricks and coarse blocks as the scalar march does (a sample's segment starts at the
     // previous sample, so both must take the same samples there) and over fine blocks whose
-    // neighbourhood is empty (kFineNeighboursEmpty: the segments into, inside and out of the
-    // block are transparent, in the scalar march too; the sample after the jump, whose front is
-    // then its own value, gets zero opacity either way). In another empty fine block they take
+    // neighbourhood is empty (an empty cube of radius r >= 1, skip_grid.hpp: the segments into,
+    // inside and out of the block are transparent, in the scalar march too; the sample after the
+    // jump, whose front is then its own value, gets zero opacity either way), and past the cube
+    // of radius r - 1 around them, whose blocks all have such a neighbourhood. In another empty fine block they take
     // the block's first sample (its segment comes from outside) and its last (its value is the
     // next segment's front) and leave out those between, whose segments lie inside the block's
     // empty range.
@@ -631,7 +632,9 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
       const VI fine = (fk * grid.fby + fj) * grid.fbx + fi;
       flags = kLens ? gatherWords(job.lensFineWords, fine) : gatherBytes(grid.fineFlags, fine);
       const VI brickEmpty = (flags & (skipMask << 1)) == 0, coarseEmpty = (flags & (skipMask << 2)) == 0;
-      const VI empty = act & (kPreint ? brickEmpty | ((flags & kFineNeighboursEmpty) != 0) : (flags & skipMask) == 0);
+      // The radius of the empty cube around the fine block (skip_grid.hpp; 0 without one).
+      const VI r0 = (flags >> radShift) & radMask;
+      const VI empty = act & (kPreint ? brickEmpty | (r0 > 0) : (flags & skipMask) == 0);
       // The first sample past the box [l, l + g) per axis that holds the sample (exitDistance();
       // at least the next sample, at most past the ray's end); firstPast: past the block of
       // size g around the sample.
@@ -652,7 +655,8 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
         VI kn = firstPast(g, ig);
         // Past the cube of empty fine blocks around the lane's block (radius r; r = 0 gives the
         // block itself), where that reaches further: both boxes are empty and hold the sample.
-        const VI r = (flags >> radShift) & radMask;
+        // (Pre-integrated frames: the cube of radius r - 1, whose blocks' neighbourhoods are empty.)
+        const VI r = kPreint ? (r0 > 0 ? r0 - 1 : r0) : r0;
         if (laneBits(empty & (r > 0))) {
           const VF lo = toF(splati(0) - r) * F, size = toF(2 * r + 1) * F;
           kn = vmaxi(kn, firstPastBox(toF(fi) * F + lo, toF(fj) * F + lo, toF(fk) * F + lo, size));

@@ -17,16 +17,14 @@ namespace ll::render {
 // Fine flags' label bit, and the same bit in the lens tables' fine words (LensTables::fineWords,
 // whose low bits are three per table).
 constexpr std::uint8_t kFineOneLabel = 8;
-// Fine flags' bit 4, on pre-integrated frames: the range of the block and its 26 neighbours
-// together has zero opacity, so every segment that ends in the block (its front sample lies in
-// the block or a neighbour, half a voxel back) and the segment after it are transparent.
-constexpr std::uint8_t kFineNeighboursEmpty = 16;
 constexpr std::uint32_t kWordOneLabel = 1u << 31;
-// Fine flags' bits 5-7 (render/common/skip_flags.hpp, markEmptyRadii): for an empty block, the
-// radius r of the largest cube of (2r + 1)^3 fine blocks around it whose blocks in the grid are
-// all empty (plain frames: bit 0 clear; pre-integrated frames: kFineNeighboursEmpty set), so a ray
-// in the block jumps to where it leaves the cube. In the lens tables' fine words, table t's
-// radius sits at bit kWordRadiusShift + 3t.
+// Fine flags' bits 5-7 (render/common/skip_flags.hpp, markEmptyRadii): for an empty block (bit 0
+// clear), the radius r of the largest cube of (2r + 1)^3 fine blocks around it whose blocks in
+// the grid are all empty, so a ray in the block jumps to where it leaves the cube. r >= 1 says
+// that the block and its 26 neighbours are empty: blocks that touch share voxels, so their
+// ranges overlap and the 27 make one interval of zero opacity, the test pre-integrated frames
+// need (every segment into, inside and out of the block is transparent). In the lens tables'
+// fine words, table t's radius sits at bit kWordRadiusShift + 3t.
 constexpr int kFineRadiusShift = 5;
 constexpr int kFineRadiusMax = 7;
 constexpr int kWordRadiusShift = 16;
@@ -60,8 +58,7 @@ struct SkipGridView {
   // its points interpolate from, can be non-zero under the context TF), bit 1 = its brick's
   // `visible`, bit 2 = its coarse block's "some brick visible"; on a label-aware frame bit 3
   // (kFineOneLabel) = every value of its range has the same label (skip_flags.hpp, oneLabelOver);
-  // on a pre-integrated frame bit 4 (kFineNeighboursEmpty); bits 5-7 the block's empty cube
-  // (kFineRadiusShift). 3 bytes of padding follow the last (32-bit gathers).
+  // bit 4 unused; bits 5-7 the block's empty cube (kFineRadiusShift). 3 bytes of padding follow the last (32-bit gathers).
   const std::uint8_t* fineFlags = nullptr;
   int fbx = 0, fby = 0, fbz = 0;
   int fineSize = 2;
