@@ -89,8 +89,8 @@ TEST(RenderCli, IsaOverrideAndBenchReport) {
   if (best != "scalar") {
     EXPECT_EQ(bench("LAYERLENS_ISA=scalar", "--isa " + best)["isa"], best);  // the option wins
   }
-  // "packets" says what the timed frames ran: the scalar ISA, and on-the-fly gradients
-  // (`--gradients onthefly`), take the scalar march.
+  // "packets" says what the timed frames ran: the scalar ISA takes the scalar march; on-the-fly
+  // gradients (`--gradients onthefly`) take the packets too.
   EXPECT_FALSE(j["packets"].get<bool>());
   EXPECT_EQ(j["packet_ray_share"].get<double>(), 0.0);
   if (best != "scalar") {
@@ -98,7 +98,8 @@ TEST(RenderCli, IsaOverrideAndBenchReport) {
     EXPECT_TRUE(p["packets"].get<bool>());
     EXPECT_EQ(p["packet_ray_share"].get<double>(), 1.0);
     nlohmann::json f = bench("LAYERLENS_ISA=", "--gradients onthefly");
-    EXPECT_FALSE(f["packets"].get<bool>()) << f.dump();
+    EXPECT_TRUE(f["packets"].get<bool>()) << f.dump();
+    EXPECT_EQ(f["packet_ray_share"].get<double>(), 1.0) << f.dump();
   }
 
   const fs::path out = test::scratchDir();

@@ -336,7 +336,40 @@ TEST(Packets, EveryVoxelTypeAgreesWithScalar) {
       const std::string name = "type_" + std::string(voxelTypeName(type)) + (shading ? "" : "_unshaded");
       EXPECT_GT(expectPacketsAgree(r, camProto, s, name, 0.003, 0.2), 0);
     }
+    // Gradients on the fly (no gradient grid): fieldGradientLane on gathered voxels, the
+    // scalar march's TrilinearSampler::gradient.
+    CpuRenderer otf(vol, {.threads = 2, .gradients = GradientMode::OnTheFly});
+    otf.setTransferFunction(test::ctPhantomTf());
+    EXPECT_GT(expectPacketsAgree(otf, camProto, RenderSettings{}, "type_" + std::string(voxelTypeName(type)) + "_onthefly",
+                                 0.003, 0.2),
+              0);
   }
+}
+
+// Gradients on the fly on the real CT (a big volume's frames within its memory budget, and the
+// first frames before its grid is built): plain, pre-integrated, with a bone lens; the image
+// close to the one from the precomputed grid.
+TEST(Packets, OnTheFlyGradientsAgreeWithScalarOnTheCt) {
+  LL_REQUIRE_DATA(test::dataPath("ct/invesalius_cranium0051_head_ct_hu.nii.gz"));
+  if (detectSimdLevel() == SimdLevel::Scalar) GTEST_SKIP() << "no AVX2 on this CPU / build";
+  auto ct = loadCt();
+  CpuRenderer r(ct, {.threads = 2, .gradients = GradientMode::OnTheFly});
+  r.setTransferFunction(ctTf());
+  const Camera cam = ctLensCamera(r);
+  EXPECT_GT(expectPacketsAgree(r, cam, RenderSettings{}, "ct_onthefly"), 0);
+  RenderSettings pre;
+  pre.preintegrated = true;
+  expectPacketsAgree(r, cam, pre, "ct_onthefly_preint");
+  Image otf, grid;
+  r.render(cam, RenderSettings{}, otf);
+  CpuRenderer g(ct, {.threads = 2});
+  g.setTransferFunction(ctTf());
+  g.render(cam, RenderSettings{}, grid);
+  EXPECT_LT(test::compareImages(otf, grid, 8).badShare, 0.01);  // (the grid's int16 quantization)
+  LensSet set;
+  set.add(circleLens(96, 70, 40, 1));
+  r.setLenses(set);
+  expectPacketsAgree(r, cam, RenderSettings{}, "ct_onthefly_bone_lens");
 }
 
 // Clip planes (the viewer's, `render --clip`): the packets clip each ray with the kernel's

@@ -43,12 +43,12 @@ std::vector<std::uint8_t> fineSkipFlags(const std::vector<BrickRange>& fineRange
 bool oneLabelOver(const LabelBandsView& bands, float lo, float hi, bool exact);
 
 // Writes bits 5-7 of the fbx * fby * fbz fine flags (kFineRadiusShift): for a block that is
-// empty (bit 0 clear) the radius r <= kFineRadiusMax of the largest cube of (2r + 1)^3 blocks around it whose blocks inside the grid are all empty; 0 for
-// the other blocks. (A cube may reach past the grid's faces: a ray's span ends on the voxel box,
-// whose face points read only the edge voxels, of edge blocks that such a cube holds.) The
-// Chebyshev distance to the nearest non-empty block, separable: along x by two scans, then y
-// and z as capped min-max windows over whole rows (vectorised). Parallel over z, as
-// fineSkipFlags.
+// empty (bit 0 clear) the radius r <= kFineRadiusMax of the largest cube of (2r + 1)^3 blocks
+// around it whose blocks inside the grid are all empty; 0 for the other blocks. (A cube may
+// reach past the grid's faces: a ray's span ends on the voxel box, whose face points read only
+// the edge voxels, of edge blocks that such a cube holds.) The Chebyshev distance to the
+// nearest non-empty block, capped at kFineRadiusMax + 1 and separable: capped min-max windows
+// along x, y and z over whole rows (vectorised). Parallel over z, as fineSkipFlags.
 void markEmptyRadii(std::uint8_t* flags, int fbx, int fby, int fbz);
 
 }  // namespace ll::render

@@ -318,10 +318,7 @@ inline bool packetsApply(const TileJob& job) {
   if (job.useLens && (job.lensHalf == nullptr || (skip && job.lensFineWords == nullptr))) return false;
   if (!job.useLens && job.classifier.preintegrated && (job.preintHalf == nullptr || job.classifier.table.preintSize < 2))
     return false;
-  if (job.frame.shading)
-    return job.gradientMode == GradientMode::Precomputed &&
-           (job.gradients.data != nullptr || job.compactGradients.data != nullptr);
-  return true;
+  return true;  // (shaded frames without a gradient grid take the gradients on the fly)
 }
 
 // A binary16 table's entries (4 x binary16: r g b a) per lane, at a per-lane offset (the lens:
@@ -362,6 +359,24 @@ inline void gatherCorners(const T* data, VI base, int oy, int oz, VF v[8]) {
       v[2 * r] = VF(gatherWords(data, rows[r]));
       v[2 * r + 1] = VF(gatherWords(data, rows[r] + 1));
     }
+  }
+}
+
+// One stored voxel per lane (the gradients on the fly), read without passing either end of the
+// volume (which has at least 8 voxels: packetsApply): 2-byte voxels as the upper half of a pair
+// that starts a voxel before, bytes from a 32-bit word that ends at the voxel.
+template <class T>
+inline VF gatherVoxel(const T* data, VI idx) {
+  if constexpr (sizeof(T) == 2) {
+    constexpr bool kSigned = T(-1) < T(0);
+    const VI a = vmaxi(idx - 1, splati(0));
+    const VI p = gatherPairs(data, a);
+    return idx == a ? low16(p, kSigned) : high16(p, kSigned);
+  } else if constexpr (sizeof(T) == 1) {
+    const VI a = vmaxi(idx - 3, splati(0));
+    return toF((gatherBytes4(data, a) >> ((idx - a) * 8)) & 0xff);
+  } else {
+    return VF(gatherWords(data, idx));
   }
 }
 
@@ -754,8 +769,23 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     if (f.shading) {
       shaded += std::uint64_t(__builtin_popcount(visBits));
       if (!haveGradient) {
-        if (job.compactGradients.data) interpolateCompact(job.compactGradients, base, oy, oz, fx, fy, fz, gx, gy, gz);
-        else interpolateRecords(gr, base, oy, oz, fx, fy, fz, gx, gy, gz, nullptr);
+        if (job.compactGradients.data) {
+          interpolateCompact(job.compactGradients, base, oy, oz, fx, fy, fz, gx, gy, gz);
+        } else if (gr.data) {
+          interpolateRecords(gr, base, oy, oz, fx, fy, fz, gx, gy, gz, nullptr);
+        } else {
+          // No gradient grid (a big volume within its memory budget, or before its grid is
+          // built): TrilinearSampler's gradient, from the cell's corners and 24 more voxels.
+          VF c[8], ux, uy, uz;
+          gatherCorners(data, base, oy, oz, c);
+          auto at = [&](VI x, VI y, VI z) { return gatherVoxel(data, (z * ny + y) * nx + x); };
+          fieldGradientLane<VecLane>(at, i, j, kk, fx, fy, fz, nx, ny, nz, c, ux, uy, uz);
+          const Mat3f& m = job.modelGradFromVoxelGrad;
+          const float s = 0.5f * slope;
+          gx = (m.m[0][0] * ux + m.m[0][1] * uy + m.m[0][2] * uz) * s;
+          gy = (m.m[1][0] * ux + m.m[1][1] * uy + m.m[1][2] * uz) * s;
+          gz = (m.m[2][0] * ux + m.m[2][1] * uy + m.m[2][2] * uz) * s;
+        }
       }
       shadePhongLane<VecLane>(f, c, gx, gy, gz);
     }

@@ -71,6 +71,47 @@ LL_HD_INLINE F trilinearLane(const F v[8], F fx, F fy, F fz) {
   return lerpLane(lerpLane(a, b, fy), lerpLane(e, g, fy), fz);
 }
 
+// The gradient of the trilinear field at a sample, as TrilinearSampler defines it (the field one
+// voxel either side on each axis, differenced: twice the central difference, in stored units
+// per voxel), written as the trilinear mix of the differences at the cell's 8 voxels. That is
+// the same value (the field is linear between voxels, and the clamp at the grid's faces lands
+// on the same voxels) from 24 fetches besides the cell's 8 corners v (i = x + 2y + 4z) instead
+// of 6 trilinear samples' 48. at(x, y, z): the stored voxel per lane; (i, j, k), (fx, fy, fz):
+// the cell (cellLane).
+template <class L, class Fetch>
+LL_HD_INLINE void fieldGradientLane(const Fetch& at, typename L::I i, typename L::I j, typename L::I k, typename L::F fx,
+                                    typename L::F fy, typename L::F fz, int nx, int ny, int nz,
+                                    const typename L::F v[8], typename L::F& gx, typename L::F& gy,
+                                    typename L::F& gz) {
+  using F = typename L::F;
+  using I = typename L::I;
+  auto low = [](I a) {
+    const I z = L::splati(0);
+    return a < z ? z : a;
+  };
+  auto high = [](I a, int n) {
+    const I m = L::splati(n - 1);
+    return a > m ? m : a;
+  };
+  // Per axis: the voxel before the cell, the cell's two, the one after (clamped to the grid).
+  const I xs[4] = {low(i - 1), i, high(i + 1, nx), high(i + 2, nx)};
+  const I ys[4] = {low(j - 1), j, high(j + 1, ny), high(j + 2, ny)};
+  const I zs[4] = {low(k - 1), k, high(k + 1, nz), high(k + 2, nz)};
+  F ex[2][2], ey[2][2], ez[2][2];  // per corner pair of the other two axes: along the axis's fraction
+  for (int b = 0; b < 2; ++b)
+    for (int c = 0; c < 2; ++c) {
+      ex[b][c] = lerpLane(v[1 + 2 * b + 4 * c] - at(xs[0], ys[1 + b], zs[1 + c]),
+                          at(xs[3], ys[1 + b], zs[1 + c]) - v[2 * b + 4 * c], fx);
+      ey[b][c] = lerpLane(v[b + 2 + 4 * c] - at(xs[1 + b], ys[0], zs[1 + c]),
+                          at(xs[1 + b], ys[3], zs[1 + c]) - v[b + 4 * c], fy);
+      ez[b][c] = lerpLane(v[b + 2 * c + 4] - at(xs[1 + b], ys[1 + c], zs[0]),
+                          at(xs[1 + b], ys[1 + c], zs[3]) - v[b + 2 * c], fz);
+    }
+  gx = lerpLane(lerpLane(ex[0][0], ex[1][0], fy), lerpLane(ex[0][1], ex[1][1], fy), fz);
+  gy = lerpLane(lerpLane(ey[0][0], ey[1][0], fx), lerpLane(ey[0][1], ey[1][1], fx), fz);
+  gz = lerpLane(lerpLane(ez[0][0], ez[1][0], fx), lerpLane(ez[0][1], ez[1][1], fx), fy);
+}
+
 // Label intervals (real values): label j + 1 is [lo[j], hi[j]]; the first match wins.
 struct LabelBandsView {
   static constexpr int kMax = 8;

@@ -71,10 +71,19 @@ struct TrilinearSampler {
 
   LL_HD_INLINE float stored(Vec3f p) const { return trilinearStored(data, shape.cell(p)); }
   LL_HD_INLINE float sample(Vec3f p) const { return stored(p) * slope + intercept; }
+  // Central differences of the trilinear field: stored(p + e) - stored(p - e) per axis, halved
+  // (fieldGradientLane, the one copy the ray packets use too).
   LL_HD_INLINE Vec3f gradient(Vec3f p) const {
-    Vec3f g{stored(Vec3f{p.x + 1.f, p.y, p.z}) - stored(Vec3f{p.x - 1.f, p.y, p.z}),
-            stored(Vec3f{p.x, p.y + 1.f, p.z}) - stored(Vec3f{p.x, p.y - 1.f, p.z}),
-            stored(Vec3f{p.x, p.y, p.z + 1.f}) - stored(Vec3f{p.x, p.y, p.z - 1.f})};
+    const int nx = shape.nx, ny = shape.ny, nz = shape.nz;
+    int i, j, k;
+    float fx, fy, fz;
+    cellLane<ScalarLane>(p.x, p.y, p.z, nx, ny, nz, i, j, k, fx, fy, fz);
+    auto at = [&](int x, int y, int z) { return float(data[(std::int64_t(z) * ny + y) * std::int64_t(nx) + x]); };
+    const int i1 = kmini(i + 1, nx - 1), j1 = kmini(j + 1, ny - 1), k1 = kmini(k + 1, nz - 1);
+    const float v[8] = {at(i, j, k),  at(i1, j, k),  at(i, j1, k),  at(i1, j1, k),
+                        at(i, j, k1), at(i1, j, k1), at(i, j1, k1), at(i1, j1, k1)};
+    Vec3f g;
+    fieldGradientLane<ScalarLane>(at, i, j, k, fx, fy, fz, nx, ny, nz, v, g.x, g.y, g.z);
     return modelGradFromVoxelGrad.apply(g * (0.5f * slope));
   }
 };
