@@ -362,23 +362,47 @@ inline void gatherCorners(const T* data, VI base, int oy, int oz, VF v[8]) {
   }
 }
 
-// One stored voxel per lane (the gradients on the fly), read without passing either end of the
-// volume (which has at least 8 voxels: packetsApply): 2-byte voxels as the upper half of a pair
-// that starts a voxel before, bytes from a 32-bit word that ends at the voxel.
+// fieldGradientLane's voxels per lane (the gradients on the fly), read without passing either
+// end of the volume (which has at least 8 voxels: packetsApply). one(): 2-byte voxels as the
+// upper half of a pair that starts a voxel before, bytes from a 32-bit word that ends at the
+// voxel; pair(): a voxel and its +x neighbour (x <= nx - 2 in the packets) as gatherCorners
+// reads them.
 template <class T>
-inline VF gatherVoxel(const T* data, VI idx) {
-  if constexpr (sizeof(T) == 2) {
-    constexpr bool kSigned = T(-1) < T(0);
-    const VI a = vmaxi(idx - 1, splati(0));
-    const VI p = gatherPairs(data, a);
-    return idx == a ? low16(p, kSigned) : high16(p, kSigned);
-  } else if constexpr (sizeof(T) == 1) {
-    const VI a = vmaxi(idx - 3, splati(0));
-    return toF((gatherBytes4(data, a) >> ((idx - a) * 8)) & 0xff);
-  } else {
-    return VF(gatherWords(data, idx));
+struct VoxelFetch {
+  const T* data;
+  int nx, ny;
+  static constexpr bool kSigned = T(-1) < T(0);
+  VF one(VI x, VI y, VI z) const {
+    const VI idx = (z * ny + y) * nx + x;
+    if constexpr (sizeof(T) == 2) {
+      const VI a = vmaxi(idx - 1, splati(0));
+      const VI p = gatherPairs(data, a);
+      return idx == a ? low16(p, kSigned) : high16(p, kSigned);
+    } else if constexpr (sizeof(T) == 1) {
+      const VI a = vmaxi(idx - 3, splati(0));
+      return toF((gatherBytes4(data, a) >> ((idx - a) * 8)) & 0xff);
+    } else {
+      return VF(gatherWords(data, idx));
+    }
   }
-}
+  void pair(VI x, VI y, VI z, VF& a, VF& b) const {
+    const VI idx = (z * ny + y) * nx + x;
+    if constexpr (sizeof(T) == 2) {
+      const VI p = gatherPairs(data, idx);
+      a = low16(p, kSigned);
+      b = high16(p, kSigned);
+    } else if constexpr (sizeof(T) == 1) {
+      const VI s = vmaxi(idx - 2, splati(0));
+      const VI sh = (idx - s) * 8;
+      const VI w = gatherBytes4(data, s);
+      a = toF((w >> sh) & 0xff);
+      b = toF((w >> (sh + 8)) & 0xff);
+    } else {
+      a = VF(gatherWords(data, idx));
+      b = VF(gatherWords(data, idx + 1));
+    }
+  }
+};
 
 // trilinearRecords4 in lanes: per x side, lerp in y then z; then in x. Returns the record's
 // three gradient components (scaled) and, when wanted, its 4th (the value minus valueOffset),
@@ -778,8 +802,7 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
           // built): TrilinearSampler's gradient, from the cell's corners and 24 more voxels.
           VF c[8], ux, uy, uz;
           gatherCorners(data, base, oy, oz, c);
-          auto at = [&](VI x, VI y, VI z) { return gatherVoxel(data, (z * ny + y) * nx + x); };
-          fieldGradientLane<VecLane>(at, i, j, kk, fx, fy, fz, nx, ny, nz, c, ux, uy, uz);
+          fieldGradientLane<VecLane>(VoxelFetch<T>{data, nx, ny}, i, j, kk, fx, fy, fz, nx, ny, nz, c, ux, uy, uz);
           const Mat3f& m = job.modelGradFromVoxelGrad;
           const float s = 0.5f * slope;
           gx = (m.m[0][0] * ux + m.m[0][1] * uy + m.m[0][2] * uz) * s;

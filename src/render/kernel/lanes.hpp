@@ -75,11 +75,12 @@ LL_HD_INLINE F trilinearLane(const F v[8], F fx, F fy, F fz) {
 // voxel either side on each axis, differenced: twice the central difference, in stored units
 // per voxel), written as the trilinear mix of the differences at the cell's 8 voxels. That is
 // the same value (the field is linear between voxels, and the clamp at the grid's faces lands
-// on the same voxels) from 24 fetches besides the cell's 8 corners v (i = x + 2y + 4z) instead
-// of 6 trilinear samples' 48. at(x, y, z): the stored voxel per lane; (i, j, k), (fx, fy, fz):
-// the cell (cellLane).
+// on the same voxels) from 24 voxels besides the cell's 8 corners v (i = x + 2y + 4z) instead
+// of 6 trilinear samples' 48. fetch.one(x, y, z): the stored voxel per lane; fetch.pair(x, y,
+// z, a, b): the voxels at x and x + 1 (x <= nx - 2, or x = 0 = nx - 1 with a = b), which lie
+// side by side; (i, j, k), (fx, fy, fz): the cell (cellLane).
 template <class L, class Fetch>
-LL_HD_INLINE void fieldGradientLane(const Fetch& at, typename L::I i, typename L::I j, typename L::I k, typename L::F fx,
+LL_HD_INLINE void fieldGradientLane(const Fetch& fetch, typename L::I i, typename L::I j, typename L::I k, typename L::F fx,
                                     typename L::F fy, typename L::F fz, int nx, int ny, int nz,
                                     const typename L::F v[8], typename L::F& gx, typename L::F& gy,
                                     typename L::F& gz) {
@@ -97,15 +98,21 @@ LL_HD_INLINE void fieldGradientLane(const Fetch& at, typename L::I i, typename L
   const I xs[4] = {low(i - 1), i, high(i + 1, nx), high(i + 2, nx)};
   const I ys[4] = {low(j - 1), j, high(j + 1, ny), high(j + 2, ny)};
   const I zs[4] = {low(k - 1), k, high(k + 1, nz), high(k + 2, nz)};
+  // The y and z neighbours of the cell's x = i and x = i + 1 voxels, as pairs.
+  F ym[2][2], yp[2][2], zm[2][2], zp[2][2];  // [c][x side]
+  for (int c = 0; c < 2; ++c) {
+    fetch.pair(i, ys[0], zs[1 + c], ym[c][0], ym[c][1]);
+    fetch.pair(i, ys[3], zs[1 + c], yp[c][0], yp[c][1]);
+    fetch.pair(i, ys[1 + c], zs[0], zm[c][0], zm[c][1]);
+    fetch.pair(i, ys[1 + c], zs[3], zp[c][0], zp[c][1]);
+  }
   F ex[2][2], ey[2][2], ez[2][2];  // per corner pair of the other two axes: along the axis's fraction
   for (int b = 0; b < 2; ++b)
     for (int c = 0; c < 2; ++c) {
-      ex[b][c] = lerpLane(v[1 + 2 * b + 4 * c] - at(xs[0], ys[1 + b], zs[1 + c]),
-                          at(xs[3], ys[1 + b], zs[1 + c]) - v[2 * b + 4 * c], fx);
-      ey[b][c] = lerpLane(v[b + 2 + 4 * c] - at(xs[1 + b], ys[0], zs[1 + c]),
-                          at(xs[1 + b], ys[3], zs[1 + c]) - v[b + 4 * c], fy);
-      ez[b][c] = lerpLane(v[b + 2 * c + 4] - at(xs[1 + b], ys[1 + c], zs[0]),
-                          at(xs[1 + b], ys[1 + c], zs[3]) - v[b + 2 * c], fz);
+      ex[b][c] = lerpLane(v[1 + 2 * b + 4 * c] - fetch.one(xs[0], ys[1 + b], zs[1 + c]),
+                          fetch.one(xs[3], ys[1 + b], zs[1 + c]) - v[2 * b + 4 * c], fx);
+      ey[b][c] = lerpLane(v[b + 2 + 4 * c] - ym[c][b], yp[c][b] - v[b + 4 * c], fy);
+      ez[b][c] = lerpLane(v[b + 2 * c + 4] - zm[c][b], zp[c][b] - v[b + 2 * c], fz);
     }
   gx = lerpLane(lerpLane(ex[0][0], ex[1][0], fy), lerpLane(ex[0][1], ex[1][1], fy), fz);
   gy = lerpLane(lerpLane(ey[0][0], ey[1][0], fx), lerpLane(ey[0][1], ey[1][1], fx), fz);

@@ -78,12 +78,20 @@ struct TrilinearSampler {
     int i, j, k;
     float fx, fy, fz;
     cellLane<ScalarLane>(p.x, p.y, p.z, nx, ny, nz, i, j, k, fx, fy, fz);
-    auto at = [&](int x, int y, int z) { return float(data[(std::int64_t(z) * ny + y) * std::int64_t(nx) + x]); };
+    struct Fetch {
+      const T* d;
+      int nx, ny;
+      LL_HD_INLINE float one(int x, int y, int z) const { return float(d[(std::int64_t(z) * ny + y) * std::int64_t(nx) + x]); }
+      LL_HD_INLINE void pair(int x, int y, int z, float& a, float& b) const {
+        a = one(x, y, z);
+        b = one(kmini(x + 1, nx - 1), y, z);
+      }
+    } f{data, nx, ny};
     const int i1 = kmini(i + 1, nx - 1), j1 = kmini(j + 1, ny - 1), k1 = kmini(k + 1, nz - 1);
-    const float v[8] = {at(i, j, k),  at(i1, j, k),  at(i, j1, k),  at(i1, j1, k),
-                        at(i, j, k1), at(i1, j, k1), at(i, j1, k1), at(i1, j1, k1)};
+    const float v[8] = {f.one(i, j, k),  f.one(i1, j, k),  f.one(i, j1, k),  f.one(i1, j1, k),
+                        f.one(i, j, k1), f.one(i1, j, k1), f.one(i, j1, k1), f.one(i1, j1, k1)};
     Vec3f g;
-    fieldGradientLane<ScalarLane>(at, i, j, k, fx, fy, fz, nx, ny, nz, v, g.x, g.y, g.z);
+    fieldGradientLane<ScalarLane>(f, i, j, k, fx, fy, fz, nx, ny, nz, v, g.x, g.y, g.z);
     return modelGradFromVoxelGrad.apply(g * (0.5f * slope));
   }
 };
