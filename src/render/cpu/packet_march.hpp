@@ -1,10 +1,10 @@
 #pragma once
 // Ray packets: the CPU's march for every mode (plain, lenses, label-aware, pre-integrated;
-// uint8 / int16 / uint16 / float32 volumes, precomputed gradients) kLanes rays at a time in SIMD
-// lanes: 8 with AVX2, 16 with AVX-512. Included by tiles_impl.hpp in the AVX2 and AVX-512 tile
-// units only; packetsApply() says which jobs (int32 volumes and on-the-fly gradients stay on
-// the scalar march). Shaded frames take the gradient from the 8-byte records or, for big
-// volumes, the 4-byte compact gradients (interpolateCompact).
+// uint8 / int16 / uint16 / float32 volumes) kLanes rays at a time in SIMD lanes: 8 with AVX2,
+// 16 with AVX-512. Included by tiles_impl.hpp in the AVX2 and AVX-512 tile units only;
+// packetsApply() says which jobs (int32 volumes stay on the scalar march). Shaded frames take
+// the gradient from the 8-byte records or, for big volumes, the 4-byte compact gradients
+// (interpolateCompact), or without a grid on the fly (fieldGradientLane).
 //
 // Why: one ray at a time, a sample is a long dependent chain (cell, 8 loads, lerps, table,
 // Phong) that the core runs almost alone; the scalar march (render/kernel/march.hpp) stays the
@@ -652,10 +652,10 @@ __attribute__((flatten, noinline)) void tilesPacket(const TileJob& job, int tile
     // neighbourhood is empty (an empty cube of radius r >= 1, skip_grid.hpp: the segments into,
     // inside and out of the block are transparent, in the scalar march too; the sample after the
     // jump, whose front is then its own value, gets zero opacity either way), and past the cube
-    // of radius r - 1 around them, whose blocks all have such a neighbourhood. In another empty fine block they take
-    // the block's first sample (its segment comes from outside) and its last (its value is the
-    // next segment's front) and leave out those between, whose segments lie inside the block's
-    // empty range.
+    // of radius r - 1 around them, whose blocks all have such a neighbourhood. In another empty
+    // fine block they take the block's first sample (its segment comes from outside) and its
+    // last (its value is the next segment's front) and leave out those between, whose segments
+    // lie inside the block's empty range.
     VI act = k <= kEnd;
     const VF t = t0 + toF(k) * f.stepMm;
     const VF rx = ox + dx * t, ry = oy_ + dy * t, rz = oz_ + dz * t;
