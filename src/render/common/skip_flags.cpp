@@ -89,6 +89,17 @@ namespace {
 void minMaxRow(std::uint8_t* __restrict o, const std::uint8_t* __restrict a, std::uint8_t d, int n) {
   for (int x = 0; x < n; ++x) o[x] = std::min(o[x], std::max(d, a[x]));
 }
+
+// The capped window across rows: o = min over the rows at pos + d (|d| < cap, inside [0, count))
+// of max(|d|, row), starting from cap. row(q): the row at position q, n values.
+template <class Row>
+void minMaxWindow(std::uint8_t* o, int pos, int count, int cap, int n, Row&& row) {
+  std::fill(o, o + n, std::uint8_t(cap));
+  for (int d = -cap + 1; d < cap; ++d) {
+    const int q = pos + d;
+    if (q >= 0 && q < count) minMaxRow(o, row(q), std::uint8_t(std::abs(d)), n);
+  }
+}
 }  // namespace
 
 void markEmptyRadii(std::uint8_t* flags, int fbx, int fby, int fbz) {
@@ -111,26 +122,15 @@ void markEmptyRadii(std::uint8_t* flags, int fbx, int fby, int fbz) {
       }
     }
     std::uint8_t* out = dist.data() + slice * std::size_t(z);
-    for (int y = 0; y < fby; ++y) {  // then y: the nearest over rows y - 7 .. y + 7
-      std::uint8_t* __restrict o = out + std::size_t(y) * std::size_t(fbx);
-      std::fill(o, o + fbx, std::uint8_t(kCap));
-      for (int d = -kCap + 1; d < kCap; ++d) {
-        const int yy = y + d;
-        if (yy < 0 || yy >= fby) continue;
-        minMaxRow(o, ax.data() + std::size_t(yy) * std::size_t(fbx), std::uint8_t(std::abs(d)), fbx);
-      }
-    }
+    for (int y = 0; y < fby; ++y)  // then y: the nearest over rows y - 7 .. y + 7
+      minMaxWindow(out + std::size_t(y) * std::size_t(fbx), y, fby, kCap, fbx,
+                   [&](int q) { return ax.data() + std::size_t(q) * std::size_t(fbx); });
   });
   tbb::parallel_for(0, fbz, [&](int z) {  // then z, into the flags' bits 5-7
     std::vector<std::uint8_t> best(static_cast<std::size_t>(fbx));
     for (int y = 0; y < fby; ++y) {
-      std::fill(best.begin(), best.end(), std::uint8_t(kCap));
       const std::size_t row = std::size_t(y) * std::size_t(fbx);
-      for (int d = -kCap + 1; d < kCap; ++d) {
-        const int zz = z + d;
-        if (zz < 0 || zz >= fbz) continue;
-        minMaxRow(best.data(), dist.data() + slice * std::size_t(zz) + row, std::uint8_t(std::abs(d)), fbx);
-      }
+      minMaxWindow(best.data(), z, fbz, kCap, fbx, [&](int q) { return dist.data() + slice * std::size_t(q) + row; });
       std::uint8_t* f = flags + slice * std::size_t(z) + row;
       for (int x = 0; x < fbx; ++x) {
         const int r = best[std::size_t(x)] > 0 ? best[std::size_t(x)] - 1 : 0;

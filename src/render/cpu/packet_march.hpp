@@ -336,37 +336,39 @@ struct HalfFetch {
   }
 };
 
+// Each lane's voxel at idx and its +x neighbour (which must exist: x <= nx - 2), as stored values.
+template <class T>
+inline void gatherPair(const T* data, VI idx, VF& a, VF& b) {
+  if constexpr (sizeof(T) == 2) {  // one gather brings a voxel and its +x neighbour
+    constexpr bool kSigned = T(-1) < T(0);
+    const VI p = gatherPairs(data, idx);
+    a = low16(p, kSigned);
+    b = high16(p, kSigned);
+  } else if constexpr (sizeof(T) == 1) {
+    // 32 bits that hold the voxel and its +x neighbour, read at most 2 bytes before the voxel
+    // so the read never passes the volume's last byte (the +x neighbour exists), nor its first.
+    const VI s = vmaxi(idx - 2, splati(0));
+    const VI sh = (idx - s) * 8;
+    const VI w = gatherBytes4(data, s);
+    a = toF((w >> sh) & 0xff);
+    b = toF((w >> (sh + 8)) & 0xff);
+  } else {  // float32
+    a = VF(gatherWords(data, idx));
+    b = VF(gatherWords(data, idx + 1));
+  }
+}
+
 // The 8 corners (i = x + 2y + 4z) of each lane's cell from the volume, as stored values.
 template <class T>
 inline void gatherCorners(const T* data, VI base, int oy, int oz, VF v[8]) {
   const VI rows[4] = {base, base + oy, base + oz, base + oz + oy};
-  for (int r = 0; r < 4; ++r) {
-    if constexpr (sizeof(T) == 2) {  // one gather brings a voxel and its +x neighbour
-      constexpr bool kSigned = T(-1) < T(0);
-      const VI p = gatherPairs(data, rows[r]);
-      v[2 * r] = low16(p, kSigned);
-      v[2 * r + 1] = high16(p, kSigned);
-    } else if constexpr (sizeof(T) == 1) {
-      // 32 bits that hold the voxel and its +x neighbour, read at most 2 bytes before the voxel
-      // so the read never passes the volume's last byte (the +x neighbour exists, i <= nx - 2),
-      // nor its first.
-      const VI a = vmaxi(rows[r] - 2, splati(0));
-      const VI sh = (rows[r] - a) * 8;
-      const VI w = gatherBytes4(data, a);
-      v[2 * r] = toF((w >> sh) & 0xff);
-      v[2 * r + 1] = toF((w >> (sh + 8)) & 0xff);
-    } else {  // float32
-      v[2 * r] = VF(gatherWords(data, rows[r]));
-      v[2 * r + 1] = VF(gatherWords(data, rows[r] + 1));
-    }
-  }
+  for (int r = 0; r < 4; ++r) gatherPair(data, rows[r], v[2 * r], v[2 * r + 1]);
 }
 
 // fieldGradientLane's voxels per lane (the gradients on the fly), read without passing either
 // end of the volume (which has at least 8 voxels: packetsApply). one(): 2-byte voxels as the
 // upper half of a pair that starts a voxel before, bytes from a 32-bit word that ends at the
-// voxel; pair(): a voxel and its +x neighbour (x <= nx - 2 in the packets) as gatherCorners
-// reads them.
+// voxel; pair(): a voxel and its +x neighbour (x <= nx - 2 in the packets), gatherPair.
 template <class T>
 struct VoxelFetch {
   const T* data;
@@ -385,23 +387,7 @@ struct VoxelFetch {
       return VF(gatherWords(data, idx));
     }
   }
-  void pair(VI x, VI y, VI z, VF& a, VF& b) const {
-    const VI idx = (z * ny + y) * nx + x;
-    if constexpr (sizeof(T) == 2) {
-      const VI p = gatherPairs(data, idx);
-      a = low16(p, kSigned);
-      b = high16(p, kSigned);
-    } else if constexpr (sizeof(T) == 1) {
-      const VI s = vmaxi(idx - 2, splati(0));
-      const VI sh = (idx - s) * 8;
-      const VI w = gatherBytes4(data, s);
-      a = toF((w >> sh) & 0xff);
-      b = toF((w >> (sh + 8)) & 0xff);
-    } else {
-      a = VF(gatherWords(data, idx));
-      b = VF(gatherWords(data, idx + 1));
-    }
-  }
+  void pair(VI x, VI y, VI z, VF& a, VF& b) const { gatherPair(data, (z * ny + y) * nx + x, a, b); }
 };
 
 // trilinearRecords4 in lanes: per x side, lerp in y then z; then in x. Returns the record's

@@ -58,7 +58,8 @@ struct SkipGridView {
   // its points interpolate from, can be non-zero under the context TF), bit 1 = its brick's
   // `visible`, bit 2 = its coarse block's "some brick visible"; on a label-aware frame bit 3
   // (kFineOneLabel) = every value of its range has the same label (skip_flags.hpp, oneLabelOver);
-  // bit 4 unused; bits 5-7 the block's empty cube (kFineRadiusShift). 3 bytes of padding follow the last (32-bit gathers).
+  // bit 4 unused; bits 5-7 the block's empty cube (kFineRadiusShift).
+  // 3 bytes of padding follow the last (32-bit gathers).
   const std::uint8_t* fineFlags = nullptr;
   int fbx = 0, fby = 0, fbz = 0;
   int fineSize = 2;
